@@ -22,9 +22,9 @@ _API = {
     "check_paths": "emaspec.runner",
     "compute_drivers": "emaspec.runner",
     "DriversReport": "emaspec.runner",
-    "LoadedSpec": "emaspec.spec.load",
-    "load_spec": "emaspec.spec.load",
-    "load_spec_text": "emaspec.spec.load",
+    "LoadedSpec": "emaspec.checks.loading",
+    "load_spec": "emaspec.checks.loading",
+    "load_spec_text": "emaspec.checks.loading",
     "Spec": "emaspec.spec.model",
 }
 

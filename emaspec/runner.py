@@ -13,9 +13,9 @@ import yaml
 
 from emaspec.checks import RULES
 from emaspec.checks.findings import Finding
+from emaspec.checks.loading import LoadedSpec, load_spec
 from emaspec.checks.registry import CheckContext, run_checks
 from emaspec.errors import UsageError
-from emaspec.spec.load import LoadedSpec, load_spec
 
 SPEC_SUFFIXES = (".yaml", ".yml")
 

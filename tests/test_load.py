@@ -8,7 +8,7 @@ import random
 import pytest
 
 import emaspec
-from emaspec.spec.load import load_spec_text
+from emaspec.checks.loading import load_spec_text
 from tests.conftest import SPECS
 
 DEG = math.pi / 180

@@ -8,8 +8,8 @@ import shutil
 
 import pytest
 
+from emaspec.checks.loading import load_spec_text
 from emaspec.runner import CheckOptions, check_file
-from emaspec.spec.load import load_spec_text
 from tests.conftest import SPECS
 
 VALUES = ["0", "-1", "1e9", "1e-9", "0.5", "-0.0", "7", "360", "-5", "1e300"]

@@ -1,8 +1,10 @@
-"""Load a spec file: YAML text -> located data -> validated Spec, every problem a finding.
+"""Parse a spec file: YAML text -> located data -> validated Spec, every problem located.
 
 Nothing here raises for what is *in* a file: syntax, structure, units and values all
-become findings with file, line and column. Only a file that cannot be read at all
-raises UsageError (the tool cannot do its job: exit 2).
+become :class:`~emaspec.errors.SourceError` problems with a rule code, a message and a
+line and column (``emaspec.checks.loading`` turns them into findings: the spec layer
+never imports the checks). Only a file that cannot be read at all raises UsageError
+(the tool cannot do its job: exit 2).
 """
 
 from __future__ import annotations
@@ -15,8 +17,6 @@ from pathlib import Path
 
 from pydantic import BaseModel, ValidationError
 
-from emaspec.checks.findings import Finding
-from emaspec.checks.registry import RULES
 from emaspec.errors import SourceError, UsageError
 from emaspec.spec.model import FORMAT_VERSION, Spec
 from emaspec.spec.yamlsource import Mark, SourceMap, load_yaml
@@ -39,13 +39,13 @@ _INVALID = "EMA-SPEC-007"
 
 
 @dataclass(frozen=True)
-class LoadedSpec:
-    """A spec file as loaded: the Spec when it validated, and the findings of loading it."""
+class ParsedSpec:
+    """A spec file as parsed: the Spec when it validated, and the located problems of parsing it."""
 
     file: str
     spec: Spec | None
     source: SourceMap | None
-    findings: tuple[Finding, ...] = ()
+    problems: tuple[SourceError, ...] = ()
     ignore: tuple[str, ...] = field(default=())
 
     @property
@@ -53,7 +53,7 @@ class LoadedSpec:
         return self.spec is not None
 
 
-def load_spec(path: str | Path) -> LoadedSpec:
+def parse_spec(path: str | Path) -> ParsedSpec:
     """Read and validate the spec at ``path``. Raises UsageError only if it cannot be read."""
     path = Path(path)
     try:
@@ -67,14 +67,14 @@ def load_spec(path: str | Path) -> LoadedSpec:
         return _failed(str(path), SourceError("EMA-SPEC-001", "the file is not UTF-8 text", Mark(line, 1)))
     except OSError as exc:
         raise UsageError(f"{path}: cannot read: {exc.strerror}") from None
-    return load_spec_text(text, str(path))
+    return parse_spec_text(text, str(path))
 
 
 def text_line_of(data: bytes, offset: int) -> int:
     return data[:offset].count(b"\n") + 1
 
 
-def load_spec_text(text: str, file: str = "<string>") -> LoadedSpec:
+def parse_spec_text(text: str, file: str = "<string>") -> ParsedSpec:
     """Validate spec ``text``; ``file`` is the name findings carry."""
     try:
         data, source = load_yaml(text)
@@ -98,17 +98,17 @@ def load_spec_text(text: str, file: str = "<string>") -> LoadedSpec:
             if "emaspec" in data
             else f"the spec must start with 'emaspec: {FORMAT_VERSION}' (its format version)"
         )
-        return LoadedSpec(file, None, source, (RULES["EMA-SPEC-013"].finding(file, mark, message),), ignore)
+        return ParsedSpec(file, None, source, (SourceError("EMA-SPEC-013", message, mark),), ignore)
     try:
         spec = Spec.model_validate(data, context=_frames(data))
     except ValidationError as exc:
-        findings = tuple(_finding(file, source, data, err) for err in exc.errors(include_url=False))
-        return LoadedSpec(file, None, source, findings, ignore)
-    return LoadedSpec(file, spec, source, (), ignore)
+        problems = tuple(_problem(source, err) for err in exc.errors(include_url=False))
+        return ParsedSpec(file, None, source, problems, ignore)
+    return ParsedSpec(file, spec, source, (), ignore)
 
 
-def _failed(file: str, exc: SourceError) -> LoadedSpec:
-    return LoadedSpec(file, None, None, (RULES[exc.code].finding(file, exc.mark, exc.message),))
+def _failed(file: str, exc: SourceError) -> ParsedSpec:
+    return ParsedSpec(file, None, None, (exc,))
 
 
 def _ignore_list(data: dict) -> tuple[str, ...]:
@@ -134,27 +134,26 @@ def _frames(data: dict) -> dict[str, str]:
     return context
 
 
-def _finding(file: str, source: SourceMap, data: dict, err: dict) -> Finding:
+def _problem(source: SourceMap, err: dict) -> SourceError:
     loc = tuple(err["loc"])
     kind = err["type"]
     code = _CODES.get(kind, _INVALID)
-    rule = RULES[code]
     name = _name(loc)
     if kind == "extra_forbidden":
         known = _known_keys(loc[:-1])
         near = difflib.get_close_matches(str(loc[-1]), known, n=1, cutoff=0.6)
         hint = f'; did you mean "{near[0]}"?' if near else f"; known keys: {', '.join(known)}"
         where = ".".join(map(str, loc[:-1])) or "the top level"
-        return rule.finding(file, source.key(loc), f'unknown key "{loc[-1]}" in {where}{hint}')
+        return SourceError(code, f'unknown key "{loc[-1]}" in {where}{hint}', source.key(loc))
     if kind == "missing":
         where = ".".join(map(str, loc[:-1])) or "the top level"
-        return rule.finding(file, source.key(loc[:-1]), f'{where} needs "{loc[-1]}"')
+        return SourceError(code, f'{where} needs "{loc[-1]}"', source.key(loc[:-1]))
     message = err["msg"].replace("Value error, ", "")
     if kind in ("incomplete",):
-        return rule.finding(file, source.key(loc), f"{name}: {message}")
+        return SourceError(code, f"{name}: {message}", source.key(loc))
     if message.startswith("Input should be"):
         message = message.replace("Input should be", "must be", 1) + f", got {_shown(err.get('input'))}"
-    return rule.finding(file, source.value(loc), f"{name} {message}")
+    return SourceError(code, f"{name} {message}", source.value(loc))
 
 
 def _name(loc: tuple) -> str:

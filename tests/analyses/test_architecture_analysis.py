@@ -8,7 +8,7 @@ import pytest
 
 import emaspec
 from emaspec.analyses.architecture import analyse_architecture
-from emaspec.spec.load import load_spec_text
+from emaspec.checks.loading import load_spec_text
 from tests.conftest import SPECS
 
 

@@ -10,9 +10,9 @@ import pytest
 import emaspec
 from emaspec.analyses.kinematics import analyse_kinematics, linkage, ratio_window
 from emaspec.analyses.load import phase_moment
+from emaspec.checks.loading import load_spec_text
 from emaspec.errors import UsageError
 from emaspec.physics import kinematics as k
-from emaspec.spec.load import load_spec_text
 from tests.conftest import SPECS
 
 DEG = math.pi / 180
