@@ -98,7 +98,7 @@ def test_round_trip_csv_and_parquet(tmp_path, name):
 def test_csv_without_pyarrow_reads_and_writes_the_same(tmp_path, monkeypatch):
     table = _table()
     write_csv(tmp_path / "fast.csv", table)
-    monkeypatch.setattr(r, "_arrow", lambda: None)
+    monkeypatch.setattr(r.arrow, "load", lambda: None)
     write_csv(tmp_path / "slow.csv.gz", table)
     for name in ("fast.csv", "slow.csv.gz"):
         _assert_same(read_profile(tmp_path / name, COLUMNS), table)
@@ -349,7 +349,7 @@ def test_parquet_phase_codes_and_no_pyarrow(tmp_path, monkeypatch):
     table["phase"] = np.repeat([3, 4], 5)
     write_parquet(tmp_path / "p.parquet", table)
     assert list(read_profile(tmp_path / "p.parquet", COLUMNS).phase) == ["3"] * 5 + ["4"] * 5
-    monkeypatch.setattr(r, "_arrow", lambda: None)
+    monkeypatch.setattr(r.arrow, "load", lambda: None)
     assert "needs pyarrow" in str(_raises(tmp_path / "p.parquet"))
 
 
@@ -542,7 +542,7 @@ def test_stream_checks_with_global_rows(tmp_path):
 
 def test_stream_csv_falls_back_after_the_delivered_rows(tmp_path, monkeypatch):
     # small pyarrow blocks: several batches are delivered before the bad cell's batch fails
-    monkeypatch.setattr(r, "_CSV_BLOCK", 8192)
+    monkeypatch.setattr(r.csvfile, "CSV_BLOCK", 8192)
     table = _table(10_000, step=1e-3)
     write_csv(tmp_path / "p.csv", table)
     good = list(iter_chunks(tmp_path / "p.csv", COLUMNS, chunk_rows=1000))

@@ -1,0 +1,79 @@
+"""pyarrow, imported on use, and its tables as numpy columns (shared by CSV and Parquet)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from emaspec.profile.readers.base import ProfileError
+from emaspec.profile.readers.validate import labels_from_codes
+
+
+def load():
+    """pyarrow with its compute, csv and parquet modules, or None when it is not installed."""
+    # imported on use: it costs a fraction of a second at start-up and only some formats need it
+    try:
+        import pyarrow
+        import pyarrow.compute
+        import pyarrow.csv
+        import pyarrow.parquet
+    except ImportError:
+        return None
+    return pyarrow
+
+
+def required(file: str, task: str):
+    pa = load()
+    if pa is None:
+        raise ProfileError(file, f"{task} needs pyarrow, which is not installed (pip install pyarrow)")
+    return pa
+
+
+def to_numpy(pa, column) -> np.ndarray:
+    if isinstance(column, pa.ChunkedArray):
+        return column.to_numpy()
+    return column.to_numpy(zero_copy_only=False)
+
+
+def columns_from(file: str, columns: Mapping[str, str], table, offset: int) -> dict[str, np.ndarray]:
+    """Role -> numpy array from a pyarrow Table or RecordBatch; ``offset`` rows came before."""
+    pa = load()
+    data = {}
+    for role, name in columns.items():
+        column = table.column(name)
+        if column.null_count:
+            first = int(np.argmax(to_numpy(pa, pa.compute.is_null(column))))
+            span = f"rows {offset + 1}-{offset + len(column)}"
+            raise ProfileError(file, f"missing value (null; {column.null_count} in {span})", name, offset + first + 1)
+        kind = column.type
+        is_number = pa.types.is_integer(kind) or pa.types.is_floating(kind) or pa.types.is_decimal(kind)
+        if role == "phase" and is_number:
+            codes = column if pa.types.is_integer(kind) else pa.compute.cast(column, pa.float64())
+            data[role] = labels_from_codes(file, name, to_numpy(pa, codes), offset)
+        elif role == "phase":
+            data[role] = labels(file, name, pa, column)
+        elif is_number:
+            try:
+                data[role] = to_numpy(pa, pa.compute.cast(column, pa.float64()))
+            except pa.ArrowException as exc:
+                raise ProfileError(file, f"cannot convert to float64: {exc}", name) from None
+        else:
+            raise ProfileError(file, f"has type {kind}, not a number", name)
+    return data
+
+
+def labels(file: str, name: str, pa, column) -> np.ndarray:
+    kind = column.type
+    if pa.types.is_dictionary(kind):
+        column = column.cast(kind.value_type)
+        kind = kind.value_type
+    if not (pa.types.is_string(kind) or pa.types.is_large_string(kind)):
+        raise ProfileError(file, f"has type {kind}: phase labels must be strings or integer codes", name)
+    if isinstance(column, pa.ChunkedArray):
+        column = column.combine_chunks()
+    # labels repeat: convert the few distinct ones to str, then index (fast for millions of rows)
+    encoded = pa.compute.dictionary_encode(column)
+    words = np.array(encoded.dictionary.to_pylist(), dtype=str)
+    indices = encoded.indices.to_numpy(zero_copy_only=False)
+    return words[indices]
