@@ -202,7 +202,7 @@ def reduce(
         if any(f.level == "error" for f in checked.check.findings):
             _emit(render(Report((checked.check,)), "text"), None)
             raise typer.Exit(1)
-        from emaspec.reduce import reduce_spec, write_test_profiles
+        from emaspec.reduction import reduce_spec, write_test_profiles
 
         with _progress("reducing") as advance:
             document = reduce_spec(checked.check.loaded.spec, spec, checked.dynamics, chunk_rows, advance)
@@ -235,9 +235,11 @@ def synth(
 
             _emit(render(Report((report,)), "text"), None)
             raise typer.Exit(1)
+        from emaspec.analyses.load import load_model
         from emaspec.profile.synth import write_flight
 
-        n = write_flight(report.loaded.spec, output, rate=rate, seed=seed, scale=scale)
+        spec_ = report.loaded.spec
+        n = write_flight(spec_, output, load_model(spec_), rate=rate, seed=seed, scale=scale)
     except EmaspecError as exc:
         raise _fail(exc) from None
     typer.echo(f"wrote {output}: {n} samples at {rate:g} Hz (seed {seed})")

@@ -46,7 +46,7 @@ class Row:
 
 def figures_of(path: Path, reduce: bool = True) -> tuple[dict[str, float], object]:
     """The comparable figures of one spec: its drivers, requirement aggregates, reduced figures."""
-    from emaspec.reduce import reduce_spec
+    from emaspec.reduction import reduce_spec
     from emaspec.runner import CheckOptions, compute_drivers
 
     d = compute_drivers(path, CheckOptions(), verify=False)

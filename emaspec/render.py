@@ -43,7 +43,7 @@ def load_reduced(path: Path):
 
 def build(spec_path: Path, reduced=None, reduce: bool = True, use_config: bool = True, allow_outside: bool = False):
     """(FileReport, Document or None): the document of one spec, None when it has errors."""
-    from emaspec.reduce import reduce_spec
+    from emaspec.reduction import reduce_spec
     from emaspec.report.build import build_document
     from emaspec.runner import CheckOptions, compute_drivers
 

@@ -11,7 +11,7 @@ import pytest
 
 import emaspec
 from emaspec.output import reduced as out
-from emaspec.reduce import reduce_spec
+from emaspec.reduction import reduce_spec
 from tests.conftest import SPECS
 
 
@@ -137,7 +137,7 @@ def test_periodic_thermal_start_matches_the_closed_form():
     # periodic start y0 = (1 - a) b / (1 - a b), a = exp(-T/tau), b = exp(-R/tau); peak 1 - (1 - y0) a.
     # tolerance: the record's ends are one 1 s block off the closed form's (1 s / 900 s e^-5 ~ 1e-5)
     from emaspec.physics import thermal
-    from emaspec.reduce import _thermal_peak
+    from emaspec.reduction.document import _thermal_peak
 
     model = thermal.one_body(900.0)
     series = np.ones(4501)

@@ -253,14 +253,6 @@ def _van_de_straete(spec, force, speed, accel, lead, points) -> VanDeStraete | N
     return VanDeStraete((lo, hi), (n_lo, n_hi), best, torque, a_arr.size)
 
 
-def mission_van_de_straete(spec: Spec, a, f, v):
-    """The spec motor's feasible ratios over severe points (a, F, V), as a reduced-document entry, or None."""
-    from emaspec.output.reduced import MissionVanDeStraete
-
-    result = _van_de_straete(spec, 0.0, 0.0, 0.0, _lead(spec), (a, f, v))
-    if result is None:
-        return None
-    rng = None if result.ratio_range is None else [float(x) for x in result.ratio_range]
-    return MissionVanDeStraete(
-        ratio_range=rng, least_torque_ratio=result.best_ratio, least_peak_torque=result.best_torque
-    )
+def severe_points_van_de_straete(spec: Spec, a, f, v) -> VanDeStraete | None:
+    """The spec motor's feasible ratios (eq 19) over severe points (a, F, V) of a mission, or None without a motor."""
+    return _van_de_straete(spec, 0.0, 0.0, 0.0, _lead(spec), (a, f, v))

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from emaspec.profile.stream import column_map, column_scales
+from emaspec.profile.columns import column_map, column_scales
 from emaspec.spec.model import ProfileRef, Spec
 
 

@@ -28,8 +28,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from emaspec.analyses.load import phase_moment
-from emaspec.analyses.load import phases as load_phases
 from emaspec.spec.model import Spec
 
 
@@ -56,10 +54,14 @@ PHASES = (
 )
 
 
-def synthetic_flight(spec: Spec, rate: float = 10.0, seed: int = 1, scale: float = 1.0) -> dict[str, np.ndarray]:
+def synthetic_flight(
+    spec: Spec, model=None, rate: float = 10.0, seed: int = 1, scale: float = 1.0
+) -> dict[str, np.ndarray]:
     """Columns t [s], beta [rad], q [Pa], alpha [rad], moment [N*m], phase (str) at ``rate`` [Hz].
 
-    ``scale`` stretches every phase's duration (scale 100 gives a 125 h record for tests).
+    ``model`` is the hinge load model (emaspec.analyses.load.LoadModel: ``phases`` and
+    ``moment(phase, q, alpha, beta)``), or None for a zero moment. ``scale`` stretches every
+    phase's duration (scale 100 gives a 125 h record for tests).
     """
     rng = np.random.Generator(np.random.PCG64(seed))
     dt = 1.0 / rate
@@ -92,11 +94,11 @@ def synthetic_flight(spec: Spec, rate: float = 10.0, seed: int = 1, scale: float
     alpha = np.concatenate(parts["alpha"])
     phase = np.concatenate(parts["phase"]).astype(str)
     moment = np.zeros_like(beta)
-    known = load_phases(spec)
+    known = model.phases if model is not None else frozenset()
     for name in np.unique(phase):
         if name in known:
             sel = phase == name
-            moment[sel] = phase_moment(spec, str(name), q[sel], alpha[sel], beta[sel])
+            moment[sel] = model.moment(str(name), q[sel], alpha[sel], beta[sel])
     if np.any(moment):
         moment += 0.01 * np.sqrt(np.mean(moment**2)) * rng.standard_normal(moment.size)
     t = np.arange(beta.size) * dt
@@ -155,7 +157,7 @@ def _rate_limited(beta: np.ndarray, max_rate: float, dt: float) -> np.ndarray:
     return out
 
 
-def write_flight(spec: Spec, path, rate: float = 10.0, seed: int = 1, scale: float = 1.0) -> int:
+def write_flight(spec: Spec, path, model=None, rate: float = 10.0, seed: int = 1, scale: float = 1.0) -> int:
     """Write synthetic_flight() to ``path`` (.csv, .csv.gz or .parquet, written whole); the sample count.
 
     Angles are written in degrees (the column units a spec then states), rounded to 6
@@ -166,7 +168,7 @@ def write_flight(spec: Spec, path, rate: float = 10.0, seed: int = 1, scale: flo
     from emaspec.errors import UsageError
     from emaspec.profile.readers import write_csv, write_parquet
 
-    cols = synthetic_flight(spec, rate, seed, scale)
+    cols = synthetic_flight(spec, model, rate, seed, scale)
     out = {
         "t": np.round(cols["t"], 6),
         "beta": _sig(np.degrees(cols["beta"])),

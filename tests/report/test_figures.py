@@ -11,7 +11,7 @@ import pytest
 pytest.importorskip("matplotlib")
 
 import emaspec
-import emaspec.reduce
+import emaspec.reduction
 from emaspec.analyses import dynamics_figures as df
 from emaspec.analyses.kinematics import ratio_window
 from emaspec.report import figures as F
@@ -31,7 +31,7 @@ def tvc():
 def aileron():
     r = emaspec.compute_drivers(SPECS / "aileron.yaml", verify=False)
     spec = r.check.loaded.spec
-    reduced = emaspec.reduce.reduce_spec(spec, SPECS / "aileron.yaml", r.dynamics)
+    reduced = emaspec.reduction.reduce_spec(spec, SPECS / "aileron.yaml", r.dynamics)
     return spec, r, reduced
 
 

@@ -1,28 +1,16 @@
-"""The reduction: recorded mission profiles -> equivalent simplified profiles (paper 4.4-4.6).
+"""Document: the reduced document of a mission (paper 4.4-4.6), with no raw sample.
 
-For each profile of ``mission.profiles``, one streaming pass over its chunks
-(emaspec.profile.stream) feeds small partial results that carry their state across
-chunk boundaries and merge associatively across profiles (or workers):
-
-- extremes (max |F|, |V|, |a| with when and where; stroke used);
-- damage integrals Q+ and Q- (paper eq 17, 18) for rolling fatigue (j = 3, k = 1) and
-  wear (j = 1, k = 1), per time interval and per stroke bin, totals per flight phase;
-- the square load averaged over one-second blocks, for the thermal analysis (the
-  filters' time constants are minutes: a 1 s block mean changes the filtered value by
-  about (1 s / tau)^2 / 12 < 1e-6 relative, and keeps the thermal passes cheap).
-
-Then, over the life (each profile times its ``count``): the damage distribution over the
-stroke (fig 17), the equivalent sine with the same fatigue damage, proven by running the
-same integrals on it, and the thermal figures (eq 20-22) with the rest time, the envelope
-over the paper's parameter ranges (fig 22) and the equivalent stall step, proven by
-filtering it.
+From the merged partial results: per profile its provenance, adaptation, extremes,
+damage (eq 17-18) and thermal figures (eq 20-22, with the rest time); over the life the
+damage distribution over the stroke (fig 17), the equivalent sine with the same fatigue
+damage, proven by running the same integrals on it, the thermal envelope over the
+paper's parameter ranges (fig 22) and the equivalent stall step, proven by filtering it,
+the severe points and the spec motor's feasible ratios over them (eq 19).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -33,272 +21,15 @@ from emaspec.fileio import sha256_of
 from emaspec.output import reduced as doc
 from emaspec.physics import architecture as arch
 from emaspec.physics import fatigue, thermal
-from emaspec.profile.stream import ProfileStream
-from emaspec.spec.model import ProfileRef, Spec
+from emaspec.reduction.accumulate import THERMAL_BLOCK, ProfileResult, damage_laws
+from emaspec.reduction.merge import Life
+from emaspec.spec.model import Spec
 
-THERMAL_BLOCK = 1.0  # [s] block of the square-load means (module docstring)
 THERMAL_POINTS = 500  # points of the thermal series in the document: enough for fig 22, far from raw
 TIME_BINS = 200  # time intervals kept in the document a profile (capped series)
-FATIGUE = (3.0, 1.0)  # paper 4.4.1: rolling fatigue j = 3, k = 1
-WEAR = (1.0, 1.0)  # wear j = 1, k = 1
 ENVELOPE_TAU = (600.0, 900.0, 1200.0)  # [s] paper 4.6.1: 10-20 min
 ENVELOPE_KR = (0.25, 0.5, 1.0)  # paper 4.6.2: k_R in [1/4, 1]
 ENVELOPE_KC = (0.25, 0.375, 0.5)  # k_C in [1/4, 1/2]
-
-
-@dataclass
-class _Located:
-    value: float = -1.0
-    time: float = math.nan
-    position: float = math.nan
-    phase: str | None = None
-
-    def add(self, values, t, x, phase) -> None:
-        a = np.abs(values)
-        i = int(np.argmax(a))
-        if a[i] > self.value:
-            self.value, self.time, self.position = float(a[i]), float(t[i]), float(x[i])
-            self.phase = None if phase is None else str(phase[i])
-
-    def model(self) -> doc.Located:
-        return doc.Located(value=max(self.value, 0.0), time=self.time, position=self.position, phase=self.phase)
-
-
-@dataclass
-class _Extremes:
-    force: _Located = field(default_factory=_Located)
-    speed: _Located = field(default_factory=_Located)
-    accel: _Located = field(default_factory=_Located)
-    low: float = math.inf
-    high: float = -math.inf
-
-    def add(self, c) -> None:
-        self.force.add(c.load, c.t, c.x, c.phase)
-        self.speed.add(c.v, c.t, c.x, c.phase)
-        self.accel.add(c.a, c.t, c.x, c.phase)
-        self.low, self.high = min(self.low, float(c.x.min())), max(self.high, float(c.x.max()))
-
-    def merge(self, other: _Extremes) -> _Extremes:
-        out = _Extremes()
-        for name in ("force", "speed", "accel"):
-            a, b = getattr(self, name), getattr(other, name)
-            setattr(out, name, a if a.value >= b.value else b)
-        out.low, out.high = min(self.low, other.low), max(self.high, other.high)
-        return out
-
-    def model(self) -> doc.Extremes:
-        return doc.Extremes(
-            max_force=self.force.model(),
-            max_speed=self.speed.model(),
-            max_acceleration=self.accel.model(),
-            stroke_min=self.low,
-            stroke_max=self.high,
-            stroke_used=self.high - self.low,
-        )
-
-
-@dataclass
-class _PhaseTotals:
-    """Per flight phase: duration, damage sums (trapezoid intervals by their start's label), extremes."""
-
-    duration: float = 0.0
-    fatigue: np.ndarray = field(default_factory=lambda: np.zeros(2))
-    wear: np.ndarray = field(default_factory=lambda: np.zeros(2))
-    max_force: float = 0.0
-    max_speed: float = 0.0
-    max_acceleration: float = 0.0
-
-
-@dataclass
-class _Thermal:
-    """Square-load means over THERMAL_BLOCK blocks, carried across chunks."""
-
-    step: float
-    per_block: int = 0
-    blocks: list = field(default_factory=list)
-    partial_sum: float = 0.0
-    partial_n: int = 0
-    sum_sq: float = 0.0
-    samples: int = 0
-
-    def add(self, load: np.ndarray) -> None:
-        if self.per_block == 0:
-            self.per_block = max(1, round(THERMAL_BLOCK / self.step))
-        sq = load * load
-        self.sum_sq += float(sq.sum())
-        self.samples += sq.size
-        i = 0
-        if self.partial_n:
-            take = min(self.per_block - self.partial_n, sq.size)
-            self.partial_sum += float(sq[:take].sum())
-            self.partial_n += take
-            i = take
-            if self.partial_n == self.per_block:
-                self.blocks.append(self.partial_sum / self.per_block)
-                self.partial_sum, self.partial_n = 0.0, 0
-        rest = sq[i:]
-        whole = rest.size // self.per_block
-        if whole:
-            self.blocks.extend(rest[: whole * self.per_block].reshape(whole, self.per_block).mean(axis=1).tolist())
-        tail = rest[whole * self.per_block :]
-        if tail.size:
-            self.partial_sum, self.partial_n = float(tail.sum()), tail.size
-
-    def series(self) -> tuple[np.ndarray, float]:
-        """The block means [N^2] and the block length [s] (the last partial block included)."""
-        blocks = list(self.blocks)
-        if self.partial_n:
-            blocks.append(self.partial_sum / self.partial_n)
-        return np.asarray(blocks), self.per_block * self.step
-
-
-@dataclass
-class _Severe:
-    """The mission's severe points so far (paper eq 19): fronts of each chunk merged with the last."""
-
-    a: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    f: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    v: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    fastest: tuple[float, float, float] | None = None  # (a, F, V) at the largest |V|
-
-    def add(self, a: np.ndarray, f: np.ndarray, v: np.ndarray) -> None:
-        from emaspec.physics.architecture import front_indices
-
-        idx = front_indices(a, f)
-        self._merge(a[idx], f[idx], v[idx])
-        i = int(np.argmax(np.abs(v)))
-        if self.fastest is None or abs(v[i]) > abs(self.fastest[2]):
-            self.fastest = (float(a[i]), float(f[i]), float(v[i]))
-
-    def _merge(self, a, f, v) -> None:
-        from emaspec.physics.architecture import front_indices
-
-        a, f, v = np.concatenate((self.a, a)), np.concatenate((self.f, f)), np.concatenate((self.v, v))
-        keep = front_indices(a, f)
-        self.a, self.f, self.v = a[keep], f[keep], v[keep]
-
-    def points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The fronts plus the fastest point."""
-        if self.fastest is None:
-            return self.a, self.f, self.v
-        fa, ff, fv = self.fastest
-        return np.append(self.a, fa), np.append(self.f, ff), np.append(self.v, fv)
-
-
-@dataclass
-class ProfileResult:
-    """One profile's partial results, before the document."""
-
-    ref: ProfileRef
-    stream: ProfileStream
-    extremes: _Extremes
-    fatigue: fatigue.DamageAccumulator
-    wear: fatigue.DamageAccumulator
-    phases: dict[str, _PhaseTotals]
-    heat: _Thermal
-    duration: float
-    phase_time: dict[str, float]
-    severe: _Severe
-
-
-def _edges(spec: Spec, ref: ProfileRef, duration_hint: float | None) -> tuple[np.ndarray, np.ndarray]:
-    """Time-interval edges [s] and stroke-bin edges [m or rad] of the damage accumulators."""
-    eq = spec.mission.equivalents
-    horizon = duration_hint if duration_hint else 1e7  # [s] 115 days: intervals past it count in the totals only
-    n = max(1, math.ceil(horizon / eq.time_interval))
-    time_edges = np.arange(n + 1) * eq.time_interval
-    travel = _stroke_range(spec)
-    return time_edges, np.linspace(travel[0], travel[1], eq.stroke_bins + 1)
-
-
-def _stroke_range(spec: Spec) -> tuple[float, float]:
-    limits = spec.limits.actuator if spec.limits else None
-    if limits and limits.travel:
-        return limits.travel
-    from emaspec.analyses.kinematics import analyse_kinematics
-
-    k = analyse_kinematics(spec)
-    if k is not None and k.output.size:
-        zero = float(np.interp(0.0, k.beta, k.output))
-        return float(k.output.min()) - zero, float(k.output.max()) - zero
-    raise UsageError("reduce needs limits.actuator.travel (or kinematics) to bin the damage over the stroke")
-
-
-def reduce_profile(
-    spec: Spec,
-    ref: ProfileRef,
-    folder: Path,
-    dynamics=None,
-    chunk_rows: int = 1_000_000,
-    progress: Callable[[int], None] | None = None,
-    duration_hint: float | None = None,
-) -> ProfileResult:
-    """One streaming pass over a profile: every partial result of the module docstring."""
-    preload = spec.transmission.preload if spec.transmission and spec.transmission.preload else 0.0
-    time_edges, stroke_edges = _edges(spec, ref, duration_hint)
-    fat = fatigue.DamageAccumulator(time_edges, stroke_edges)
-    wear = fatigue.DamageAccumulator(time_edges, stroke_edges)
-    stream = ProfileStream(spec, ref, folder, chunk_rows, dynamics)
-    extremes = _Extremes()
-    severe = _Severe()
-    phases: dict[str, _PhaseTotals] = {}
-    heat = None
-    carry = None  # last sample of the previous chunk, for the per-phase trapezoids
-    t_first = t_last = math.nan
-    for c in stream:
-        if heat is None:
-            heat = _Thermal(stream.step)
-            t_first = float(c.t[0])
-        t_last = float(c.t[-1])
-        t = c.t - t_first
-        fat.add(t, c.x, c.v, c.load, preload, *FATIGUE)
-        wear.add(t, c.x, c.v, c.load, preload, *WEAR)
-        extremes.add(c)
-        severe.add(c.a, c.load, c.v)
-        heat.add(c.load)
-        if c.phase is not None:
-            carry = _phase_totals(phases, c, t, preload, carry)
-        if progress:
-            progress(c.t.size)
-    if heat is None:
-        raise UsageError(f"profile {ref.id}: no samples")
-    duration = t_last - t_first
-    return ProfileResult(
-        ref, stream, extremes, fat, wear, phases, heat, duration, {p: v.duration for p, v in phases.items()}, severe
-    )
-
-
-def _damage_rates(speed, force, preload, j, k) -> np.ndarray:
-    """Instantaneous damage rates F_side^j |V|^k, shape (2, n): side + then side - (paper eq 17, 18)."""
-    plus, minus = fatigue.contact_loads(force, preload)
-    return np.stack((plus**j, minus**j)) * np.abs(speed) ** k
-
-
-def _phase_totals(phases, c, t, preload, carry):
-    """Damage and extremes per flight phase: each trapezoid interval goes to its start sample's phase."""
-    rates_f = _damage_rates(c.v, c.load, preload, *FATIGUE)
-    rates_w = _damage_rates(c.v, c.load, preload, *WEAR)
-    tt, label, rf, rw = t, c.phase, rates_f, rates_w
-    if carry is not None:
-        t0, l0, f0, w0 = carry
-        tt = np.concatenate(([t0], t))
-        label = np.concatenate(([l0], c.phase))
-        rf = np.concatenate((f0[:, None], rates_f), axis=1)
-        rw = np.concatenate((w0[:, None], rates_w), axis=1)
-    dt = np.diff(tt)
-    for name in np.unique(label[:-1]) if tt.size > 1 else ():
-        sel = label[:-1] == name
-        p = phases.setdefault(str(name), _PhaseTotals())
-        p.duration += float(dt[sel].sum())
-        p.fatigue += 0.5 * (dt[sel] * (rf[:, :-1][:, sel] + rf[:, 1:][:, sel])).sum(axis=1)
-        p.wear += 0.5 * (dt[sel] * (rw[:, :-1][:, sel] + rw[:, 1:][:, sel])).sum(axis=1)
-    for name in np.unique(c.phase):
-        sel = c.phase == name
-        p = phases.setdefault(str(name), _PhaseTotals())
-        p.max_force = max(p.max_force, float(np.max(np.abs(c.load[sel]))))
-        p.max_speed = max(p.max_speed, float(np.max(np.abs(c.v[sel]))))
-        p.max_acceleration = max(p.max_acceleration, float(np.max(np.abs(c.a[sel]))))
-    return float(tt[-1]), label[-1], rf[:, -1].copy(), rw[:, -1].copy()
 
 
 # ---- thermal (paper 4.6) --------------------------------------------------------------------
@@ -393,24 +124,17 @@ def _time_distribution(ref_id: str, result) -> doc.TimeDistribution:
     return doc.TimeDistribution(id=ref_id, edges=edges.tolist(), fatigue=q.tolist())
 
 
-def reduce_spec(
-    spec: Spec,
-    spec_file: Path,
-    dynamics=None,
-    chunk_rows: int = 1_000_000,
-    progress: Callable[[int], None] | None = None,
+def reduced_document(
+    spec: Spec, spec_file: Path, results: list[ProfileResult], life: Life, van_de_straete=None
 ) -> doc.ReducedDocument:
-    """Reduce every profile of the spec's mission: the reduced document (no raw samples)."""
-    if spec.mission is None:
-        raise UsageError("the spec has no mission section: nothing to reduce")
+    """The reduced document of ``results`` merged into ``life``; ``van_de_straete`` the spec motor's
+    feasible ratios over the severe points (emaspec.analyses.architecture.VanDeStraete), or None."""
     folder = spec_file.parent
     eq = spec.mission.equivalents
     preload = spec.transmission.preload if spec.transmission and spec.transmission.preload else 0.0
-    results = [reduce_profile(spec, ref, folder, dynamics, chunk_rows, progress) for ref in spec.mission.profiles]
     models = thermal_models(spec)
+    fatigue_law, wear_law = damage_laws(spec)
     profiles = []
-    life_fat = life_wear = None
-    life_ext = None
     worst = (-1.0, None, None, None)  # (peak, name, model, profile result)
     governing = None  # (F_eq, name, model, peak, duration, source)
     for r in results:
@@ -456,16 +180,18 @@ def reduce_spec(
                     **r.stream.change.summary(),
                 ),
                 extremes=ext.model(),
-                fatigue=_damage_model(fat_r, *FATIGUE),
-                wear=_damage_model(wear_r, *WEAR),
+                fatigue=_damage_model(fat_r, *fatigue_law),
+                wear=_damage_model(wear_r, *wear_law),
                 phases=[
                     doc.PhaseFigures(
                         phase=name,
                         duration=p.duration,
                         fatigue=doc.Damage(
-                            j=FATIGUE[0], k=FATIGUE[1], q_plus=float(p.fatigue[0]), q_minus=float(p.fatigue[1])
+                            j=fatigue_law[0], k=fatigue_law[1], q_plus=float(p.fatigue[0]), q_minus=float(p.fatigue[1])
                         ),
-                        wear=doc.Damage(j=WEAR[0], k=WEAR[1], q_plus=float(p.wear[0]), q_minus=float(p.wear[1])),
+                        wear=doc.Damage(
+                            j=wear_law[0], k=wear_law[1], q_plus=float(p.wear[0]), q_minus=float(p.wear[1])
+                        ),
                         max_force=p.max_force,
                         max_speed=p.max_speed,
                         max_acceleration=p.max_acceleration,
@@ -483,16 +209,14 @@ def reduce_spec(
                 power=power,
             )
         )
-        life_fat = r.fatigue.scaled(r.ref.count) if life_fat is None else life_fat.merge(r.fatigue.scaled(r.ref.count))
-        life_wear = r.wear.scaled(r.ref.count) if life_wear is None else life_wear.merge(r.wear.scaled(r.ref.count))
-        life_ext = ext if life_ext is None else life_ext.merge(ext)
-    fat_life, wear_life = life_fat.result(), life_wear.result()
+    life_ext = life.extremes
+    fat_life, wear_life = life.fatigue.result(), life.wear.result()
     distribution = doc.Distribution(
         edges=fat_life.stroke_edges.tolist(),
         fatigue=(fat_life.q_plus_stroke + fat_life.q_minus_stroke).tolist(),
         wear=(wear_life.q_plus_stroke + wear_life.q_minus_stroke).tolist(),
     )
-    sine = _equivalent_sine(spec, fat_life, life_ext, preload, eq)
+    sine = _equivalent_sine(spec, fat_life, life_ext, preload, eq, fatigue_law)
     step = _equivalent_step_model(governing, life_ext, models, worst) if governing else None
     series = None
     if worst[3] is not None:
@@ -509,11 +233,11 @@ def reduce_spec(
             st, sy = _decimate(grid, response, THERMAL_POINTS)
             extra = {"step_model": name, "step_time": st, "step_filtered_square_load": sy}
         series = doc.ThermalSeries(id=worst[3].ref.id, model=worst[1], time=t, filtered_square_load=yy, **extra)
-    severe, vds = _severe_points(spec, results)
+    severe, vds = _severe_points(life, van_de_straete)
     mission = doc.MissionReduction(
         life_count=sum(r.ref.count for r in results),
-        fatigue=_damage_model(fat_life, *FATIGUE),
-        wear=_damage_model(wear_life, *WEAR),
+        fatigue=_damage_model(fat_life, *fatigue_law),
+        wear=_damage_model(wear_life, *wear_law),
         extremes=life_ext.model(),
         distribution=distribution,
         time_distributions=[_time_distribution(r.ref.id, r.fatigue.result()) for r in results],
@@ -553,7 +277,7 @@ def _step_duration(spec: Spec, r: ProfileResult) -> tuple[float, str]:
     return r.duration, "whole flight"
 
 
-def _equivalent_sine(spec, fat_life, extremes, preload, eq) -> doc.EquivalentSine | None:
+def _equivalent_sine(spec, fat_life, extremes, preload, eq, law) -> doc.EquivalentSine | None:
     """The sine with the mission's fatigue damage, its band the mission's (paper 4.4.2), and its proof."""
     per_bin = fat_life.q_plus_stroke + fat_life.q_minus_stroke
     if not np.any(per_bin > 0):
@@ -566,8 +290,10 @@ def _equivalent_sine(spec, fat_life, extremes, preload, eq) -> doc.EquivalentSin
     target = max(fat_life.q_plus, fat_life.q_minus)
     f_max = extremes.force.value
     load = eq.sine_load_share * f_max * (1.0 if side == "plus" else -1.0)
-    cycles = fatigue.equivalent_sine_cycles(target, amplitude, eq.sine_frequency, load, preload, *FATIGUE)
-    proof = _prove_sine(centre, amplitude, eq.sine_frequency, load, preload, cycles, fat_life.stroke_edges, eq, side)
+    cycles = fatigue.equivalent_sine_cycles(target, amplitude, eq.sine_frequency, load, preload, *law)
+    proof = _prove_sine(
+        centre, amplitude, eq.sine_frequency, load, preload, cycles, fat_life.stroke_edges, eq, side, law
+    )
     half_stroke = 0.5 * (extremes.high - extremes.low)
     return doc.EquivalentSine(
         centre=centre,
@@ -587,7 +313,7 @@ def _equivalent_sine(spec, fat_life, extremes, preload, eq) -> doc.EquivalentSin
     )
 
 
-def _prove_sine(centre, amplitude, frequency, load, preload, cycles, stroke_edges, eq, side):
+def _prove_sine(centre, amplitude, frequency, load, preload, cycles, stroke_edges, eq, side, law):
     """Run the damage integrals on one sampled cycle of the sine and scale by the cycles."""
     n = 20000  # samples a cycle: trapezoid error ~ (2 pi / n)^2 / 12 ~ 1e-8
     period = 1.0 / frequency
@@ -596,7 +322,7 @@ def _prove_sine(centre, amplitude, frequency, load, preload, cycles, stroke_edge
     x = centre + amplitude * np.sin(w * t)
     v = amplitude * w * np.cos(w * t)
     acc = fatigue.DamageAccumulator(np.array([0.0, period]), stroke_edges)
-    acc.add(t, x, v, np.full_like(t, load), preload, *FATIGUE)
+    acc.add(t, x, v, np.full_like(t, load), preload, *law)
     res = acc.result()
     obtained = (res.q_plus if side == "plus" else res.q_minus) * cycles
     band = fatigue.damage_band(stroke_edges, res.q_plus_stroke + res.q_minus_stroke, eq.damage_share)
@@ -664,25 +390,20 @@ def write_test_profiles(document: doc.ReducedDocument, folder: Path) -> list[Pat
     return written
 
 
-def _severe_points(spec: Spec, results: list[ProfileResult]):
-    """The mission's severe points over every profile, and the spec motor's feasible ratios on them."""
-    from emaspec.analyses.architecture import mission_van_de_straete
-
-    parts = [(r.ref.id, *r.severe.points()) for r in results]
-    a = np.concatenate([p[1] for p in parts])
-    f = np.concatenate([p[2] for p in parts])
-    v = np.concatenate([p[3] for p in parts])
-    who = np.concatenate([np.full(p[1].size, p[0], dtype=object) for p in parts])
-    keep = arch.front_indices(a, f)
-    fastest = int(np.argmax(np.abs(v)))
-    keep = np.unique(np.append(keep, fastest))
-    if keep.size > doc.MAX_SERIES:  # a front this long is rare; keep an even subset and the fastest
-        keep = np.unique(np.append(keep[np.linspace(0, keep.size - 1, doc.MAX_SERIES - 1).astype(int)], fastest))
+def _severe_points(life: Life, van_de_straete):
+    """The severe points and the spec motor's feasible ratios over them, as document entries."""
     points = doc.SeverePoints(
-        acceleration=a[keep].tolist(),
-        force=f[keep].tolist(),
-        speed=v[keep].tolist(),
-        profile=[str(x) for x in who[keep]],
+        acceleration=life.acceleration.tolist(),
+        force=life.force.tolist(),
+        speed=life.speed.tolist(),
+        profile=list(life.profile),
     )
-    vds = mission_van_de_straete(spec, a[keep], f[keep], v[keep])
+    vds = None
+    if van_de_straete is not None:
+        rng = van_de_straete.ratio_range
+        vds = doc.MissionVanDeStraete(
+            ratio_range=None if rng is None else [float(x) for x in rng],
+            least_torque_ratio=van_de_straete.best_ratio,
+            least_peak_torque=van_de_straete.best_torque,
+        )
     return points, vds

@@ -1,0 +1,161 @@
+"""Transform: a profile as a stream of actuator-frame chunks (read, filtered, carried through the kinematics).
+
+For each chunk of a recorded profile, in sequence, with every state carried across the
+chunk boundaries (so results do not depend on the chunk size):
+
+1. read the columns scaled to SI (emaspec.reduction.read);
+2. adapt (paper 4.1.2, 4.2.1): filter the position through the spec's saturated
+   second-order model at the record's step, in the record's frame (emaspec.reduction.filter);
+   recompute the hinge moment with the load model (eq 12) where the spec asks;
+3. transform hinge -> actuator through the kinematics: x = L(beta) - L(0), V = lam beta_dot,
+   a = lam beta_ddot + lam' beta_dot^2, F = T / lam.
+
+The mechanism and the load model are handed in (``link``: an object with ``output``,
+``ratio`` and ``ratio_slope`` of beta, emaspec.analyses.kinematics.Linkage; ``model``:
+emaspec.analyses.load.LoadModel): the pipeline's lower stages import no analysis.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from emaspec.errors import UsageError
+from emaspec.reduction.filter import Differences, dynamic_filter
+from emaspec.reduction.read import raw_chunks
+from emaspec.spec.model import ProfileRef, Spec
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """One chunk at the actuator: t [s], x [m or rad] about zero deflection, v, a, load F [N or N*m].
+
+    ``beta`` [rad] is the hinge deflection where the record is at the hinge (else None);
+    ``phase`` the flight-phase labels (or None).
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    load: np.ndarray
+    beta: np.ndarray | None
+    phase: np.ndarray | None
+
+
+@dataclass
+class Change:
+    """How much the adaptation changed the record: sums for RMS and maxima (mergeable)."""
+
+    samples: int = 0
+    position_sq: float = 0.0
+    position_max: float = 0.0
+    load_sq: float = 0.0
+    load_max: float = 0.0
+    position_ref_sq: float = 0.0
+    load_ref_sq: float = 0.0
+
+    def add(self, before_x, after_x, before_f, after_f) -> None:
+        dx, df = after_x - before_x, after_f - before_f
+        self.samples += dx.size
+        self.position_sq += float(np.dot(dx, dx))
+        self.load_sq += float(np.dot(df, df))
+        self.position_ref_sq += float(np.dot(before_x, before_x))
+        self.load_ref_sq += float(np.dot(before_f, before_f))
+        if dx.size:
+            self.position_max = max(self.position_max, float(np.max(np.abs(dx))))
+            self.load_max = max(self.load_max, float(np.max(np.abs(df))))
+
+    def summary(self) -> dict:
+        n = max(self.samples, 1)
+        rel = lambda sq, ref: math.sqrt(sq / ref) if ref > 0 else 0.0  # noqa: E731
+        return {
+            "position_rms": math.sqrt(self.position_sq / n),
+            "position_max": self.position_max,
+            "position_relative_rms": rel(self.position_sq, self.position_ref_sq),
+            "load_rms": math.sqrt(self.load_sq / n),
+            "load_max": self.load_max,
+            "load_relative_rms": rel(self.load_sq, self.load_ref_sq),
+        }
+
+
+@dataclass
+class ProfileStream:
+    """Iterates a profile's actuator-frame chunks; ``change`` and the counters fill in as it goes.
+
+    ``link`` is the mechanism (needed for a record at the hinge), ``model`` the load model
+    (needed with ``adapt.load_model``), ``dynamics`` the DynamicsResult of the filter.
+    """
+
+    spec: Spec
+    ref: ProfileRef
+    folder: Path
+    chunk_rows: int = 1_000_000
+    dynamics: object | None = None
+    link: object | None = None
+    model: object | None = None
+    change: Change = field(default_factory=Change)
+    filtered: bool = False
+    samples: int = 0
+    step: float = math.nan
+    sha256: str = ""
+
+    def __iter__(self) -> Iterator[Chunk]:
+        spec, ref = self.spec, self.ref
+        link = self.link if ref.at == "hinge" else None
+        if ref.at == "hinge" and link is None:
+            raise UsageError(f"profile {ref.id} is at the hinge: the spec needs kinematics to carry it to the actuator")
+        if ref.adapt.load_model and not (ref.columns and ref.columns.q and ref.columns.alpha and ref.columns.phase):
+            raise UsageError(f"profile {ref.id}: adapt.load_model needs the q, alpha and phase columns")
+        if ref.adapt.load_model and self.model is None:
+            raise UsageError(f"profile {ref.id}: adapt.load_model needs the spec's load section")
+        zero = float(link.output(0.0)) if link is not None else 0.0
+        ratio_at_zero = float(link.ratio(0.0)) if link is not None else None
+        filt = None
+        diff = Differences()
+        for cols in raw_chunks(spec, ref, self.folder, self.chunk_rows):
+            t, pos, load = cols["time"], cols["position"], cols["load"]
+            if self.samples == 0:
+                self.step = float(t[1] - t[0]) if t.size > 1 else 1.0
+                filt = dynamic_filter(spec, ref, self.dynamics, ratio_at_zero, self.step)
+                self.filtered = filt is not None
+            self.samples += t.size
+            if filt is not None:
+                new_pos, rate, acc = filt(pos)
+            else:
+                new_pos = pos
+                rate, acc = diff(pos, self.step)
+            new_load = _recomputed_load(self.model, cols, new_pos) if ref.adapt.load_model else load
+            self.change.add(pos, new_pos, load, new_load)
+            phase = cols.get("phase")
+            if link is not None:
+                lam = link.ratio(new_pos)
+                dlam = link.ratio_slope(new_pos)
+                yield Chunk(
+                    t,
+                    link.output(new_pos) - zero,
+                    lam * rate,
+                    lam * acc + dlam * rate**2,
+                    new_load / lam,
+                    new_pos,
+                    phase,
+                )
+            else:
+                yield Chunk(t, new_pos, rate, acc, new_load, None, phase)
+
+
+def _recomputed_load(model, cols: dict, beta: np.ndarray) -> np.ndarray:
+    """The hinge moment of the load model per phase; a phase the model lacks keeps the record's moment."""
+    out = np.zeros_like(beta)
+    known = model.phases
+    for name in np.unique(cols["phase"]):
+        sel = cols["phase"] == name
+        if str(name) in known:
+            out[sel] = model.moment(str(name), cols["q"][sel], cols["alpha"][sel], beta[sel])
+        else:
+            out[sel] = cols["load"][sel]
+    return out
