@@ -4,9 +4,12 @@ Units live only at the edges: a spec value is parsed here once and stored as an 
 The pint registry is built once per process from the trimmed definition set in
 ``units.txt`` (see the comments there for why angle is a base dimension).
 
-Parsing is strict and never evaluates spec text: the number is read by a regular
-expression, and only the unit part, itself checked against a small grammar (names,
-``*``, ``/``, ``^`` or ``**`` with small integer exponents, parentheses), reaches pint.
+Parsing is strict, bounded and never evaluates spec text. The number is read by a regular
+expression without nested repetition; the unit part by the small recursive-descent parser
+below (names, ``*`` or ``·``, ``/``, juxtaposition, ``^`` or ``**`` with a plain exponent,
+parentheses), one pass over at most MAX_UNIT_LENGTH characters with at most MAX_FACTORS
+factors and MAX_NESTING levels of parentheses: linear time, no recursion beyond that
+bound. pint only ever sees one unit *name* at a time; the parser combines pint's units.
 """
 
 from __future__ import annotations
@@ -14,16 +17,20 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, lru_cache
 from pathlib import Path
 
 _NUMBER = r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?"
-_QUANTITY_RE = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
-_UNIT_NAME = r"[A-Za-zµμΩ°π%_][A-Za-z0-9µμΩ°_]*"
-_UNIT_RE = re.compile(rf"^(?:\s*(?:{_UNIT_NAME}|\(|\)|\*\*|\*|/|\^|·|-?\d{{1,2}}(?:\.\d+)?)\s*)+$")
-# an exponent is one plain number: no "m**(2**99)", no "m**2**99"
-_NESTED_POWER_RE = re.compile(r"\*\*\s*\(|\*\*\s*-?[\d.]+\s*\*\*")
-_DB_RE = re.compile(rf"^\s*({_NUMBER})\s*dB\s*$")
+_NUMBER_RE = re.compile(_NUMBER)
+_DB_RE = re.compile(rf"({_NUMBER})\s*dB")
+
+# Bounds of a written quantity and of its unit expression; no unit a spec needs comes near
+# them ("1.2e-4 kg*m^2/rad" is 17 characters and 4 factors), and they keep parsing linear.
+MAX_QUANTITY_LENGTH = 200  # characters of a whole value, number and unit
+MAX_UNIT_LENGTH = 100  # characters of the unit part
+MAX_FACTORS = 32  # names and numbers in one unit expression
+MAX_NESTING = 8  # levels of parentheses
+MAX_EXPONENT = 99  # largest |exponent| of a power
 
 
 class QuantityError(ValueError):
@@ -77,12 +84,15 @@ def _si_dims(si: str):
 
 def split_number(text: str) -> tuple[float, str]:
     """Split ``"70 mm/s"`` into ``(70.0, "mm/s")``; raise QuantityError if no number leads."""
-    match = _QUANTITY_RE.match(text)
-    if not match and text.strip().lower().lstrip("+-").startswith(("nan", "inf")):
+    if len(text) > MAX_QUANTITY_LENGTH:
+        raise QuantityError(f"a quantity of {len(text)} characters is not a value (at most {MAX_QUANTITY_LENGTH})")
+    stripped = text.strip()
+    match = _NUMBER_RE.match(stripped)
+    if not match and stripped.lower().lstrip("+-").startswith(("nan", "inf")):
         raise QuantityError(f"must be a finite number, got {text!r}")
     if not match:
         raise QuantityError(f'"{text}" is not a quantity (a number, then a unit)')
-    return float(match.group(1)), match.group(2)
+    return float(match.group(0)), stripped[match.end() :].strip()
 
 
 def to_si(value: object, kind: Kind) -> float:
@@ -94,15 +104,13 @@ def to_si(value: object, kind: Kind) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise QuantityError(f'must be {kind.name} (e.g. "{kind.example}"), got {value!r}')
     if not isinstance(value, str):
-        number = float(value)
+        number = _as_float(value)
         _require_finite(number, value)
         return number
     number, unit = split_number(value)
     _require_finite(number, value)
     if unit in ("", "1") and _si_dims(kind.si) == _dims("1"):
         return number
-    if unit == "%":
-        unit = "percent"
     if not unit:
         raise QuantityError(
             f'must be {kind.name} (e.g. "{kind.example}"), got "{value}" without a unit; '
@@ -110,14 +118,13 @@ def to_si(value: object, kind: Kind) -> float:
         )
     if unit.lower() == "db":
         raise QuantityError(f'dB is only for Bode gains; must be {kind.name}, got "{value}"')
-    if not _UNIT_RE.match(unit) or _NESTED_POWER_RE.search(unit.replace("^", "**")):
-        raise QuantityError(f'"{unit}" is not a unit expression (in "{value}")')
-    import pint
-
     try:
-        written = registry().Quantity(number, unit.replace("·", "*").replace("^", "**"))
-    except (pint.errors.PintError, AttributeError, TypeError, ValueError, SyntaxError):
-        raise QuantityError(f'unknown unit "{unit}" in "{value}"') from None
+        parsed = parse_unit(unit)
+    except _UnknownName as exc:
+        raise QuantityError(f'unknown unit "{exc}" in "{value}"') from None
+    except _BadExpression as exc:
+        raise QuantityError(f'"{unit}" is not a unit expression ({exc}) in "{value}"') from None
+    written = registry().Quantity(number, parsed)
     target = registry().parse_units(kind.si)
     have, want = written.dimensionality, target.dimensionality
     if have != want and kind.fill is not None:
@@ -126,7 +133,177 @@ def to_si(value: object, kind: Kind) -> float:
         have = written.dimensionality
     if have != want:
         raise QuantityError(f'must be {kind.name} (e.g. "{kind.example}"), got "{value}"')
-    return float(written.to(target).magnitude)
+    si = float(written.to(target).magnitude)
+    if not math.isfinite(si):
+        raise QuantityError(f"must be a finite number, got {value!r} (beyond the float range in {kind.unit_label})")
+    return si
+
+
+def _as_float(value: int | float) -> float:
+    try:
+        return float(value)
+    except OverflowError:  # an integer beyond the float range (about 1.8e308)
+        raise QuantityError(f"must be a finite number, got an integer of {len(str(abs(value)))} digits") from None
+
+
+# ---- unit expressions: a linear tokenizer and a bounded recursive-descent parser ----------
+
+_NAME_START = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZµμΩ°π_%")
+_NAME_REST = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789µμΩ°_")
+_DIGITS = frozenset("0123456789")
+
+
+class _BadExpression(ValueError):
+    """The unit part is not a unit expression (the message says why)."""
+
+
+class _UnknownName(ValueError):
+    """A name the registry does not define (the message is the name)."""
+
+
+def _tokens(text: str) -> list[tuple[str, str]]:
+    """(kind, text) pairs: kinds name, number, "*", "/", "**", "(", ")", "-", "+"; one pass."""
+    out: list[tuple[str, str]] = []
+    i, n = 0, len(text)
+    while i < n:
+        ch = text[i]
+        if ch.isspace():
+            i += 1
+        elif ch in _NAME_START:
+            j = i + 1
+            # "%" is a name of its own ("%/s"); other names run on through letters and digits
+            while ch != "%" and j < n and text[j] in _NAME_REST:
+                j += 1
+            out.append(("name", text[i:j]))
+            i = j
+        elif ch in _DIGITS or (ch == "." and i + 1 < n and text[i + 1] in _DIGITS):
+            j = i
+            while j < n and (text[j] in _DIGITS or text[j] == "."):
+                j += 1
+            out.append(("number", text[i:j]))
+            i = j
+        elif text.startswith("**", i):
+            out.append(("**", "**"))
+            i += 2
+        elif ch in "^":
+            out.append(("**", ch))
+            i += 1
+        elif ch in "*·":
+            out.append(("*", ch))
+            i += 1
+        elif ch in "/()-+":
+            out.append((ch, ch))
+            i += 1
+        else:
+            raise _BadExpression(f"unexpected character {ch!r}")
+    return out
+
+
+class _Parser:
+    """product := power (("*" | "/")? power)*; power := atom ("**" exponent)?;
+    atom := name | number | "(" product ")"; exponent := sign? number | "(" sign? number ")".
+
+    Left-associative as pint (and Python) read it: "W/m K" is W*K/m. Juxtaposition multiplies.
+    """
+
+    def __init__(self, tokens: list[tuple[str, str]]) -> None:
+        self.tokens = tokens
+        self.at = 0
+        self.factors = 0
+
+    def peek(self) -> str | None:
+        return self.tokens[self.at][0] if self.at < len(self.tokens) else None
+
+    def take(self, kind: str) -> str:
+        if self.peek() != kind:
+            found = self.tokens[self.at][1] if self.at < len(self.tokens) else "the end"
+            raise _BadExpression(f"expected {kind!r}, found {found!r}")
+        self.at += 1
+        return self.tokens[self.at - 1][1]
+
+    def product(self, depth: int):
+        unit = self.power(depth)
+        while self.peek() in ("*", "/", "name", "number", "("):
+            op = self.peek()
+            if op in ("*", "/"):
+                self.at += 1
+            other = self.power(depth)
+            unit = unit / other if op == "/" else unit * other
+        return unit
+
+    def power(self, depth: int):
+        unit = self.atom(depth)
+        if self.peek() == "**":
+            self.at += 1
+            unit = unit ** self.exponent()
+        return unit
+
+    def exponent(self) -> float:
+        wrapped = self.peek() == "("
+        if wrapped:
+            self.at += 1
+        sign = -1.0 if self.peek() == "-" else 1.0
+        if self.peek() in ("-", "+"):
+            self.at += 1
+        value = sign * _number(self.take("number"))
+        if wrapped:
+            self.take(")")
+        if abs(value) > MAX_EXPONENT:
+            raise _BadExpression(f"an exponent beyond {MAX_EXPONENT}")
+        return value
+
+    def atom(self, depth: int):
+        kind = self.peek()
+        self.factors += 1
+        if self.factors > MAX_FACTORS:
+            raise _BadExpression(f"more than {MAX_FACTORS} factors")
+        if kind == "name":
+            return _unit(self.take("name"))
+        if kind == "number":
+            # only the 1 of "1/s": a scale inside the unit ("2 m") is a typo, not a unit
+            if _number(self.take("number")) != 1.0:
+                raise _BadExpression("a number inside the unit")
+            return registry().dimensionless
+        if kind == "(":
+            if depth >= MAX_NESTING:
+                raise _BadExpression(f"parentheses nested deeper than {MAX_NESTING}")
+            self.at += 1
+            inner = self.product(depth + 1)
+            self.take(")")
+            return inner
+        found = self.tokens[self.at][1] if kind else "the end"
+        raise _BadExpression(f"expected a unit, found {found!r}")
+
+
+def parse_unit(text: str):
+    """A unit expression as a pint Unit, in one bounded pass (see the module docstring)."""
+    if len(text) > MAX_UNIT_LENGTH:
+        raise _BadExpression(f"{len(text)} characters, at most {MAX_UNIT_LENGTH}")
+    parser = _Parser(_tokens(text))
+    result = parser.product(0)
+    if parser.at != len(parser.tokens):
+        raise _BadExpression(f"unexpected {parser.tokens[parser.at][1]!r}")
+    return result
+
+
+def _number(text: str) -> float:
+    if text.count(".") > 1 or len(text) > 12:
+        raise _BadExpression(f"{text!r} is not a plain number")
+    return float(text)
+
+
+@lru_cache(maxsize=1024)
+def _unit(name: str):
+    """One unit name (with its prefix) as a pint Unit; "%" is the percent."""
+    import pint
+
+    if name == "%":
+        name = "percent"
+    try:
+        unit = registry().parse_units(name)
+    except (pint.errors.PintError, AttributeError, TypeError, ValueError, SyntaxError, AssertionError):
+        raise _UnknownName(name) from None
+    return unit
 
 
 def _require_finite(number: float, written: object) -> None:
@@ -143,7 +320,7 @@ def parse_gain(value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise QuantityError(f'must be a gain (e.g. "0.7 dB" or a ratio 1.08), got {value!r}')
     if isinstance(value, str):
-        match = _DB_RE.match(value)
+        match = _DB_RE.fullmatch(value.strip()) if len(value) <= MAX_QUANTITY_LENGTH else None
         if match:
             decibels = float(match.group(1))
             _require_finite(decibels, value)
@@ -155,7 +332,7 @@ def parse_gain(value: object) -> float:
         except QuantityError:
             raise QuantityError(f'must be a gain in dB (e.g. "0.7 dB") or an amplitude ratio, got "{value}"') from None
     else:
-        ratio = float(value)
+        ratio = _as_float(value)
         _require_finite(ratio, value)
     if ratio <= 0:
         raise QuantityError(f'must be a positive amplitude ratio, got {value!r}; for decibels write "{value} dB"')

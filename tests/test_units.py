@@ -92,3 +92,77 @@ def test_bad_gains(bad):
 def test_rejections_say_what_was_expected(text, kind, says):
     with pytest.raises(u.QuantityError, match=says.replace("(", r"\(")):
         u.to_si(text, kind)
+
+
+def _parse_in_subprocess(text: str, kind: str, timeout: float) -> str:
+    """to_si in a child process: a parser that backtracks hangs there and fails the test, not the suite."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from emaspec import units as u\n"
+        "try:\n    print(u.to_si(sys.argv[1], getattr(u, sys.argv[2])))\n"
+        "except u.QuantityError as e:\n    print('QuantityError:', e)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code, text, kind], capture_output=True, text=True, timeout=timeout, check=True
+    )
+    return done.stdout
+
+
+def test_a_unit_that_made_the_old_regex_backtrack_is_refused_at_once():
+    # issue 13 item 10: 26 letters took 7.7 s and each 2 more letters x4, so 40 letters would
+    # take about 35 hours; a linear parser answers in milliseconds. The 60 s bound is a hang
+    # guard (process start and pint's registry included), not a speed target.
+    out = _parse_in_subprocess("1 " + "s" * 40 + "-", "TIME", timeout=60)
+    assert out.startswith("QuantityError:")
+
+
+@pytest.mark.parametrize(
+    "text, says",
+    [
+        ("1 " + "m*" * 999 + "m", "at most 200"),  # was RecursionError inside pint's parser
+        ("1 " + "m*" * 40 + "m", "more than 32 factors"),
+        ("1 (m", "not a unit expression"),  # was tokenize.TokenError
+        ("1 m)", "not a unit expression"),
+        ("1 " + "(" * 9 + "m" + ")" * 9, "nested deeper than 8"),
+        ("1 m**100", "exponent beyond 99"),
+        ("1 m*", "not a unit expression"),  # was AssertionError inside pint
+        ("1 2 m", "a number inside the unit"),
+        ("1 m " + "s" * 120, "at most 100"),
+    ],
+)
+def test_unit_expressions_are_bounded_and_every_refusal_is_a_quantity_error(text, says):
+    with pytest.raises(u.QuantityError, match=says):
+        u.to_si(text, u.LENGTH)
+
+
+@pytest.mark.parametrize(
+    "text, kind, si",
+    [
+        # the grammar reads as pint and Python do: left to right, juxtaposition multiplies
+        ("1 W/m K", u.Kind("a W*K/m", "W*K/m", "1 W*K/m"), 1.0),
+        ("2 N m", u.TORQUE, 2.0),
+        ("3 N·m", u.TORQUE, 3.0),
+        ("4 m/s/s", u.ACCELERATION, 4.0),
+        ("5 1/min", u.Kind("a rate", "1/s", "1/s"), 5.0 / 60.0),
+        ("6 m^(-2)*m^4", u.AREA, 6.0),
+        ("7 (mm/s)/s", u.ACCELERATION, 7e-3),
+        ("8 %", u.FRACTION, 0.08),
+    ],
+)
+def test_unit_grammar(text, kind, si):
+    assert u.to_si(text, kind) == pytest.approx(si, **TIGHT)
+
+
+def test_values_beyond_the_float_range_are_not_finite():
+    # 1e308 km is 1e311 m: beyond the float range after conversion (was inf, and passed)
+    with pytest.raises(u.QuantityError, match="finite"):
+        u.to_si("1e308 km", u.LENGTH)
+    # a YAML integer of 400 digits: float() raised OverflowError (an internal error)
+    with pytest.raises(u.QuantityError, match="finite"):
+        u.to_si(10**400, u.LENGTH)
+    with pytest.raises(u.QuantityError, match="finite"):
+        u.parse_gain(10**400)
+    with pytest.raises(u.QuantityError, match="finite"):
+        u.to_si("1e400 m", u.LENGTH)
