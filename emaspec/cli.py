@@ -205,7 +205,9 @@ def reduce(
         from emaspec.reduction import reduce_spec, write_test_profiles
 
         with _progress("reducing") as advance:
-            document = reduce_spec(checked.check.loaded.spec, spec, checked.dynamics, chunk_rows, advance)
+            document = reduce_spec(
+                checked.check.loaded.spec, spec, checked.dynamics, chunk_rows, advance, allow_outside=allow_outside
+            )
         chosen = fmt.value if fmt else ("json" if output and output.suffix == ".json" else "yaml")
         text = out.to_json(document) if chosen == "json" else out.to_yaml(document)
         if test_profiles is not None:

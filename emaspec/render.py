@@ -53,7 +53,7 @@ def build(spec_path: Path, reduced=None, reduce: bool = True, use_config: bool =
         return report, None
     spec = report.loaded.spec
     if reduced is None and reduce and spec.mission is not None:
-        reduced = reduce_spec(spec, spec_path, drivers.dynamics)
+        reduced = reduce_spec(spec, spec_path, drivers.dynamics, allow_outside=allow_outside)
     sha = sha256_of(spec_path)
     doc = build_document(spec, report.loaded.source, spec_path.name, sha, drivers, reduced)
     return report, doc

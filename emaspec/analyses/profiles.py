@@ -34,8 +34,13 @@ def _limits(spec: Spec, ref: ProfileRef):
     return frame, ("rad" if rotary else "m"), ("N*m" if rotary else "N")
 
 
-def check_profiles(spec: Spec, folder: Path, chunk_rows: int = 1_000_000) -> list[ProfileProblem]:
-    """Every profile read through, chunk by chunk: the first problem of each kind, per profile."""
+def check_profiles(
+    spec: Spec, folder: Path, chunk_rows: int = 1_000_000, allow_outside: bool = False
+) -> list[ProfileProblem]:
+    """Every profile read through, chunk by chunk: the first problem of each kind, per profile.
+
+    The data must come from inside ``folder`` (links and symlinks resolved) unless ``allow_outside``.
+    """
     from emaspec.profile.readers import ProfileError, iter_chunks
 
     problems: list[ProfileProblem] = []
@@ -44,11 +49,12 @@ def check_profiles(spec: Spec, folder: Path, chunk_rows: int = 1_000_000) -> lis
         if not path.is_file():
             continue  # EMA-SPEC-011 says so already
         columns, scales = column_map(ref), column_scales(spec, ref)
+        root = None if allow_outside else folder
         frame, pos_unit, load_unit = _limits(spec, ref)
         found: dict[str, ProfileProblem] = {}
         row0, last = 0, None
         try:
-            for cols in iter_chunks(path, columns, scales, chunk_rows):
+            for cols in iter_chunks(path, columns, scales, chunk_rows, root=root):
                 if frame is not None:
                     _limit_problems(i, ref, cols, frame, pos_unit, load_unit, row0, last, found)
                 row0 += cols["time"].size
@@ -65,7 +71,7 @@ def check_profiles(spec: Spec, folder: Path, chunk_rows: int = 1_000_000) -> lis
             and ref.columns.phase
             and ref.at == "hinge"
         ):
-            gap = _load_model_gap(spec, ref, path, columns, scales)
+            gap = _load_model_gap(spec, ref, path, columns, scales, root)
             if gap is not None and gap[0] > spec.mission.load_tolerance:
                 problems.append(ProfileProblem(i, "load-model", gap[1], gap[0], spec.mission.load_tolerance, "-"))
     return problems
@@ -113,13 +119,13 @@ def _limit_problems(i, ref, cols, frame, pos_unit, load_unit, row0, last, found)
         )
 
 
-def _load_model_gap(spec, ref, path, columns, scales) -> tuple[float, str] | None:
+def _load_model_gap(spec, ref, path, columns, scales, root) -> tuple[float, str] | None:
     """RMS gap between recorded and modelled hinge moment over RMS moment, and a message naming the worst phase."""
     from emaspec.analyses.load import phase_moment, phases
     from emaspec.physics.load import LoadFitError, fit_hinge_load
     from emaspec.profile.readers import read_profile
 
-    p = read_profile(path, columns, scales)
+    p = read_profile(path, columns, scales, root=root)
     known = phases(spec)
     model = np.zeros_like(p.load)
     covered = np.zeros(p.load.size, dtype=bool)

@@ -11,7 +11,7 @@ from emaspec.checks.registry import CheckContext, Rule
 def _problems(ctx: CheckContext, kind: str):
     from emaspec.analyses.profiles import check_profiles
 
-    found = ctx.analysis("profiles", lambda: check_profiles(ctx.spec, ctx.folder))
+    found = ctx.analysis("profiles", lambda: check_profiles(ctx.spec, ctx.folder, allow_outside=ctx.allow_outside))
     return [p for p in found if p.kind == kind]
 
 

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import RULES, CheckContext, Rule
+from emaspec.fileio import PathProblem, is_within, real_path
 
 # ---- emitted by the loader (emaspec.spec.load) --------------------------------------------
 
@@ -223,21 +224,22 @@ class MissingFile(Rule):
     code, name, level = "EMA-SPEC-011", "spec.missing-file", "error"
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        root = _root(ctx)
         for i, path, resolved in _referenced_files(ctx):
-            inside = ctx.allow_outside or resolved.is_relative_to(ctx.folder.resolve())
-            if inside and not resolved.is_file():
-                yield self.at(
-                    ctx,
-                    path,
-                    f'referenced file "{ctx.spec.mission.profiles[i].file}" does not exist (looked for {resolved})',
-                )
+            written = ctx.spec.mission.profiles[i].file
+            if isinstance(resolved, PathProblem):
+                yield self.at(ctx, path, f'referenced file "{written}" cannot be opened: {resolved}')
+            elif (ctx.allow_outside or is_within(resolved, root)) and not resolved.is_file():
+                yield self.at(ctx, path, f'referenced file "{written}" does not exist (looked for {resolved})')
 
 
 class PathOutside(Rule):
     """A referenced file lies outside the spec's folder tree.
 
-    Why: a spec from elsewhere must not make emaspec read arbitrary files (``../../``
-    or absolute paths). Allow it explicitly with ``emaspec check --allow-outside``.
+    Why: a spec from elsewhere must not make emaspec read arbitrary files (``../../``,
+    absolute paths, or a symlink in the folder that points out of it; the readers also
+    refuse what an HDF5 file links to outside the folder). Allow it explicitly with
+    ``emaspec check --allow-outside``.
 
     Failing example:
         emaspec: 1
@@ -252,8 +254,9 @@ class PathOutside(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         if ctx.allow_outside:
             return
+        root = _root(ctx)
         for i, path, resolved in _referenced_files(ctx):
-            if not resolved.is_relative_to(ctx.folder.resolve()):
+            if not isinstance(resolved, PathProblem) and not is_within(resolved, root):
                 yield self.at(
                     ctx,
                     path,
@@ -262,10 +265,19 @@ class PathOutside(Rule):
                 )
 
 
-def _referenced_files(ctx: CheckContext) -> Iterator[tuple[int, tuple, Path]]:
+def _root(ctx: CheckContext) -> Path:
+    return real_path(ctx.folder)
+
+
+def _referenced_files(ctx: CheckContext) -> Iterator[tuple[int, tuple, Path | PathProblem]]:
+    """Each profile's file, resolved (symlinks and ``..``), or the PathProblem that stops it."""
     mission = ctx.spec.mission
     for i, profile in enumerate(mission.profiles if mission else ()):
-        yield i, ("mission", "profiles", i, "file"), (ctx.folder / profile.file).resolve()
+        try:
+            resolved = real_path(ctx.folder / profile.file)
+        except PathProblem as exc:
+            resolved = exc
+        yield i, ("mission", "profiles", i, "file"), resolved
 
 
 class BoundsOrder(Rule):

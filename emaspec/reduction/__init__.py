@@ -45,12 +45,14 @@ def stroke_range(spec: Spec) -> tuple[float, float]:
     raise UsageError("reduce needs limits.actuator.travel (or kinematics) to bin the damage over the stroke")
 
 
-def profile_stream(spec: Spec, ref: ProfileRef, folder: Path, dynamics=None, chunk_rows: int = 1_000_000):
+def profile_stream(
+    spec: Spec, ref: ProfileRef, folder: Path, dynamics=None, chunk_rows: int = 1_000_000, allow_outside: bool = False
+):
     """The profile's actuator-frame chunks, with the spec's mechanism and load model handed in."""
     from emaspec.analyses.kinematics import linkage
     from emaspec.analyses.load import load_model
 
-    return ProfileStream(spec, ref, folder, chunk_rows, dynamics, linkage(spec), load_model(spec))
+    return ProfileStream(spec, ref, folder, chunk_rows, dynamics, linkage(spec), load_model(spec), allow_outside)
 
 
 def reduce_profile(
@@ -61,9 +63,13 @@ def reduce_profile(
     chunk_rows: int = 1_000_000,
     progress: Callable[[int], None] | None = None,
     duration_hint: float | None = None,
+    allow_outside: bool = False,
 ) -> ProfileResult:
-    """One streaming pass over one profile: its partial results (emaspec.reduction.accumulate)."""
-    stream = profile_stream(spec, ref, folder, dynamics, chunk_rows)
+    """One streaming pass over one profile: its partial results (emaspec.reduction.accumulate).
+
+    The data must come from inside ``folder`` unless ``allow_outside`` (emaspec.reduction.read).
+    """
+    stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, allow_outside)
     return accumulate_profile(spec, ref, stream, stroke_range(spec), progress, duration_hint)
 
 
@@ -73,14 +79,19 @@ def reduce_spec(
     dynamics=None,
     chunk_rows: int = 1_000_000,
     progress: Callable[[int], None] | None = None,
+    allow_outside: bool = False,
 ) -> doc.ReducedDocument:
-    """Reduce every profile of the spec's mission: the reduced document (no raw samples)."""
+    """Reduce every profile of the spec's mission: the reduced document (no raw samples).
+
+    Every profile's data must come from the spec's folder unless ``allow_outside``.
+    """
     if spec.mission is None:
         raise UsageError("the spec has no mission section: nothing to reduce")
     from emaspec.analyses.architecture import severe_points_van_de_straete
 
     results = [
-        reduce_profile(spec, ref, spec_file.parent, dynamics, chunk_rows, progress) for ref in spec.mission.profiles
+        reduce_profile(spec, ref, spec_file.parent, dynamics, chunk_rows, progress, allow_outside=allow_outside)
+        for ref in spec.mission.profiles
     ]
     life = merge_life(results)
     vds = severe_points_van_de_straete(spec, life.acceleration, life.force, life.speed)

@@ -88,7 +88,8 @@ class ProfileStream:
     """Iterates a profile's actuator-frame chunks; ``change`` and the counters fill in as it goes.
 
     ``link`` is the mechanism (needed for a record at the hinge), ``model`` the load model
-    (needed with ``adapt.load_model``), ``dynamics`` the DynamicsResult of the filter.
+    (needed with ``adapt.load_model``), ``dynamics`` the DynamicsResult of the filter;
+    ``allow_outside`` lets the data come from outside ``folder`` (emaspec.reduction.read).
     """
 
     spec: Spec
@@ -98,6 +99,7 @@ class ProfileStream:
     dynamics: object | None = None
     link: object | None = None
     model: object | None = None
+    allow_outside: bool = False
     change: Change = field(default_factory=Change)
     filtered: bool = False
     samples: int = 0
@@ -117,7 +119,7 @@ class ProfileStream:
         ratio_at_zero = float(link.ratio(0.0)) if link is not None else None
         filt = None
         diff = Differences()
-        for cols in raw_chunks(spec, ref, self.folder, self.chunk_rows):
+        for cols in raw_chunks(spec, ref, self.folder, self.chunk_rows, self.allow_outside):
             t, pos, load = cols["time"], cols["position"], cols["load"]
             if self.samples == 0:
                 self.step = float(t[1] - t[0]) if t.size > 1 else 1.0

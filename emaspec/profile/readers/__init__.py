@@ -11,7 +11,8 @@ Formats, chosen by the file's extension:
 - ``.csv``, ``.csv.gz``: a header row, then one row per sample, comma separated (gzip by
   extension). Parsed by ``pyarrow.csv`` when pyarrow is installed; when that fast path fails
   (or pyarrow is missing) the stdlib csv module re-reads the file to find the exact row and
-  cell, or to read it when only the fast parser objected.
+  cell, or to read it when only the fast parser objected. A quoted field never spans lines:
+  a quote left open is ``row N: unclosed quote`` on both paths (see ``csvfile``).
 - ``.parquet``: one column per name (needs pyarrow).
 - ``.mat``: MATLAB v5 (and v4) through scipy.io.loadmat; each column is a variable, a vector
   (N, N×1 or 1×N) named like the column. A phase column may be a cell array of strings, a char
@@ -19,7 +20,8 @@ Formats, chosen by the file's extension:
   found by the HDF5 signature) are read with h5py: numeric variables only, so phase labels
   must then be integer codes.
 - ``.h5``, ``.hdf5``: one 1-D dataset per column name, which may be a path ``group/name``. A
-  phase dataset may hold strings or integer codes.
+  phase dataset may hold strings or integer codes. External links, external raw storage and
+  virtual datasets are followed only after checking where they lead (see ``hdf5``).
 
 Row numbers in errors are 1-based data rows: row 1 is the first sample (in a CSV file, the
 first record after the header; blank lines are skipped and not counted, as the parser does).
@@ -28,10 +30,14 @@ A step is reported at the row of its later sample.
 Checks, in this order; each failure is a :class:`ProfileError` naming the file, and the column
 and row where they apply. Nothing is repaired silently.
 
-1. the file exists, has a known extension and can be read; every mapped column exists
-   (the message lists the available ones and a close match); columns have the same length;
+1. the file exists, has a known extension and can be read; with a ``root``, it and every file
+   it refers to lie inside that folder (symlinks and ``..`` resolved); every mapped column
+   exists (the message lists the available ones and a close match); columns have the same
+   length; what a file declares it holds fits in memory (MAX_WHOLE_BYTES for a whole read,
+   MAX_CHUNK_BYTES for one HDF5 chunk or Parquet row group) before it is read;
 2. numeric cells parse (CSV: the row and the cell's text) and are finite after scaling;
-   phase labels are non-empty;
+   phase labels match LABEL_PATTERN (a name of 1-64 letters, digits, _ . + -), checked once
+   per distinct label;
 3. at least two rows; time strictly increasing (no decrease, no duplicate);
 4. no gap: no step larger than ``max_gap`` times the median step;
 5. uniform sampling: every step within a relative 1e-6 of the median step, unless
@@ -70,6 +76,7 @@ def read_profile(
     scale: Mapping[str, float] | None = None,
     resample_step: float | None = None,
     max_gap: float = 1.5,
+    root: str | os.PathLike | None = None,
 ) -> Profile:
     """Read, scale and check a mission profile (see the module docstring for formats and checks).
 
@@ -78,6 +85,9 @@ def read_profile(
     resample_step [s]: when given, interpolate linearly onto t0 + k * resample_step (the
     labels of phase take the nearest earlier sample), even if the file is already uniform.
     max_gap [-]: a step larger than max_gap times the median step is an error.
+    root: the folder the data must come from (the spec's folder): the file, once its symlinks
+    and ``..`` are resolved, and every file an HDF5 file links to (external links, external
+    storage, virtual-dataset sources) must lie inside it. None reads from anywhere.
     """
     file = os.fspath(path)
     v.check_columns(file, columns)
@@ -86,11 +96,12 @@ def read_profile(
     if resample_step is not None and not (v.is_number(resample_step) and 0.0 < resample_step < math.inf):
         raise ProfileError(file, f"resample_step must be a positive number of seconds, not {resample_step!r}")
     reader = _READERS[v.format_of(file)]
-    v.check_file(file)
-    before = v.fingerprint(file)
-    digest = v.sha256(file)
-    data = v.scaled(reader(file, columns), factors)
-    if v.fingerprint(file) != before:
+    real = v.located(file, root)
+    v.check_file(file, real)
+    before = v.fingerprint(real)
+    digest = v.sha256(real)
+    data = v.scaled(reader(file, real, columns, root), factors)
+    if v.fingerprint(real) != before:
         raise ProfileError(file, "the file changed while it was read")
     v.check_values(file, columns, data, offset=0)
     time = data["time"]
@@ -125,17 +136,19 @@ def iter_chunks(
     scale: Mapping[str, float] | None = None,
     chunk_rows: int = 1_000_000,
     max_gap: float = 1.5,
+    root: str | os.PathLike | None = None,
 ) -> Iterator[dict[str, np.ndarray]]:
     """Stream a profile as dicts role -> array of ``chunk_rows`` rows (the last may be shorter).
 
-    Parquet is read batch by batch and CSV block by block (pyarrow), .mat and HDF5 are read
-    whole and sliced. The checks of :func:`read_profile` run chunk by chunk with global row
-    numbers, carried across chunk boundaries (the first step of a chunk is from the last sample
+    Parquet is read batch by batch, CSV block by block (pyarrow), HDF5 (and MAT v7.3) slice by
+    slice; MAT v5 is read whole and sliced (scipy reads a variable whole). The checks of
+    :func:`read_profile` run chunk by chunk with global row numbers, carried across chunk
+    boundaries (the first step of a chunk is from the last sample
     of the previous one). Differences, since a stream cannot look ahead: the median step of
     the gap and uniformity checks is that of the first chunk (the same for a uniform profile);
     counts of bad values and the worst non-uniform step are those of the failing chunk; there
     is no resampling, so a non-uniform profile is an error. Arguments are checked on the call,
-    the data while iterating.
+    the data while iterating. ``root`` as in read_profile.
     """
     file = os.fspath(path)
     v.check_columns(file, columns)
@@ -144,25 +157,20 @@ def iter_chunks(
     if isinstance(chunk_rows, bool) or not isinstance(chunk_rows, int) or chunk_rows < 2:
         raise ProfileError(file, f"chunk_rows must be an integer >= 2, not {chunk_rows!r}")
     source = _SOURCES[v.format_of(file)]
-    v.check_file(file)
-    return v.checked_stream(file, columns, factors, source(file, columns, chunk_rows), chunk_rows, max_gap)
+    real = v.located(file, root)
+    v.check_file(file, real)
+    parts = source(file, real, columns, chunk_rows, root)
+    return v.checked_stream(file, columns, factors, parts, chunk_rows, max_gap)
 
 
+# reader(file as named in messages, real path to open, columns, root) -> role -> array
 _READERS = {"csv": csvfile.read_csv, "parquet": parquet.read_parquet, "mat": matlab.read_mat, "hdf5": hdf5.read_hdf5}
-
-
-def _whole(reader):
-    def source(file: str, columns: Mapping[str, str], chunk_rows: int) -> Iterator[dict[str, np.ndarray]]:
-        yield reader(file, columns)
-
-    return source
-
-
+# source(file, real path, columns, chunk_rows, root) -> iterator of role -> array
 _SOURCES = {
     "csv": csvfile.csv_stream,
     "parquet": parquet.parquet_stream,
-    "mat": _whole(matlab.read_mat),
-    "hdf5": _whole(hdf5.read_hdf5),
+    "mat": matlab.mat_stream,
+    "hdf5": hdf5.hdf5_stream,
 }
 
 __all__ = [

@@ -7,7 +7,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from emaspec.profile.readers.base import ProfileError
-from emaspec.profile.readers.validate import labels_from_codes
+from emaspec.profile.readers.validate import labels_from_codes, labels_from_dictionary
 
 
 def load():
@@ -52,7 +52,7 @@ def columns_from(file: str, columns: Mapping[str, str], table, offset: int) -> d
             codes = column if pa.types.is_integer(kind) else pa.compute.cast(column, pa.float64())
             data[role] = labels_from_codes(file, name, to_numpy(pa, codes), offset)
         elif role == "phase":
-            data[role] = labels(file, name, pa, column)
+            data[role] = labels(file, name, pa, column, offset)
         elif is_number:
             try:
                 data[role] = to_numpy(pa, pa.compute.cast(column, pa.float64()))
@@ -63,17 +63,19 @@ def columns_from(file: str, columns: Mapping[str, str], table, offset: int) -> d
     return data
 
 
-def labels(file: str, name: str, pa, column) -> np.ndarray:
+def labels(file: str, name: str, pa, column, offset: int) -> np.ndarray:
+    """Phase labels from a string or dictionary column: checked once per distinct label, then indexed."""
     kind = column.type
-    if pa.types.is_dictionary(kind):
-        column = column.cast(kind.value_type)
-        kind = kind.value_type
-    if not (pa.types.is_string(kind) or pa.types.is_large_string(kind)):
-        raise ProfileError(file, f"has type {kind}: phase labels must be strings or integer codes", name)
     if isinstance(column, pa.ChunkedArray):
         column = column.combine_chunks()
-    # labels repeat: convert the few distinct ones to str, then index (fast for millions of rows)
-    encoded = pa.compute.dictionary_encode(column)
-    words = np.array(encoded.dictionary.to_pylist(), dtype=str)
-    indices = encoded.indices.to_numpy(zero_copy_only=False)
-    return words[indices]
+    if not pa.types.is_dictionary(kind):
+        if not (pa.types.is_string(kind) or pa.types.is_large_string(kind)):
+            raise ProfileError(file, f"has type {kind}: phase labels must be strings or integer codes", name)
+        column = pa.compute.dictionary_encode(column)
+    elif not (pa.types.is_string(kind.value_type) or pa.types.is_large_string(kind.value_type)):
+        raise ProfileError(file, f"has type {kind}: phase labels must be strings or integer codes", name)
+    # labels repeat: the few distinct ones are checked and converted, then indexed (fast for
+    # millions of rows; the str array is as wide as the longest label that passed the check)
+    words = column.dictionary.to_pylist()
+    codes = column.indices.to_numpy(zero_copy_only=False)
+    return labels_from_dictionary(file, name, words, codes, offset)

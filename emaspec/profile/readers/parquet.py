@@ -7,27 +7,53 @@ from collections.abc import Iterator, Mapping
 import numpy as np
 
 from emaspec.profile.readers import arrow
-from emaspec.profile.readers.base import ProfileError
-from emaspec.profile.readers.validate import check_names, distinct
+from emaspec.profile.readers.base import MAX_CHUNK_BYTES, ProfileError
+from emaspec.profile.readers.validate import check_names, check_whole, distinct, size_text
 
 
-def _parquet_file(file: str, columns: Mapping[str, str]):
+def _parquet_file(file: str, path: str, columns: Mapping[str, str]):
     pa = arrow.required(file, "reading Parquet")
     try:
-        handle = pa.parquet.ParquetFile(file)
+        handle = pa.parquet.ParquetFile(path)
     except (pa.ArrowException, OSError) as exc:
         raise ProfileError(file, f"not a readable Parquet file: {exc}") from None
     try:
         check_names(file, columns, list(handle.schema_arrow.names))
+        _check_metadata(file, handle.metadata, distinct(columns.values()))
     except ProfileError:
         handle.close()
         raise
     return pa, handle
 
 
-def read_parquet(file: str, columns: Mapping[str, str]) -> dict[str, np.ndarray]:
-    pa, handle = _parquet_file(file, columns)
+def _check_metadata(file: str, metadata, names: list[str]) -> None:
+    """The data is in this file, and no row group inflates beyond MAX_CHUNK_BYTES (sizes the file declares)."""
+    wanted = set(names)
+    for g in range(metadata.num_row_groups):
+        group = metadata.row_group(g)
+        size = 0
+        for c in range(group.num_columns):
+            chunk = group.column(c)
+            if chunk.path_in_schema not in wanted:
+                continue
+            if chunk.file_path:  # a summary file's column chunks live in other files
+                raise ProfileError(file, f"row group {g + 1} keeps column {chunk.path_in_schema!r} in another file")
+            size += chunk.total_uncompressed_size
+        if size > MAX_CHUNK_BYTES:
+            raise ProfileError(
+                file,
+                f"row group {g + 1} holds {size_text(size)} of the columns once inflated (at most"
+                f" {size_text(MAX_CHUNK_BYTES)} a row group); write it with smaller row groups",
+                row=sum(metadata.row_group(k).num_rows for k in range(g)) + 1,
+            )
+
+
+def read_parquet(file: str, path: str, columns: Mapping[str, str], root=None) -> dict[str, np.ndarray]:
+    """The whole file (Parquet refers to no other file here: ``root`` is the caller's check)."""
+    pa, handle = _parquet_file(file, path, columns)
     with handle:
+        metadata = handle.metadata
+        check_whole(file, "the profile", 8 * metadata.num_rows * len(distinct(columns.values())))
         try:
             table = handle.read(columns=distinct(columns.values()))
         except (pa.ArrowException, OSError) as exc:
@@ -35,8 +61,8 @@ def read_parquet(file: str, columns: Mapping[str, str]) -> dict[str, np.ndarray]
     return arrow.columns_from(file, columns, table, offset=0)
 
 
-def parquet_stream(file: str, columns: Mapping[str, str], chunk_rows: int) -> Iterator[dict[str, np.ndarray]]:
-    pa, handle = _parquet_file(file, columns)
+def parquet_stream(file: str, path: str, columns: Mapping[str, str], chunk_rows: int, root=None) -> Iterator[dict]:
+    pa, handle = _parquet_file(file, path, columns)
     delivered = 0
     with handle:
         batches = handle.iter_batches(batch_size=chunk_rows, columns=distinct(columns.values()))

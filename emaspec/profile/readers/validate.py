@@ -10,14 +10,19 @@ import difflib
 import hashlib
 import math
 import os
+import re
 from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 
 import numpy as np
 
+from emaspec.fileio import PathProblem, is_within, real_path
 from emaspec.profile.readers.base import (
     EXTENSIONS,
+    LABEL_PATTERN,
+    MAX_LABEL,
     MAX_RESAMPLED,
+    MAX_WHOLE_BYTES,
     NUMERIC_ROLES,
     REQUIRED_ROLES,
     ROLES,
@@ -26,6 +31,8 @@ from emaspec.profile.readers.base import (
 )
 
 _LISTED = 40  # available columns named in a "missing column" message
+_SHOWN = 40  # characters of a cell's text quoted in a message
+_LABEL_RE = re.compile(LABEL_PATTERN)
 
 
 # ---- arguments and the file ----------------------------------------------------------------
@@ -82,11 +89,71 @@ def format_of(file: str) -> str:
     raise ProfileError(file, f"unknown file type; supported extensions: {', '.join(EXTENSIONS)}")
 
 
-def check_file(file: str) -> None:
-    if not os.path.exists(file):
+def located(file: str, root: str | os.PathLike | None) -> str:
+    """The real path to open (symlinks and ``..`` resolved), inside ``root`` unless it is None.
+
+    The file is then opened by this path, so a symlink changed after the check is not followed.
+    """
+    try:
+        real = real_path(file)
+    except PathProblem as exc:
+        raise ProfileError(file, str(exc)) from None
+    if root is not None:
+        top = real_path(root)
+        if not is_within(real, top):
+            raise ProfileError(file, f"resolves to {real}, outside the folder {top} (use --allow-outside to read it)")
+    return os.fspath(real)
+
+
+def inside(file: str, target: str, root, what: str, column: str | None = None, written: str | None = None) -> str:
+    """A file another one refers to (an HDF5 link, storage or source): real, inside ``root``, a regular file.
+
+    ``written`` is the name as the referring file gives it (for messages; default ``target``).
+    """
+    written = target if written is None else written
+    try:
+        real = real_path(target)
+    except PathProblem as exc:
+        raise ProfileError(file, f"{what} {written}: {exc}", column) from None
+    if root is not None and not is_within(real, real_path(root)):
+        message = f"{what} {written} is outside the folder {real_path(root)} (use --allow-outside to read it)"
+        raise ProfileError(file, message, column)
+    if not real.is_file():
+        message = f"{what} {written} is {'not a regular file' if real.exists() else 'not found'} (looked for {real})"
+        raise ProfileError(file, message, column)
+    return os.fspath(real)
+
+
+def check_file(file: str, real: str) -> None:
+    if not os.path.exists(real):
         raise ProfileError(file, "file not found")
-    if not os.path.isfile(file):
+    if not os.path.isfile(real):
         raise ProfileError(file, "is not a regular file")
+
+
+def check_whole(file: str, what: str, size: int, limit: int | None = None) -> None:
+    """Refuse to allocate more than ``limit`` (MAX_WHOLE_BYTES) for values read at once; ``size`` [bytes]."""
+    limit = MAX_WHOLE_BYTES if limit is None else limit
+    if size > limit:
+        raise ProfileError(
+            file,
+            f"{what} would take {size_text(size)} once read (at most {size_text(limit)} at once);"
+            " stream it (iter_chunks reads HDF5, CSV and Parquet in chunks)",
+        )
+
+
+def size_text(size: int) -> str:
+    """A byte count for a message: "3.2 GiB", "256 MiB"."""
+    if size >= 2**30:
+        return f"{size / 2**30:.3g} GiB"
+    return f"{size / 2**20:.3g} MiB"
+
+
+def shown(cell: str) -> str:
+    """A cell's text for a message: quoted, control characters escaped, long text cut."""
+    if len(cell) <= _SHOWN:
+        return repr(cell)
+    return f"{cell[:_SHOWN]!r}... ({len(cell)} characters)"
 
 
 def fingerprint(file: str) -> tuple[int, int]:
@@ -143,19 +210,50 @@ def scaled(data: dict[str, np.ndarray], factors: Mapping[str, float]) -> dict[st
 
 
 def check_values(file: str, columns: Mapping[str, str], data: dict[str, np.ndarray], offset: int) -> None:
-    """Finite numbers and non-empty labels; ``offset`` is the number of rows before ``data``."""
+    """Finite numbers; ``offset`` is the number of rows before ``data`` (labels are checked as read)."""
     for role in columns:
+        if role == "phase":
+            continue
         values = data[role]
-        bad = np.char.str_len(values) == 0 if role == "phase" else ~np.isfinite(values)
+        bad = ~np.isfinite(values)
         if not bad.any():
             continue
         first = int(np.argmax(bad))
         span = f"rows {offset + 1}-{offset + values.size}"
-        if role == "phase":
-            message = f"empty phase label ({int(bad.sum())} in {span})"
-        else:
-            message = f"value {values[first]} is not finite ({int(bad.sum())} NaN or inf in {span})"
+        message = f"value {values[first]} is not finite ({int(bad.sum())} NaN or inf in {span})"
         raise ProfileError(file, message, columns[role], offset + first + 1)
+
+
+def label_problem(word: str) -> str | None:
+    """Why a phase label is not one (see LABEL_PATTERN), or None."""
+    if _LABEL_RE.match(word):
+        return None
+    if not word:
+        return "empty phase label"
+    if len(word) > MAX_LABEL:
+        return f"a phase label of {len(word)} characters (at most {MAX_LABEL}): {shown(word)}"
+    return f"phase label {shown(word)} is not a name: letters, digits and _ . + - only ({LABEL_PATTERN})"
+
+
+def checked_labels(file: str, name: str, values: np.ndarray, offset: int = 0) -> np.ndarray:
+    """Phase labels (str or object array) checked once per distinct label, as a str array.
+
+    Its width is that of the longest label, at most MAX_LABEL characters once checked.
+    """
+    values = np.asarray(values)
+    if values.size == 0:
+        return np.array([], dtype=str)
+    words, inverse = np.unique(values, return_inverse=True)
+    return labels_from_dictionary(file, name, [str(w) for w in words], inverse.reshape(-1), offset)
+
+
+def labels_from_dictionary(file: str, name: str, words: list[str], codes: np.ndarray, offset: int) -> np.ndarray:
+    """Labels given as distinct ``words`` and per-row ``codes`` into them, checked, as a str array."""
+    bad = [k for k, word in enumerate(words) if label_problem(word) is not None]
+    if bad:
+        first = int(np.argmax(np.isin(codes, bad)))
+        raise ProfileError(file, label_problem(words[int(codes[first])]), name, offset + first + 1)
+    return np.array(words, dtype=str)[codes]
 
 
 def check_rows(file: str, rows: int) -> None:
@@ -247,7 +345,7 @@ def same_length(file: str, columns: Mapping[str, str], data: dict[str, np.ndarra
 def labels_from_codes(file: str, name: str, codes: np.ndarray, offset: int = 0) -> np.ndarray:
     """Integer phase codes (stored as integers or integral floats) as labels '1', '2', ..."""
     if codes.dtype.kind in "iu":
-        return codes.astype(str)
+        return codes.astype(str)  # at most 20 characters: an int64 label always passes LABEL_PATTERN
     bad = ~np.isfinite(codes) | (codes != np.round(codes))
     if bad.any():
         first = int(np.argmax(bad))
