@@ -81,7 +81,9 @@ def _emit(text: str, output: Path | None) -> None:
 
 
 def _fail(exc: EmaspecError) -> typer.Exit:
-    typer.echo(f"emaspec: {exc}", err=True)
+    from emaspec.output.formats import one_line
+
+    typer.echo(f"emaspec: {one_line(str(exc))}", err=True)
     return typer.Exit(2)
 
 

@@ -6,11 +6,17 @@
 - json: one document with every finding and a summary
 - sarif: SARIF 2.1.0, one run, the rules that fired in ``tool.driver.rules``
 - junit: one test case per spec file, failed when the file fails the check
+
+Text from the spec (a key, a file name) can hold a newline or a control character; in a
+line format it would forge a second finding, in XML it would make the document invalid.
+:func:`one_line` escapes it once for every format that is read line by line or as XML;
+JSON and SARIF escape through json.dumps.
 """
 
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Callable
 from html import escape
 
@@ -27,6 +33,35 @@ def render(report: Report, fmt: str) -> str:
     return _RENDERERS[fmt](report)
 
 
+_SHORT_ESCAPES = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
+
+
+def _escape_char(ch: str) -> str:
+    if ch in _SHORT_ESCAPES:
+        return _SHORT_ESCAPES[ch]
+    code = ord(ch)
+    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}"
+
+
+# what str.isprintable() refuses: controls, format characters (bidirectional overrides),
+# surrogates, private use, unassigned code points (U+FFFE), line and paragraph separators
+def one_line(text: str) -> str:
+    """``text`` on one line of printable characters: every other character as a Python-style escape.
+
+    The result holds no line break, no control character and nothing XML 1.0 refuses.
+    """
+    if text.isprintable():
+        return text
+    return "".join(ch if ch.isprintable() else _escape_char(ch) for ch in text)
+
+
+def _line(f: Finding, code_last: bool = False) -> str:
+    """One finding as one line: ``file:line:col: [level] CODE message (numbers)``."""
+    where = f"{one_line(f.file)}:{f.line}:{f.column}"
+    said = one_line(f.message + f.numbers)
+    return f"{where}: [{f.level}] {said} ({f.code})" if code_last else f"{where}: [{f.level}] {f.code} {said}"
+
+
 def summary(report: Report) -> str:
     counts = [(report.count(level), level) for level in ("error", "warning", "info")]
     said = ", ".join(f"{n} {level}{'s' if n != 1 else ''}" for n, level in counts)
@@ -35,18 +70,18 @@ def summary(report: Report) -> str:
 
 
 def _text(report: Report) -> str:
-    lines = [f"{f.location}: [{f.level}] {f.code} {f.message}{f.numbers}" for f in report.findings]
+    lines = [_line(f) for f in report.findings]
     lines.append(summary(report))
     return "\n".join(lines) + "\n"
 
 
 def _parsable(report: Report) -> str:
-    lines = [f"{f.location}: [{f.level}] {f.message}{f.numbers} ({f.code})" for f in report.findings]
-    return "".join(line + "\n" for line in lines)
+    return "".join(_line(f, code_last=True) + "\n" for f in report.findings)
 
 
 def _github_escape(text: str, prop: bool = False) -> str:
-    text = text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+    """A workflow-command value: one line (one_line), then GitHub's own % escapes."""
+    text = one_line(text).replace("%", "%25")
     return text.replace(":", "%3A").replace(",", "%2C") if prop else text
 
 
@@ -90,7 +125,17 @@ def _json(report: Report) -> str:
             "exit_code": report.exit_code,
         },
     }
-    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+    return _dumps(doc)
+
+
+# a lone surrogate (a file name that is not UTF-8, read with surrogateescape) cannot be
+# written as UTF-8: JSON carries it as its \u escape
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def _dumps(doc: dict) -> str:
+    text = json.dumps(doc, indent=2, ensure_ascii=False)
+    return _SURROGATE.sub(lambda m: f"\\u{ord(m.group()):04x}", text) + "\n"
 
 
 _SARIF_LEVEL = {"error": "error", "warning": "warning", "info": "note"}
@@ -131,7 +176,7 @@ def _sarif(report: Report) -> str:
         "version": "2.1.0",
         "runs": [{"tool": {"driver": {"name": "emaspec", "version": __version__, "rules": rules}}, "results": results}],
     }
-    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+    return _dumps(doc)
 
 
 def _junit(report: Report) -> str:
@@ -142,8 +187,8 @@ def _junit(report: Report) -> str:
         f'  <testsuite name="emaspec check" tests="{len(report.files)}" failures="{failures}" errors="0" skipped="0">',
     ]
     for r in report.files:
-        out.append(f'    <testcase classname="emaspec.check" name="{escape(r.file)}" time="0">')
-        body = "\n".join(f"{f.location}: [{f.level}] {f.code} {f.message}{f.numbers}" for f in r.findings)
+        out.append(f'    <testcase classname="emaspec.check" name="{escape(one_line(r.file))}" time="0">')
+        body = "\n".join(_line(f) for f in r.findings)
         if r.failed:
             n = sum(f.level == "error" for f in r.findings)
             out.append(f'      <failure message="{n} error(s)" type="emaspec">{escape(body)}</failure>')
