@@ -1,13 +1,15 @@
 """The command line: parse options, call the library, format, exit. Nothing else.
 
 Exit codes (a contract): 0 no error-level finding; 1 error-level findings (warnings too
-with --strict); 2 the tool could not do its job (no such file, bad option, internal error).
+with --strict); 2 the tool could not do its job (no such file, bad option, internal error);
+130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
 
 import os
 import re
+import signal
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -72,6 +74,7 @@ def _codes(values: list[str] | None) -> tuple[str, ...]:
 
 
 def _emit(text: str, output: Path | None) -> None:
+    _check_interrupted()
     if output is None:
         sys.stdout.write(text)
     else:
@@ -463,15 +466,90 @@ def _yaml_string(text: str) -> str:
     return json.dumps(text, ensure_ascii=False)  # a JSON string is a valid YAML scalar
 
 
-def main() -> None:
-    """Console entry point: any unexpected exception is an internal error, exit 2, no traceback."""
-    try:
-        app()
-    except SystemExit:
-        raise
-    except KeyboardInterrupt:
+# ---- the process: exit codes, interrupts --------------------------------------------------
+
+INTERRUPTED_EXIT = 130  # 128 + SIGINT, the shell's convention
+
+_interrupted = False
+
+
+def _on_sigint(signum, frame) -> None:
+    """First Ctrl-C: stop the run (KeyboardInterrupt); a second one ends the process at once."""
+    global _interrupted
+    if _interrupted:
         sys.stderr.write("emaspec: interrupted\n")
-        sys.exit(2)
+        os._exit(INTERRUPTED_EXIT)
+    _interrupted = True
+    if hasattr(signal, "setitimer"):
+        # a KeyboardInterrupt raised inside a callback from compiled code (numba's compiler)
+        # is printed as "Exception ignored" and swallowed: raise it again until it lands
+        signal.signal(signal.SIGALRM, _on_alarm)
+        signal.setitimer(signal.ITIMER_REAL, 0.2, 0.2)
+    _raise_outside_main(frame)
+
+
+def _on_alarm(signum, frame) -> None:
+    if _interrupted:
+        _raise_outside_main(frame)
+
+
+def _raise_outside_main(frame) -> None:
+    # main() itself, outside its try, sees the flag instead: a KeyboardInterrupt escaping it
+    # would end the process by SIGINT, without the message or the exit code
+    if frame is None or frame.f_code not in (main.__code__, _calm.__code__):
+        raise KeyboardInterrupt
+
+
+def _calm() -> None:
+    """Once the interrupt has landed: no more alarms, and a second Ctrl-C is ignored while we exit."""
+    if hasattr(signal, "setitimer"):
+        signal.signal(signal.SIGALRM, signal.SIG_IGN)
+        signal.setitimer(signal.ITIMER_REAL, 0)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _unraisable(previous):
+    def hook(unraisable) -> None:
+        if not isinstance(unraisable.exc_value, KeyboardInterrupt):
+            previous(unraisable)
+
+    return hook
+
+
+def _check_interrupted() -> None:
+    """Raise KeyboardInterrupt if Ctrl-C was pressed: called before anything is written."""
+    if _interrupted:
+        raise KeyboardInterrupt
+
+
+def main() -> None:
+    """Console entry point: exit codes 0, 1, 2 and 130 (interrupted); never a traceback.
+
+    Any unexpected exception is an internal error, exit 2. Ctrl-C stops the run wherever it
+    is, writes nothing more (outputs already in place stay as they were), says so in one
+    line and exits 130, even where a library swallowed the KeyboardInterrupt.
+    """
+    from typer._click.exceptions import ClickException
+
+    sys.unraisablehook = _unraisable(sys.unraisablehook)
+    signal.signal(signal.SIGINT, _on_sigint)
+    try:
+        code = app(standalone_mode=False)
+    except KeyboardInterrupt:
+        code = INTERRUPTED_EXIT
+    except ClickException as exc:  # a usage error: its message and the usage line
+        exc.show()
+        code = exc.exit_code
+    except typer.Abort:
+        code = INTERRUPTED_EXIT if _interrupted else 1
+    except SystemExit as exc:
+        code = exc.code
     except Exception as exc:
-        sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {exc} (please report it)\n")
-        sys.exit(2)
+        if not _interrupted:  # else it is the interrupt's aftermath (numba: "no compiled object yet")
+            sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {exc} (please report it)\n")
+        code = 2
+    if _interrupted:
+        _calm()
+        sys.stderr.write("emaspec: interrupted\n")
+        code = INTERRUPTED_EXIT
+    sys.exit(code or 0)
