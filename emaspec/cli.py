@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 import re
-import signal
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -17,25 +16,83 @@ from string import Template
 from typing import Annotated, Optional
 
 import typer
+from typer.core import TyperCommand, TyperGroup
 
 from emaspec import __version__
 from emaspec.errors import EmaspecError, UsageError
 
+
+def _summary(help_text: str | None) -> str:
+    """The first paragraph of a command's help, whole, on one line."""
+    return " ".join((help_text or "").strip().split("\n\n", 1)[0].split())
+
+
+def _argument_name(param) -> str:
+    name = param.metavar or param.name.upper()
+    name += "..." if param.nargs != 1 else ""
+    return name if param.required else f"[{name}]"
+
+
+class _Group(TyperGroup):
+    """The top-level help: every command with its whole one-line summary (never cut with "...")."""
+
+    def format_commands(self, ctx, formatter) -> None:
+        commands = [(name, self.get_command(ctx, name)) for name in self.list_commands(ctx)]
+        rows = [(name, _summary(cmd.help)) for name, cmd in commands if cmd is not None and not cmd.hidden]
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
+
+class _Command(TyperCommand):
+    """A command's help as ruff's reads: ``PATH...`` in the usage line and beside its help, no types."""
+
+    def collect_usage_pieces(self, ctx) -> list[str]:
+        pieces = [self.options_metavar] if self.options_metavar else []
+        return pieces + [_argument_name(p) for p in self.get_params(ctx) if p.param_type_name == "argument"]
+
+    def format_options(self, ctx, formatter) -> None:
+        params = self.get_params(ctx)
+        arguments = [(_argument_name(p), p.help or "") for p in params if p.param_type_name == "argument"]
+        options = [r for p in params if p.param_type_name == "option" and (r := p.get_help_record(ctx))]
+        for title, rows in (("Arguments", arguments), ("Options", options)):
+            if rows:
+                with formatter.section(title):
+                    formatter.write_dl(rows)
+
+
 app = typer.Typer(
     name="emaspec",
     help="Specification compiler for aircraft electromechanical actuators.",
+    cls=_Group,
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"]},
 )
 
 
 # options several commands share
 NoConfig = Annotated[bool, typer.Option("--no-config", help="Ignore .emaspec.yaml and [tool.emaspec].")]
+ConfigFile = Annotated[
+    Optional[Path],
+    typer.Option(
+        "--config", metavar="FILE", help="Read the configuration from FILE (.emaspec.yaml form, or a pyproject.toml)."
+    ),
+]
 AllowOutside = Annotated[
     bool, typer.Option("--allow-outside", help="Let specs reference data files outside their own folder.")
 ]
+
+
+def _options(no_config: bool, config: Path | None, **others):
+    """CheckOptions from the shared configuration options (--config and --no-config exclude each other)."""
+    from emaspec.runner import CheckOptions
+
+    if config is not None and no_config:
+        raise UsageError("--config and --no-config exclude each other")
+    return CheckOptions(use_config=not no_config, config=config, **others)
 
 
 class Format(StrEnum):
@@ -64,23 +121,34 @@ def _main(
 
 
 def _codes(values: list[str] | None) -> tuple[str, ...]:
-    from emaspec.runner import known_code
+    from emaspec.checks.registry import known_pattern
 
     codes = tuple(c.strip() for v in values or () for c in v.split(",") if c.strip())
     for code in codes:
-        if not known_code(code):
+        if not known_pattern(code):
             raise UsageError(f"unknown rule code {code!r} (see `emaspec rules`)")
     return codes
 
 
 def _emit(text: str, output: Path | None) -> None:
-    _check_interrupted()
+    from emaspec import interrupt
+
+    interrupt.check()  # a Ctrl-C that a library swallowed: write nothing
     if output is None:
         sys.stdout.write(text)
     else:
         from emaspec.fileio import write_atomic
 
+        _make_folder(output.parent)
         write_atomic(output, text)
+
+
+def _make_folder(folder: Path) -> None:
+    """Create an output's missing folders, as render does for its output folder."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{folder}: cannot create the output folder: {exc.strerror}") from None
 
 
 def _fail(exc: EmaspecError) -> typer.Exit:
@@ -90,31 +158,82 @@ def _fail(exc: EmaspecError) -> typer.Exit:
     return typer.Exit(2)
 
 
-@app.command()
+@app.command(cls=_Command)
 def check(
-    paths: Annotated[list[Path], typer.Argument(help="Spec files or folders of specs (*.yaml, *.yml).")],
+    paths: Annotated[
+        Optional[list[Path]],
+        typer.Argument(metavar="PATH", help="Spec files or folders of specs (*.yaml, *.yml); - reads standard input."),
+    ] = None,
     fmt: Annotated[
-        Format, typer.Option("--format", "-f", help="Output format; auto is github on GitHub Actions, else text.")
+        Format,
+        typer.Option("--format", "-f", help="Output format; auto is github on GitHub Actions, else text."),
     ] = Format.auto,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the report to this file.")] = None,
+    output: Annotated[
+        Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write the report to FILE.")
+    ] = None,
     strict: Annotated[bool, typer.Option("--strict", help="Warnings fail the check too.")] = False,
     select: Annotated[
-        Optional[list[str]], typer.Option("--select", help="Only these codes or prefixes (comma-separated).")
+        Optional[list[str]],
+        typer.Option("--select", metavar="CODES", help="Only these codes or prefixes (comma-separated)."),
     ] = None,
-    ignore: Annotated[Optional[list[str]], typer.Option("--ignore", help="Leave out these codes or prefixes.")] = None,
+    ignore: Annotated[
+        Optional[list[str]], typer.Option("--ignore", metavar="CODES", help="Leave out these codes or prefixes.")
+    ] = None,
     allow_outside: AllowOutside = False,
+    config: ConfigFile = None,
     no_config: NoConfig = False,
     deep: Annotated[
         bool, typer.Option("--deep", help="Also the time-domain verification (saturated model simulation).")
     ] = False,
+    stdin_filename: Annotated[
+        Optional[str],
+        typer.Option(
+            "--stdin-filename",
+            metavar="NAME",
+            help="The file name of the spec read from standard input: findings carry it, its data files "
+            "and configuration are looked for from its folder.",
+        ),
+    ] = None,
+    skip_non_specs: Annotated[
+        bool,
+        typer.Option(
+            "--skip-non-specs",
+            help="Pass over YAML files with no top-level emaspec: key (an info), as the pre-commit hook does.",
+        ),
+    ] = False,
 ) -> None:
-    """Validate and cross-check specs; report findings with file:line:col."""
+    """Validate and cross-check specs; findings at file:line:col.
+
+    \b
+    Exit codes:
+      0    no error-level finding
+      1    error-level findings (warnings too with --strict)
+      2    emaspec could not run: no such file, bad option or configuration, internal error
+      130  interrupted (Ctrl-C); outputs already in place are left as they were
+    """
     from emaspec.output.formats import render
-    from emaspec.runner import CheckOptions, check_paths
+    from emaspec.runner import check_paths, check_stdin
 
     try:
-        options = CheckOptions(_codes(select), _codes(ignore), strict, allow_outside, not no_config, deep)
-        report = check_paths(list(paths), options)
+        options = _options(
+            no_config,
+            config,
+            select=_codes(select),
+            ignore=_codes(ignore),
+            strict=strict,
+            allow_outside=allow_outside,
+            deep=deep,
+            skip_non_specs=skip_non_specs,
+        )
+        paths = [str(p) for p in paths or ()]
+        if not paths and stdin_filename is None:
+            raise UsageError("give spec files or folders to check, or - to read a spec from standard input")
+        if paths in ([], ["-"]):
+            report = check_stdin(sys.stdin.buffer.read(), stdin_filename, options)
+        elif "-" in paths:
+            raise UsageError("- (standard input) cannot be mixed with files")
+        else:
+            report = check_paths(paths, options)
         chosen = fmt.value
         if chosen == "auto":
             chosen = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
@@ -130,29 +249,38 @@ class DriversFormat(StrEnum):
     yaml = "yaml"
 
 
-@app.command()
+@app.command(cls=_Command)
 def drivers(
-    specs: Annotated[list[Path], typer.Argument(help="Spec files.")],
+    specs: Annotated[list[Path], typer.Argument(metavar="SPEC", help="Spec files.")],
     fmt: Annotated[DriversFormat, typer.Option("--format", "-f", help="Output format.")] = DriversFormat.text,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write to this file.")] = None,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write to FILE.")] = None,
     no_verify: Annotated[
         bool, typer.Option("--no-verify", help="Skip the time-domain verification (saturated model).")
     ] = False,
+    config: ConfigFile = None,
     no_config: NoConfig = False,
 ) -> None:
-    """The figures the actuator must reach, each with the requirement that governs it.
+    """The figures the actuator must reach, and what governs each.
 
-    Exit 0 with drivers; 1 when a spec has error-level findings (printed instead of its
-    drivers); 2 when it cannot run. JSON: one document for one spec, a list for several.
+    Each driver (natural frequency, damping, speed, acceleration, actuator figures through
+    the kinematics, power) with the requirement that governs it. JSON: one document for
+    one spec, a list for several.
+
+    \b
+    Exit codes:
+      0    drivers written
+      1    a spec has error-level findings (printed instead of its drivers)
+      2    emaspec could not run
+      130  interrupted (Ctrl-C)
     """
     from emaspec.output import drivers as out
     from emaspec.output.formats import render
-    from emaspec.runner import CheckOptions, Report, compute_drivers
+    from emaspec.runner import Report, compute_drivers
 
     try:
         docs, failed, texts = [], [], []
         for spec in specs:
-            result = compute_drivers(spec, CheckOptions(use_config=not no_config), verify=not no_verify)
+            result = compute_drivers(spec, _options(no_config, config), verify=not no_verify)
             if any(f.level == "error" for f in result.check.findings):
                 failed.append(result.check)
             elif not result.has_drivers:
@@ -180,30 +308,42 @@ class ReducedFormat(StrEnum):
     json = "json"
 
 
-@app.command()
+@app.command(cls=_Command)
 def reduce(
-    spec: Annotated[Path, typer.Argument(help="The spec whose mission profiles to reduce.")],
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the reduced document here.")] = None,
+    spec: Annotated[Path, typer.Argument(metavar="SPEC", help="The spec whose mission profiles to reduce.")],
+    output: Annotated[
+        Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write the reduced document to FILE.")
+    ] = None,
     fmt: Annotated[ReducedFormat, typer.Option("--format", "-f", help="yaml or json (default: by extension).")] = None,
     test_profiles: Annotated[
-        Optional[Path], typer.Option("--test-profiles", help="Write the equivalent profiles as time series here.")
+        Optional[Path],
+        typer.Option("--test-profiles", metavar="DIR", help="Write the equivalent profiles as time series to DIR."),
     ] = None,
-    chunk_rows: Annotated[int, typer.Option("--chunk-rows", min=1000, help="Rows read at a time.")] = 1_000_000,
+    chunk_rows: Annotated[
+        int, typer.Option("--chunk-rows", min=1000, metavar="N", help="Rows read at a time (at least 1000).")
+    ] = 1_000_000,
     allow_outside: AllowOutside = False,
+    config: ConfigFile = None,
     no_config: NoConfig = False,
 ) -> None:
-    """Reduce recorded mission profiles to equivalent simplified ones (no raw samples in the output).
+    """Reduce recorded flights to equivalent simplified profiles.
 
-    Exit 0 with the document; 1 when the spec has error-level findings (printed); 2 when it cannot run.
+    The reduced document holds the figures the reduction computes (extremes, damage,
+    thermal, equivalent sine and step), never a raw sample.
+
+    \b
+    Exit codes:
+      0    the reduced document written
+      1    the spec has error-level findings (printed)
+      2    emaspec could not run (a profile cannot be read: file, column and row)
+      130  interrupted (Ctrl-C); nothing written
     """
     from emaspec.output import reduced as out
     from emaspec.output.formats import render
-    from emaspec.runner import CheckOptions, Report, compute_drivers
+    from emaspec.runner import Report, compute_drivers
 
     try:
-        checked = compute_drivers(
-            spec, CheckOptions(use_config=not no_config, allow_outside=allow_outside), verify=False
-        )
+        checked = compute_drivers(spec, _options(no_config, config, allow_outside=allow_outside), verify=False)
         if any(f.level == "error" for f in checked.check.findings):
             _emit(render(Report((checked.check,)), "text"), None)
             raise typer.Exit(1)
@@ -220,20 +360,37 @@ def reduce(
         raise _fail(exc) from None
 
 
-@app.command()
+@app.command(cls=_Command)
 def synth(
-    spec: Annotated[Path, typer.Argument(help="The spec whose load model and hinge range to use.")],
-    output: Annotated[Path, typer.Option("--output", "-o", help="Profile file: .csv, .csv.gz or .parquet.")],
-    seed: Annotated[int, typer.Option("--seed", help="Seed of the generator.")] = 1,
-    rate: Annotated[float, typer.Option("--rate", min=1.0, help="Sample rate. [Hz]")] = 10.0,
-    scale: Annotated[float, typer.Option("--scale", min=0.01, help="Stretch every phase's duration.")] = 1.0,
+    spec: Annotated[Path, typer.Argument(metavar="SPEC", help="The spec whose load model and hinge range to use.")],
+    output: Annotated[
+        Path, typer.Option("--output", "-o", metavar="FILE", help="Profile file: .csv, .csv.gz or .parquet.")
+    ],
+    seed: Annotated[int, typer.Option("--seed", metavar="N", help="Seed of the generator.")] = 1,
+    rate: Annotated[
+        float, typer.Option("--rate", min=1.0, metavar="HZ", help="Sample rate, at least 1 Hz. [Hz]")
+    ] = 10.0,
+    scale: Annotated[
+        float, typer.Option("--scale", min=0.01, metavar="X", help="Stretch every phase's duration (at least 0.01).")
+    ] = 1.0,
+    config: ConfigFile = None,
     no_config: NoConfig = False,
 ) -> None:
-    """Write a deterministic synthetic flight at the hinge (t, beta, q, alpha, moment, phase)."""
-    from emaspec.runner import CheckOptions, check_file
+    """Write a deterministic synthetic flight at the hinge.
+
+    Columns t, beta, q, alpha, moment and phase, from the spec's load model and hinge range.
+
+    \b
+    Exit codes:
+      0    written
+      1    the spec has error-level findings (printed)
+      2    emaspec could not run
+      130  interrupted (Ctrl-C); nothing written
+    """
+    from emaspec.runner import check_file
 
     try:
-        report = check_file(spec, CheckOptions(use_config=not no_config))
+        report = check_file(spec, _options(no_config, config))
         if report.loaded.spec is None:
             from emaspec.output.formats import render
             from emaspec.runner import Report
@@ -271,30 +428,40 @@ def _progress(label: str):
     return bar()
 
 
-@app.command()
+@app.command(cls=_Command)
 def render(
-    specs: Annotated[list[Path], typer.Argument(help="Spec files or folders of specs.")],
+    specs: Annotated[list[Path], typer.Argument(metavar="PATH", help="Spec files or folders of specs.")],
     output: Annotated[
         list[Path],
-        typer.Option("--output", "-o", help="Output file (format from its extension) or folder; repeatable."),
+        typer.Option(
+            "--output", "-o", metavar="OUT", help="Output file (format from its extension) or folder; repeatable."
+        ),
     ],
     fmt: Annotated[
         Optional[list[str]],
-        typer.Option("--format", "-f", help="markdown, html, pdf, typst, reqif, json (for a folder output)."),
+        typer.Option(
+            "--format", "-f", metavar="FORMATS", help="markdown, html, pdf, typst, reqif, json (for a folder output)."
+        ),
     ] = None,
     reduced: Annotated[
-        Optional[Path], typer.Option("--reduced", help="A reduced document from emaspec reduce.")
+        Optional[Path], typer.Option("--reduced", metavar="FILE", help="A reduced document from emaspec reduce.")
     ] = None,
     no_reduce: Annotated[bool, typer.Option("--no-reduce", help="Do not reduce the mission profiles.")] = False,
     template_dir: Annotated[
-        Optional[Path], typer.Option("--template-dir", help="Templates that override the shipped ones by name.")
+        Optional[Path],
+        typer.Option("--template-dir", metavar="DIR", help="Templates that override the shipped ones by name."),
     ] = None,
     allow_outside: AllowOutside = False,
     no_config: NoConfig = False,
 ) -> None:
-    """Render the standardised requirements document (Markdown, HTML, PDF, ReqIF, JSON).
+    """Render the requirements document: Markdown, HTML, PDF, ReqIF, JSON.
 
-    Exit 0 when written; 1 when a spec has error-level findings (printed, nothing written for it); 2 when it cannot run.
+    \b
+    Exit codes:
+      0    written
+      1    a spec has error-level findings (printed, nothing written for it)
+      2    emaspec could not run
+      130  interrupted (Ctrl-C)
     """
     from emaspec.output.formats import render as render_findings
     from emaspec.render import build, load_reduced, outputs_for, write_all
@@ -351,21 +518,28 @@ class CompareFormat(StrEnum):
     json = "json"
 
 
-@app.command()
+@app.command(cls=_Command)
 def compare(
-    a: Annotated[Path, typer.Argument(help="The reference spec (A).")],
-    b: Annotated[Path, typer.Argument(help="The spec compared with it (B).")],
+    a: Annotated[Path, typer.Argument(metavar="A", help="The reference spec (A).")],
+    b: Annotated[Path, typer.Argument(metavar="B", help="The spec compared with it (B).")],
     fmt: Annotated[CompareFormat, typer.Option("--format", "-f", help="Output format.")] = CompareFormat.text,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write to this file.")] = None,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write to FILE.")] = None,
     fail_if_more_severe: Annotated[
         bool, typer.Option("--fail-if-more-severe", help="Exit 1 when any figure of B is more severe than A's.")
     ] = False,
     no_reduce: Annotated[bool, typer.Option("--no-reduce", help="Leave the mission profiles out.")] = False,
 ) -> None:
-    """Severity comparison of two specs: every driver and reduced figure side by side (paper 4.1.2).
+    """Compare two specs for severity, figure by figure.
 
-    Exit 0; 1 with --fail-if-more-severe when B is more severe somewhere, or when a spec has errors;
-    2 when it cannot run.
+    Every driver and reduced figure of A and B side by side, their ratio and which is
+    more severe (paper 4.1.2).
+
+    \b
+    Exit codes:
+      0    compared
+      1    B is more severe somewhere (with --fail-if-more-severe), or a spec has errors
+      2    emaspec could not run
+      130  interrupted (Ctrl-C)
     """
     from emaspec import compare as cmp
     from emaspec.output.formats import render as render_findings
@@ -386,9 +560,15 @@ def compare(
     raise typer.Exit(1 if fail_if_more_severe and any(r.more_severe == "B" for r in rows) else 0)
 
 
-@app.command()
-def rules(code: Annotated[Optional[str], typer.Argument(help="Show this rule in full.")] = None) -> None:
-    """List every rule: code, level, name and what it checks."""
+@app.command(cls=_Command)
+def rules(
+    code: Annotated[Optional[str], typer.Argument(metavar="CODE", help="Show this rule in full.")] = None,
+) -> None:
+    """List the rules, or show one in full.
+
+    The list: code, level, name and what each checks; with a CODE, its documentation and
+    a failing example.
+    """
     from emaspec.checks import RULES
 
     if code is not None:
@@ -406,9 +586,11 @@ class SchemaFormat(StrEnum):
     markdown = "markdown"
 
 
-@app.command()
+@app.command(cls=_Command)
 def schema(
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Write the schema to this file.")] = None,
+    output: Annotated[
+        Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write the schema to FILE.")
+    ] = None,
     fmt: Annotated[
         SchemaFormat, typer.Option("--format", "-f", help="json: JSON Schema; markdown: the format reference.")
     ] = SchemaFormat.json,
@@ -416,7 +598,11 @@ def schema(
         bool, typer.Option("--reduced", help="The schema of the reduced-profile document instead.")
     ] = False,
 ) -> None:
-    """Print the JSON Schema of the spec format (for yaml-language-server), or its reference."""
+    """Print the JSON Schema of the spec format, or its reference.
+
+    The schema is for yaml-language-server (completion and hover in editors); the
+    reference (-f markdown) is the format's tables as in README.md.
+    """
     from emaspec.spec.schema import spec_schema_text
 
     try:
@@ -435,10 +621,14 @@ def schema(
         raise _fail(exc) from None
 
 
-@app.command()
+@app.command(cls=_Command)
 def init(
-    name: Annotated[str, typer.Argument(help="Actuator name; the spec is written to NAME.yaml unless --output.")],
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Where to write the spec.")] = None,
+    name: Annotated[
+        str, typer.Argument(metavar="NAME", help="Actuator name; the spec is written to NAME.yaml unless --output.")
+    ],
+    output: Annotated[
+        Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write the spec to FILE.")
+    ] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
     """Write a commented starter spec that passes `emaspec check`."""
@@ -466,90 +656,32 @@ def _yaml_string(text: str) -> str:
     return json.dumps(text, ensure_ascii=False)  # a JSON string is a valid YAML scalar
 
 
-# ---- the process: exit codes, interrupts --------------------------------------------------
+def run() -> int:
+    """The command line as the program runs it: its exit code (0, 1, 2; 130 is emaspec.interrupt's).
 
-INTERRUPTED_EXIT = 130  # 128 + SIGINT, the shell's convention
-
-_interrupted = False
-
-
-def _on_sigint(signum, frame) -> None:
-    """First Ctrl-C: stop the run (KeyboardInterrupt); a second one ends the process at once."""
-    global _interrupted
-    if _interrupted:
-        sys.stderr.write("emaspec: interrupted\n")
-        os._exit(INTERRUPTED_EXIT)
-    _interrupted = True
-    if hasattr(signal, "setitimer"):
-        # a KeyboardInterrupt raised inside a callback from compiled code (numba's compiler)
-        # is printed as "Exception ignored" and swallowed: raise it again until it lands
-        signal.signal(signal.SIGALRM, _on_alarm)
-        signal.setitimer(signal.ITIMER_REAL, 0.2, 0.2)
-    _raise_outside_main(frame)
-
-
-def _on_alarm(signum, frame) -> None:
-    if _interrupted:
-        _raise_outside_main(frame)
-
-
-def _raise_outside_main(frame) -> None:
-    # main() itself, outside its try, sees the flag instead: a KeyboardInterrupt escaping it
-    # would end the process by SIGINT, without the message or the exit code
-    if frame is None or frame.f_code not in (main.__code__, _calm.__code__):
-        raise KeyboardInterrupt
-
-
-def _calm() -> None:
-    """Once the interrupt has landed: no more alarms, and a second Ctrl-C is ignored while we exit."""
-    if hasattr(signal, "setitimer"):
-        signal.signal(signal.SIGALRM, signal.SIG_IGN)
-        signal.setitimer(signal.ITIMER_REAL, 0)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def _unraisable(previous):
-    def hook(unraisable) -> None:
-        if not isinstance(unraisable.exc_value, KeyboardInterrupt):
-            previous(unraisable)
-
-    return hook
-
-
-def _check_interrupted() -> None:
-    """Raise KeyboardInterrupt if Ctrl-C was pressed: called before anything is written."""
-    if _interrupted:
-        raise KeyboardInterrupt
-
-
-def main() -> None:
-    """Console entry point: exit codes 0, 1, 2 and 130 (interrupted); never a traceback.
-
-    Any unexpected exception is an internal error, exit 2. Ctrl-C stops the run wherever it
-    is, writes nothing more (outputs already in place stay as they were), says so in one
-    line and exits 130, even where a library swallowed the KeyboardInterrupt.
+    Any unexpected exception is an internal error, exit 2, one line, no traceback.
     """
     from typer._click.exceptions import ClickException
 
-    sys.unraisablehook = _unraisable(sys.unraisablehook)
-    signal.signal(signal.SIGINT, _on_sigint)
+    from emaspec import interrupt
+
     try:
-        code = app(standalone_mode=False)
-    except KeyboardInterrupt:
-        code = INTERRUPTED_EXIT
+        return app(standalone_mode=False) or 0
     except ClickException as exc:  # a usage error: its message and the usage line
         exc.show()
-        code = exc.exit_code
+        return exc.exit_code
     except typer.Abort:
-        code = INTERRUPTED_EXIT if _interrupted else 1
+        return interrupt.EXIT if interrupt.interrupted() else 1
     except SystemExit as exc:
-        code = exc.code
+        return exc.code
     except Exception as exc:
-        if not _interrupted:  # else it is the interrupt's aftermath (numba: "no compiled object yet")
+        if not interrupt.interrupted():  # else it is the interrupt's aftermath (numba: "no compiled object yet")
             sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {exc} (please report it)\n")
-        code = 2
-    if _interrupted:
-        _calm()
-        sys.stderr.write("emaspec: interrupted\n")
-        code = INTERRUPTED_EXIT
-    sys.exit(code or 0)
+        return 2
+
+
+def main() -> None:
+    """Console entry point (as emaspec.__main__.main): run() under the Ctrl-C handling, then exit."""
+    from emaspec import interrupt
+
+    interrupt.run(run)

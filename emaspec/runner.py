@@ -5,6 +5,7 @@ This is the library behind ``emaspec check``; it never prints and never exits.
 
 from __future__ import annotations
 
+import re
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -13,11 +14,16 @@ import yaml
 
 from emaspec.checks import RULES
 from emaspec.checks.findings import Finding
-from emaspec.checks.loading import LoadedSpec, load_spec
-from emaspec.checks.registry import CheckContext, run_checks
+from emaspec.checks.loading import LoadedSpec, load_spec_bytes
+from emaspec.checks.registry import CheckContext, known_pattern, matches, run_checks
 from emaspec.errors import UsageError
+from emaspec.spec.load import read_spec_bytes
+from emaspec.spec.yamlsource import Mark
 
 SPEC_SUFFIXES = (".yaml", ".yml")
+STDIN = "-"
+#: a spec's top level holds ``emaspec:`` on a line of its own (block or flow style)
+_SPEC_MARKER = re.compile(rb"^(?:\{\s*)?[\"']?emaspec[\"']?[ \t]*:", re.MULTILINE)
 
 
 @dataclass(frozen=True)
@@ -30,6 +36,10 @@ class CheckOptions:
     allow_outside: bool = False
     use_config: bool = True
     deep: bool = False
+    #: a configuration file given by name (``--config``), instead of the nearest one
+    config: Path | None = None
+    #: pass over YAML files with no top-level ``emaspec:`` key (an info), as the pre-commit hook does
+    skip_non_specs: bool = False
 
 
 @dataclass(frozen=True)
@@ -98,20 +108,75 @@ def check_paths(paths: list[str | Path], options: CheckOptions = CheckOptions())
     return Report(tuple(check_file(f, options) for f in files))
 
 
-def check_file(path: str | Path, options: CheckOptions = CheckOptions()) -> FileReport:
-    """Load, validate and cross-check one spec file."""
+def check_stdin(data: bytes, name: str | None, options: CheckOptions = CheckOptions()) -> Report:
+    """Check a spec read from standard input. ``name`` (``--stdin-filename``) is the file the
+    findings carry and the place its data files and configuration are looked for from."""
+    return Report((check_file(Path(name or "<stdin>"), options, data),))
+
+
+def check_file(path: str | Path, options: CheckOptions = CheckOptions(), data: bytes | None = None) -> FileReport:
+    """Load, validate and cross-check one spec file (``data``: its bytes, when not read from ``path``)."""
     path = Path(path)
-    if options.use_config:
-        options = merge_config(options, find_config(path.resolve().parent))
-    loaded = load_spec(path)
+    options = _configured(options, path)
+    if data is None:
+        data = read_spec_bytes(path)
+    if options.skip_non_specs and not _SPEC_MARKER.search(data):
+        passed = RULES["EMA-SPEC-022"].finding(
+            str(path), Mark(1, 1), "no top-level 'emaspec:' key: not a spec, passed over (--skip-non-specs)"
+        )
+        return FileReport(str(path), (passed,), strict=options.strict)
+    loaded = load_spec_bytes(data, str(path))
     findings = list(loaded.findings)
     ctx = None
     if loaded.spec is not None:
         ctx = CheckContext(loaded.spec, loaded.source, loaded.file, path.parent, options.allow_outside, options.deep)
         findings.extend(run_checks(ctx))
-    kept = [f for f in findings if _selected(f.code, options, loaded.ignore)]
+    findings.extend(_unknown_inline_codes(loaded))
+    inline = _inline_suppressed(loaded)
+    kept = [f for f in findings if _selected(f.code, options, loaded.ignore) and not inline(f)]
     kept.sort(key=Finding.sort_key)
     return FileReport(loaded.file, tuple(kept), len(findings) - len(kept), options.strict, loaded, ctx)
+
+
+def _configured(options: CheckOptions, path: Path) -> CheckOptions:
+    if options.config is not None:
+        return merge_config(options, (options.config, read_config(options.config)))
+    if options.use_config:
+        return merge_config(options, find_config(path.resolve().parent))
+    return options
+
+
+def _inline_suppressed(loaded: LoadedSpec):
+    """Whether a finding is suppressed by a ``# emaspec: ignore[...]`` comment on its line, or
+    on the line of the key that names its value (for a value on the lines below its key)."""
+    by_line: dict[int, tuple[str, ...]] = {}
+    for comment in loaded.inline:
+        by_line[comment.mark.line] = by_line.get(comment.mark.line, ()) + comment.codes
+    if not by_line:
+        return lambda finding: False
+
+    def suppressed(f: Finding) -> bool:
+        lines = {f.line}
+        key = loaded.source.key_of_value_at(Mark(f.line, f.column)) if loaded.source else None
+        if key is not None:
+            lines.add(key.line)
+        return any(matches(f.code, by_line.get(line, ())) for line in lines)
+
+    return suppressed
+
+
+def _unknown_inline_codes(loaded: LoadedSpec) -> list[Finding]:
+    rule = RULES["EMA-SPEC-015"]
+    return [
+        rule.finding(
+            loaded.file,
+            comment.mark,
+            f'# emaspec: ignore[...] names "{code}", which is not a rule code (see `emaspec rules`)',
+        )
+        for comment in loaded.inline
+        for code in comment.codes
+        if not known_pattern(code)
+    ]
 
 
 @dataclass(frozen=True)
@@ -141,14 +206,10 @@ def compute_drivers(path: str | Path, options: CheckOptions = CheckOptions(), ve
     return DriversReport(report, dynamics, verification, ctx.kinematics(), ctx.architecture())
 
 
-def _matches(code: str, patterns: tuple[str, ...]) -> bool:
-    return any(code == p or code.startswith(p.rstrip("-") + "-") for p in patterns)
-
-
 def _selected(code: str, options: CheckOptions, spec_ignore: tuple[str, ...]) -> bool:
-    if options.select and not _matches(code, options.select):
+    if options.select and not matches(code, options.select):
         return False
-    return not _matches(code, options.ignore + spec_ignore)
+    return not matches(code, options.ignore + spec_ignore)
 
 
 # ---- configuration: [tool.emaspec] in pyproject.toml, or .emaspec.yaml ---------------------
@@ -168,6 +229,18 @@ def find_config(folder: Path) -> tuple[Path, dict] | None:
             if settings is not None:
                 return candidate, settings
     return None
+
+
+def read_config(path: Path) -> dict:
+    """The settings of a configuration file given by name: ``*.toml`` a ``[tool.emaspec]`` table, else YAML."""
+    if not path.is_file():
+        raise UsageError(f"{path}: no such configuration file")
+    if path.suffix == ".toml":
+        settings = _read_pyproject(path)
+        if settings is None:
+            raise UsageError(f"{path}: no [tool.emaspec] table")
+        return settings
+    return _read_yaml_config(path)
 
 
 def _read_yaml_config(path: Path) -> dict:
@@ -217,8 +290,3 @@ def merge_config(options: CheckOptions, found: tuple[Path, dict] | None) -> Chec
         strict=options.strict or settings.get("strict", False),
         allow_outside=options.allow_outside or settings.get("allow_outside", False),
     )
-
-
-def known_code(pattern: str) -> bool:
-    """Whether a select/ignore pattern names at least one rule."""
-    return any(_matches(code, (pattern,)) for code in RULES)

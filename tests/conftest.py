@@ -27,8 +27,8 @@ def cli():
     """Run the CLI in-process; fail the test on any exception other than a clean exit."""
     runner = CliRunner()
 
-    def run(*args: str, env: dict | None = None) -> Run:
-        result = runner.invoke(app, list(args), env=env or {"GITHUB_ACTIONS": ""}, catch_exceptions=True)
+    def run(*args: str, env: dict | None = None, input: bytes | str | None = None) -> Run:
+        result = runner.invoke(app, list(args), input=input, env=env or {"GITHUB_ACTIONS": ""}, catch_exceptions=True)
         if result.exception is not None and not isinstance(result.exception, SystemExit):
             raise result.exception
         return Run(result)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -125,9 +126,18 @@ def test_output_file_is_written_whole(cli, tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["report.json"]  # no temporary left behind
 
 
-def test_output_into_a_missing_folder_is_exit_2(cli, tmp_path):
-    run = cli("check", "--output", str(tmp_path / "nope" / "r.txt"), GOOD)
-    assert run.code == 2 and "does not exist" in run.err
+def test_output_into_a_missing_folder_creates_it(cli, tmp_path):
+    # as render -o DIR/ does: one behaviour for a missing output folder
+    target = tmp_path / "reports" / "ci" / "r.sarif"
+    run = cli("check", "--no-config", "-f", "sarif", "--output", str(target), GOOD)
+    assert run.code == 0, run.err
+    assert json.loads(target.read_text())["version"] == "2.1.0"
+
+
+def test_output_below_a_file_is_exit_2(cli, tmp_path):
+    (tmp_path / "plain").write_text("x")
+    run = cli("check", "--no-config", "--output", str(tmp_path / "plain" / "r.txt"), GOOD)
+    assert run.code == 2 and "cannot create the output folder" in run.err
 
 
 def test_strict_fails_on_warnings(cli):
@@ -173,10 +183,76 @@ def test_init_writes_a_spec_that_passes(cli, tmp_path):
     assert again.code == 2 and "exists already" in again.err
 
 
-def test_help_of_every_command(cli):
-    for command in ("check", "drivers", "rules", "schema", "init"):
-        run = cli(command, "--help")
-        assert run.code == 0 and "Usage:" in run.out
+COMMANDS = ("check", "drivers", "reduce", "synth", "render", "compare", "rules", "schema", "init")
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_help_of_every_command_reads_as_ruffs(cli, command):
+    long, short = cli(command, "--help"), cli(command, "-h")
+    assert long.code == short.code == 0 and long.out == short.out
+    assert long.out.startswith(f"Usage: emaspec {command} [OPTIONS]")
+    # no type names as metavars ({paths}... <list[Path]>, <int range>, <path>), nothing cut
+    for leftover in ("<list[", "range>", "<path>", "<int>", "<float>", "<str>", "{", "…"):
+        assert leftover not in long.out, (command, leftover)
+    if command not in ("rules", "schema", "init"):
+        assert "Exit codes:" in long.out and "130" in long.out
+
+
+def test_top_level_help_lists_every_command_whole(cli):
+    run = cli("-h")
+    assert run.code == 0
+    listed = run.out.split("Commands:\n", 1)[1].splitlines()
+    assert [line.split()[0] for line in listed] == list(COMMANDS)  # one line each: nothing wrapped
+    assert "..." not in run.out.split("Commands:", 1)[1] and "…" not in run.out
+
+
+def test_check_help_states_the_exit_codes(cli):
+    out = cli("check", "--help").out
+    for line in ("0    no error-level finding", "1    error-level findings", "2    emaspec could not run", "130"):
+        assert line in out
+
+
+def test_stdin_with_a_file_name(cli, tmp_path):
+    text = (CASES / "wrong-dimension.yaml").read_bytes()
+    run = cli("check", "--no-config", "-", "--stdin-filename", "specs/given.yaml", input=text)
+    assert run.code == 1 and run.out.startswith("specs/given.yaml:6:49: [error] EMA-SPEC-004")
+    anonymous = cli("check", "--no-config", "-", input=text)
+    assert anonymous.out.startswith("<stdin>:6:49:")
+    # --stdin-filename alone reads standard input too (as ruff does)
+    assert cli("check", "--no-config", "--stdin-filename", "x.yaml", input=text).out.startswith("x.yaml:6:49:")
+    assert cli("check", "-", GOOD, input=text).code == 2
+    assert cli("check").code == 2
+
+
+def test_stdin_filename_places_the_data_files_and_the_configuration(cli, tmp_path):
+    # the spec's profiles are looked for from --stdin-filename's folder, not the working one
+    shutil.copytree(SPECS, tmp_path / "specs")
+    (tmp_path / "specs" / ".emaspec.yaml").write_text("ignore: [EMA-ARC-003]\n")
+    text = (SPECS / "aileron.yaml").read_bytes()
+    run = cli("check", "-", "--stdin-filename", str(tmp_path / "specs" / "aileron.yaml"), input=text)
+    assert run.code == 0 and "EMA-SPEC-011" not in run.out and "EMA-ARC-003" not in run.out
+    elsewhere = cli("check", "-", "--stdin-filename", str(tmp_path / "aileron.yaml"), input=text)
+    assert "EMA-SPEC-011" in elsewhere.out and elsewhere.code == 1
+
+
+def test_not_utf8_on_stdin_is_a_finding(cli):
+    run = cli("check", "--no-config", "-", input=b"emaspec: 1\nname: \xff\n")
+    assert run.code == 1 and "<stdin>:2:1: [error] EMA-SPEC-001 the file is not UTF-8 text" in run.out
+
+
+def test_config_file_by_name(cli, tmp_path):
+    conf = tmp_path / "ci.yaml"
+    conf.write_text("ignore: [EMA-SPEC-004]\n")
+    assert cli("check", "--config", str(conf), BAD).code == 0
+    toml = tmp_path / "settings.toml"
+    toml.write_text('[tool.emaspec]\nselect = ["EMA-SPEC-004"]\n')
+    assert cli("check", "--config", str(toml), BAD).code == 1
+    toml.write_text("[tool.other]\nx = 1\n")
+    assert "no [tool.emaspec] table" in cli("check", "--config", str(toml), BAD).err
+    assert cli("check", "--config", str(tmp_path / "none.yaml"), BAD).code == 2
+    both = cli("check", "--config", str(conf), "--no-config", BAD)
+    assert both.code == 2 and "exclude each other" in both.err
+    assert cli("drivers", "--config", str(conf), BAD).code == 0
 
 
 def test_console_script_never_shows_a_traceback(tmp_path):

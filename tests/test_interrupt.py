@@ -30,7 +30,7 @@ def _interrupt(tmp_path, delay: float) -> tuple[subprocess.CompletedProcess, str
 
 
 @pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="POSIX signals")
-@pytest.mark.parametrize("delay", [0.4, 1.5, 2.5])  # start-up, numba compiling, simulating
+@pytest.mark.parametrize("delay", [0.15, 0.5, 1.5, 2.5])  # importing, checking, numba compiling, simulating
 def test_ctrl_c_stops_the_run_and_says_so(tmp_path, delay):
     run, report = _interrupt(tmp_path, delay)
     if run.returncode == 0:  # the machine was fast enough to finish first: nothing to judge

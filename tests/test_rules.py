@@ -35,5 +35,6 @@ def test_failing_example_fires_its_rule(code, tmp_path):
         shutil.copytree(SPECS / "profiles", tmp_path / "profiles")
     spec = tmp_path / "example.yaml"
     spec.write_text(RULES[code].failing_example(), encoding="utf-8")
-    report = check_file(spec, CheckOptions(use_config=False, deep=RULES[code].stage == "deep"))
+    options = CheckOptions(use_config=False, deep=RULES[code].stage == "deep", **RULES[code].example_options)
+    report = check_file(spec, options)
     assert code in {f.code for f in report.findings}, [f"{f.code} {f.message}" for f in report.findings]

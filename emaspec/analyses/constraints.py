@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass
 
 from emaspec.physics import dynamics as dyn
+from emaspec.spec.yamlsource import parse_path, path_text  # noqa: F401  (the one naming of an item)
 
 Intervals = tuple[tuple[float, float], ...]
 ALL: Intervals = ((0.0, math.inf),)
@@ -28,28 +29,6 @@ def intersect(a: Intervals, b: Intervals) -> Intervals:
             if lo <= hi and hi > 0.0:
                 out.append((lo, hi))
     return tuple(sorted(out))
-
-
-def path_text(path: tuple) -> str:
-    """``("dynamics", "steps", 1, "response_time")`` -> ``dynamics.steps[1].response_time``."""
-    text = ""
-    for part in path:
-        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else part)
-    return text
-
-
-def parse_path(text: str) -> tuple:
-    """``dynamics.steps[1].overshoot`` -> ``("dynamics", "steps", 1, "overshoot")``; the inverse of path_text.
-
-    Anything after a space is ignored, so a source like ``limits.hinge.max_load x ...`` works.
-    """
-    out: list = []
-    for part in text.split(" ")[0].replace("]", "").split("."):
-        name, _, index = part.partition("[")
-        out.append(name)
-        if index:
-            out.append(int(index))
-    return tuple(out)
 
 
 @dataclass(frozen=True)

@@ -11,9 +11,9 @@ from pathlib import Path
 
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import RULES
-from emaspec.spec.load import ParsedSpec, parse_spec, parse_spec_text
+from emaspec.spec.load import ParsedSpec, parse_spec, parse_spec_bytes, parse_spec_text
 from emaspec.spec.model import Spec
-from emaspec.spec.yamlsource import SourceMap
+from emaspec.spec.yamlsource import InlineIgnore, SourceMap
 
 
 @dataclass(frozen=True)
@@ -25,6 +25,7 @@ class LoadedSpec:
     source: SourceMap | None
     findings: tuple[Finding, ...] = ()
     ignore: tuple[str, ...] = field(default=())
+    inline: tuple[InlineIgnore, ...] = field(default=())
 
     @property
     def ok(self) -> bool:
@@ -33,12 +34,17 @@ class LoadedSpec:
 
 def _loaded(parsed: ParsedSpec) -> LoadedSpec:
     findings = tuple(RULES[p.code].finding(parsed.file, p.mark, p.message) for p in parsed.problems)
-    return LoadedSpec(parsed.file, parsed.spec, parsed.source, findings, parsed.ignore)
+    return LoadedSpec(parsed.file, parsed.spec, parsed.source, findings, parsed.ignore, parsed.inline)
 
 
 def load_spec(path: str | Path) -> LoadedSpec:
     """Read and validate the spec at ``path``. Raises UsageError only if it cannot be read."""
     return _loaded(parse_spec(path))
+
+
+def load_spec_bytes(data: bytes, file: str) -> LoadedSpec:
+    """Validate a spec given as bytes (standard input's); ``file`` is the name findings carry."""
+    return _loaded(parse_spec_bytes(data, file))
 
 
 def load_spec_text(text: str, file: str = "<string>") -> LoadedSpec:

@@ -87,6 +87,9 @@ class Rule:
     #: error was found (an analysis of a broken spec would mislead); "deep" ones only
     #: under ``check --deep`` (time-domain simulation, data files).
     stage: ClassVar[str] = "spec"
+    #: the check options (emaspec.runner.CheckOptions fields) under which the rule can fire
+    #: at all, for its failing example: ``{"skip_non_specs": True}``
+    example_options: ClassVar[dict] = {}
 
     def __init_subclass__(cls, **kwargs) -> None:
         super().__init_subclass__(**kwargs)
@@ -130,6 +133,16 @@ class Rule:
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         """Findings on a validated spec; loader-emitted rules have none to add here."""
         return iter(())
+
+
+def matches(code: str, patterns: tuple[str, ...]) -> bool:
+    """Whether ``code`` is one of ``patterns``, codes or prefixes (``EMA-SPEC`` is every EMA-SPEC rule)."""
+    return any(code == p or code.startswith(p.rstrip("-") + "-") for p in patterns)
+
+
+def known_pattern(pattern: str) -> bool:
+    """Whether a code or prefix (of --select, --ignore, ``ignore:``, ``# emaspec: ignore[...]``) names a rule."""
+    return any(matches(code, (pattern,)) for code in RULES)
 
 
 def run_checks(ctx: CheckContext) -> list[Finding]:

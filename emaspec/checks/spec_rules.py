@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from pathlib import Path
+from typing import ClassVar
 
 from emaspec.checks.findings import Finding
-from emaspec.checks.registry import RULES, CheckContext, Rule
+from emaspec.checks.registry import CheckContext, Rule, known_pattern
 
 # ---- emitted by the loader (emaspec.spec.load) --------------------------------------------
 
@@ -152,6 +153,24 @@ class Version(Rule):
     """
 
     code, name, level = "EMA-SPEC-013", "spec.version", "error"
+
+
+class NotASpec(Rule):
+    """A YAML file with no top-level ``emaspec:`` key, passed over (``check --skip-non-specs``).
+
+    Why: the pre-commit hook is handed every YAML file of a repository (workflows,
+    compose files); those are not specs and must not block a commit. Under
+    ``--skip-non-specs`` (the hook's default) such a file gets this info and nothing else;
+    without it, a file given to ``check`` is a spec, and a missing version is EMA-SPEC-013.
+
+    Failing example:
+        name: CI
+        on: [push]
+        jobs: {}
+    """
+
+    code, name, level = "EMA-SPEC-022", "spec.not-a-spec", "info"
+    example_options: ClassVar[dict] = {"skip_non_specs": True}
 
 
 # ---- checks on a validated spec -----------------------------------------------------------
@@ -312,9 +331,11 @@ class BoundsOrder(Rule):
 
 
 class UnknownCode(Rule):
-    """The spec's ``ignore`` list names a code that no rule has.
+    """A suppression names a code that no rule has: the spec's ``ignore`` list or a
+    ``# emaspec: ignore[...]`` comment.
 
     Why: a misspelt code suppresses nothing, and the finding it was meant for still fails.
+    A prefix (``EMA-SPEC``) is fine where it names at least one rule.
 
     Failing example:
         emaspec: 1
@@ -326,7 +347,7 @@ class UnknownCode(Rule):
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for i, code in enumerate(ctx.spec.ignore):
-            if code not in RULES:
+            if not known_pattern(code):
                 yield self.at(
                     ctx, ("ignore", i), f'ignore names "{code}", which is not a rule code (see `emaspec rules`)'
                 )

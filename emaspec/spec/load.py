@@ -19,7 +19,7 @@ from pydantic import BaseModel, ValidationError
 
 from emaspec.errors import SourceError, UsageError
 from emaspec.spec.model import FORMAT_VERSION, Spec
-from emaspec.spec.yamlsource import Mark, SourceMap, load_yaml
+from emaspec.spec.yamlsource import InlineIgnore, Mark, SourceMap, inline_ignores, load_yaml
 
 # pydantic error type -> finding code
 _CODES = {
@@ -47,27 +47,40 @@ class ParsedSpec:
     source: SourceMap | None
     problems: tuple[SourceError, ...] = ()
     ignore: tuple[str, ...] = field(default=())
+    #: the ``# emaspec: ignore[...]`` comments of the text
+    inline: tuple[InlineIgnore, ...] = field(default=())
 
     @property
     def ok(self) -> bool:
         return self.spec is not None
 
 
-def parse_spec(path: str | Path) -> ParsedSpec:
-    """Read and validate the spec at ``path``. Raises UsageError only if it cannot be read."""
+def read_spec_bytes(path: str | Path) -> bytes:
+    """The bytes of the spec at ``path``; UsageError if it cannot be read (the tool cannot run)."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        return path.read_bytes()
     except FileNotFoundError:
         raise UsageError(f"{path}: no such file") from None
     except IsADirectoryError:
         raise UsageError(f"{path}: is a directory") from None
-    except UnicodeDecodeError as exc:
-        line = text_line_of(path.read_bytes(), exc.start)
-        return _failed(str(path), SourceError("EMA-SPEC-001", "the file is not UTF-8 text", Mark(line, 1)))
     except OSError as exc:
         raise UsageError(f"{path}: cannot read: {exc.strerror}") from None
-    return parse_spec_text(text, str(path))
+
+
+def parse_spec(path: str | Path) -> ParsedSpec:
+    """Read and validate the spec at ``path``. Raises UsageError only if it cannot be read."""
+    return parse_spec_bytes(read_spec_bytes(path), str(path))
+
+
+def parse_spec_bytes(data: bytes, file: str) -> ParsedSpec:
+    """Validate a spec given as bytes (a file's, or standard input's); ``file`` is the name findings carry."""
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = text_line_of(data, exc.start)
+        return _failed(file, SourceError("EMA-SPEC-001", "the file is not UTF-8 text", Mark(line, 1)))
+    return parse_spec_text(text, file)
 
 
 def text_line_of(data: bytes, offset: int) -> int:
@@ -79,16 +92,13 @@ def parse_spec_text(text: str, file: str = "<string>") -> ParsedSpec:
     try:
         data, source = load_yaml(text)
     except SourceError as exc:
-        return _failed(file, exc)
+        return ParsedSpec(file, None, None, (exc,), inline=inline_ignores(text))
+    inline = inline_ignores(text, source)
     if not isinstance(data, dict):
-        return _failed(
-            file,
-            SourceError(
-                "EMA-SPEC-002",
-                f"the top level must be a mapping of sections, not a {_yaml_type(data)}",
-                source.value(()),
-            ),
+        problem = SourceError(
+            "EMA-SPEC-002", f"the top level must be a mapping of sections, not a {_yaml_type(data)}", source.value(())
         )
+        return ParsedSpec(file, None, source, (problem,), inline=inline)
     ignore = _ignore_list(data)
     version = data.get("emaspec")
     if version != FORMAT_VERSION:
@@ -98,13 +108,13 @@ def parse_spec_text(text: str, file: str = "<string>") -> ParsedSpec:
             if "emaspec" in data
             else f"the spec must start with 'emaspec: {FORMAT_VERSION}' (its format version)"
         )
-        return ParsedSpec(file, None, source, (SourceError("EMA-SPEC-013", message, mark),), ignore)
+        return ParsedSpec(file, None, source, (SourceError("EMA-SPEC-013", message, mark),), ignore, inline)
     try:
         spec = Spec.model_validate(data, context=_frames(data))
     except ValidationError as exc:
         problems = tuple(_problem(source, err) for err in exc.errors(include_url=False))
-        return ParsedSpec(file, None, source, problems, ignore)
-    return ParsedSpec(file, spec, source, (), ignore)
+        return ParsedSpec(file, None, source, problems, ignore, inline)
+    return ParsedSpec(file, spec, source, (), ignore, inline)
 
 
 def _failed(file: str, exc: SourceError) -> ParsedSpec:

@@ -8,6 +8,7 @@ the node count, so an alias bomb is an error, not a hang.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 import yaml
@@ -35,10 +36,15 @@ class Mark:
 
 @dataclass
 class SourceMap:
-    """Where each value (and each mapping key) of a loaded document stands."""
+    """Where each value (and each mapping key) of a loaded document stands, and the text of
+    each scalar as written (``"5 mm"``, ``"0.7"``): messages show values in the user's units."""
 
     values: dict[Path, Mark] = field(default_factory=dict)
     keys: dict[Path, Mark] = field(default_factory=dict)
+    written: dict[Path, str] = field(default_factory=dict)
+    #: (start, end) of every quoted or block scalar: a "#" inside one is not a comment
+    quoted: list[tuple[Mark, Mark]] = field(default_factory=list)
+    _at: dict[Mark, Path] | None = field(default=None, repr=False, compare=False)
 
     def value(self, path: Path) -> Mark:
         """The mark of the value at ``path``, or of its nearest ancestor that exists."""
@@ -55,6 +61,73 @@ class SourceMap:
         while path and path not in marks:
             path = path[:-1]
         return marks.get(path, Mark(1, 1))
+
+    def key_of_value_at(self, mark: Mark) -> Mark | None:
+        """The mark of the nearest key above the value that starts at ``mark``, if one does."""
+        if self._at is None:
+            self._at = {}
+            for p, m in self.values.items():
+                self._at.setdefault(m, p)
+        path = self._at.get(mark)
+        while path:
+            if isinstance(path[-1], str):
+                return self.keys.get(path)
+            path = path[:-1]
+        return None
+
+    def in_quoted(self, mark: Mark) -> bool:
+        at = (mark.line, mark.column)
+        return any((a.line, a.column) <= at < (b.line, b.column) for a, b in self.quoted)
+
+
+def path_text(path: Path) -> str:
+    """The one name of an item: ``("dynamics", "steps", 1, "to")`` -> ``dynamics.steps[1].to`` (0-based)."""
+    text = ""
+    for part in path:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text
+
+
+def parse_path(text: str) -> Path:
+    """``dynamics.steps[1].overshoot`` -> ``("dynamics", "steps", 1, "overshoot")``; the inverse of path_text.
+
+    Anything after a space is ignored, so a source like ``limits.hinge.max_load x ...`` works.
+    """
+    out: list = []
+    for part in text.split(" ")[0].replace("]", "").split("."):
+        name, _, index = part.partition("[")
+        out.append(name)
+        if index:
+            out.append(int(index))
+    return tuple(out)
+
+
+# ---- inline suppression: "# emaspec: ignore[EMA-SPEC-018, EMA-DYN-004]" ------------------
+
+_INLINE_RE = re.compile(r"(?:^|(?<=\s))#\s*emaspec:\s*ignore\[([^\]\n]*)\]")
+
+
+@dataclass(frozen=True)
+class InlineIgnore:
+    """A suppression comment: the codes (or prefixes) it names, where it stands."""
+
+    mark: Mark
+    codes: tuple[str, ...]
+
+
+def inline_ignores(text: str, smap: SourceMap | None = None) -> tuple[InlineIgnore, ...]:
+    """Every ``# emaspec: ignore[...]`` comment of ``text`` (not those inside a quoted string)."""
+    if "emaspec:" not in text:
+        return ()
+    found = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        for match in _INLINE_RE.finditer(line):
+            mark = Mark(number, match.start() + 1)
+            if smap is not None and smap.in_quoted(mark):
+                continue
+            codes = tuple(c.strip() for c in match.group(1).split(",") if c.strip())
+            found.append(InlineIgnore(mark, codes))
+    return tuple(found)
 
 
 def _mark(node_or_mark) -> Mark:
@@ -126,6 +199,9 @@ class _Builder:
             return self._mapping(node, path)
         if isinstance(node, yaml.SequenceNode):
             return [self.build(item, (*path, i)) for i, item in enumerate(node.value)]
+        if node.style in ('"', "'", "|", ">"):
+            self.smap.quoted.append((_mark(node), Mark(node.end_mark.line + 1, node.end_mark.column + 1)))
+        self.smap.written.setdefault(path, node.value)
         try:
             return self.loader.construct_object(node, deep=True)
         except yaml.MarkedYAMLError as exc:

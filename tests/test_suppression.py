@@ -1,0 +1,113 @@
+"""Suppression: the spec's ``ignore:``, ``# emaspec: ignore[...]`` on a line, and non-specs passed over."""
+
+from __future__ import annotations
+
+import shlex
+
+import pytest
+import yaml
+
+from emaspec.runner import CheckOptions, check_file
+from tests.conftest import ROOT
+
+HEAD = "emaspec: 1\nactuator: {id: A, name: Aileron, motion: linear}\n"
+EMPTY_BAND = HEAD + "dynamics:\n  harmonic:\n    amplitude: 1 mm\n    bands:\n      - {from: 0 Hz, to: 2 Hz}@C@\n"
+OPTIONS = CheckOptions(use_config=False)
+
+
+def _codes(tmp_path, text: str, options: CheckOptions = OPTIONS) -> list[tuple[str, int, int]]:
+    spec = tmp_path / "s.yaml"
+    spec.write_text(text)
+    return [(f.code, f.line, f.column) for f in check_file(spec, options).findings]
+
+
+def test_without_a_comment_the_warning_stands(tmp_path):
+    assert _codes(tmp_path, EMPTY_BAND.replace("@C@", "")) == [("EMA-SPEC-018", 7, 9)]
+
+
+@pytest.mark.parametrize(
+    "comment",
+    [
+        "  # emaspec: ignore[EMA-SPEC-018]",
+        "  #emaspec: ignore[ EMA-SPEC-018 ]",
+        "  # emaspec: ignore[EMA-DYN-004, EMA-SPEC-018]",  # several codes
+        "  # emaspec: ignore[EMA-SPEC]",  # a prefix, as --ignore takes
+        "  # why: no bound yet; emaspec: ignore[EMA-SPEC-018]",  # not where the comment opens
+    ],
+)
+def test_a_comment_on_the_findings_line_suppresses_it(tmp_path, comment):
+    codes = _codes(tmp_path, EMPTY_BAND.replace("@C@", comment))
+    if "why:" in comment:
+        assert codes == [("EMA-SPEC-018", 7, 9)]  # the marker must open the comment
+    else:
+        assert codes == []
+
+
+def test_a_comment_on_the_keys_line_suppresses_what_stands_below(tmp_path):
+    text = HEAD + "limits:\n  actuator:\n    travel:  # emaspec: ignore[EMA-SPEC-014]\n      - 40 mm\n      - -40 mm\n"
+    assert _codes(tmp_path, text) == []
+    bare = text.replace("  # emaspec: ignore[EMA-SPEC-014]", "")
+    assert _codes(tmp_path, bare) == [("EMA-SPEC-014", 7, 9)]
+
+
+def test_another_code_or_another_line_does_not_suppress(tmp_path):
+    assert _codes(tmp_path, EMPTY_BAND.replace("@C@", "  # emaspec: ignore[EMA-DYN-004]")) == [("EMA-SPEC-018", 7, 9)]
+    above = EMPTY_BAND.replace("@C@", "").replace("    bands:\n", "    # emaspec: ignore[EMA-SPEC-018]\n    bands:\n")
+    assert _codes(tmp_path, above) == [("EMA-SPEC-018", 8, 9)]
+
+
+def test_the_marker_inside_a_string_is_no_comment(tmp_path):
+    flow = HEAD.replace("name: Aileron,", 'name: "# emaspec: ignore[EMA-SPEC-005]", colour: red,')
+    assert [c for c, _, _ in _codes(tmp_path, flow)] == ["EMA-SPEC-005"]
+
+
+def test_an_unknown_code_in_a_comment_is_reported_where_it_stands(tmp_path):
+    codes = _codes(tmp_path, EMPTY_BAND.replace("@C@", "  # emaspec: ignore[EMA-SPEC-018, EMA-SPEC-999]"))
+    assert codes == [("EMA-SPEC-015", 7, 33)]
+
+
+def test_comments_work_on_a_spec_that_fails_to_validate(tmp_path):
+    text = HEAD.replace("motion: linear}", "motion: linear, colour: red}  # emaspec: ignore[EMA-SPEC-005]")
+    assert _codes(tmp_path, text) == []
+
+
+def test_a_prefix_in_the_file_level_ignore_is_no_unknown_code(tmp_path):
+    text = EMPTY_BAND.replace("@C@", "") + "ignore: [EMA-SPEC]\n"
+    assert _codes(tmp_path, text) == []
+
+
+# ---- pre-commit: YAML files that are not specs -------------------------------------------------
+
+WORKFLOW = "name: CI\non: [push]\njobs:\n  test:\n    runs-on: ubuntu-latest\n    steps: [{run: make}]\n"
+
+
+def test_a_workflow_is_an_error_when_given_as_a_spec(tmp_path):
+    assert _codes(tmp_path, WORKFLOW) == [("EMA-SPEC-013", 1, 1)]
+
+
+def test_skip_non_specs_passes_a_workflow_with_an_info(tmp_path):
+    options = CheckOptions(use_config=False, skip_non_specs=True, strict=True)
+    spec = tmp_path / "ci.yml"
+    spec.write_text(WORKFLOW)
+    report = check_file(spec, options)
+    assert [(f.code, f.level) for f in report.findings] == [("EMA-SPEC-022", "info")] and not report.failed
+    # a spec, even broken or in flow style, is still checked
+    assert _codes(tmp_path, "emaspec: 1\nactuator: [\n", options)[0][0] == "EMA-SPEC-001"
+    assert _codes(tmp_path, '{"emaspec": 2}\n', options)[0][0] == "EMA-SPEC-013"
+    # several documents (Kubernetes manifests) and lists (Ansible) are not specs either
+    assert _codes(tmp_path, "a: 1\n---\nb: 2\n", options) == [("EMA-SPEC-022", 1, 1)]
+
+
+def test_the_pre_commit_hook_does_not_block_a_workflow(cli, tmp_path):
+    (hook,) = yaml.safe_load((ROOT / ".pre-commit-hooks.yaml").read_text())
+    assert hook["types"] == ["yaml"]
+    program, command, *flags = shlex.split(hook["entry"])
+    assert program == "emaspec"
+    workflow = tmp_path / ".github" / "workflows" / "ci.yml"
+    workflow.parent.mkdir(parents=True)
+    workflow.write_text(WORKFLOW)
+    spec = tmp_path / "bad.yaml"
+    spec.write_text(HEAD + "dynamics: {damping: .nan}\n")
+    # pre-commit appends the staged files to the entry
+    assert cli(command, *flags, "--no-config", str(workflow)).code == 0
+    assert cli(command, *flags, "--no-config", str(workflow), str(spec)).code == 1
