@@ -60,11 +60,10 @@ def reduce_profile(
     dynamics=None,
     chunk_rows: int = 1_000_000,
     progress: Callable[[int], None] | None = None,
-    duration_hint: float | None = None,
 ) -> ProfileResult:
     """One streaming pass over one profile: its partial results (emaspec.reduction.accumulate)."""
     stream = profile_stream(spec, ref, folder, dynamics, chunk_rows)
-    return accumulate_profile(spec, ref, stream, stroke_range(spec), progress, duration_hint)
+    return accumulate_profile(spec, ref, stream, stroke_range(spec), progress)
 
 
 def reduce_spec(

@@ -15,6 +15,7 @@ across profiles (emaspec.reduction.merge):
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -48,13 +49,6 @@ class _Located:
     position: float = math.nan
     phase: str | None = None
 
-    def add(self, values, t, x, phase) -> None:
-        a = np.abs(values)
-        i = int(np.argmax(a))
-        if a[i] > self.value:
-            self.value, self.time, self.position = float(a[i]), float(t[i]), float(x[i])
-            self.phase = None if phase is None else str(phase[i])
-
     def model(self) -> doc.Located:
         return doc.Located(value=max(self.value, 0.0), time=self.time, position=self.position, phase=self.phase)
 
@@ -66,12 +60,6 @@ class _Extremes:
     accel: _Located = field(default_factory=_Located)
     low: float = math.inf
     high: float = -math.inf
-
-    def add(self, c) -> None:
-        self.force.add(c.load, c.t, c.x, c.phase)
-        self.speed.add(c.v, c.t, c.x, c.phase)
-        self.accel.add(c.a, c.t, c.x, c.phase)
-        self.low, self.high = min(self.low, float(c.x.min())), max(self.high, float(c.x.max()))
 
     def merge(self, other: _Extremes) -> _Extremes:
         out = _Extremes()
@@ -106,45 +94,82 @@ class _PhaseTotals:
 
 @dataclass
 class _Thermal:
-    """Square-load means over THERMAL_BLOCK blocks, carried across chunks."""
+    """Square-load means over THERMAL_BLOCK blocks (filled by the kernel), and the plain sums."""
 
     step: float
     per_block: int = 0
-    blocks: list = field(default_factory=list)
+    blocks: list = field(default_factory=list)  # arrays of block means [N^2]
     partial_sum: float = 0.0
     partial_n: int = 0
     sum_sq: float = 0.0
     samples: int = 0
 
-    def add(self, load: np.ndarray) -> None:
-        if self.per_block == 0:
-            self.per_block = max(1, round(THERMAL_BLOCK / self.step))
-        sq = load * load
-        self.sum_sq += float(sq.sum())
-        self.samples += sq.size
-        i = 0
-        if self.partial_n:
-            take = min(self.per_block - self.partial_n, sq.size)
-            self.partial_sum += float(sq[:take].sum())
-            self.partial_n += take
-            i = take
-            if self.partial_n == self.per_block:
-                self.blocks.append(self.partial_sum / self.per_block)
-                self.partial_sum, self.partial_n = 0.0, 0
-        rest = sq[i:]
-        whole = rest.size // self.per_block
-        if whole:
-            self.blocks.extend(rest[: whole * self.per_block].reshape(whole, self.per_block).mean(axis=1).tolist())
-        tail = rest[whole * self.per_block :]
-        if tail.size:
-            self.partial_sum, self.partial_n = float(tail.sum()), tail.size
-
     def series(self) -> tuple[np.ndarray, float]:
         """The block means [N^2] and the block length [s] (the last partial block included)."""
         blocks = list(self.blocks)
         if self.partial_n:
-            blocks.append(self.partial_sum / self.partial_n)
-        return np.asarray(blocks), self.per_block * self.step
+            blocks.append(np.array([self.partial_sum / self.partial_n]))
+        return (np.concatenate(blocks) if blocks else np.zeros(0)), self.per_block * self.step
+
+
+@dataclass(eq=False)
+class DamageSums:
+    """Q+ and Q- of one law (paper eq 17-18), totals, per time interval and per stroke bin: mergeable.
+
+    The arrays carry an under- and an overflow slot (emaspec.physics.fatigue._binned); the time
+    intervals grow with the record (edges k * interval from the record's start), so a short
+    flight holds a few bins, not a fixed horizon's.
+    """
+
+    law: tuple[float, float, float]  # (preload [N], j, k)
+    time_edges: np.ndarray
+    stroke_edges: np.ndarray
+    total: np.ndarray
+    by_time: np.ndarray
+    by_stroke: np.ndarray
+
+    def merge(self, other: DamageSums) -> DamageSums:
+        """Both records' damage; time bins padded to the longer (their edges share the prefix)."""
+        if self.law != other.law or not np.array_equal(self.stroke_edges, other.stroke_edges):
+            raise ValueError("cannot merge damage sums of different laws or stroke bins")
+        a, b = (self, other) if self.time_edges.size >= other.time_edges.size else (other, self)
+        by_time = a.by_time.copy()
+        by_time[:, : b.by_time.shape[1] - 1] += b.by_time[:, :-1]
+        by_time[:, -1] += b.by_time[:, -1]
+        by_stroke = self.by_stroke + other.by_stroke
+        return DamageSums(self.law, a.time_edges, self.stroke_edges, self.total + other.total, by_time, by_stroke)
+
+    def scaled(self, factor: float) -> DamageSums:
+        """Every sum times ``factor``: a record that occurs ``factor`` times."""
+        return DamageSums(
+            self.law,
+            self.time_edges,
+            self.stroke_edges,
+            self.total * factor,
+            self.by_time * factor,
+            self.by_stroke * factor,
+        )
+
+    def result(self) -> fatigue.DamageResult:
+        """The sums as emaspec.physics.fatigue.DamageResult (no peak rates: the reduction uses none)."""
+        frozen = lambda a: np.array(a, dtype=float)  # noqa: E731
+        preload, j, k = self.law
+        return fatigue.DamageResult(
+            q_plus=float(self.total[0]),
+            q_minus=float(self.total[1]),
+            time_edges=self.time_edges,
+            q_plus_time=frozen(self.by_time[0, 1:-1]),
+            q_minus_time=frozen(self.by_time[1, 1:-1]),
+            stroke_edges=self.stroke_edges,
+            q_plus_stroke=frozen(self.by_stroke[0, 1:-1]),
+            q_minus_stroke=frozen(self.by_stroke[1, 1:-1]),
+            peak_plus=None,
+            peak_minus=None,
+            preload=preload,
+            j=j,
+            k=k,
+            exact=False,
+        )
 
 
 @dataclass
@@ -176,6 +201,34 @@ class _Severe:
         return np.append(self.a, fa), np.append(self.f, ff), np.append(self.v, fv)
 
 
+class _Phases:
+    """Flight-phase labels as small integer codes, in order of first appearance (the kernel's phase index)."""
+
+    def __init__(self) -> None:
+        self.names: list[str] = []
+        self._index: dict[str, int] = {}
+
+    def codes(self, labels) -> np.ndarray:
+        """The code of each label (-1 for a chunk without labels), one dictionary look-up a run of equal labels."""
+        if labels is None:
+            return None
+        labels = np.asarray(labels)
+        n = labels.size
+        out = np.empty(n, dtype=np.int64)
+        if n == 0:
+            return out
+        starts = np.flatnonzero(labels[1:] != labels[:-1]) + 1
+        bounds = np.concatenate(([0], starts, [n]))
+        for lo, hi in itertools.pairwise(bounds):
+            name = str(labels[lo])
+            code = self._index.get(name)
+            if code is None:
+                code = self._index[name] = len(self.names)
+                self.names.append(name)
+            out[lo:hi] = code
+        return out
+
+
 @dataclass
 class ProfileResult:
     """One profile's partial results, before the document; ``laws`` the (j, k) of fatigue and wear."""
@@ -183,8 +236,8 @@ class ProfileResult:
     ref: ProfileRef
     stream: ProfileStream
     extremes: _Extremes
-    fatigue: fatigue.DamageAccumulator
-    wear: fatigue.DamageAccumulator
+    fatigue: DamageSums
+    wear: DamageSums
     phases: dict[str, _PhaseTotals]
     heat: _Thermal
     duration: float
@@ -193,100 +246,128 @@ class ProfileResult:
     laws: tuple[tuple[float, float], tuple[float, float]]
 
 
-def _edges(spec: Spec, stroke: tuple[float, float], duration_hint: float | None) -> tuple[np.ndarray, np.ndarray]:
-    """Time-interval edges [s] and stroke-bin edges [m or rad] of the damage accumulators."""
-    eq = spec.mission.equivalents
-    horizon = duration_hint if duration_hint else 1e7  # [s] 115 days: intervals past it count in the totals only
-    n = max(1, math.ceil(horizon / eq.time_interval))
-    time_edges = np.arange(n + 1) * eq.time_interval
-    return time_edges, np.linspace(stroke[0], stroke[1], eq.stroke_bins + 1)
-
-
 def accumulate_profile(
     spec: Spec,
     ref: ProfileRef,
     stream: ProfileStream,
     stroke: tuple[float, float],
     progress: Callable[[int], None] | None = None,
-    duration_hint: float | None = None,
 ) -> ProfileResult:
     """One streaming pass over a profile: every partial result of the module docstring.
 
     ``stroke`` [m or rad] is the range the damage is binned over (about zero deflection).
+    The per-sample work is one compiled loop a chunk (emaspec.reduction.kernel).
     """
+    from emaspec.reduction import kernel
+
+    eq = spec.mission.equivalents
     preload = spec.transmission.preload if spec.transmission and spec.transmission.preload else 0.0
     laws = damage_laws(spec)
     (fj, fk), (wj, wk) = laws
-    time_edges, stroke_edges = _edges(spec, stroke, duration_hint)
-    fat = fatigue.DamageAccumulator(time_edges, stroke_edges)
-    wear = fatigue.DamageAccumulator(time_edges, stroke_edges)
-    extremes = _Extremes()
+    law_array = np.array([preload, fj, fk, wj, wk])
+    stroke_edges = np.linspace(stroke[0], stroke[1], eq.stroke_bins + 1)
+    n_time = 1
+    time_edges = np.arange(n_time + 1) * eq.time_interval
+    total = np.zeros(4)
+    by_time = np.zeros((4, n_time + 2))
+    by_stroke = np.zeros((4, stroke_edges.size + 1))
+    carry, extremes = kernel.new_carry(), kernel.new_extremes()
+    phases = _Phases()
+    phase_time, phase_damage, phase_max = np.zeros(0), np.zeros((4, 0)), np.zeros((3, 0))
     severe = _Severe()
-    phases: dict[str, _PhaseTotals] = {}
     heat = None
-    carry = None  # last sample of the previous chunk, for the per-phase trapezoids
+    heat_state = np.zeros(5)
+    no_phase = None
     t_first = t_last = math.nan
     for c in stream:
         if heat is None:
             heat = _Thermal(stream.step)
+            heat.per_block = max(1, round(THERMAL_BLOCK / stream.step))
+            heat_state[0] = heat.per_block
             t_first = float(c.t[0])
         t_last = float(c.t[-1])
-        t = c.t - t_first
-        fat.add(t, c.x, c.v, c.load, preload, fj, fk)
-        wear.add(t, c.x, c.v, c.load, preload, wj, wk)
-        extremes.add(c)
+        need = max(1, math.ceil((t_last - t_first) / eq.time_interval))
+        if need > n_time:  # the record goes on: more time intervals (the edges k * interval keep their prefix)
+            grown = np.zeros((4, need + 2))
+            grown[:, : n_time + 1] = by_time[:, :-1]
+            grown[:, -1] = by_time[:, -1]
+            by_time, n_time = grown, need
+            time_edges = np.arange(n_time + 1) * eq.time_interval
+        if c.phase is None:
+            if no_phase is None or no_phase.size < c.t.size:
+                no_phase = np.full(c.t.size, -1, dtype=np.int64)
+            codes = no_phase[: c.t.size]
+        else:
+            codes = phases.codes(c.phase)
+        if len(phases.names) > phase_time.size:
+            grow = len(phases.names) - phase_time.size
+            phase_time = np.concatenate((phase_time, np.zeros(grow)))
+            phase_damage = np.concatenate((phase_damage, np.zeros((4, grow))), axis=1)
+            phase_max = np.concatenate((phase_max, np.zeros((3, grow))), axis=1)
+        blocks = np.empty(c.t.size // heat.per_block + 1)
+        done = kernel.accumulate(
+            *(np.ascontiguousarray(v, dtype=np.float64) for v in (c.t, c.x, c.v, c.a, c.load)),
+            codes,
+            t_first,
+            law_array,
+            time_edges,
+            stroke_edges,
+            carry,
+            total,
+            by_time,
+            by_stroke,
+            phase_time,
+            phase_damage,
+            phase_max,
+            extremes,
+            heat_state,
+            blocks,
+        )
+        if done:
+            heat.blocks.append(blocks[:done].copy())
         severe.add(c.a, c.load, c.v)
-        heat.add(c.load)
-        if c.phase is not None:
-            carry = _phase_totals(phases, c, t, preload, laws, carry)
         if progress:
             progress(c.t.size)
     if heat is None:
         raise UsageError(f"profile {ref.id}: no samples")
-    duration = t_last - t_first
+    heat.partial_sum, heat.partial_n = float(heat_state[1]), int(heat_state[2])
+    heat.sum_sq, heat.samples = float(heat_state[3]), int(heat_state[4])
+    fat = DamageSums((preload, fj, fk), time_edges, stroke_edges, total[:2], by_time[:2], by_stroke[:2])
+    wear = DamageSums((preload, wj, wk), time_edges, stroke_edges, total[2:], by_time[2:], by_stroke[2:])
+    totals = {
+        name: _PhaseTotals(
+            duration=float(phase_time[i]),
+            fatigue=phase_damage[:2, i].copy(),
+            wear=phase_damage[2:, i].copy(),
+            max_force=float(phase_max[0, i]),
+            max_speed=float(phase_max[1, i]),
+            max_acceleration=float(phase_max[2, i]),
+        )
+        for i, name in enumerate(phases.names)
+    }
     return ProfileResult(
         ref,
         stream,
-        extremes,
+        _extremes_of(extremes, phases.names),
         fat,
         wear,
-        phases,
+        totals,
         heat,
-        duration,
-        {p: v.duration for p, v in phases.items()},
+        t_last - t_first,
+        {p: v.duration for p, v in totals.items()},
         severe,
         laws,
     )
 
 
-def _damage_rates(speed, force, preload, j, k) -> np.ndarray:
-    """Instantaneous damage rates F_side^j |V|^k, shape (2, n): side + then side - (paper eq 17, 18)."""
-    plus, minus = fatigue.contact_loads(force, preload)
-    return np.stack((plus**j, minus**j)) * np.abs(speed) ** k
+def _extremes_of(e: np.ndarray, names: list[str]) -> _Extremes:
+    """The kernel's extremes array as located extremes (phase codes back to names)."""
+    from emaspec.reduction import kernel
 
+    def located(base: int) -> _Located:
+        code = int(e[base + 3]) if np.isfinite(e[base + 3]) else -1
+        return _Located(float(e[base]), float(e[base + 1]), float(e[base + 2]), names[code] if code >= 0 else None)
 
-def _phase_totals(phases, c, t, preload, laws, carry):
-    """Damage and extremes per flight phase: each trapezoid interval goes to its start sample's phase."""
-    rates_f = _damage_rates(c.v, c.load, preload, *laws[0])
-    rates_w = _damage_rates(c.v, c.load, preload, *laws[1])
-    tt, label, rf, rw = t, c.phase, rates_f, rates_w
-    if carry is not None:
-        t0, l0, f0, w0 = carry
-        tt = np.concatenate(([t0], t))
-        label = np.concatenate(([l0], c.phase))
-        rf = np.concatenate((f0[:, None], rates_f), axis=1)
-        rw = np.concatenate((w0[:, None], rates_w), axis=1)
-    dt = np.diff(tt)
-    for name in np.unique(label[:-1]) if tt.size > 1 else ():
-        sel = label[:-1] == name
-        p = phases.setdefault(str(name), _PhaseTotals())
-        p.duration += float(dt[sel].sum())
-        p.fatigue += 0.5 * (dt[sel] * (rf[:, :-1][:, sel] + rf[:, 1:][:, sel])).sum(axis=1)
-        p.wear += 0.5 * (dt[sel] * (rw[:, :-1][:, sel] + rw[:, 1:][:, sel])).sum(axis=1)
-    for name in np.unique(c.phase):
-        sel = c.phase == name
-        p = phases.setdefault(str(name), _PhaseTotals())
-        p.max_force = max(p.max_force, float(np.max(np.abs(c.load[sel]))))
-        p.max_speed = max(p.max_speed, float(np.max(np.abs(c.v[sel]))))
-        p.max_acceleration = max(p.max_acceleration, float(np.max(np.abs(c.a[sel]))))
-    return float(tt[-1]), label[-1], rf[:, -1].copy(), rw[:, -1].copy()
+    return _Extremes(
+        located(kernel.E_F), located(kernel.E_V), located(kernel.E_A), float(e[kernel.E_XMIN]), float(e[kernel.E_XMAX])
+    )

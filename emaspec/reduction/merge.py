@@ -11,17 +11,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from emaspec.output.reduced import MAX_SERIES
-from emaspec.physics import fatigue
 from emaspec.physics.architecture import front_indices
-from emaspec.reduction.accumulate import ProfileResult, _Extremes
+from emaspec.reduction.accumulate import DamageSums, ProfileResult, _Extremes
 
 
 @dataclass(frozen=True)
 class Life:
     """The mission over the life: damage accumulators, extremes and severe points of every profile."""
 
-    fatigue: fatigue.DamageAccumulator
-    wear: fatigue.DamageAccumulator
+    fatigue: DamageSums
+    wear: DamageSums
     extremes: _Extremes
     # severe points (paper eq 19): acceleration, load, speed at the actuator, and the profile of each
     acceleration: np.ndarray

@@ -133,19 +133,30 @@ class ProfileStream:
             self.change.add(pos, new_pos, load, new_load)
             phase = cols.get("phase")
             if link is not None:
-                lam = link.ratio(new_pos)
-                dlam = link.ratio_slope(new_pos)
-                yield Chunk(
-                    t,
-                    link.output(new_pos) - zero,
-                    lam * rate,
-                    lam * acc + dlam * rate**2,
-                    new_load / lam,
-                    new_pos,
-                    phase,
-                )
+                x, v, a, f = _to_actuator(link, zero, new_pos, rate, acc, new_load)
+                yield Chunk(t, x, v, a, f, new_pos, phase)
             else:
                 yield Chunk(t, new_pos, rate, acc, new_load, None, phase)
+
+
+def _to_actuator(link, zero: float, beta, rate, acc, moment):
+    """(x, V, a, F) at the actuator from beta [rad], its rate and acceleration and the hinge moment [N*m].
+
+    x = L(beta) - L(0), V = lam beta_dot, a = lam beta_ddot + lam' beta_dot^2, F = T / lam
+    (power conserved). A 3-bar goes through the compiled one-pass form
+    (emaspec.reduction.kernel.three_bar); the other mechanisms through the link's functions.
+    """
+    bar = getattr(link, "three_bar", None)
+    if bar is not None:
+        from emaspec.reduction.kernel import three_bar
+
+        args = [np.ascontiguousarray(v, dtype=np.float64) for v in (beta, rate, acc, moment)]
+        out = [np.empty_like(args[0]) for _ in range(4)]
+        three_bar(*args, bar.arm, bar.arm_angle, bar.pivot_x, bar.pivot_y, zero, *out)
+        return tuple(out)
+    lam = link.ratio(beta)
+    dlam = link.ratio_slope(beta)
+    return link.output(beta) - zero, lam * rate, lam * acc + dlam * rate**2, moment / lam
 
 
 def _recomputed_load(model, cols: dict, beta: np.ndarray) -> np.ndarray:
