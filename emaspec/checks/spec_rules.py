@@ -57,7 +57,9 @@ class Quantity(Rule):
 
     Why: a value in the wrong dimension ("0.12 m" for a time) or in an unknown unit is a
     typo that would otherwise change every derived number. A linear value on a rotary
-    actuator (or the reverse) is caught here too.
+    actuator (or the reverse) is caught here too, and so is a bare number where a
+    dimension is expected (``amplitude: 0.5`` would be half a metre if read as SI): the
+    message names the unit to write.
 
     Failing example:
         emaspec: 1

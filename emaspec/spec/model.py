@@ -509,8 +509,11 @@ def _default_reducers() -> list[Reducer]:
 def _default_reference_motor() -> ReferenceMotor:
     # order-of-magnitude values of a small high-speed permanent-magnet servomotor (1 N*m
     # peak, 4e-6 kg*m^2 rotor, 15 000 rpm, 1 kg), not a manufacturer's datasheet: set
-    # architecture.reference_motor from a real one for real sizing
-    return ReferenceMotor(peak_torque=1.0, rotor_inertia=4e-6, max_speed=15000 * 2 * 3.141592653589793 / 60, mass=1.0)
+    # architecture.reference_motor from a real one for real sizing; SI floats, so built
+    # without the parser (which refuses bare numbers for dimensioned fields)
+    return ReferenceMotor.model_construct(
+        peak_torque=1.0, rotor_inertia=4e-6, max_speed=15000 * 2 * 3.141592653589793 / 60, mass=1.0
+    )
 
 
 class Architecture(_Section):

@@ -125,8 +125,8 @@ def test_the_papers_parameters_give_the_same_mechanism():
     text = (
         "emaspec: 1\nactuator: {id: A, name: n, motion: linear}\n"
         "limits:\n  hinge: {max_load: 1.9 kN*m}\n"
-        f"kinematics:\n  three_bar: {{hinge_range: [-20 deg, 25 deg], arm: 80 mm, initial_length: {li!r},"
-        f" initial_angle: {-bi!r}}}\n"
+        f"kinematics:\n  three_bar: {{hinge_range: [-20 deg, 25 deg], arm: 80 mm, initial_length: {li!r} m,"
+        f" initial_angle: {-bi!r} rad}}\n"
     )
     paper = analyse_kinematics(load_spec_text(text).spec)
     ours = {d.name: d.value for d in analyse_kinematics(spec).drivers}
