@@ -418,11 +418,12 @@ class EmptyBand(Rule):
                 yield self.at(ctx, ("dynamics", "harmonic", "bands", i), f"band {i + 1} bounds neither gain nor phase")
 
 
-class StepOutsideTravel(Rule):
-    """A step demand goes beyond the travel stated in the same frame.
+class DemandOutsideTravel(Rule):
+    """A step demand, or the harmonic amplitude, goes beyond the travel stated in the same frame.
 
-    Why: the actuator could never be tested on that step; either the step or the travel
-    is wrong.
+    Why: the actuator could never be tested on that demand; either the demand or the
+    travel is wrong. A step's ``from`` and ``to`` are positions; the harmonic demand is
+    x0* sin(w t) about the zero position (paper eq 1), so it spans [-x0*, x0*].
 
     Failing example:
         emaspec: 1
@@ -430,11 +431,15 @@ class StepOutsideTravel(Rule):
         limits:
           actuator: {travel: [-40 mm, 40 mm]}
         dynamics:
+          harmonic:
+            amplitude: 50 mm
+            bands:
+              - {from: 0 Hz, to: 1 Hz, gain: {min: -3 dB}}
           steps:
             - {from: 0 mm, to: 50 mm, response_time: 0.5 s}
     """
 
-    code, name, level = "EMA-SPEC-019", "spec.step-outside-travel", "error"
+    code, name, level = "EMA-SPEC-019", "spec.demand-outside-travel", "error"
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         dynamics, limits = ctx.spec.dynamics, ctx.spec.limits
@@ -443,13 +448,26 @@ class StepOutsideTravel(Rule):
             return
         low, high = frame_limits.travel
         unit = "rad" if dynamics.at == "hinge" or ctx.spec.actuator.motion == "rotary" else "m"
+        travel = f"the {dynamics.at} travel [{low:g}, {high:g}] {unit} ({ctx.where(('limits', dynamics.at, 'travel'))})"
+        if dynamics.harmonic:
+            x0 = dynamics.harmonic.amplitude
+            if x0 > high or -x0 < low:
+                limit = high if x0 > high else -low
+                yield self.at(
+                    ctx,
+                    ("dynamics", "harmonic", "amplitude"),
+                    f"the harmonic demand spans [{-x0:g}, {x0:g}] {unit} about zero (eq 1), beyond {travel}",
+                    value=x0,
+                    limit=limit,
+                    unit=unit,
+                )
         for i, step in enumerate(dynamics.steps):
             for key, x in (("from", step.from_), ("to", step.to)):
                 if not low <= x <= high:
                     yield self.at(
                         ctx,
                         ("dynamics", "steps", i, key),
-                        f"step {i + 1} {key} lies outside the {dynamics.at} travel [{low:g}, {high:g}] {unit}",
+                        f"step {i + 1} {key} lies outside {travel}",
                         value=x,
                         limit=high if x > high else low,
                         unit=unit,

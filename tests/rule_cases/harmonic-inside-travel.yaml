@@ -1,0 +1,12 @@
+# rule: EMA-SPEC-019
+# expect: none
+# The harmonic demand x0 sin(w t) about zero stays inside an asymmetric travel.
+emaspec: 1
+actuator: {id: A, name: Aileron, motion: linear}
+limits:
+  actuator: {travel: [-30 mm, 40 mm]}
+dynamics:
+  harmonic:
+    amplitude: 30 mm
+    bands:
+      - {from: 0 Hz, to: 1 Hz, gain: {min: -3 dB}}
