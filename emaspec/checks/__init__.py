@@ -6,6 +6,7 @@ from emaspec.checks import (  # noqa: F401  (registers the rules)
     kinematics_rules,
     mission_rules,
     spec_rules,
+    thermal_rules,
 )
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import RULES, Rule

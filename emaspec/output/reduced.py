@@ -84,6 +84,11 @@ class ThermalFigures(_Doc):
     rms_filtered: float = Field(description="sqrt(max over time of the filtered F^2) with the spec's model. [N or N*m]")
     peak_time: float = Field(description="When the filtered F^2 peaks. [s]")
     rest_time: float = Field(description="Rest added after the flight. [s]")
+    start: str = Field(
+        "cold",
+        description="cold: the flight starts cold (the rest cannot change the peak); periodic: from the state "
+        "that repeated flights with their rest settle to.",
+    )
     envelope_rms_filtered: float = Field(
         description="Largest rms_filtered over the paper's parameter ranges. [N or N*m]"
     )

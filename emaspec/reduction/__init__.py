@@ -25,7 +25,13 @@ import numpy as np
 from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
 from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
-from emaspec.reduction.document import reduced_document, rest_time, thermal_models, write_test_profiles
+from emaspec.reduction.document import (
+    reduced_document,
+    rest_time,
+    thermal_models,
+    thermal_start,
+    write_test_profiles,
+)
 from emaspec.reduction.merge import merge_life
 from emaspec.reduction.transform import ProfileStream
 from emaspec.spec.model import ProfileRef, Spec
@@ -96,5 +102,6 @@ __all__ = [
     "rest_time",
     "stroke_range",
     "thermal_models",
+    "thermal_start",
     "write_test_profiles",
 ]

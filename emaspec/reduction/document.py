@@ -68,6 +68,24 @@ def rest_time(spec: Spec, duration: float) -> float:
     return share * duration
 
 
+def thermal_start(spec: Spec) -> str:
+    """How each flight starts, "cold" or "periodic": the spec's ``thermal.start``, else periodic where a
+    rest is stated, else cold.
+
+    From cold, the peak comes during the flight and the rest after it only cools: a rest
+    changes the overheat only when flights repeat, each starting from the state the last
+    one and its rest left (the periodic state). A spec that states a rest means it to
+    count, so the default follows it; ``start: cold`` with a rest is allowed, and flagged
+    (EMA-THM-001).
+    """
+    th = spec.thermal
+    if th is None:
+        return "cold"
+    if th.start is not None:
+        return th.start
+    return "periodic" if th.rest_time is not None or th.rest_share is not None else "cold"
+
+
 def _thermal_peak(
     model, series: np.ndarray, block: float, rest: float, periodic: bool = False
 ) -> tuple[float, float, np.ndarray]:
@@ -141,7 +159,8 @@ def reduced_document(
         fat_r, wear_r = r.fatigue.result(), r.wear.result()
         series, block = r.heat.series()
         rest = rest_time(spec, r.duration)
-        periodic = spec.thermal is not None and spec.thermal.start == "periodic"
+        start = thermal_start(spec)
+        periodic = start == "periodic"
         peaks = [(name, m, *_thermal_peak(m, series, block, rest, periodic)) for name, m in models]
         spec_peak = peaks[0] if spec.thermal else None
         env = max(peaks, key=lambda p: p[2])
@@ -203,6 +222,7 @@ def reduced_document(
                     rms_filtered=rms_filtered,
                     peak_time=(spec_peak or env)[3],
                     rest_time=rest,
+                    start=start,
                     envelope_rms_filtered=thermal.filtered_rms(env[2]),
                     envelope_model=env[0],
                 ),

@@ -235,8 +235,10 @@ class Thermal(_Section):
     rest_share: Share | None = Field(
         None, description="Rest added after each flight as a share of its duration; the paper uses 50 %. [-]"
     )
-    start: Literal["cold", "periodic"] = Field(
-        "cold", description="Start each flight cold, or from the periodic state of repeated flights with their rest."
+    start: Literal["cold", "periodic"] | None = Field(
+        None,
+        description="Start each flight cold, or from the periodic state of repeated flights with their rest; "
+        "default periodic when rest_time or rest_share is stated (a rest only matters between flights), else cold.",
     )
 
     @model_validator(mode="after")
