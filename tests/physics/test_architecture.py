@@ -115,3 +115,20 @@ def test_least_torque_ratio_against_scipy():
 def test_one_point_mission():
     idx = ar.front_indices(np.array([0.1]), np.array([5.0]))
     assert idx.tolist() == [0]
+
+
+def test_pinned_accelerations_keep_the_prefilter_small_and_the_front_exact():
+    # issue 12: a saturated filter pins |a| at its limit on most samples; the prefilter must
+    # then keep a handful of points, and the front must be that of every point (the exact
+    # sweep on all of them, itself tested against brute force above)
+    from emaspec.physics.front_kernel import candidates
+
+    rng = np.random.default_rng(8)
+    n = 300_000
+    a = np.where(rng.random(n) < 0.86, 0.08, rng.uniform(0.0, 0.08, n))
+    f = rng.standard_normal(n) * 1e4
+    x, y = np.abs(a[f >= 0]), f[f >= 0]
+    kept = np.flatnonzero(candidates(x, y, 4096))
+    assert kept.size < 2000
+    got = {(x[i], y[i]) for i in kept[ar._front_max_max(x[kept], y[kept])]}
+    assert got == {(x[i], y[i]) for i in ar._front_max_max(x, y)}
