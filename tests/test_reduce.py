@@ -135,15 +135,60 @@ def test_reduced_schema_validates_the_document(document):
 def test_periodic_thermal_start_matches_the_closed_form():
     # one body, a constant unit square load for T = 4500 s, rest R = 2250 s, tau = 900 s:
     # periodic start y0 = (1 - a) b / (1 - a b), a = exp(-T/tau), b = exp(-R/tau); peak 1 - (1 - y0) a.
-    # tolerance: the record's ends are one 1 s block off the closed form's (1 s / 900 s e^-5 ~ 1e-5)
+    # tolerance: rounding (the held block means are filtered exactly, the rest is one exact block)
     from emaspec.physics import thermal
     from emaspec.reduction.document import _thermal_peak
 
     model = thermal.one_body(900.0)
-    series = np.ones(4501)
+    series = (np.ones(4500), 1.0, None)
     a, b = math.exp(-4500 / 900), math.exp(-2250 / 900)
     y0 = (1 - a) * b / (1 - a * b)
-    cold = _thermal_peak(model, series, 1.0, 2250.0)[0]
-    periodic = _thermal_peak(model, series, 1.0, 2250.0, periodic=True)[0]
-    assert cold == pytest.approx(1 - a, abs=2e-5)
-    assert periodic == pytest.approx(1 - (1 - y0) * a, abs=2e-5) and periodic > cold
+    cold = _thermal_peak(model, series, 2250.0)[0]
+    periodic = _thermal_peak(model, series, 2250.0, periodic=True)[0]
+    assert cold == pytest.approx(1 - a, rel=1e-12)
+    assert periodic == pytest.approx(1 - (1 - y0) * a, rel=1e-11) and periodic > cold
+
+
+HOLD = """emaspec: 1
+actuator: {{id: HOLD, name: Thermal hold, motion: linear}}
+limits: {{actuator: {{travel: [-10 mm, 10 mm]}}}}
+thermal: {thermal}
+mission:
+  profiles:
+    - {{id: hold, file: hold.csv, count: 1, at: actuator, columns: {{time: t, position: x, load: f}}}}
+  equivalents: {{step_phase: null}}
+"""
+
+
+@pytest.mark.parametrize(
+    "thermal_section",
+    [
+        "{model: one_body, time_constant: 15 min, start: cold}",
+        "{model: two_body, time_constant: 10 min, k_R: 1, k_C: 0.25, start: cold}",
+    ],
+)
+def test_a_constant_load_is_filtered_as_the_circuit_answers(tmp_path, thermal_section):
+    # issue 14: a constant 1 000 N held 600 s (10 Hz), through each model: the filtered RMS
+    # load is the closed-form step response F sqrt(s(600 s)), s = 1 - sum w_i exp(-t/tau_i)
+    # (emaspec.physics.thermal.step_response, tested against the circuit's ODE), and the
+    # equivalent stall step of the whole flight is the load itself; tolerance 1e-6 relative
+    # (the issue's), the scheme is exact here up to rounding
+    from emaspec.physics import thermal
+    from emaspec.profile.readers import write_csv
+    from emaspec.reduction.document import thermal_models
+
+    t = np.arange(6001) * 0.1
+    write_csv(tmp_path / "hold.csv", {"t": t, "x": np.zeros_like(t), "f": np.full_like(t, 1000.0)})
+    (tmp_path / "hold.yaml").write_text(HOLD.format(thermal=thermal_section))
+    r = emaspec.compute_drivers(tmp_path / "hold.yaml", verify=False)
+    assert not [f for f in r.check.findings if f.level == "error"], r.check.findings
+    spec = r.check.loaded.spec
+    doc = reduce_spec(spec, tmp_path / "hold.yaml", r.dynamics)
+    model = thermal_models(spec)[0][1]
+    rise = float(thermal.step_response(model, np.array([600.0]))[0])
+    figures = doc.profiles[0].thermal
+    assert figures.rms_filtered == pytest.approx(1000.0 * math.sqrt(rise), rel=1e-6)
+    assert figures.peak_time == pytest.approx(600.0, abs=1e-9)
+    step = doc.mission.equivalent_step
+    assert step.duration == pytest.approx(600.0) and step.load == pytest.approx(1000.0, rel=1e-6)
+    assert step.proof.ratio == pytest.approx(1.0, rel=1e-9)

@@ -408,6 +408,86 @@ def filter_square_load(
     return y, new
 
 
+def block_length(time_constants, step: float, largest: float = 1.0, tolerance: float = 1e-6) -> int:
+    """Sampling intervals [-] per block of the block filter (filter_block_means) for ``tolerance``.
+
+    A block of length h replaces the square load by its mean; for a load linear over the
+    block the exact response then differs by (Delta F^2) z^2 / 12, z = h / tau, after the
+    block (Notes of filter_block_means), so h <= tau_min sqrt(12 tolerance) keeps the
+    error under ``tolerance`` times the change of F^2 within a block, for the fastest
+    time constant tau_min [s] of the models filtered; h at most ``largest`` [s], at least
+    one step [s].
+    """
+    _check_positive(step=step, largest=largest, tolerance=tolerance)
+    h = min(largest, min(time_constants) * math.sqrt(12.0 * tolerance))
+    return max(1, math.floor(h / step * (1.0 + 1e-12)))
+
+
+def filter_block_means(
+    model: ThermalModel, means: np.ndarray, block: float, state: FilterState, last: float | None = None
+) -> tuple[np.ndarray, FilterState]:
+    """F^2_filtered [N^2] at the end of each block of a load given as block means [N^2] (paper eq 21, 22).
+
+    Every block lasts ``block`` [s], the last one ``last`` [s] if given (a record's partial
+    last block). The load is held at each block's mean over the block (zero-order hold of
+    the mean), for which the recurrence s <- a s + (1 - a) u, a = exp(-h / tau), per mode
+    is exact: a constant load, a rest (one zero block of any length) and a step at a block
+    edge are filtered without error. The state's ``origin`` is the time at its end [s]
+    (blocks of any length follow each other); its peak and peak time are those of the block
+    ends.
+
+    Notes: for a load linear over a block, u = u_mean + g (t - t_mid), the exact change of
+    a mode over the block is its hold response plus g h z^2 / 12 + O(z^3) with z = h / tau
+    (expand the convolution integral of (t - t_mid) e^{-(h - t)/tau} / tau in z): the error
+    is second order in h / tau, and it does not accumulate (each mode decays it).
+    """
+    u = np.asarray(means, dtype=float)
+    if u.ndim != 1:
+        raise ValueError("means must be one-dimensional")
+    _check_positive(block=block)
+    if last is not None:
+        _check_positive(last=last)
+    if len(state.x) != model.bodies:
+        raise ValueError(f"state has {len(state.x)} modes, model {model.bodies}")
+    n = u.size
+    if n == 0:
+        return np.zeros(0), state
+    if not np.isfinite(u).all():
+        raise ValueError("means must be finite")
+    whole = n - 1 if last is not None else n
+    y = np.zeros(n)
+    modes = list(state.x)
+    for m, (tau_i, w) in enumerate(zip(model.time_constants, model.weights, strict=True)):
+        s = modes[m]
+        if whole:
+            z = block / tau_i
+            path = _recurrence(z, -math.expm1(-z) * u[:whole], s)
+            y[:whole] += w * path
+            s = float(path[-1])
+        if last is not None:
+            c = -math.expm1(-last / tau_i)
+            s += c * (float(u[-1]) - s)
+            y[-1] += w * s
+        modes[m] = s
+    ends = state.origin + block * np.arange(1, n + 1)
+    if last is not None:
+        ends[-1] = state.origin + block * whole + last
+    k = int(np.argmax(y))
+    peak, peak_time = state.peak, state.peak_time
+    if y[k] > peak:  # strict: the first occurrence keeps its time
+        peak, peak_time = float(y[k]), float(ends[k])
+    new = FilterState(
+        x=tuple(modes),
+        last_input=float(u[-1]),
+        origin=float(ends[-1]),
+        samples=state.samples + n,
+        dt=float(block),
+        peak=peak,
+        peak_time=peak_time,
+    )
+    return y, new
+
+
 # ---- what the filter's peak means (paper eq 20, 4.5, 4.6.2) -------------------------------------
 
 

@@ -69,7 +69,8 @@ def reduce_profile(
 ) -> ProfileResult:
     """One streaming pass over one profile: its partial results (emaspec.reduction.accumulate)."""
     stream = profile_stream(spec, ref, folder, dynamics, chunk_rows)
-    return accumulate_profile(spec, ref, stream, stroke_range(spec), progress)
+    fastest = min(tc for _, model in thermal_models(spec) for tc in model.time_constants)
+    return accumulate_profile(spec, ref, stream, stroke_range(spec), progress, fastest)
 
 
 def reduce_spec(

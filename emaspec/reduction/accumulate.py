@@ -7,9 +7,11 @@ across profiles (emaspec.reduction.merge):
 - damage integrals Q+ and Q- (paper eq 17, 18) for rolling fatigue and wear with the
   spec's exponents (endurance.fatigue, endurance.wear), per time interval and per stroke
   bin, totals per flight phase;
-- the square load averaged over one-second blocks, for the thermal analysis (the
-  filters' time constants are minutes: a 1 s block mean changes the filtered value by
-  about (1 s / tau)^2 / 12 < 1e-6 relative, and keeps the thermal passes cheap);
+- the square load's exact mean over blocks of whole sampling intervals, for the thermal
+  filters (emaspec.physics.thermal.filter_block_means: a block held at its mean errs by
+  at most (h / tau)^2 / 12 of the change of F^2 within it; the block h is chosen from the
+  fastest time constant filtered so that this stays under 1e-6, at most 1 s, and the last
+  partial block keeps its own length);
 - the severe points (paper eq 19): Pareto fronts of (|a|, |F|) and the fastest point.
 """
 
@@ -24,12 +26,13 @@ import numpy as np
 
 from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
-from emaspec.physics import fatigue
+from emaspec.physics import fatigue, thermal
 from emaspec.physics.architecture import front_indices
 from emaspec.reduction.transform import ProfileStream
 from emaspec.spec.model import ProfileRef, Spec
 
-THERMAL_BLOCK = 1.0  # [s] block of the square-load means (module docstring)
+THERMAL_BLOCK = 1.0  # [s] longest block of the square-load means (module docstring)
+THERMAL_TOLERANCE = 1e-6  # [-] what a block may cost the filtered square load, relative to its change
 DEFAULT_FATIGUE = (3.0, 1.0)  # paper 4.4.1: rolling fatigue j = 3, k = 1
 DEFAULT_WEAR = (1.0, 1.0)  # wear j = 1, k = 1
 
@@ -94,22 +97,24 @@ class _PhaseTotals:
 
 @dataclass
 class _Thermal:
-    """Square-load means over THERMAL_BLOCK blocks (filled by the kernel), and the plain sums."""
+    """Square-load means over blocks of ``per_block`` sampling intervals (filled by the kernel), and the plain sums."""
 
     step: float
-    per_block: int = 0
+    per_block: int = 1
     blocks: list = field(default_factory=list)  # arrays of block means [N^2]
     partial_sum: float = 0.0
     partial_n: int = 0
     sum_sq: float = 0.0
     samples: int = 0
 
-    def series(self) -> tuple[np.ndarray, float]:
-        """The block means [N^2] and the block length [s] (the last partial block included)."""
+    def series(self) -> tuple[np.ndarray, float, float | None]:
+        """The block means [N^2], the block length [s], and the last partial block's length [s] or None."""
         blocks = list(self.blocks)
+        last = None
         if self.partial_n:
             blocks.append(np.array([self.partial_sum / self.partial_n]))
-        return (np.concatenate(blocks) if blocks else np.zeros(0)), self.per_block * self.step
+            last = self.partial_n * self.step
+        return (np.concatenate(blocks) if blocks else np.zeros(0)), self.per_block * self.step, last
 
 
 @dataclass(eq=False)
@@ -252,10 +257,12 @@ def accumulate_profile(
     stream: ProfileStream,
     stroke: tuple[float, float],
     progress: Callable[[int], None] | None = None,
+    fastest: float = math.inf,
 ) -> ProfileResult:
     """One streaming pass over a profile: every partial result of the module docstring.
 
-    ``stroke`` [m or rad] is the range the damage is binned over (about zero deflection).
+    ``stroke`` [m or rad] is the range the damage is binned over (about zero deflection);
+    ``fastest`` [s] the fastest time constant of the thermal models, which sets the block.
     The per-sample work is one compiled loop a chunk (emaspec.reduction.kernel).
     """
     from emaspec.reduction import kernel
@@ -282,7 +289,7 @@ def accumulate_profile(
     for c in stream:
         if heat is None:
             heat = _Thermal(stream.step)
-            heat.per_block = max(1, round(THERMAL_BLOCK / stream.step))
+            heat.per_block = thermal.block_length((fastest,), stream.step, THERMAL_BLOCK, THERMAL_TOLERANCE)
             heat_state[0] = heat.per_block
             t_first = float(c.t[0])
         t_last = float(c.t[-1])

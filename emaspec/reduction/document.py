@@ -21,7 +21,7 @@ from emaspec.fileio import sha256_of
 from emaspec.output import reduced as doc
 from emaspec.physics import architecture as arch
 from emaspec.physics import fatigue, thermal
-from emaspec.reduction.accumulate import THERMAL_BLOCK, ProfileResult, damage_laws
+from emaspec.reduction.accumulate import ProfileResult, damage_laws
 from emaspec.reduction.merge import Life
 from emaspec.spec.model import Spec
 
@@ -86,27 +86,38 @@ def thermal_start(spec: Spec) -> str:
     return "periodic" if th.rest_time is not None or th.rest_share is not None else "cold"
 
 
-def _thermal_peak(
-    model, series: np.ndarray, block: float, rest: float, periodic: bool = False
-) -> tuple[float, float, np.ndarray]:
-    """Peak filtered F^2 [N^2], its time [s], and the response, of a flight then its rest.
+def _thermal_peak(model, series, rest: float, periodic: bool = False) -> tuple[float, float, np.ndarray]:
+    """Peak filtered F^2 [N^2], its time [s], and the response at the block ends, of a flight then its rest.
 
-    From cold, or (periodic) from the state that repeated flights with their rest settle
-    to: the cycle is repeated from its own end state until that state changes by less
-    than 1e-12 of the peak (a few cycles: each decays by exp(-cycle/tau)).
+    ``series`` is (block means [N^2], block [s], last partial block [s] or None), filtered
+    exactly for held block means (emaspec.physics.thermal.filter_block_means); the rest is
+    one zero block of its own length, exact too. From cold, or (periodic) from the state
+    that repeated flights with their rest settle to: the cycle is repeated from its own end
+    state until that state changes by less than 1e-12 of the peak (a few cycles: each
+    decays by exp(-cycle/tau)).
     """
+    means, block, last = series
     start = thermal.initial_state(model)
-    n_rest = max(1, math.ceil(rest / block)) if rest > 0 else 0
+    y = np.zeros(0)
+    state = start
     for _ in range(200 if periodic else 1):
-        y, state = thermal.filter_square_load(model, series, block, start)
-        if n_rest:
-            # the rest is a zero load after the last sample: ramp down over one block, then zero
-            _, state = thermal.filter_square_load(model, np.zeros(n_rest), block, state)
+        y, state = thermal.filter_block_means(model, means, block, start, last)
+        if rest > 0:
+            _, state = thermal.filter_block_means(model, np.zeros(1), rest, state)
         settled = max(abs(a - b) for a, b in zip(state.x, start.x, strict=True)) <= 1e-12 * max(state.peak, 1e-300)
         start = thermal.FilterState(x=state.x)
         if settled:
             break
-    return state.peak, state.peak_time, y
+    return max(state.peak, 0.0), state.peak_time, y
+
+
+def _block_ends(series) -> np.ndarray:
+    """The end time [s] of each block of a thermal series, from the record's start."""
+    means, block, last = series
+    ends = block * np.arange(1, means.size + 1)
+    if last is not None and means.size:
+        ends[-1] = block * (means.size - 1) + last
+    return ends
 
 
 def _decimate(t: np.ndarray, y: np.ndarray, cap: int = doc.MAX_SERIES) -> tuple[list, list]:
@@ -157,11 +168,11 @@ def reduced_document(
     governing = None  # (F_eq, name, model, peak, duration, source)
     for r in results:
         fat_r, wear_r = r.fatigue.result(), r.wear.result()
-        series, block = r.heat.series()
+        series = r.heat.series()
         rest = rest_time(spec, r.duration)
         start = thermal_start(spec)
         periodic = start == "periodic"
-        peaks = [(name, m, *_thermal_peak(m, series, block, rest, periodic)) for name, m in models]
+        peaks = [(name, m, *_thermal_peak(m, series, rest, periodic)) for name, m in models]
         spec_peak = peaks[0] if spec.thermal else None
         env = max(peaks, key=lambda p: p[2])
         if env[2] > worst[0]:
@@ -240,15 +251,17 @@ def reduced_document(
     step = _equivalent_step_model(governing, life_ext, models, worst) if governing else None
     series = None
     if worst[3] is not None:
-        s, block = worst[3].heat.series()
-        _, _, y = _thermal_peak(worst[2], s, block, 0.0)
-        t, yy = _decimate(np.arange(y.size) * block, y, THERMAL_POINTS)
+        s = worst[3].heat.series()
+        _, _, y = _thermal_peak(worst[2], s, 0.0)
+        ends = _block_ends(s)
+        t, yy = _decimate(ends, y, THERMAL_POINTS)
         extra = {}
         if governing is not None:
             f_eq, name, model, _, duration, _ = governing
-            grid = np.arange(max(y.size, math.ceil(duration / block) + 1)) * block
-            response, _ = thermal.filter_square_load(
-                model, np.where(grid <= duration, f_eq * f_eq, 0.0), block, thermal.initial_state(model)
+            # the step's response in closed form: on for its duration, then off (superposition)
+            grid = np.union1d(ends, [duration]) if ends.size else np.array([duration])
+            response = (
+                f_eq * f_eq * (thermal.step_response(model, grid) - thermal.step_response(model, grid - duration))
             )
             st, sy = _decimate(grid, response, THERMAL_POINTS)
             extra = {"step_model": name, "step_time": st, "step_filtered_square_load": sy}
@@ -280,7 +293,7 @@ def reduced_document(
             "time_interval": eq.time_interval,
             "stroke_bins": eq.stroke_bins,
             "preload": preload,
-            "thermal_block": THERMAL_BLOCK,
+            "thermal_block": max(r.heat.per_block * r.heat.step for r in results),
             "thermal_model": models[0][0] if spec.thermal else None,
         },
         profiles=profiles,
@@ -350,15 +363,11 @@ def _prove_sine(centre, amplitude, frequency, load, preload, cycles, stroke_edge
 
 
 def _equivalent_step_model(governing, extremes, models, worst) -> doc.EquivalentStep:
-    """The stall step of the governing model, proven by filtering it under every model."""
+    """The stall step of the governing model, proven by filtering it (held for its duration, from cold)."""
     f_eq, name, model, peak, duration, source = governing
-    block = THERMAL_BLOCK
-    n = max(1, round(duration / block))
-    ok_peak = -1.0
-    for _, m in models:
-        _, state = thermal.filter_square_load(m, np.full(n + 1, f_eq * f_eq), block, thermal.initial_state(m))
-        if m is model:
-            ok_peak = state.peak
+    # held for its duration from cold: one block, filtered exactly
+    _, state = thermal.filter_block_means(model, np.array([f_eq * f_eq]), duration, thermal.initial_state(model))
+    ok_peak = state.peak
     return doc.EquivalentStep(
         load=f_eq,
         share_of_max=f_eq / extremes.force.value if extremes.force.value > 0 else 0.0,

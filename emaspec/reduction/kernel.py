@@ -14,7 +14,9 @@ previous chunk:
   fraction of the interval (as emaspec.physics.fatigue._binned: exact for the trapezoid);
   and to the flight phase of its start sample, with its duration;
 - the extremes of |F|, |V|, |a| (first occurrence), the stroke used, per-phase maxima;
-- the square load F^2 summed into thermal blocks of ``per_block`` samples (paper eq 20-22).
+- the square load F^2, linear between samples (the thermal filter's first-order hold),
+  integrated by trapezoids into thermal blocks of ``per_block`` sampling intervals: each
+  block's mean is the exact mean of that interpolant over the block (paper eq 20-22).
 
 Also the 3-bar kinematics per sample (paper 4.3, exact geometry, C at the origin):
 B = R (cos phi, sin phi), phi = arm_angle + beta, d = B - A, L = |d|,
@@ -36,7 +38,8 @@ UNLOADED_SHARE = 2.0**-1.5  # emaspec.physics.fatigue.UNLOADED_SHARE: the reliev
 # carry: the last sample of the previous chunk
 C_HAS, C_T, C_X, C_R = 0, 1, 2, 3  # C_R .. C_R + 3: rates [law 0 side +, law 0 side -, law 1 +, law 1 -]
 C_CODE = 7
-CARRY_SIZE = 8
+C_F2 = 8  # F^2 of the last sample
+CARRY_SIZE = 9
 # extremes: value, time, position, phase code of |F|, |V|, |a|; then stroke min, max
 E_F, E_V, E_A, E_XMIN, E_XMAX = 0, 4, 8, 12, 13
 EXTREMES_SIZE = 14
@@ -136,8 +139,9 @@ def accumulate(  # pragma: no cover - compiled
     total (4,), by_time (4, n_time + 2), by_stroke (4, n_stroke + 2), rows law-major
     (fatigue +, fatigue -, wear +, wear -), with under- and overflow slots; phase_time (P,),
     phase_damage (4, P), phase_max (3, P) for |F|, |V|, |a|; extremes and carry as laid out
-    above; heat [per_block, partial_sum, partial_n, sum_sq, samples]; blocks receives the
-    means of the completed thermal blocks.
+    above; heat [per_block, partial_sum, partial_n, sum_sq, samples]: the trapezoids of F^2
+    over the current block's intervals (in units of the sampling step), their count, and the
+    plain sums; blocks receives the means of the completed thermal blocks [N^2].
     """
     preload = laws[0]
     n = t.shape[0]
@@ -200,12 +204,23 @@ def accumulate(  # pragma: no cover - compiled
                     _split(by_stroke, row, x0, xi, bs0, bs, stroke_edges, hdt, ra, rb, c)
                 if c0 >= 0:
                     phase_damage[row, c0] += c
+        sq = fi * fi
+        if carry[C_HAS] != 0.0:
+            # square-load blocks: the trapezoid of the interval ending here, in sampling steps
+            heat[1] += 0.5 * (carry[C_F2] + sq)
+            heat[2] += 1.0
+            if heat[2] == per_block:
+                blocks[nb] = heat[1] / per_block
+                nb += 1
+                heat[1] = 0.0
+                heat[2] = 0.0
         carry[C_HAS] = 1.0
         carry[C_T] = ti
         carry[C_X] = xi
         for row in range(4):
             carry[C_R + row] = r[row]
         carry[C_CODE] = ci
+        carry[C_F2] = sq
         # extremes (the first of equal maxima) and per-phase maxima
         aa = abs(ai)
         if af > extremes[E_F]:
@@ -225,16 +240,7 @@ def accumulate(  # pragma: no cover - compiled
                 phase_max[1, ci] = av
             if aa > phase_max[2, ci]:
                 phase_max[2, ci] = aa
-        # square-load blocks
-        sq = fi * fi
         heat[3] += sq
-        heat[1] += sq
-        heat[2] += 1.0
-        if heat[2] == per_block:
-            blocks[nb] = heat[1] / per_block
-            nb += 1
-            heat[1] = 0.0
-            heat[2] = 0.0
     heat[4] += n
     return nb
 

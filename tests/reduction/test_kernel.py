@@ -108,7 +108,11 @@ def test_phases_extremes_and_thermal_blocks():
     i = int(np.argmax(np.abs(f)))
     assert tuple(e[kernel.E_F : kernel.E_F + 4]) == (abs(f[i]), t[i], x[i], codes[i])
     assert (e[kernel.E_XMIN], e[kernel.E_XMAX]) == (x.min(), x.max())
-    np.testing.assert_allclose(blocks, (f * f).reshape(100, 1000).mean(axis=1), rtol=RTOL)
+    # thermal blocks: the exact mean of F^2, linear between samples, over 1000 intervals each;
+    # the 999 intervals after the last whole block stay partial (summed in sampling steps)
+    intervals = 0.5 * (f[:-1] ** 2 + f[1:] ** 2)
+    np.testing.assert_allclose(blocks, intervals[:99_000].reshape(99, 1000).mean(axis=1), rtol=RTOL)
+    assert heat[2] == 999 and heat[1] == pytest.approx(intervals[99_000:].sum(), rel=RTOL)
     assert heat[3] == pytest.approx(float(np.sum(f * f)), rel=RTOL) and heat[4] == f.size
 
 
