@@ -189,3 +189,4 @@ HINGE_COEFFICIENT = Kind(
 )
 AREA = Kind("an area", "m**2", "120 mm^2")
 RESISTANCE = Kind("an electrical resistance", "ohm", "0.3 ohm")
+TEMPERATURE = Kind("a temperature", "K", "155 degC")

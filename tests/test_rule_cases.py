@@ -28,6 +28,8 @@ from tests.conftest import SPECS
 RULE_CASES = Path(__file__).resolve().parent / "rule_cases"
 CASE_FILES = sorted(RULE_CASES.glob("*.yaml"))
 RULE = re.compile(rb"^# rule: (EMA-[A-Z]+-\d{3})\s*$", re.M)
+# refusals of a value that has no meaning in its place: nothing to compare, no number
+WITHOUT_NUMBERS = {"EMA-TRN-004", "EMA-THM-003"}
 EXPECT = re.compile(rb"^# expect: (EMA-[A-Z]+-\d{3}) (\d+):(\d+)\s*$", re.M)
 
 
@@ -52,7 +54,7 @@ def test_rule_case(case, tmp_path):
     shown = [f"{f.location} {f.code} {f.message}" for f in report.findings]
     assert got == want, shown
     for f in report.findings:
-        if f.code == rule:
+        if f.code == rule and rule not in WITHOUT_NUMBERS:
             # a located finding with its numbers
             assert f.value is not None and f.limit is not None and f.unit, f
     assert not [f for f in report.findings if f.level == "error" and f.code != rule], shown

@@ -5,8 +5,10 @@ from emaspec.checks import (  # noqa: F401  (registers the rules)
     dynamics_rules,
     kinematics_rules,
     mission_rules,
+    motor_rules,
     spec_rules,
     thermal_rules,
+    transmission_rules,
 )
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import RULES, Rule

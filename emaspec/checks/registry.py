@@ -69,6 +69,42 @@ class CheckContext:
             "architecture", lambda: analyse_architecture(self.spec, self.dynamics(), self.kinematics())
         )
 
+    def strength(self):
+        """The transmission's part limits against the transient load (emaspec.analyses.strength), or None."""
+        from emaspec.analyses.strength import analyse_strength
+
+        return self.analysis("strength", lambda: analyse_strength(self.spec, self.kinematics()))
+
+    def motor(self):
+        """The spec motor at the output, against the limits and the steps (emaspec.analyses.motor), or None."""
+        from emaspec.analyses.motor import analyse_motor
+
+        return self.analysis("motor", lambda: analyse_motor(self.spec, self.architecture()))
+
+    def reduction(self):
+        """The reduced mission (emaspec.reduction.reduce_spec), once per spec; None when it cannot be made
+        (a profile that cannot be read is EMA-MIS-001's finding). Deep stage only: it reads the data."""
+        from emaspec.errors import EmaspecError
+        from emaspec.reduction import reduce_spec
+
+        def compute():
+            if self.spec.mission is None:
+                return None
+            try:
+                return reduce_spec(self.spec, self.folder / Path(self.file).name, self.dynamics())
+            except EmaspecError:
+                return None
+
+        return self.analysis("reduction", compute)
+
+    def motor_duty(self):
+        """The spec motor under the reduced mission (emaspec.analyses.motor.MotorDuty), or None (deep stage)."""
+        from emaspec.reduction import motor_duty_of
+
+        return self.analysis(
+            "motor_duty", lambda: motor_duty_of(self.spec, self.reduction()) if self.reduction() else None
+        )
+
     def verification(self):
         """The time-domain verification of the dynamic drivers, or None (deep stage only)."""
         from emaspec.analyses.verification import verify_dynamics

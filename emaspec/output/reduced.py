@@ -217,6 +217,26 @@ class ThermalSeries(_Doc):
     )
 
 
+class MotorDuty(_Doc):
+    """The spec motor under the mission's continuous duty (paper 4.5, 4.6): nominal torque, winding temperature."""
+
+    rms_load: float = Field(description="Filtered RMS load the motor is sized on (paper 4.5). [N or N*m]")
+    rms_load_source: str = Field(description="spec model, or envelope (no thermal model stated).")
+    rms_torque: float = Field(description="Motor torque that load needs, F_rms k / eta. [N*m]")
+    nominal_torque: float | None = Field(None, description="motor.nominal_torque. [N*m]")
+    torque_margin: float | None = Field(None, description="nominal_torque / rms_torque - 1. [-]")
+    step_losses: float | None = Field(None, description="Copper losses R_ll I^2 under the equivalent stall step. [W]")
+    thermal_resistance: float | None = Field(None, description="R_th winding to ambient. [K/W]")
+    ambient_temperature: float | None = Field(None, description="[K]")
+    peak_temperature: float | None = Field(
+        None, description="Winding temperature the stall step reaches from cold: T_amb + R_th P_J s(D). [K]"
+    )
+    steady_temperature: float | None = Field(None, description="The stall step held for ever: T_amb + R_th P_J. [K]")
+    temperature_limit: float | None = Field(None, description="Winding temperature limit. [K]")
+    temperature_limit_source: str | None = Field(None, description="Where the limit comes from.")
+    temperature_margin: float | None = Field(None, description="temperature_limit - peak_temperature. [K]")
+
+
 class MissionReduction(_Doc):
     """The whole mission over the life: every profile times its count."""
 
@@ -231,6 +251,7 @@ class MissionReduction(_Doc):
     thermal_series: ThermalSeries | None = None
     severe_points: SeverePoints | None = None
     van_de_straete: MissionVanDeStraete | None = None
+    motor: MotorDuty | None = None
 
 
 class ReducedDocument(_Doc):

@@ -90,12 +90,45 @@ def reduce_spec(
     ]
     life = merge_life(results)
     vds = severe_points_van_de_straete(spec, life.acceleration, life.force, life.speed)
-    return reduced_document(spec, spec_file, results, life, vds)
+    document = reduced_document(spec, spec_file, results, life, vds)
+    duty = motor_duty_of(spec, document)
+    if duty is None:
+        return document
+    entry = doc.MotorDuty(
+        **{k: v for k, v in vars(duty).items() if k in doc.MotorDuty.model_fields and k != "temperature_limit"},
+        temperature_limit=duty.temperature_limit.value if duty.temperature_limit else None,
+        temperature_limit_source=duty.temperature_limit.source if duty.temperature_limit else None,
+    )
+    return document.model_copy(update={"mission": document.mission.model_copy(update={"motor": entry})})
+
+
+def motor_duty_of(spec: Spec, document: doc.ReducedDocument):
+    """The spec motor under the reduced mission (emaspec.analyses.motor.MotorDuty), or None.
+
+    Sized on the largest filtered RMS load of the profiles (the spec's thermal model, else
+    the paper's envelope) and the equivalent stall step, filtered by the spec's model.
+    """
+    from emaspec.analyses.motor import motor_duty
+
+    if not document.profiles:
+        return None
+    rms = max(p.thermal.rms_filtered for p in document.profiles)
+    step = document.mission.equivalent_step
+    model = thermal_models(spec)[0][1] if spec.thermal else None
+    return motor_duty(
+        spec,
+        rms,
+        "spec model" if spec.thermal else "envelope",
+        step.load if step else None,
+        step.duration if step else None,
+        model,
+    )
 
 
 __all__ = [
     "ProfileResult",
     "damage_laws",
+    "motor_duty_of",
     "profile_stream",
     "reduce_profile",
     "reduce_spec",

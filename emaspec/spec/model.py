@@ -39,6 +39,7 @@ Share = quantity(u.FRACTION, ge=0, le=1)
 Force = quantity(u.FORCE, ge=0)
 Torque = quantity(u.TORQUE, gt=0)
 PositiveForce = quantity(u.FORCE, gt=0)
+Temperature = quantity(u.TEMPERATURE, gt=0)
 
 # fields whose kind follows the actuator's motion (frame "actuator")
 ActuatorPosition = motion_quantity(u.LENGTH, u.ANGLE, "actuator")
@@ -193,6 +194,21 @@ class Motor(_Section):
         None, description="Phase-to-phase winding resistance, for Joule losses. [ohm]"
     )
     mass: quantity(u.MASS, gt=0) | None = Field(None, description="Motor mass. [kg]")
+    insulation_class: Literal["B", "F", "H"] | None = Field(
+        None,
+        description="Winding insulation thermal class (IEC 60085: B 130 degC, F 155 degC, H 180 degC); the "
+        "winding temperature of the thermal model (a mean) is held to the class less its hot-spot allowance "
+        "(IEC 60034-1: 10, 10, 15 K).",
+    )
+    max_winding_temperature: Temperature | None = Field(
+        None, description="Or the largest winding temperature allowed, a winding mean as the thermal model gives. [K]"
+    )
+
+    @model_validator(mode="after")
+    def _one_temperature_limit(self) -> Motor:
+        if self.insulation_class is not None and self.max_winding_temperature is not None:
+            raise PydanticCustomError("incomplete", "give insulation_class or max_winding_temperature, not both")
+        return self
 
 
 class Transmission(_Section):
@@ -214,8 +230,16 @@ class Transmission(_Section):
         None, description="Projected bearing area of the rod end. [m^2]"
     )
     rod_end_max_pressure: quantity(u.PRESSURE, gt=0) | None = Field(
-        None, description="Rod-end contact pressure limit (plastic deformation). [Pa]"
+        None, description="Rod-end contact pressure limit (plastic deformation), with rod_end_area. [Pa]"
     )
+
+    @model_validator(mode="after")
+    def _rod_end_pair(self) -> Transmission:
+        if (self.rod_end_area is None) != (self.rod_end_max_pressure is None):
+            raise PydanticCustomError(
+                "incomplete", "give rod_end_area and rod_end_max_pressure together (the pressure is F / area)"
+            )
+        return self
 
 
 class Thermal(_Section):
@@ -234,6 +258,14 @@ class Thermal(_Section):
     rest_time: NonNegativeDuration | None = Field(None, description="On-ground rest added after each flight. [s]")
     rest_share: Share | None = Field(
         None, description="Rest added after each flight as a share of its duration; the paper uses 50 %. [-]"
+    )
+    ambient_temperature: Temperature | None = Field(
+        None, description="Temperature the motor's heat goes to (air or structure), for the winding temperature. [K]"
+    )
+    resistance: quantity(u.THERMAL_RESISTANCE, gt=0) | None = Field(
+        None,
+        description="R_th, winding to ambient (one body: R_th; two bodies: R_th1 + R_th2), for the winding "
+        "temperature; with R1 and R2 given it is their sum. [K/W]",
     )
     start: Literal["cold", "periodic"] | None = Field(
         None,
@@ -259,6 +291,8 @@ class Thermal(_Section):
             raise PydanticCustomError(
                 "incomplete", "the two-body model takes either time_constant, k_R and k_C, or R1, R2, C1 and C2"
             )
+        if self.resistance is not None and self.R1 is not None:
+            raise PydanticCustomError("incomplete", "give resistance or R1 and R2 (resistance = R1 + R2), not both")
         if self.rest_time is not None and self.rest_share is not None:
             raise PydanticCustomError("incomplete", "give rest_time or rest_share, not both")
         return self

@@ -1,0 +1,135 @@
+"""EMA-TRN rules: the transmission's parts under the transient load (paper section 2, rapid degradation)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from emaspec.analyses.constraints import path_text
+from emaspec.checks.findings import Finding
+from emaspec.checks.registry import CheckContext, Rule
+
+_LOAD_WORDS = {
+    "static_load": ("static load rating", "the rolling parts deform plastically"),
+    "buckling": ("buckling load", "the rod buckles"),
+    "rod_end_pressure": ("contact pressure limit", "the rod end deforms plastically"),
+}
+
+
+def _part_findings(rule: type[Rule], ctx: CheckContext, name: str) -> Iterator[Finding]:
+    result = ctx.strength()
+    for part in result.parts if result else ():
+        if part.name != name or part.passed:
+            continue
+        load = result.load
+        where = f"{path_text(load.source)} ({ctx.where(load.source)})"
+        if load.at_deflection is not None:
+            where += " through the kinematics"
+        what, consequence = _LOAD_WORDS[name]
+        if name == "rod_end_pressure":
+            lead = f"the transient load {load.value:.5g} N of {where} gives {part.value / 1e6:.5g} MPa on the rod end"
+        else:
+            lead = f"the transient load {load.value:.5g} N of {where}"
+        yield rule.at(
+            ctx,
+            part.limit_path,
+            f"{lead}, above this {what} ({consequence}); margin {100 * part.margin:.1f} %",
+            value=part.value,
+            limit=part.limit,
+            unit=part.unit,
+        )
+
+
+class StaticLoadRating(Rule):
+    """The transient maximum load is above the rolling parts' static load rating (paper section 2).
+
+    Why: a rolling mechanism (screw, bearings, gears) must not deform plastically under
+    its transient maximum static load. The load is the most severe of
+    ``limits.actuator.max_load``, ``stall_load`` and the hinge's ``max_load`` and
+    ``stall_load`` carried through the kinematics (F = T / lam at the worst deflection).
+    The finding stands on the rating and names the load's line, with the margin.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {max_load: 28 kN, stall_load: 32 kN}
+        transmission: {rolling_static_load: 30 kN}
+    """
+
+    code, name, level, stage = "EMA-TRN-001", "transmission.static-load-rating", "error", "analysis"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        yield from _part_findings(type(self), ctx, "static_load")
+
+
+class Buckling(Rule):
+    """The transient maximum load is above the rod's buckling load (paper section 2).
+
+    Why: the transient maximum load (as for EMA-TRN-001) must not buckle the rod; the
+    buckling load is the rod's at its longest (full extension), so the comparison is
+    made with the largest load wherever over the stroke it occurs.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {max_load: 28 kN}
+        transmission: {buckling_load: 5 kN}
+    """
+
+    code, name, level, stage = "EMA-TRN-002", "transmission.buckling", "error", "analysis"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        yield from _part_findings(type(self), ctx, "buckling")
+
+
+class RodEndPressure(Rule):
+    """The rod end's contact pressure F / A under the transient maximum load is above its limit (paper section 2).
+
+    Why: a sliding mechanism (a rod end, a plain spherical bearing) has a maximum
+    contact pressure against plastic deformation; the mean pressure is the transient
+    maximum load (as for EMA-TRN-001) over the projected bearing area.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {max_load: 28 kN}
+        transmission: {rod_end_area: 100 mm^2, rod_end_max_pressure: 150 MPa}
+    """
+
+    code, name, level, stage = "EMA-TRN-003", "transmission.rod-end-pressure", "error", "analysis"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        yield from _part_findings(type(self), ctx, "rod_end_pressure")
+
+
+class LinearPartOnRotary(Rule):
+    """A linear actuator's part limit (static load rating, buckling, rod end, screw lead) on a rotary actuator.
+
+    Why: these limits are forces, areas and a lead of a screw-and-rod actuator; a rotary
+    actuator's loads are torques, so nothing could compare them and they would be parsed
+    and then ignored. State them on a linear actuator, or remove them.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Rudder, motion: rotary}
+        transmission: {buckling_load: 50 kN}
+    """
+
+    code, name, level = "EMA-TRN-004", "transmission.linear-part-on-rotary", "error"
+
+    KEYS = ("screw_pitch", "rolling_static_load", "buckling_load", "rod_end_area", "rod_end_max_pressure")
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        t = ctx.spec.transmission
+        if t is None or ctx.spec.actuator.motion != "rotary":
+            return
+        for key in self.KEYS:
+            if getattr(t, key) is not None:
+                yield self.at(
+                    ctx,
+                    ("transmission", key),
+                    f"transmission.{key} is a linear actuator's; actuator.motion is rotary "
+                    f"({ctx.where(('actuator', 'motion'))})",
+                )
