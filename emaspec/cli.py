@@ -133,6 +133,10 @@ def drivers(
     no_verify: Annotated[
         bool, typer.Option("--no-verify", help="Skip the time-domain verification (saturated model).")
     ] = False,
+    figures: Annotated[
+        Optional[Path],
+        typer.Option("--figures", help="Write each spec's pass-region figure here, as <spec>.pass-region.png."),
+    ] = None,
     no_config: NoConfig = False,
 ) -> None:
     """The figures the actuator must reach, each with the requirement that governs it.
@@ -145,6 +149,8 @@ def drivers(
     from emaspec.runner import CheckOptions, Report, compute_drivers
 
     try:
+        if figures is not None and no_verify:
+            raise UsageError("--figures draws the time-domain verification: it cannot go with --no-verify")
         docs, failed, texts = [], [], []
         for spec in specs:
             result = compute_drivers(spec, CheckOptions(use_config=not no_config), verify=not no_verify)
@@ -160,6 +166,8 @@ def drivers(
                         result.check.file, result.dynamics, result.verification, result.kinematics, result.architecture
                     )
                 )
+                if figures is not None:
+                    out.write_pass_region(result, figures / f"{spec.stem}.pass-region.png")
         if failed:
             texts.append(render(Report(tuple(failed)), "json" if fmt is DriversFormat.json else "text"))
         if docs:

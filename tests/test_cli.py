@@ -231,6 +231,16 @@ def test_drivers_json_contract(cli):
         assert key in doc["drivers"]
     entry = doc["verification"][0]
     assert set(entry) >= {"path", "simulated", "limit", "passed"}
+    # the verified limits: the least pair of the pass region, both factors, what bounds each side
+    speed, factor = doc["drivers"]["model_speed_limit"], doc["drivers"]["model_limit_factor"]
+    assert {"value", "unit", "factor", "governed_by", "equation"} <= set(speed)
+    assert factor["value"] == max(speed["factor"], doc["drivers"]["model_acceleration_limit"]["factor"])
+    limits = doc["model_limits"]
+    assert limits["criterion"].startswith("least max(V/V_paper, A/A_paper)")
+    assert all(c["passed"] for c in limits["checks"]) and limits["note"] == ""
+    region = limits["region"]
+    assert len(region["together"]) == len(region["acceleration_factors"])
+    assert {len(row) for row in region["together"]} == {len(region["speed_factors"])}
 
 
 def test_drivers_text_and_yaml(cli):

@@ -126,13 +126,16 @@ def bode(spec: Spec, result: DynamicsResult, n: int = 400) -> Bode | None:
     return Bode(f, gain, phase, bands)
 
 
-def step_traces(spec: Spec, result: DynamicsResult, k: float = 1.0) -> list[StepTrace]:
-    """Every step simulated with the saturated model, limits k times the drivers, decimated."""
+def step_traces(spec: Spec, result: DynamicsResult, limits: tuple[float, float] | None = None) -> list[StepTrace]:
+    """Every step simulated with the saturated model, decimated; ``limits`` (V, A), else the paper's bounds."""
     if result.natural_frequency is None or result.damping is None or not spec.dynamics.steps:
         return []
     dt = 1.0 / spec.dynamics.verification.sample_rate
-    v = result.max_speed.value * k if result.max_speed else math.inf
-    a = result.max_acceleration.value * k if result.max_acceleration else math.inf
+    if limits is not None:
+        v, a = limits
+    else:
+        v = result.max_speed.value if result.max_speed else math.inf
+        a = result.max_acceleration.value if result.max_acceleration else math.inf
     loop = sat.Loop(result.natural_frequency.value, result.damping.value, v, a)
     traces = []
     for i, step in enumerate(spec.dynamics.steps):
@@ -142,3 +145,48 @@ def step_traces(spec: Spec, result: DynamicsResult, k: float = 1.0) -> list[Step
         t = np.arange(len(xs)) * dt
         traces.append(StepTrace(i, t[::stride], xs[::stride], step.from_, step.to, step.response_time, step.overshoot))
     return traces
+
+
+@dataclass(frozen=True)
+class PassRegionMap:
+    """The saturated model's pass region over (V, A) [m/s or rad/s, m/s^2 or rad/s^2], log-spaced.
+
+    ``together[j, i]``: every requirement met at (speeds[i], accelerations[j]);
+    ``boundaries``: (requirement, its pass mask) for each requirement that alone bounds the
+    region somewhere (met everywhere else around it). ``paper``: the paper's bounds
+    (V_p, A_p, eq 8-11); ``chosen``: the least pair (None where there is none); ``stated``:
+    the spec's own limits where it states both.
+    """
+
+    speeds: np.ndarray
+    accelerations: np.ndarray
+    together: np.ndarray
+    boundaries: tuple[tuple[str, np.ndarray], ...]
+    paper: tuple[float, float]
+    chosen: tuple[float, float] | None
+    stated: tuple[float, float] | None
+    note: str  # where no pair passes: the step that only the linear loop meets
+
+
+def pass_region_map(verification, stated: tuple[float, float] | None = None, note: str = "") -> PassRegionMap | None:
+    """The figure data of the pass region (emaspec.analyses.pass_region), or None without one."""
+    region = verification.region if verification is not None else None
+    if region is None:
+        return None
+    together = region.together
+    boundaries = []
+    for r, path in enumerate(region.requirements):
+        others = np.delete(region.passes, r, axis=0).all(axis=0)
+        if (others & ~region.passes[r]).any():  # the only requirement missed somewhere
+            boundaries.append((path, region.passes[r].copy()))
+    pair = verification.limits
+    return PassRegionMap(
+        region.speeds,
+        region.accelerations,
+        together,
+        tuple(boundaries),
+        (region.paper_speed, region.paper_acceleration),
+        None if pair is None else (pair.speed, pair.acceleration),
+        stated,
+        note,
+    )

@@ -1,233 +1,132 @@
 """Time-domain verification of the dynamic drivers with the saturated model (paper fig 7).
 
-Every step requirement is simulated, and the harmonic table at each band's edges and a
-log-spaced grid inside (emaspec.analyses.dynamics.harmonic_points), with the derived
-natural frequency and damping and the limits V = max_speed, A = max_acceleration.
+Every requirement is simulated at the paper's speed and acceleration bounds (V_p, A_p:
+the drivers max_speed and max_acceleration, eq 8-11), which the paper calls optimistic
+(figs 10, 11). Then the model's pass region over (V, A) is mapped and its least pair
+found (emaspec.analyses.pass_region): the verified model limits. max_speed and
+max_acceleration stay the paper's bounds; the verified limits are reported beside them.
 
-The paper calls its speed and acceleration bounds optimistic (figs 10, 11): where the
-simulation fails a requirement, the smallest k >= 1 is found (bisection, to 0.1 %) such
-that the model with k V and k A meets every requirement. max_speed and max_acceleration
-stay the paper's bounds; k and the scaled limits are reported beside them.
-
-Tolerances of a pass (the model sits on its bounds by construction, so equality must pass):
-response time: one sample (the crossing is interpolated between samples); overshoot: 1e-6;
-gain: 0.1 % relative and phase 1e-3 rad (the first-harmonic projection over a
-non-integer number of samples per period errs by about 5e-5, measured in the tests).
+Outcomes beside the least pair: a requirement the model meets only where it never
+saturates (no pair of limits: the loop must stay linear on it); a requirement the model
+misses even there (the linear model meets it only on paper, within the simulation's
+accuracy); a requirement the fixed simulation step cannot resolve.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
-from emaspec.analyses.constraints import path_text
-from emaspec.analyses.dynamics import DynamicsResult, HarmonicPoint
-from emaspec.physics import dynamics as dyn
-from emaspec.physics import saturated as sat
+from emaspec.analyses import pass_region as pr
+from emaspec.analyses.dynamics import DynamicsResult
+from emaspec.analyses.simulated import Check, Simulator, Unresolved, resolution_problems, run_checks
 from emaspec.spec.model import Spec
 
-GAIN_RTOL = 1e-3
-PHASE_ATOL = 1e-3
-OVERSHOOT_ATOL = 1e-6
-MAX_FACTOR = 1024.0
-FACTOR_RTOL = 1e-3
-SAMPLES_PER_PERIOD = 20  # the least at the highest frequency of the table
-MAX_WN_DT = 0.2  # RK4 at wn*dt = 0.2 errs by about 1e-5 per period on the linear model
-
-
-@dataclass(frozen=True)
-class Check:
-    """One simulated requirement: what the model gives against the limit of ``path``."""
-
-    path: str
-    quantity: str  # response_time [s], overshoot [-], gain [-], phase [rad]
-    simulated: float
-    limit: float
-    bound: str  # "max": simulated must not exceed limit; "min": must not fall below
-    passed: bool
-    method: str  # "simulated", or "linear" where no saturation is reached (then exact)
-    frequency: float | None = None  # [Hz] for harmonic points
-
-
-@dataclass(frozen=True)
-class Unresolved:
-    """A requirement the fixed simulation step cannot resolve."""
-
-    path: tuple
-    message: str
+__all__ = ["Check", "Unresolved", "VerificationResult", "run_checks", "verify_dynamics"]
 
 
 @dataclass(frozen=True)
 class VerificationResult:
-    """The checks at the paper's bounds, and the factor k the saturated model needs."""
+    """The checks at the paper's bounds, the pass region over (V, A) and its least pair."""
 
-    checks: tuple[Check, ...]
-    limit_factor: float  # k [-]; nan when no k up to MAX_FACTOR meets every requirement
-    speed_limit: float  # k * max_speed [m/s or rad/s]
-    acceleration_limit: float  # k * max_acceleration
-    failing_at_max: tuple[Check, ...] = ()  # failures left at k = MAX_FACTOR
+    checks: tuple[Check, ...]  # at the paper's bounds
+    limits: pr.LeastPair | None = None  # the verified model limits; None where no pair passes
+    region: pr.PassRegion | None = None
+    linear_only: tuple[pr.LinearOnly, ...] = ()  # met only unsaturated: no pair of limits
+    failing_unsaturated: tuple[Check, ...] = ()  # missed even where the model never saturates
     unresolved: tuple[Unresolved, ...] = ()
+    stated: tuple[float, float] | None = None  # the spec's own (V, A) in the dynamics' frame
+    stated_checks: tuple[Check, ...] = ()  # every requirement simulated with them
 
     @property
     def passed(self) -> bool:
+        """Every requirement met at the paper's bounds."""
         return all(c.passed for c in self.checks)
 
+    @property
+    def speed_limit(self) -> float:
+        """The verified speed limit [m/s or rad/s]; nan where there is none."""
+        return self.limits.speed if self.limits else math.nan
 
-def resolution_problems(spec: Spec, result: DynamicsResult) -> list[Unresolved]:
-    """Requirements above what the fixed step resolves: <20 samples a period, or wn*dt > 0.2."""
-    settings = spec.dynamics.verification
-    dt = 1.0 / settings.sample_rate
-    out = []
-    harmonic = spec.dynamics.harmonic
-    for i, band in enumerate(harmonic.bands if harmonic else ()):
-        if band.to * dt > 1.0 / SAMPLES_PER_PERIOD:
-            out.append(
-                Unresolved(
-                    ("dynamics", "harmonic", "bands", i, "to"),
-                    f"{band.to:g} Hz has fewer than {SAMPLES_PER_PERIOD} samples a period at the "
-                    f"{settings.sample_rate:g} Hz simulation rate (dynamics.verification.sample_rate)",
-                )
-            )
-    wn = result.natural_frequency.value if result.natural_frequency else 0.0
-    if wn * dt > MAX_WN_DT:
-        out.append(
-            Unresolved(
-                ("dynamics", "verification", "sample_rate"),
-                f"the {settings.sample_rate:g} Hz simulation rate is too low for wn = {wn:.4g} rad/s "
-                f"(needs wn*dt <= {MAX_WN_DT}, at least {wn / MAX_WN_DT:.4g} Hz)",
-            )
-        )
-    return out
+    @property
+    def acceleration_limit(self) -> float:
+        """The verified acceleration limit [m/s^2 or rad/s^2]; nan where there is none."""
+        return self.limits.acceleration if self.limits else math.nan
 
 
-def _loop(result: DynamicsResult, k: float) -> sat.Loop:
-    v = result.max_speed.value if result.max_speed else math.inf
-    a = result.max_acceleration.value if result.max_acceleration else math.inf
-    return sat.Loop(result.natural_frequency.value, result.damping.value, v * k, a * k)
+@dataclass(frozen=True)
+class FilterLimits:
+    """The speed and acceleration limits the mission filter (paper 4.2.1) uses, and why.
 
-
-def _simulate_step(loop: sat.Loop, x_from: float, x_to: float, duration: float, dt: float):
-    """The step by the compiled kernel where numba is installed (the same RK4), else in plain Python."""
-    try:
-        from emaspec.physics.saturated_kernel import simulate_step
-    except ImportError:  # pragma: no cover - numba is a dependency; kept for a bare library use
-        return sat.simulate_step(loop, x_from, x_to, duration, dt)
-    return simulate_step(loop, x_from, x_to, duration, dt).tolist()
-
-
-def _step_checks(spec: Spec, loop: sat.Loop, dt: float):
-    for i, step in enumerate(spec.dynamics.steps):
-        size = abs(step.to - step.from_)
-        traverse = size / loop.v_max + loop.v_max / loop.a_max if math.isfinite(loop.v_max * loop.a_max) else 0.0
-        duration = min(3.0 * step.response_time + 2.0 * traverse + 10.0 / (loop.xi * loop.wn), 120.0)
-        positions = _simulate_step(loop, step.from_, step.to, duration, dt)
-        metrics = sat.step_metrics(positions, step.from_, step.to, dt)
-        base = ("dynamics", "steps", i)
-        yield Check(
-            path_text((*base, "response_time")),
-            "response_time",
-            metrics.response_time,
-            step.response_time,
-            "max",
-            metrics.response_time <= step.response_time + dt,
-            "simulated",
-        )
-        if step.overshoot is not None:
-            yield Check(
-                path_text((*base, "overshoot")),
-                "overshoot",
-                metrics.overshoot,
-                step.overshoot,
-                "max",
-                metrics.overshoot <= step.overshoot + OVERSHOOT_ATOL,
-                "simulated",
-            )
-
-
-def harmonic_response(loop: sat.Loop, amplitude: float, omega: float, dt: float) -> tuple[float, float, str]:
-    """Gain [-], phase [rad] and method of the saturated model under amplitude*sin(omega t).
-
-    Starts from the linear steady state; if its speed demand and acceleration stay within
-    the limits, the linear solution is the saturated model's own, so gain and phase are
-    exact (method "linear"). Else it is simulated until the transient has gone (at least
-    3 periods and 10 time constants 1/(xi wn)), and the first harmonic of 2 more periods
-    is measured.
+    ``source``: "stated" (the spec's own limits, which the model meets every requirement
+    with), "verified" (the least pair of the pass region), "linear" (no pair of limits
+    meets a step: the loop stays linear, no limit) or "paper" (the verification could not
+    run: the paper's bounds, unverified). Frame: the dynamics' (``dynamics.at``).
     """
-    x0, v0, v_ref_peak, a_peak = sat.linear_steady_state(amplitude, omega, loop.wn, loop.xi)
-    if v_ref_peak <= loop.v_max and a_peak <= loop.a_max:
-        return dyn.gain(omega, loop.wn, loop.xi), dyn.phase(omega, loop.wn, loop.xi), "linear"
-    period = 2 * math.pi / omega
-    settle = max(3, math.ceil(10.0 / (loop.xi * loop.wn) / period))
-    xs = sat.simulate_sine(loop, amplitude, omega, settle + 2, dt, x0, v0)
-    gain, phase = sat.first_harmonic(xs, amplitude, omega, dt, 2)
-    return gain, phase, "simulated"
+
+    speed: float  # [m/s or rad/s]
+    acceleration: float  # [m/s^2 or rad/s^2]
+    source: str
+    note: str  # one sentence for the documents
 
 
-def _harmonic_checks(spec: Spec, points: tuple[HarmonicPoint, ...], loop: sat.Loop, dt: float):
-    harmonic = spec.dynamics.harmonic
-    for p in sorted(points, key=lambda p: -p.omega):  # high frequencies saturate first: fail fast
-        band = harmonic.bands[p.band]
-        gain, phase, method = harmonic_response(loop, harmonic.amplitude, p.omega, dt)
-        phase_tol = PHASE_ATOL if method == "simulated" else 1e-9
-        gain_tol = GAIN_RTOL if method == "simulated" else 1e-9
-        base = ("dynamics", "harmonic", "bands", p.band)
-        f = p.omega / (2 * math.pi)
-        for part, value, bounds, tol in (("gain", gain, band.gain, gain_tol), ("phase", phase, band.phase, phase_tol)):
-            if bounds is None:
-                continue
-            if bounds.min is not None:
-                ok = value >= bounds.min * (1 - tol) if part == "gain" else value >= bounds.min - tol
-                yield Check(path_text((*base, part, "min")), part, value, bounds.min, "min", ok, method, f)
-            if bounds.max is not None:
-                ok = value <= bounds.max * (1 + tol) if part == "gain" else value <= bounds.max + tol
-                yield Check(path_text((*base, part, "max")), part, value, bounds.max, "max", ok, method, f)
+def stated_limits(spec: Spec) -> tuple[float, float] | None:
+    """The spec's max_speed and max_acceleration in the dynamics' frame, where it states both."""
+    frame = getattr(spec.limits, spec.dynamics.at) if spec.limits and spec.dynamics else None
+    if frame is None or frame.max_speed is None or frame.max_acceleration is None:
+        return None
+    return frame.max_speed, frame.max_acceleration
 
 
-def run_checks(spec: Spec, result: DynamicsResult, k: float = 1.0, fail_fast: bool = False) -> list[Check]:
-    """Every simulated requirement with the limits scaled by k (stops at the first failure if fail_fast)."""
-    dt = 1.0 / spec.dynamics.verification.sample_rate
-    loop = _loop(result, k)
-    out = []
-    for gen in (_step_checks(spec, loop, dt), _harmonic_checks(spec, result.harmonic_points, loop, dt)):
-        for check in gen:
-            out.append(check)
-            if fail_fast and not check.passed:
-                return out
-    return out
-
-
-def _passes(spec: Spec, result: DynamicsResult, k: float) -> bool:
-    return all(c.passed for c in run_checks(spec, result, k, fail_fast=True))
-
-
-def limit_factor(spec: Spec, result: DynamicsResult) -> float:
-    """Smallest k >= 1 (to FACTOR_RTOL) with which the saturated model meets every requirement; nan if none."""
-    if _passes(spec, result, 1.0):
-        return 1.0
-    lo, hi = 1.0, 2.0
-    while not _passes(spec, result, hi):
-        if hi >= MAX_FACTOR:
-            return math.nan
-        lo, hi = hi, hi * 2.0
-    while (hi - lo) > FACTOR_RTOL * hi:
-        mid = 0.5 * (lo + hi)
-        if _passes(spec, result, mid):
-            hi = mid
-        else:
-            lo = mid
-    return hi
+def filter_limits(spec: Spec, result: DynamicsResult, v: VerificationResult | None) -> FilterLimits:
+    """The limits of the mission filter: the spec's stated ones where the model meets every requirement
+    with them, else the verified least pair, else the linear loop (no limit); never limits the
+    verification shows to miss a requirement. Without a verification (it could not run): the stated
+    limits, else the paper's bounds, each said to be unverified.
+    """
+    frame = f"limits.{spec.dynamics.at}"
+    stated = stated_limits(spec)
+    if v is None or v.unresolved:
+        if stated is not None:
+            return FilterLimits(*stated, "stated", f"the spec's stated {frame} limits, not verified in the time domain")
+        speed = result.max_speed.value if result.max_speed else math.inf
+        accel = result.max_acceleration.value if result.max_acceleration else math.inf
+        return FilterLimits(speed, accel, "paper", "the paper's bounds (eq 8-11), not verified in the time domain")
+    if stated is not None and all(c.passed for c in v.stated_checks):
+        return FilterLimits(*stated, "stated", f"the spec's stated {frame} max_speed and max_acceleration")
+    why = ""
+    if stated is not None:
+        why = f"; the stated {frame} limits miss {next(c.path for c in v.stated_checks if not c.passed)}"
+    if v.limits is not None:
+        return FilterLimits(v.limits.speed, v.limits.acceleration, "verified", f"the verified model limits{why}")
+    what = v.linear_only[0].path if v.linear_only else "every requirement"
+    return FilterLimits(math.inf, math.inf, "linear", f"no limit: only the linear loop meets {what}{why}")
 
 
 def verify_dynamics(spec: Spec, result: DynamicsResult) -> VerificationResult | None:
-    """Simulate every dynamic requirement with the drivers; None when the drivers are infeasible."""
+    """Simulate every dynamic requirement and map the pass region; None when the drivers are infeasible."""
     if not result.feasible or result.natural_frequency is None or result.natural_frequency.value <= 0:
         return None
     unresolved = resolution_problems(spec, result)
     if unresolved:
-        return VerificationResult((), math.nan, math.nan, math.nan, (), tuple(unresolved))
-    checks = run_checks(spec, result)
-    k = 1.0 if all(c.passed for c in checks) else limit_factor(spec, result)
-    failing = () if not math.isnan(k) else tuple(c for c in run_checks(spec, result, MAX_FACTOR) if not c.passed)
-    v = result.max_speed.value if result.max_speed else math.inf
-    a = result.max_acceleration.value if result.max_acceleration else math.inf
-    return VerificationResult(tuple(checks), k, k * v, k * a, failing)
+        return VerificationResult((), unresolved=tuple(unresolved))
+    sim = Simulator(spec, result)
+    if result.max_speed is None or result.max_acceleration is None:
+        return VerificationResult(tuple(sim.checks(math.inf, math.inf)))
+    checks = tuple(sim.checks(result.max_speed.value, result.max_acceleration.value))
+
+    def evaluate(speed: float, acceleration: float, fail_fast: bool) -> list[Check]:
+        return sim.checks(speed, acceleration, fail_fast=fail_fast, quick=True)
+
+    region = pr.map_region(spec, result, evaluate)
+    unsaturated = tuple(c for c in sim.checks(math.inf, math.inf) if not c.passed)
+    linear = pr.linear_only(region, spec, result)
+    pair = None
+    if not unsaturated and not linear:
+        pair = pr.least_pair(region, evaluate)
+        if pair is not None:
+            pair = dataclasses.replace(pair, checks=tuple(sim.checks(pair.speed, pair.acceleration)))
+    stated = stated_limits(spec)
+    stated_checks = tuple(sim.checks(*stated)) if stated else ()
+    return VerificationResult(checks, pair, region, linear, unsaturated, (), stated, stated_checks)

@@ -204,11 +204,17 @@ class LimitsBelowDrivers(Rule):
 
 
 class ModelLimitFactor(Rule):
-    """The saturated model needs speed and acceleration limits above the paper's bounds (``--deep``).
+    """The saturated model misses a requirement at the paper's speed and acceleration bounds (``--deep``).
 
     Why: the bounds of eq 10 and 11 assume an ideal bang-bang motion (figs 10, 11); the
-    saturated second-order model of fig 7 brakes later and overshoots. The finding gives
-    the factor k and the limits with which the model meets every requirement.
+    saturated second-order model of fig 7 brakes later and overshoots. Its pass region
+    over (V, A) is not monotone along a common factor (a larger speed limit makes a large
+    step overshoot more), so it is mapped, and the finding gives the least pair of limits
+    that meets every requirement by the least max(V/V_p, A/A_p), both factors, and the
+    requirement that bounds each side. Where a step requirement is met only by the
+    unsaturated loop (an overshoot limit at the linear model's own), no pair of limits
+    meets it: the finding (a warning then) names the step and the speed and acceleration
+    the loop needs to stay linear on it.
 
     Failing example:
         emaspec: 1
@@ -223,16 +229,33 @@ class ModelLimitFactor(Rule):
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         v = ctx.verification()
-        if not v or v.unresolved or math.isnan(v.limit_factor) or v.limit_factor <= 1.0:
+        if not v or v.unresolved or v.failing_unsaturated:
+            return
+        unit = ctx.dynamics().position_unit
+        for lin in v.linear_only:
+            finding = self.at(
+                ctx,
+                parse_path(lin.path),
+                f"no pair of speed and acceleration limits meets {lin.path}: the saturated model meets it only "
+                f"where it never saturates on that step (V >= {lin.speed:.4g} {unit}/s, "
+                f"A >= {lin.acceleration:.4g} {unit}/s^2)",
+                value=lin.speed,
+                unit=f"{unit}/s",
+            )
+            yield Finding(**{**finding.__dict__, "level": "warning"})
+        if v.passed or v.limits is None:
             return
         failed = next(c for c in v.checks if not c.passed)
+        p = v.limits
         yield self.at(
             ctx,
             parse_path(failed.path),
             f"with the paper's speed and acceleration bounds the saturated model misses {failed.path} "
-            f"({failed.simulated:.4g} against {failed.limit:.4g}); it meets every requirement with "
-            f"k = {v.limit_factor:.3f} times them: {v.speed_limit:.4g} and {v.acceleration_limit:.4g}",
-            value=v.limit_factor,
+            f"({failed.simulated:.4g} against {failed.limit:.4g}); the least limits that meet every requirement "
+            f"(least max(V/V_p, A/A_p)) are V = {p.speed:.4g} {unit}/s ({p.speed_factor:.3g} V_p, bounded by "
+            f"{p.speed_bounded_by}) and A = {p.acceleration:.4g} {unit}/s^2 ({p.acceleration_factor:.3g} A_p, "
+            f"bounded by {p.acceleration_bounded_by})",
+            value=p.factor,
             limit=1.0,
             unit="-",
         )
@@ -243,8 +266,8 @@ class Unverifiable(Rule):
 
     Why: with fewer than 20 samples a period, or wn * dt above 0.2, the simulated gain,
     phase and response time are not accurate enough to judge a requirement: raise
-    ``dynamics.verification.sample_rate``. And a requirement the saturated model still
-    misses with limits 1024 times the paper's bounds (where it is linear) is met by the
+    ``dynamics.verification.sample_rate``. And a requirement the saturated model misses
+    even where it never saturates (the linear loop, limits out of reach) is met by the
     linear model only on paper, within the simulation's accuracy: the finding names it.
 
     Failing example:
@@ -264,12 +287,53 @@ class Unverifiable(Rule):
         v = ctx.verification()
         for u in v.unresolved if v else ():
             yield self.at(ctx, u.path, u.message)
-        for c in v.failing_at_max if v else ():
+        for c in v.failing_unsaturated if v else ():
             yield self.at(
                 ctx,
                 parse_path(c.path),
-                f"the saturated model misses {c.path} even with limits 1024 times the paper's "
-                f"bounds: {c.simulated:.5g} against {c.limit:.5g}",
+                f"the saturated model misses {c.path} even where it never saturates (the linear loop): "
+                f"{c.simulated:.5g} against {c.limit:.5g}",
                 value=c.simulated,
                 limit=c.limit,
             )
+
+
+class StatedLimitsMiss(Rule):
+    """The spec's stated speed and acceleration limits, as the saturated model's, miss a requirement (``--deep``).
+
+    Why: the mission filter (paper 4.2.1) runs recorded positions through the saturated
+    model; it takes the spec's stated ``max_speed`` and ``max_acceleration`` (in the frame
+    of ``dynamics.at``) as the model's limits only where the model meets every dynamic
+    requirement with them, else the verified least pair. The finding says which
+    requirement the stated limits miss, so the reader knows the filter did not use them.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {max_speed: 2 mm/s, max_acceleration: 1 m/s^2}
+        dynamics:
+          steps:
+            - {from: 0 mm, to: 1 mm, response_time: 0.2 s, overshoot: 5 %}
+    """
+
+    code, name, level, stage = "EMA-DYN-008", "dynamics.stated-limits-miss", "info", "deep"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        v = ctx.verification()
+        if not v or not v.stated_checks:
+            return
+        missed = next((c for c in v.stated_checks if not c.passed), None)
+        if missed is None:
+            return
+        at = ctx.spec.dynamics.at
+        instead = "the verified least pair" if v.limits else "the linear loop (no limit)"
+        yield self.at(
+            ctx,
+            ("limits", at, "max_speed"),
+            f"with the stated limits.{at} max_speed and max_acceleration as its limits the saturated model misses "
+            f"{missed.path} ({ctx.where(parse_path(missed.path))}: {missed.simulated:.4g} against "
+            f"{missed.limit:.4g}); the mission filter uses {instead} instead",
+            value=missed.simulated,
+            limit=missed.limit,
+        )

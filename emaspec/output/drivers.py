@@ -11,6 +11,7 @@ import math
 from emaspec import __version__
 from emaspec.analyses.dynamics import Driver, DynamicsResult
 from emaspec.analyses.kinematics import KinematicsResult
+from emaspec.analyses.pass_region import CRITERION
 from emaspec.analyses.verification import VerificationResult
 
 
@@ -67,29 +68,7 @@ def drivers_document(
                 "governed_by": f"{architecture.acceleration.source} x {architecture.force.source}",
             }
     if result is not None and verification is not None and not verification.unresolved:
-        first_fail = next((c.path for c in verification.checks if not c.passed), "none")
-        unit = result.position_unit
-        drivers["model_limit_factor"] = {
-            "value": _num(verification.limit_factor),
-            "unit": "1",
-            "governed_by": first_fail,
-            "equation": "smallest k >= 1: the saturated model (fig 7) with k V, k A meets every requirement",
-        }
-        drivers["model_speed_limit"] = {"value": _num(verification.speed_limit), "unit": f"{unit}/s"}
-        drivers["model_acceleration_limit"] = {"value": _num(verification.acceleration_limit), "unit": f"{unit}/s^2"}
-        doc["verification"] = [
-            {
-                "path": c.path,
-                "quantity": c.quantity,
-                "frequency": _num(c.frequency),
-                "simulated": _num(c.simulated),
-                "limit": _num(c.limit),
-                "bound": c.bound,
-                "passed": c.passed,
-                "method": c.method,
-            }
-            for c in verification.checks
-        ]
+        model_limits(drivers, doc, verification, result.position_unit)
     if result is not None and result.motor is not None:
         m = result.motor
         worst = min(m.margins, key=lambda x: min(x.current_linear, x.voltage_linear), default=None)
@@ -112,6 +91,108 @@ def drivers_document(
             "note": m.note,
         }
     return doc
+
+
+def _check(c) -> dict:
+    return {
+        "path": c.path,
+        "quantity": c.quantity,
+        "frequency": _num(c.frequency),
+        "simulated": _num(c.simulated),
+        "limit": _num(c.limit),
+        "bound": c.bound,
+        "passed": c.passed,
+        "method": c.method,
+    }
+
+
+def model_limits(drivers: dict, doc: dict, v: VerificationResult, unit: str) -> None:
+    """The verified model limits as drivers, the checks at the paper's bounds, and the pass region."""
+    pair, equation = v.limits, f"the saturated model's (paper fig 7) pass region over (V, A); {CRITERION}"
+    note = linear_only_note(v, unit)
+    missed = next((c.path for c in v.checks if not c.passed), "none")
+    drivers["model_limit_factor"] = {
+        "value": _num(pair.factor) if pair else None,
+        "unit": "1",
+        "governed_by": (
+            pair.acceleration_bounded_by if pair.acceleration_factor >= pair.speed_factor else pair.speed_bounded_by
+        )
+        if pair
+        else missed,
+        "equation": equation,
+    }
+    for key, value, factor, by in (
+        ("model_speed_limit", pair and pair.speed, pair and pair.speed_factor, pair and pair.speed_bounded_by),
+        (
+            "model_acceleration_limit",
+            pair and pair.acceleration,
+            pair and pair.acceleration_factor,
+            pair and pair.acceleration_bounded_by,
+        ),
+    ):
+        drivers[key] = {
+            "value": _num(value),
+            "unit": f"{unit}/s" if key == "model_speed_limit" else f"{unit}/s^2",
+            "factor": _num(factor),
+            "governed_by": by,
+            "equation": equation,
+        }
+        if note:
+            drivers[key]["note"] = note
+    doc["verification"] = [_check(c) for c in v.checks]
+    region = v.region
+    doc["model_limits"] = {
+        "criterion": CRITERION,
+        "paper_missed": missed,
+        "checks": [_check(c) for c in pair.checks] if pair else [],
+        "linear_only": [
+            {"path": x.path, "speed": _num(x.speed), "acceleration": _num(x.acceleration)} for x in v.linear_only
+        ],
+        "failing_unsaturated": [c.path for c in v.failing_unsaturated],
+        "stated": None
+        if v.stated is None
+        else {
+            "speed": _num(v.stated[0]),
+            "acceleration": _num(v.stated[1]),
+            "missed": next((c.path for c in v.stated_checks if not c.passed), None),
+        },
+        "note": note,
+        "region": None
+        if region is None
+        else {
+            "speed_factors": [_num(x) for x in region.speed_factors],
+            "acceleration_factors": [_num(x) for x in region.acceleration_factors],
+            "together": ["".join("1" if x else "0" for x in row) for row in region.together],
+            "simulations": region.simulations + (pair.simulations + 1 if pair else 0),
+        },
+    }
+
+
+def write_pass_region(report, path) -> bool:
+    """Draw a spec's pass region (emaspec.report.figures.pass_region) to ``path``; False without one."""
+    from emaspec.analyses.dynamics_figures import pass_region_map
+    from emaspec.analyses.verification import stated_limits
+    from emaspec.fileio import write_atomic_bytes
+    from emaspec.report.figures import pass_region
+
+    spec = report.check.loaded.spec
+    note = linear_only_note(report.verification, report.dynamics.position_unit) if report.verification else ""
+    data = pass_region_map(report.verification, stated_limits(spec), note)
+    if data is None:
+        return False
+    write_atomic_bytes(path, pass_region(data, report.dynamics.position_unit))
+    return True
+
+
+def linear_only_note(v: VerificationResult, unit: str) -> str:
+    """One sentence where no pair of limits meets a step (empty otherwise)."""
+    if not v.linear_only:
+        return ""
+    x = v.linear_only[0]
+    return (
+        f"No pair of speed and acceleration limits meets {x.path}: the saturated model meets it only where it "
+        f"never saturates on that step (V >= {x.speed:.4g} {unit}/s, A >= {x.acceleration:.4g} {unit}/s^2)."
+    )
 
 
 def architecture_document(a) -> dict:
@@ -214,6 +295,16 @@ def to_text(docs: list[dict]) -> str:
             lines.append(f"  verification: {len(checks)} simulated points, {len(failed)} missed at the paper's bounds")
             for c in failed:
                 lines.append(f"    missed {c['path']}: {c['simulated']:.5g} against {c['limit']:.5g} ({c['bound']})")
+        limits = doc.get("model_limits")
+        if limits:
+            if limits["note"]:
+                lines.append(f"  model limits: {limits['note']}")
+            elif limits["checks"]:
+                met = sum(c["passed"] for c in limits["checks"])
+                lines.append(
+                    f"  model limits ({limits['criterion']}): {met} of {len(limits['checks'])} points met there; "
+                    f"{limits['region']['simulations']} pairs simulated"
+                )
         arch = doc.get("architecture")
         if arch:
             best = next((t for t in arch["technologies"] if t["name"] == arch["suitable_technology"]), None)

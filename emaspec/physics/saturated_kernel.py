@@ -1,12 +1,19 @@
-"""The saturated second-order model (paper fig 7) as a compiled filter over a sampled demand.
+"""The saturated second-order model (paper fig 7) as compiled kernels (numba).
 
-Used to adapt recorded profiles to the spec's dynamics (paper 4.1.2, 4.2.1: "the position
-profile has to be filtered by using the dynamic model"). The loop structure is that of
-emaspec.physics.saturated (position loop limited to +-V, speed loop to +-A), integrated
-by RK4 in substeps of the record's step (wn*h <= 0.2), the demand taken linear between
-samples. The kernel is compiled by numba (cached on disk,
-so only the first run ever pays the compile); this module is imported only on the
-reduction path, never by ``emaspec check``.
+- ``ProfileFilter``: a sampled demand filtered chunk by chunk, to adapt recorded profiles
+  to the spec's dynamics (paper 4.1.2, 4.2.1: "the position profile has to be filtered by
+  using the dynamic model"): RK4 in substeps of the record's step (wn*h <= 0.2), the
+  demand taken linear between samples.
+- ``step_response``: a step simulated with its metrics taken on the fly, stopped as soon
+  as the response is proven settled (or, when asked, proven to miss its limits): the
+  time-domain verification runs it at every point of the (V, A) pass region.
+- ``sine_response``: a sine demand simulated with its first harmonic taken on the fly.
+
+The loop structure is that of emaspec.physics.saturated (position loop limited to +-V,
+speed loop to +-A); the step and sine kernels are its RK4 step for step (the tests compare
+them). The kernels are compiled by numba (cached on disk, so only the first run ever pays
+the compile); this module is imported by the reduction and by ``check --deep``, never by
+the fast ``emaspec check``.
 
 The state (x, v) carries across chunks: filtering a record in one piece or in chunks
 gives the same samples to the last bit.
@@ -128,3 +135,217 @@ def simulate_step(loop, x_from: float, x_to: float, duration: float, dt: float) 
         out[2],
     )
     return out[0]
+
+
+@njit(cache=True, fastmath=False)
+def _step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit, stop_on_fail):  # pragma: no cover
+    """RK4 of a held step from rest; returns (last_out, e0, e1, peak, n, saturated, proven).
+
+    last_out: the last sample index outside the 5 % band (-1: none), e0 and e1 the band
+    distances there and at the next sample (for the interpolated crossing); peak the largest
+    (x - x_to)/size; n the last sample index simulated; saturated whether a limit was
+    reached; proven 1 where the rest of the response provably changes neither metric.
+
+    Stopping rule (proof): in the linear region the error e = x - x_to obeys
+    e'' = -wn^2 e - 2 xi wn e', whose energy E = e^2 + (e'/wn)^2 never grows
+    (dE/dt = -4 xi e'^2 / wn). So from a state with sqrt(E) <= r, |e| <= r and
+    |e'| <= wn r for ever after; if kp r <= V and kv (kp + wn) r <= A the loop never
+    saturates again, the bound holds for ever, and with r below the band and below
+    peak * |size| neither the response time nor the overshoot can change.
+    With stop_on_fail, it stops once both requirements are known to be missed (a sample
+    outside the band after t_limit + dt, and a peak above overshoot_limit + 1e-6, or no
+    overshoot limit when overshoot_limit < 0): the metrics are then lower bounds.
+    """
+    size = x_to - x_from
+    band = 0.05 * abs(size)
+    h2 = dt / 2.0
+    h6 = dt / 6.0
+    x = x_from
+    v = 0.0
+    last_out = 0 if abs(x - x_to) > band else -1
+    e0 = abs(x - x_to) - band
+    e1 = 0.0
+    peak = 0.0
+    saturated = 0
+    for i in range(1, n_max + 1):
+        r = kp * (x_to - x)
+        if r > vm or r < -vm:
+            saturated = 1
+        r = vm if r > vm else (-vm if r < -vm else r)
+        a1 = kv * (r - v)
+        if a1 > am or a1 < -am:
+            saturated = 1
+        a1 = am if a1 > am else (-am if a1 < -am else a1)
+        v2 = v + h2 * a1
+        r = kp * (x_to - x - h2 * v)
+        if r > vm or r < -vm:
+            saturated = 1
+        r = vm if r > vm else (-vm if r < -vm else r)
+        a2 = kv * (r - v2)
+        if a2 > am or a2 < -am:
+            saturated = 1
+        a2 = am if a2 > am else (-am if a2 < -am else a2)
+        v3 = v + h2 * a2
+        r = kp * (x_to - x - h2 * v2)
+        if r > vm or r < -vm:
+            saturated = 1
+        r = vm if r > vm else (-vm if r < -vm else r)
+        a3 = kv * (r - v3)
+        if a3 > am or a3 < -am:
+            saturated = 1
+        a3 = am if a3 > am else (-am if a3 < -am else a3)
+        v4 = v + dt * a3
+        r = kp * (x_to - x - dt * v3)
+        if r > vm or r < -vm:
+            saturated = 1
+        r = vm if r > vm else (-vm if r < -vm else r)
+        a4 = kv * (r - v4)
+        if a4 > am or a4 < -am:
+            saturated = 1
+        a4 = am if a4 > am else (-am if a4 < -am else a4)
+        x += h6 * (v + 2.0 * v2 + 2.0 * v3 + v4)
+        v += h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        err = x - x_to
+        dist = abs(err) - band
+        if last_out == i - 1:
+            e1 = dist
+        if dist > 0.0:
+            last_out = i
+            e0 = dist
+        q = err / size
+        if q > peak:
+            peak = q
+        reach = math.sqrt(err * err + (v / wn) ** 2) * (1.0 + 1e-9)
+        if reach < band and reach <= max(peak, 1e-9) * abs(size) and kp * reach <= vm and kv * (kp + wn) * reach <= am:
+            return last_out, e0, e1, peak, i, saturated, 1
+        if stop_on_fail and last_out == i and i * dt > t_limit + dt:
+            if overshoot_limit < 0.0 or peak > overshoot_limit + 1e-6:
+                return last_out, e0, e1, peak, i, saturated, 0
+    return last_out, e0, e1, peak, n_max, saturated, 0
+
+
+def step_response(
+    loop, x_from: float, x_to: float, max_duration: float, dt: float, limits: tuple[float, float] | None = None
+) -> tuple[float, float, bool, bool]:
+    """Response time [s] and overshoot [-] of a step (as emaspec.physics.saturated.step_metrics).
+
+    Returns (response_time, overshoot, saturated, proven): the simulation runs until the
+    response provably stays in the 5 % band with no further overshoot (``proven``; see
+    ``_step``), or ``max_duration`` [s]; response_time is inf when still outside the band
+    then. ``saturated``: whether the speed or acceleration limit was reached. With
+    ``limits`` = (response time limit [s], overshoot limit [-] or None) it stops as soon
+    as both are known to be missed: the returned metrics then only show the misses.
+    """
+    n_max = max(1, round(max_duration / dt))
+    t_lim, o_lim = limits if limits is not None else (math.inf, None)
+    kp, kv = loop.wn / (2.0 * loop.xi), 2.0 * loop.xi * loop.wn
+    last, e0, e1, peak, n, saturated, proven = _step(
+        float(x_from),
+        float(x_to),
+        float(dt),
+        n_max,
+        float(loop.wn),
+        kp,
+        kv,
+        float(loop.v_max),
+        float(loop.a_max),
+        float(t_lim),
+        -1.0 if o_lim is None else float(o_lim),
+        limits is not None,
+    )
+    if last == n and not proven:
+        return math.inf, peak, bool(saturated), False
+    if last < 0:
+        return 0.0, peak, bool(saturated), bool(proven)
+    frac = e0 / (e0 - e1) if e0 != e1 else 0.0
+    return (last + frac) * dt, max(peak, 0.0), bool(saturated), bool(proven)
+
+
+@njit(cache=True, fastmath=False)
+def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am):  # pragma: no cover - compiled
+    """RK4 under amplitude*sin(omega t) from (x, v) over n steps; first-harmonic sums over the last n_avg."""
+    h2 = dt / 2.0
+    h6 = dt / 6.0
+    start = n - n_avg
+    s = 0.0
+    c = 0.0
+    saturated = 0
+    for i in range(n + 1):
+        if i >= start:
+            w = 0.5 if (i == start or i == n) else 1.0
+            t = i * dt
+            s += w * x * math.sin(omega * t)
+            c += w * x * math.cos(omega * t)
+        if i == n:
+            break
+        t = i * dt
+        d1 = amplitude * math.sin(omega * t)
+        dm = amplitude * math.sin(omega * (t + h2))
+        d4 = amplitude * math.sin(omega * (t + dt))
+        r = kp * (d1 - x)
+        if r > vm or r < -vm:
+            saturated = 1
+        r = vm if r > vm else (-vm if r < -vm else r)
+        a1 = kv * (r - v)
+        if a1 > am or a1 < -am:
+            saturated = 1
+        a1 = am if a1 > am else (-am if a1 < -am else a1)
+        v2 = v + h2 * a1
+        r = kp * (dm - x - h2 * v)
+        if r > vm or r < -vm:
+            saturated = 1
+        r = vm if r > vm else (-vm if r < -vm else r)
+        a2 = kv * (r - v2)
+        if a2 > am or a2 < -am:
+            saturated = 1
+        a2 = am if a2 > am else (-am if a2 < -am else a2)
+        v3 = v + h2 * a2
+        r = kp * (dm - x - h2 * v2)
+        if r > vm or r < -vm:
+            saturated = 1
+        r = vm if r > vm else (-vm if r < -vm else r)
+        a3 = kv * (r - v3)
+        if a3 > am or a3 < -am:
+            saturated = 1
+        a3 = am if a3 > am else (-am if a3 < -am else a3)
+        v4 = v + dt * a3
+        r = kp * (d4 - x - dt * v3)
+        if r > vm or r < -vm:
+            saturated = 1
+        r = vm if r > vm else (-vm if r < -vm else r)
+        a4 = kv * (r - v4)
+        if a4 > am or a4 < -am:
+            saturated = 1
+        a4 = am if a4 > am else (-am if a4 < -am else a4)
+        x += h6 * (v + 2.0 * v2 + 2.0 * v3 + v4)
+        v += h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+    return s, c, saturated
+
+
+def sine_response(
+    loop, amplitude: float, omega: float, periods: int, dt: float, x0: float, v0: float, measured: int
+) -> tuple[float, float, bool]:
+    """Gain [-], phase [rad] and saturation of the first harmonic over the last ``measured`` periods.
+
+    The compiled twin of emaspec.physics.saturated.simulate_sine followed by first_harmonic:
+    ``periods`` periods of amplitude*sin(omega t) [m or rad, rad/s] from (x0, v0).
+    """
+    n = round(periods * 2.0 * math.pi / omega / dt)
+    n_avg = round(measured * 2.0 * math.pi / omega / dt)
+    kp, kv = loop.wn / (2.0 * loop.xi), 2.0 * loop.xi * loop.wn
+    s, c, saturated = _sine(
+        float(amplitude),
+        float(omega),
+        n,
+        n_avg,
+        float(dt),
+        float(x0),
+        float(v0),
+        kp,
+        kv,
+        float(loop.v_max),
+        float(loop.a_max),
+    )
+    span = n_avg * dt
+    a1, b1 = 2.0 * s * dt / span, 2.0 * c * dt / span
+    return math.hypot(a1, b1) / amplitude, math.atan2(b1, a1), bool(saturated)

@@ -353,16 +353,16 @@ def _dynamics(b: _Builder, dyn, verification, figures: bool) -> Section | None:
                     )
                 )
         table = Table("Step response", ("step", "response time", "overshoot"), tuple(rows))
-        k = verification.limit_factor if verification is not None and not verification.unresolved else 1.0
-        k = k if math.isfinite(k) else 1.0
-        figs = dfig.dynamic_figures(b.spec, dyn, unit, harmonic=False, k=k) if figures and dyn is not None else []
+        pair = verification.limits if verification is not None else None
+        limits = (pair.speed, pair.acceleration) if pair is not None else None
+        figs = dfig.dynamic_figures(b.spec, dyn, unit, harmonic=False, limits=limits) if figures and dyn else []
         subs.append(Section("", "Step response", (), (table,), tuple(figs), tuple(reqs)))
     if dyn is not None and dyn.feasible:
-        subs.append(_derived(b, dyn, verification, unit))
+        subs.append(_derived(b, dyn, verification, unit, figures))
     return Section("", "Dynamic performance", (), subsections=tuple(subs))
 
 
-def _derived(b: _Builder, dyn, verification, unit) -> Section:
+def _derived(b: _Builder, dyn, verification, unit, figures: bool = True) -> Section:
     rows, reqs = [], []
     for drv, unit_of in (
         (dyn.natural_frequency, "wn"),
@@ -402,18 +402,17 @@ def _derived(b: _Builder, dyn, verification, unit) -> Section:
         "The dynamic requirements are met by the second-order model below (paper 4.1); the governing "
         "requirement of each figure is in bold among its candidates."
     ]
-    if verification is not None and not verification.unresolved and not math.isnan(verification.limit_factor):
-        paras.append(
-            f"A time-domain simulation of the saturated model (paper fig 7) meets every requirement with "
-            f"{_g(verification.limit_factor)} times these speed and acceleration bounds "
-            f"({show(verification.speed_limit, f'{unit}/s')}, "
-            f"{show(verification.acceleration_limit, f'{unit}/s^2')})."
-        )
+    figs = ()
+    if verification is not None and not verification.unresolved:
+        paras.append(_verified_limits(verification, unit))
+        if figures:
+            figs = tuple(f for f in (dfig.pass_region_figure(verification, unit, verification.stated),) if f)
     return Section(
         "",
         "Derived model",
         tuple(paras),
         (Table("Derived figures", ("figure", "value", "governed by", "candidates"), tuple(rows)),),
+        figs,
         requirements=tuple(reqs),
     )
 
@@ -670,6 +669,32 @@ def _endurance(b: _Builder) -> Section | None:
 
 
 # ---- 4, 6 ------------------------------------------------------------------------------------
+
+
+def _verified_limits(v, unit: str) -> str:
+    """What the time-domain simulation of the saturated model (paper fig 7) shows, in one paragraph."""
+    if v.failing_unsaturated:
+        c = v.failing_unsaturated[0]
+        return f"The saturated model (paper fig 7) misses {c.path} even where it never saturates."
+    if v.linear_only:
+        x = v.linear_only[0]
+        return (
+            f"No pair of speed and acceleration limits lets the saturated model (paper fig 7) meet {x.path}: "
+            f"it meets it only where it never saturates on that step, which takes at least "
+            f"{show(x.speed, f'{unit}/s')} and {show(x.acceleration, f'{unit}/s^2')}."
+        )
+    p = v.limits
+    if p is None:
+        return "No pair of speed and acceleration limits lets the saturated model (paper fig 7) meet every requirement."
+    at_paper = "meets" if v.passed else "misses some requirements"
+    return (
+        f"A time-domain simulation of the saturated model (paper fig 7) {at_paper} at these speed and "
+        f"acceleration bounds. Over a grid of limits it meets every requirement from "
+        f"{show(p.speed, f'{unit}/s')} and {show(p.acceleration, f'{unit}/s^2')} "
+        f"({_g(p.speed_factor)} and {_g(p.acceleration_factor)} times these bounds), the least pair by the "
+        f"largest of the two factors: below it the speed limit misses {p.speed_bounded_by} and the "
+        f"acceleration limit {p.acceleration_bounded_by}."
+    )
 
 
 def _verification(reqs: list[Requirement]) -> Section:

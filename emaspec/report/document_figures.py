@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import math
 
-from emaspec.report.display import _g
 from emaspec.report.model import Figure
 
 
@@ -15,7 +14,9 @@ def figure(ident: str, title: str, draw) -> Figure:
     return Figure(ident, title, f"{ident}.png", draw())
 
 
-def dynamic_figures(spec, dyn, unit, harmonic: bool, k: float = 1.0) -> list[Figure]:
+def dynamic_figures(spec, dyn, unit, harmonic: bool, limits: tuple[float, float] | None = None) -> list[Figure]:
+    """The Bode diagram and operating area (harmonic), or the step responses with ``limits`` (V, A)
+    [m/s or rad/s, m/s^2 or rad/s^2], the verified ones where given, else the paper's bounds."""
     from emaspec.analyses import dynamics_figures as df
     from emaspec.report import figures as fg
 
@@ -38,13 +39,27 @@ def dynamic_figures(spec, dyn, unit, harmonic: bool, k: float = 1.0) -> list[Fig
                 )
             )
     else:
-        traces = df.step_traces(spec, dyn, k)
+        traces = df.step_traces(spec, dyn, limits)
         if traces:
             title = "Saturated model's step responses against their limits (paper fig 7)"
-            if k > 1:
-                title += f", speed and acceleration limits {_g(k)} times the paper's bounds"
+            title += ", with the verified speed and acceleration limits" if limits else ", at the paper's bounds"
             out.append(figure("fig-steps", title, lambda: fg.step_traces(traces, unit)))
     return [f for f in out if f is not None]
+
+
+def pass_region_figure(verification, unit: str, stated=None, note: str = "") -> Figure | None:
+    """The saturated model's pass region over (V, A) with the paper's bounds and the least pair."""
+    from emaspec.analyses import dynamics_figures as df
+    from emaspec.report import figures as fg
+
+    data = df.pass_region_map(verification, stated, note)
+    if data is None:
+        return None
+    return figure(
+        "fig-pass-region",
+        "Speed and acceleration limits with which the saturated model meets every requirement (paper fig 7)",
+        lambda: fg.pass_region(data, unit),
+    )
 
 
 def ratio_window_figure(spec, kin) -> Figure | None:

@@ -310,6 +310,74 @@ def step_traces(traces: Sequence, position_unit: str) -> bytes:
         return _png(fig)
 
 
+def _log_edges(centres: np.ndarray) -> np.ndarray:
+    """Cell edges of log-spaced centres: geometric midpoints, the ends mirrored."""
+    return np.exp(_cell_edges(np.log(np.asarray(centres, dtype=float))))
+
+
+def pass_region(m, position_unit: str) -> bytes:
+    """Where the saturated model meets every requirement over the speed and acceleration limits
+    (log axes, V horizontal, A vertical): the region shaded, the requirements that bound it as
+    lines, the paper's bounds (eq 8-11) and the least pair marked, with the common-factor line
+    k (V_p, A_p) dashed. ``m``: emaspec.analyses.dynamics_figures.PassRegionMap.
+    """
+    from matplotlib.patches import Patch
+
+    with _style():
+        fig = _figure(TALL)
+        ax = fig.subplots()
+        factor, unit = _position_display(position_unit, [m.paper[0]])  # mm/s for a linear actuator
+        v = np.asarray(m.speeds, dtype=float) * factor
+        a = np.asarray(m.accelerations, dtype=float) * factor
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        shade = np.ma.masked_where(~np.asarray(m.together, dtype=bool), np.ones(m.together.shape))
+        ax.pcolormesh(_log_edges(v), _log_edges(a), shade, cmap="Greens", vmin=0.0, vmax=2.5, shading="flat")
+        handles = [Patch(facecolor=(0.63, 0.85, 0.61), label="every requirement met")]
+        for n, (path, mask) in enumerate(m.boundaries):
+            colour = f"C{n % 10}"
+            if np.ptp(mask.astype(float)) > 0:
+                ax.contour(v, a, mask.astype(float), levels=[0.5], colors=[colour], linewidths=1.2)
+            handles.append(ax.plot([], [], color=colour, linewidth=1.2, label=path)[0])
+        vp, ap = m.paper[0] * factor, m.paper[1] * factor
+        k = np.geomspace(min(v[0] / vp, a[0] / ap), max(v[-1] / vp, a[-1] / ap), 50)
+        handles.append(
+            ax.plot(k * vp, k * ap, color=_GREY, linestyle="--", linewidth=1.0, label="a common factor k (V_p, A_p)")[0]
+        )
+        handles.append(
+            ax.plot([vp], [ap], marker="o", color="black", linestyle="none", label="paper's bounds (eq 8-11)")[0]
+        )
+        if m.stated is not None:
+            sv, sa = m.stated[0] * factor, m.stated[1] * factor
+            handles.append(
+                ax.plot([sv], [sa], marker="s", color="tab:blue", linestyle="none", label="stated limits")[0]
+            )
+        if m.chosen is not None:
+            cv, ca = m.chosen[0] * factor, m.chosen[1] * factor
+            handles.append(
+                ax.plot(
+                    [cv],
+                    [ca],
+                    marker="*",
+                    markersize=14,
+                    color="tab:red",
+                    markeredgecolor="white",
+                    linestyle="none",
+                    label=f"least pair: {_fmt(cv)} {unit}/s, {_fmt(ca)} {unit}/s²",
+                )[0]
+            )
+        elif m.note:
+            _empty(ax, "no pair of limits meets every requirement")
+        ax.set_xlim(v[0], v[-1])
+        ax.set_ylim(a[0], a[-1])
+        ax.grid(True, which="major")
+        ax.set_xlabel(f"speed limit V [{unit}/s]")
+        ax.set_ylabel(f"acceleration limit A [{unit}/s²]")
+        ax.set_title("Pass region of the saturated model (paper fig 7)")
+        fig.legend(handles=handles, loc="outside lower center", ncols=2)
+        return _png(fig)
+
+
 # ---- kinematics: reduction ratio window (fig 16) ----------------------------------------------
 
 

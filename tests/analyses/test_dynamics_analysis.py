@@ -7,7 +7,6 @@ import math
 import pytest
 
 import emaspec
-from emaspec.analyses import verification as ver
 from emaspec.analyses.dynamics import analyse_dynamics
 from emaspec.physics import dynamics as d
 from emaspec.runner import CheckOptions, check_file
@@ -60,17 +59,6 @@ def test_tvc_model_meets_the_table_at_its_bounds(tvc):
     _, r = tvc
     w = 2 * math.pi * 7
     assert d.phase(w, r.natural_frequency.value, 0.7) == pytest.approx(-75 * DEG, abs=1e-9)
-
-
-def test_model_limit_factor_is_the_smallest(tvc):
-    # the saturated model misses the 0 -> 1 deg step at the paper's bounds; k is the least
-    # factor that meets everything, to 0.1 %: 0.99 k misses, k meets
-    spec, r = tvc
-    v = ver.verify_dynamics(spec, r)
-    assert not v.passed and v.limit_factor > 1
-    assert all(c.passed for c in ver.run_checks(spec, r, v.limit_factor))
-    assert not all(c.passed for c in ver.run_checks(spec, r, 0.99 * v.limit_factor))
-    assert v.speed_limit == pytest.approx(v.limit_factor * r.max_speed.value)
 
 
 def _findings(tmp_path, text, deep=False):

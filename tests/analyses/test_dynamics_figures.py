@@ -44,7 +44,8 @@ def test_bode_is_the_model(case):
 
 def test_step_traces_start_and_settle(case):
     spec, r = case
-    for trace in fig.step_traces(spec, r, k=100.0):  # nearly linear: settles within 2 t_r
+    limits = (100 * r.max_speed.value, 100 * r.max_acceleration.value)
+    for trace in fig.step_traces(spec, r, limits):  # nearly linear: settles within 2 t_r
         assert trace.position[0] == trace.x_from
         assert abs(trace.position[-1] - trace.x_to) <= 0.05 * abs(trace.x_to - trace.x_from)
         assert len(trace.time) <= fig.MAX_POINTS

@@ -91,3 +91,50 @@ def test_compiled_step_is_the_python_step(v_max, a_max):
     py = np.array(s.simulate_step(loop, 0.01, 0.03, 0.5, DT))
     fast = kernel.simulate_step(loop, 0.01, 0.03, 0.5, DT)
     assert fast.shape == py.shape and np.max(np.abs(fast - py)) < 1e-15
+
+
+@pytest.mark.parametrize(
+    "v_max, a_max", [(math.inf, math.inf), (0.2, 3.0), (0.23, 100.0), (3.0, 3.0), (0.05, 1e4), (0.01, 0.05)]
+)
+@pytest.mark.parametrize("x_from, x_to", [(0.0, 0.0175), (0.0175, 0.0785), (0.0, -0.01)])
+def test_compiled_step_metrics_are_the_python_metrics(v_max, a_max, x_from, x_to):
+    # the kernel takes the metrics on the fly and stops where the rest of the response provably
+    # changes neither (energy bound, see saturated_kernel._step): the same response time as the
+    # full fixed-length Python simulation to rounding, the overshoot to 1e-9 (the stop's bound)
+    from emaspec.physics import saturated_kernel as kernel
+
+    loop = s.Loop(53.0, 0.7, v_max, a_max)
+    duration = 8.0
+    m = s.step_metrics(s.simulate_step(loop, x_from, x_to, duration, DT), x_from, x_to, DT)
+    time, overshoot, saturated, proven = kernel.step_response(loop, x_from, x_to, duration, DT)
+    assert time == pytest.approx(m.response_time, rel=1e-12)
+    assert overshoot == pytest.approx(m.overshoot, abs=1e-9)
+    size = abs(x_to - x_from)
+    assert saturated == (v_max < 53.0 / 1.4 * size or a_max < 53.0**2 * size)  # paper eq 6 at t = 0
+    assert proven == math.isfinite(time)
+
+
+def test_compiled_step_stops_once_both_requirements_are_missed():
+    # quick mode (the pass-region map): a step far too slow for 0.1 s and overshooting its 1 %
+    # stops early, and what it returns still shows both misses
+    from emaspec.physics import saturated_kernel as kernel
+
+    loop = s.Loop(53.0, 0.7, 0.05, 0.3)
+    full = kernel.step_response(loop, 0.0, 0.02, 20.0, DT)
+    quick = kernel.step_response(loop, 0.0, 0.02, 20.0, DT, (0.1, 0.01))
+    assert full[0] > 0.1 and full[1] > 0.01
+    assert full[3] and not quick[3]  # proven settled; stopped on the misses
+    assert quick[0] > 0.1 and 0.01 < quick[1] <= full[1]
+
+
+@pytest.mark.parametrize("v_max, a_max, f", [(math.inf, math.inf, 7.0), (0.05, 1e3, 7.0), (1.0, 1.0, 2.0)])
+def test_compiled_sine_is_the_python_sine(v_max, a_max, f):
+    from emaspec.physics import saturated_kernel as kernel
+
+    loop = s.Loop(53.0, 0.7, v_max, a_max)
+    w = 2 * math.pi * f
+    x0, v0, _, _ = s.linear_steady_state(0.0175, w, 53.0, 0.7)
+    gain, phase = s.first_harmonic(s.simulate_sine(loop, 0.0175, w, 5, DT, x0, v0), 0.0175, w, DT, 2)
+    g, p, saturated = kernel.sine_response(loop, 0.0175, w, 5, DT, x0, v0, 2)
+    assert g == pytest.approx(gain, rel=1e-12) and p == pytest.approx(phase, abs=1e-12)
+    assert saturated == math.isfinite(v_max)

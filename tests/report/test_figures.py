@@ -95,6 +95,21 @@ def test_step_traces(which, request):
     _check(lambda: F.step_traces(traces, unit))
 
 
+@pytest.mark.parametrize("spec_file", ["tvc.yaml", "aileron.yaml"])
+def test_pass_region(spec_file):
+    from emaspec.analyses.verification import verify_dynamics
+
+    r = emaspec.compute_drivers(SPECS / spec_file, verify=False)
+    spec = r.check.loaded.spec
+    v = verify_dynamics(spec, r.dynamics)
+    m = df.pass_region_map(v, (0.07, 0.08))
+    # the chosen pair sits in the mapped window, and every requirement drawn bounds the region
+    assert m.speeds[0] <= m.chosen[0] <= m.speeds[-1]
+    assert m.accelerations[0] <= m.chosen[1] <= m.accelerations[-1]
+    assert m.boundaries and all((~mask & ~m.together).any() for _, mask in m.boundaries)
+    _check(lambda: F.pass_region(m, r.dynamics.position_unit), TALL)
+
+
 def test_step_traces_empty():
     png = F.step_traces([], "m")
     assert png.startswith(b"\x89PNG") and _size(png) == WIDE
