@@ -257,6 +257,10 @@ def drivers(
     no_verify: Annotated[
         bool, typer.Option("--no-verify", help="Skip the time-domain verification (saturated model).")
     ] = False,
+    figures: Annotated[
+        Optional[Path],
+        typer.Option("--figures", metavar="DIR", help="Write each spec's pass-region figure here, as <spec>.pass-region.png."),
+    ] = None,
     config: ConfigFile = None,
     no_config: NoConfig = False,
 ) -> None:
@@ -278,6 +282,8 @@ def drivers(
     from emaspec.runner import Report, compute_drivers
 
     try:
+        if figures is not None and no_verify:
+            raise UsageError("--figures draws the time-domain verification: it cannot go with --no-verify")
         docs, failed, texts = [], [], []
         for spec in specs:
             result = compute_drivers(spec, _options(no_config, config), verify=not no_verify)
@@ -293,6 +299,8 @@ def drivers(
                         result.check.file, result.dynamics, result.verification, result.kinematics, result.architecture
                     )
                 )
+                if figures is not None:
+                    out.write_pass_region(result, figures / f"{spec.stem}.pass-region.png")
         if failed:
             texts.append(render(Report(tuple(failed)), "json" if fmt is DriversFormat.json else "text"))
         if docs:
