@@ -69,7 +69,7 @@ def outputs_for(doc, stem: str, fmt: str, template_dir: Path | None) -> dict[str
     if fmt == "html":
         return {f"{stem}.html": r.html(doc, template_dir).encode()}
     if fmt == "typst":
-        text, figures = r.typst_source(doc, template_dir)
+        text, figures = r.typst_source(doc, stem, template_dir)
         return {f"{stem}.typ": text.encode(), **figures}
     if fmt == "pdf":
         return {f"{stem}.pdf": r.pdf(doc, template_dir)}

@@ -14,6 +14,19 @@ actuator:
     Linear electromechanical actuator driving the outboard aileron through a 3-bar
     mechanism; parallel-axis gear drive (paper fig 1, right).
 
+document:                       # document control: the title block and the revision history
+  number: AIL-01-RS-001
+  status: in review
+  organisation: Example Aircraft Company, actuation systems
+  classification: Company confidential
+  distribution: For the actuator supplier's engineering team; not to be passed on without written consent.
+  prepared_by: {name: A. Martin, role: Actuation systems engineer}
+  checked_by: {name: B. Leroy, role: Flight controls lead}
+  approved_by: {name: C. Duval, role: "Chief engineer, flight controls"}
+  revisions:                    # oldest first; the last one is this document's revision and date
+    - {revision: A, date: 2026-03-02, description: First issue for the supplier consultation.}
+    - {revision: B, date: 2026-06-15, description: Stall load and acceleration limits added; life 20 000 flights.}
+
 dynamics:
   at: actuator                  # positions below are rod positions
   harmonic:
@@ -38,7 +51,7 @@ limits:
     max_acceleration: 40 deg/s^2 # with 45 deg/s: 0.078 m/s^2 at the rod (ratio-change term included)
   actuator:
     max_load: 28 kN             # 2 kW peak power / 70 mm/s = 28.6 kN (paper 4.5.2)
-    max_speed: 70 mm/s          # paper 4.5.2
+    max_speed: {value: 70 mm/s, id: AIL-01-SPEED}  # paper 4.5.2; an id of its own (any limit can take one)
     max_acceleration: 0.08 m/s^2 # above the 0.05 m/s^2 the steps need; keeps inertia under 1 % (4.5.2)
     stall_load: 32 kN           # held at zero speed (gust, jammed neighbour surface)
     travel: [-35 mm, 35 mm]     # covers the 3-bar stroke (-28 mm to +33 mm about neutral)

@@ -5,6 +5,13 @@ actuator:
   id: TVC-01
   name: Thrust vector control actuator
   motion: rotary
+document:
+  number: TVC-01-RS-001
+  status: draft
+  organisation: Example launcher programme
+  prepared_by: {name: A. Martin, role: Actuation systems engineer}
+  revisions:
+    - {revision: A, date: 2026-05-04, description: "Paper 4.1.2, tables 1 and 2, as written there."}
 dynamics:
   damping: 0.7
   harmonic:

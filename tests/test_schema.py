@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import datetime
 import json
 
 import jsonschema
@@ -20,11 +21,20 @@ def test_cli_prints_the_same_schema(cli):
     assert cli("schema").out == spec_schema_text()
 
 
+def _as_json(data):
+    """YAML data as an editor's YAML 1.2 reading gives it: a date (2026-03-02) is a string there."""
+    if isinstance(data, dict):
+        return {k: _as_json(v) for k, v in data.items()}
+    if isinstance(data, list):
+        return [_as_json(v) for v in data]
+    return data.isoformat() if isinstance(data, datetime.date) else data
+
+
 def test_schema_accepts_the_shipped_specs_and_names_units():
     schema = spec_schema()
     jsonschema.Draft202012Validator.check_schema(schema)
     for path in sorted(SPECS.glob("*.yaml")):
-        jsonschema.validate(yaml.safe_load(path.read_text()), schema)
+        jsonschema.validate(_as_json(yaml.safe_load(path.read_text())), schema)
     steps = schema["$defs"]["Step"]["properties"]
     assert "[s]" in steps["response_time"]["description"]
     assert set(schema["properties"]) >= {

@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 from pathlib import Path
 
+from pydantic import BaseModel
+
+from emaspec.analyses.constraints import path_text
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import RULES, CheckContext, Rule
+from emaspec.spec.ids import RequirementId, requirement_ids
 
 # ---- emitted by the loader (emaspec.spec.load) --------------------------------------------
 
@@ -354,9 +359,13 @@ class ZeroStep(Rule):
 
 
 class DuplicateId(Rule):
-    """Two items of one list share an ``id`` (bands, steps, profiles) or a ``name`` (load phases).
+    """Two items of one list share an ``id`` (bands, steps, profiles) or a ``name`` (load phases),
+    or two requirements of the document would carry the same identifier.
 
     Why: IDs name requirements in the document and in requirement tools; they must be unique.
+    A requirement's identifier is its own ``id:`` (a band's or step's, ``{value: ..., id: ...}``
+    on a limit or a life, ``mission.equivalents.sine_id``/``step_id``) or one derived from its
+    path (emaspec.spec.ids); a given id may not repeat another, given or derived.
 
     Failing example:
         emaspec: 1
@@ -380,6 +389,7 @@ class DuplicateId(Rule):
             lists.append((("mission", "profiles"), spec.mission.profiles, "id"))
         if spec.load:
             lists.append((("load", "phases"), spec.load.phases, "name"))
+        reported: set[tuple] = set()
         for path, items, key in lists:
             seen: dict[str, int] = {}
             for i, item in enumerate(items):
@@ -387,8 +397,23 @@ class DuplicateId(Rule):
                 if ident is None:
                     continue
                 if ident in seen:
+                    reported.add((*path, i, key))
                     yield self.at(ctx, (*path, i, key), f'{key} "{ident}" is used already by item {seen[ident] + 1}')
                 seen.setdefault(ident, i)
+        first: dict[str, RequirementId] = {}
+        for rid in requirement_ids(spec):
+            earlier = first.setdefault(rid.id, rid)
+            if earlier is rid or rid.id_path in reported or not (rid.given or earlier.given):
+                continue
+            reported.add(rid.id_path)
+            at = rid if rid.given else earlier
+            other = earlier if at is rid else rid
+            yield self.at(
+                ctx,
+                at.id_path,
+                f'requirement identifier "{rid.id}" of {path_text(at.path)} is the identifier of '
+                f"{path_text(other.path)} too ({ctx.where(other.id_path)})",
+            )
 
 
 class EmptyBand(Rule):
@@ -512,3 +537,45 @@ class KBetaTableOrder(Rule):
                         limit=table[j - 1][0],
                         unit="Pa",
                     )
+
+
+class TextCharacters(Rule):
+    """A text of the spec holds a character that XML 1.0 cannot carry (a control character, U+FFFE).
+
+    Why: every text of the spec (names, descriptions, ids, document control) reaches the
+    requirements document, and its ReqIF and HTML forms are XML: such a character makes
+    them unreadable by a requirements tool. Found here, before anything is rendered.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: "Aileron\\x01", motion: linear}
+    """
+
+    code, name, level = "EMA-SPEC-030", "spec.text-characters", "error"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        for path, text in _texts(ctx.spec, ()):
+            bad = _NOT_XML_CHAR.search(text)
+            if bad:
+                yield self.at(
+                    ctx,
+                    path,
+                    f"{path_text(path)} holds U+{ord(bad.group()):04X} (character {bad.start() + 1}), "
+                    "which XML 1.0 cannot carry (ReqIF, HTML)",
+                )
+
+
+# Characters XML 1.0 cannot carry at all, not even as character references (XML 1.0, 2.2 Char).
+_NOT_XML_CHAR = re.compile("[^\t\n\r\u0020-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+
+
+def _texts(value, path: tuple) -> Iterator[tuple[tuple, str]]:
+    """Every string in a validated spec with its spec path (YAML keys, list indices)."""
+    if isinstance(value, str):
+        yield path, value
+    elif isinstance(value, BaseModel):
+        for name, info in type(value).model_fields.items():
+            yield from _texts(getattr(value, name), (*path, info.alias or name))
+    elif isinstance(value, (list, tuple)):
+        for i, item in enumerate(value):
+            yield from _texts(item, (*path, i))

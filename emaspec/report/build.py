@@ -1,67 +1,89 @@
 """Spec + drivers + reduced profiles -> the document model (no rendering here).
 
-Sections follow the MIL-STD-961 outline; a section whose inputs the spec lacks is left
-out, never filled with a placeholder. Every requirement is one "shall" sentence with its
-value, bound, rationale, verification method, the spec line it comes from and the
-derivation behind it. Requirement IDs: the spec's ``id:`` where given, else derived from
-the requirement's own content (a hash of what it requires, not of its list index), so
-inserting another requirement changes no other ID.
+Sections follow the MIL-STD-961 outline, 1 to 6 always present; a subsection whose inputs
+the spec lacks is left out, never filled with a placeholder. Every requirement is one
+"shall" sentence with its value, bound, rationale, verification method, the spec line it
+comes from and the derivation behind it.
+
+One normative requirement per quantity and frame: the transient limits gather every
+candidate of a quantity (the stated limit, what the dynamics need, what the hinge
+requirements need through the kinematics, the mission's extremes); the most severe one is
+the requirement, every other is listed in the derivation annex as "covered by" it.
+Identifiers come from emaspec.spec.ids: the spec's own ``id:``, else the requirement's path.
+Figures that are not requirements (the derived model, architecture indications) are
+marked informative and never phrased with "shall".
 """
 
 from __future__ import annotations
 
-import hashlib
+import dataclasses
+import datetime
 import math
 import os
-import time
+import re
 
 from emaspec import __version__
 from emaspec.analyses.constraints import parse_path, path_text
 from emaspec.report import document_figures as dfig
 from emaspec.report.display import _g, show
-from emaspec.report.model import Document, Requirement, Section, Table
+from emaspec.report.model import (
+    Candidate,
+    Control,
+    Document,
+    Inline,
+    Requirement,
+    RevisionEntry,
+    Section,
+    Signature,
+    Strong,
+    Table,
+)
+from emaspec.spec import ids
 from emaspec.spec.model import Spec
+
+TEST_PROFILES = ("equivalent_sine.csv", "equivalent_step.csv", "test_profiles.yaml")
+
+
+def one_line(text: str) -> str:
+    """Text on one line: every run of white space (newlines included) one space."""
+    return " ".join(str(text).split())
+
+
+def paragraphs(text: str) -> tuple[str, ...]:
+    """Free text as paragraphs: split at blank lines, each on one line."""
+    return tuple(one_line(p) for p in re.split(r"\n\s*\n", str(text)) if p.strip())
 
 
 class _Builder:
-    def __init__(self, spec: Spec, source, file: str) -> None:
-        self.spec, self.source, self.file = spec, source, file
-        self.used: set[str] = set()
-        self.prefix = spec.actuator.id
-
-    def rid(self, kind: str, content: tuple, given: str | None = None) -> str:
-        """A stable requirement ID: the spec's own, else the actuator id, a kind and a content hash."""
-        if given:
-            ident = given if given not in self.used else f"{self.prefix}-{kind}-{given}"
-        else:
-            canon = repr(tuple(_canon(c) for c in content)).encode()
-            ident = f"{self.prefix}-{kind}-{hashlib.sha256(canon).hexdigest()[:8]}"
-        n, base = 2, ident
-        while ident in self.used:  # identical content twice: the second gets a suffix
-            ident, n = f"{base}-{n}", n + 1
-        self.used.add(ident)
-        return ident
+    def __init__(self, spec: Spec, source, file: str, stem: str) -> None:
+        self.spec, self.source, self.file, self.stem = spec, source, file, stem
+        self.candidates: list[Candidate] = []
 
     def line(self, path: tuple) -> int:
         return self.source.value(path).line if self.source else 0
 
     def req(
         self,
-        kind,
-        content,
-        path,
-        text,
-        value,
-        unit,
-        bound,
-        rationale,
-        verification,
-        derivation,
-        given=None,
-        test_profile="",
+        rid: str,
+        path: tuple,
+        text: str,
+        value: str,
+        unit: str,
+        bound: str,
+        rationale: str,
+        verification: str,
+        derivation: str,
+        *,
+        quantity: str = "",
+        si=None,
+        si_unit: str = "",
+        severity: int = 0,
+        derived_from: tuple[str, ...] = (),
+        test_profile: str = "",
+        acceptance: str = "",
     ) -> Requirement:
         return Requirement(
-            self.rid(kind, content, given),
+            rid,
             text,
             value,
             unit,
@@ -72,29 +94,87 @@ class _Builder:
             self.line(path),
             derivation,
             test_profile,
+            acceptance,
+            quantity,
+            si,
+            si_unit,
+            severity,
+            derived_from,
         )
 
+    def cite(self, source: str) -> list[str]:
+        """The identifiers of the requirements a candidate's source names (a spec path), or []."""
+        path = parse_path(source)
+        spec = self.spec
+        try:
+            if path[:3] == ("dynamics", "harmonic", "bands") and len(path) >= 4:
+                i = path[3]
+                if len(path) >= 6 and path[4] in ("gain", "phase"):
+                    return [ids.band_id(spec, i, path[4], path[5])]
+                band = spec.dynamics.harmonic.bands[i]
+                return [
+                    ids.band_id(spec, i, part, bound)
+                    for part in ("gain", "phase")
+                    for bound in ("min", "max")
+                    if getattr(band, part) is not None and getattr(getattr(band, part), bound) is not None
+                ]
+            if path[:2] == ("dynamics", "steps") and len(path) >= 3:
+                what = "overshoot" if path[3:4] == ("overshoot",) else "time"
+                return [ids.step_id(spec, path[2], what)]
+            if path[:1] == ("limits",) and len(path) >= 3 and path[2] in ids.LIMIT_KEYS:
+                return [ids.limit_id(spec, path[1], path[2])]
+        except (IndexError, TypeError, AttributeError):
+            return []
+        return []
 
-def _canon(x):
-    return float(f"{x:.12g}") if isinstance(x, float) else x
+    def cite_text(self, source: str) -> str:
+        """A candidate's source for a reader: requirement identifiers where it has some, else in words."""
+        found = self.cite(source)
+        if found:
+            return ", ".join(found)
+        if source == "assumption":
+            return "assumption (paper 4.1.1)"
+        return source
 
 
-def document_date() -> str:
-    """The document's date: SOURCE_DATE_EPOCH (reproducible builds) as an ISO date, else empty."""
+def _canon_date(value) -> str:
+    return value.isoformat() if value is not None else ""
+
+
+def document_date(spec: Spec | None = None) -> str:
+    """The document's date: the document section's, else SOURCE_DATE_EPOCH's (reproducible builds), else today."""
+    given = spec.document.current_date if spec is not None and spec.document is not None else None
+    if given is not None:
+        return given.isoformat()
     epoch = os.environ.get("SOURCE_DATE_EPOCH")
-    if not epoch:
-        return ""
-    try:
-        return time.strftime("%Y-%m-%d", time.gmtime(int(epoch)))
-    except (ValueError, OverflowError):
-        return ""
+    if epoch:
+        try:
+            return datetime.datetime.fromtimestamp(int(epoch), datetime.UTC).date().isoformat()
+        except (ValueError, OverflowError, OSError):
+            pass
+    return datetime.datetime.now(datetime.UTC).date().isoformat()
+
+
+def test_profile_names(stem: str) -> tuple[str, str, str]:
+    """The file names of the equivalent test profiles render writes beside a spec's document."""
+    return tuple(f"{stem}.{name}" for name in TEST_PROFILES)  # type: ignore[return-value]
 
 
 def build_document(
-    spec: Spec, source, spec_file: str, spec_sha256: str, drivers=None, reduced=None, figures: bool = True
+    spec: Spec,
+    source,
+    spec_file: str,
+    spec_sha256: str,
+    drivers=None,
+    reduced=None,
+    figures: bool = True,
+    stem: str | None = None,
 ) -> Document:
-    """The document of one spec. ``drivers``: an emaspec.runner.DriversReport; ``reduced``: a ReducedDocument."""
-    b = _Builder(spec, source, spec_file)
+    """The document of one spec. ``drivers``: an emaspec.runner.DriversReport; ``reduced``: a ReducedDocument.
+
+    ``stem`` names the files written beside the document (test profiles); default the spec file's stem.
+    """
+    b = _Builder(spec, source, spec_file, stem or spec_file.rsplit("/", 1)[-1].rsplit(".", 1)[0])
     dyn = drivers.dynamics if drivers else None
     kin = drivers.kinematics if drivers else None
     arch = drivers.architecture if drivers else None
@@ -103,22 +183,15 @@ def build_document(
         for s in (
             _interfaces(b, kin, figures),
             _dynamics(b, dyn, drivers.verification if drivers else None, figures),
-            _limits(b, kin),
+            _limits(b, dyn, kin, reduced),
             _mission(b, reduced, figures),
             _endurance(b),
         )
         if s is not None
     ]
     numbered = tuple(_renumber(s, f"3.{i + 1}") for i, s in enumerate(requirements_sections))
-    draft = Document(
-        title=f"{spec.actuator.name} ({spec.actuator.id}) — requirements specification",
-        actuator_id=spec.actuator.id,
-        spec_file=spec_file,
-        spec_sha256=spec_sha256,
-        emaspec_version=__version__,
-        date=document_date(),
-        sections=(),
-    )
+    control = _control(spec)
+    title = one_line(spec.document.title) if spec.document and spec.document.title else None
     sections = [
         _scope(spec),
         _applicable(spec_file, reduced),
@@ -126,21 +199,103 @@ def build_document(
             "3",
             "Requirements",
             (
-                'Each requirement below is one sentence with "shall"; its identifier is '
-                "stable across revisions that do not change it.",
+                'Each requirement below is one sentence with "shall". Its identifier names what it is about, '
+                "not its value: it stays the same across the revisions that keep that meaning.",
             ),
             subsections=numbered,
         ),
     ]
     reqs = [r for s in numbered for x in s.walk() for r in x.requirements]
     sections.append(_verification(reqs))
+    sections.append(_packaging())
     sections.append(_notes(b, dyn, kin, arch, reduced, reqs, figures))
-    return Document(**{**draft.__dict__, "sections": tuple(sections)})
+    doc = Document(
+        title=title or f"{one_line(spec.actuator.name)} ({spec.actuator.id}) — requirements specification",
+        actuator_id=spec.actuator.id,
+        spec_file=spec_file,
+        spec_sha256=spec_sha256,
+        emaspec_version=__version__,
+        date=document_date(spec),
+        sections=tuple(sections),
+        control=control,
+        author=_author(spec),
+        subject=_subject(spec, control),
+    )
+    return _number_tables_and_figures(doc)
 
 
 def _renumber(s: Section, number: str) -> Section:
     subs = tuple(_renumber(x, f"{number}.{i + 1}") for i, x in enumerate(s.subsections))
-    return Section(number, s.title, s.paragraphs, s.tables, s.figures, s.requirements, subs)
+    return dataclasses.replace(s, number=number, subsections=subs)
+
+
+def _number_tables_and_figures(doc: Document) -> Document:
+    """Tables and figures numbered in reading order (Table 1, 2, ...), the same in every format."""
+    counts = {"table": 0, "figure": 0}
+
+    def visit(s: Section) -> Section:
+        tables = []
+        for t in s.tables:
+            counts["table"] += 1
+            tables.append(dataclasses.replace(t, number=counts["table"]))
+        figs = []
+        for f in s.figures:
+            counts["figure"] += 1
+            figs.append(dataclasses.replace(f, number=counts["figure"]))
+        subs = tuple(visit(x) for x in s.subsections)
+        return dataclasses.replace(s, tables=tuple(tables), figures=tuple(figs), subsections=subs)
+
+    return dataclasses.replace(doc, sections=tuple(visit(s) for s in doc.sections))
+
+
+# ---- document control --------------------------------------------------------------------------
+
+
+def _control(spec: Spec) -> Control:
+    d = spec.document
+    if d is None:
+        return Control("", "", "draft", "", "", "")
+    signatures = tuple(
+        Signature(action, one_line(p.name), one_line(p.role or ""))
+        for action, people in (
+            ("Prepared by", d.prepared_by),
+            ("Checked by", d.checked_by),
+            ("Approved by", d.approved_by),
+        )
+        for p in people
+    )
+    history = tuple(
+        RevisionEntry(one_line(r.revision), r.date.isoformat(), one_line(r.description), one_line(r.author or ""))
+        for r in d.revisions
+    )
+    return Control(
+        one_line(d.number or ""),
+        one_line(d.current_revision or ""),
+        d.status,
+        one_line(d.organisation or ""),
+        one_line(d.classification or ""),
+        one_line(d.distribution or ""),
+        signatures,
+        history,
+    )
+
+
+def _author(spec: Spec) -> str:
+    d = spec.document
+    if d is not None and d.prepared_by:
+        return ", ".join(one_line(p.name) for p in d.prepared_by)
+    if d is not None and d.organisation:
+        return one_line(d.organisation)
+    return f"emaspec {__version__}"
+
+
+def _subject(spec: Spec, control: Control) -> str:
+    text = f"Requirements specification of the {one_line(spec.actuator.name)} ({spec.actuator.id})"
+    if control.number:
+        text += f", document {control.number}"
+    if control.revision:
+        text += f" revision {control.revision}"
+    return text
 
 
 # ---- 1, 2 ----------------------------------------------------------------------------------
@@ -149,11 +304,11 @@ def _renumber(s: Section, number: str) -> Section:
 def _scope(spec: Spec) -> Section:
     a = spec.actuator
     text = [
-        f"This specification states the requirements of the {a.name} ({a.id}), a {a.motion} "
+        f"This specification states the requirements of the {one_line(a.name)} ({a.id}), a {a.motion} "
         "electromechanical actuator, for its supplier."
     ]
     if a.description:
-        text.append(a.description)
+        text.extend(paragraphs(a.description))
     text.append(
         "It was compiled by emaspec from the aircraft maker's requirement spec; mission profiles enter it "
         "only as equivalent simplified profiles, never as recorded samples."
@@ -213,7 +368,6 @@ def _interfaces(b: _Builder, kin, figures: bool) -> Section | None:
             rows.append((key.replace("_", " "), show(v, unit)))
     if getattr(m, "actuator_pivot", None):
         rows.append(("actuator pivot", f"({show(m.actuator_pivot[0], 'm')}, {show(m.actuator_pivot[1], 'm')})"))
-    reqs = []
     figs = []
     if kin is not None:
         if kin.min_transmission:
@@ -221,24 +375,9 @@ def _interfaces(b: _Builder, kin, figures: bool) -> Section | None:
                 f"Over the hinge range the transmission angle stays above {show(kin.min_transmission[0], 'rad')}"
                 f" (at {show(kin.min_transmission[1], 'rad')})."
             )
-        path = ("kinematics", mech, "hinge_range")
-        for d in kin.drivers:
-            if d.name == "actuator_stroke":
-                reqs.append(
-                    b.req(
-                        "STROKE",
-                        (d.value,),
-                        path,
-                        f"The actuator shall provide a stroke of at least {show(d.value, d.unit)} over the "
-                        "hinge range.",
-                        show(d.value, d.unit),
-                        d.unit,
-                        "at least",
-                        "The hinge range carried through the mechanism.",
-                        "inspection",
-                        "paper eq 13-16 (exact geometry)",
-                    )
-                )
+        paras.append(
+            "The stroke and the loads, speeds and accelerations the mechanism asks are in the transient limits."
+        )
         if figures and mech == "three_bar" and b.spec.limits and b.spec.limits.hinge:
             fig = dfig.ratio_window_figure(b.spec, kin)
             if fig:
@@ -249,7 +388,6 @@ def _interfaces(b: _Builder, kin, figures: bool) -> Section | None:
         tuple(paras),
         (Table("Mechanism", ("parameter", "value"), tuple(rows)),),
         tuple(figs),
-        tuple(reqs),
     )
 
 
@@ -280,22 +418,23 @@ def _dynamics(b: _Builder, dyn, verification, figures: bool) -> Section | None:
                         continue
                     shown = _db(v) if part == "gain" else show(v, "rad")
                     cells[1 + (0 if part == "gain" else 2) + (0 if bound == "min" else 1)] = shown
-                    given = f"{band.id}-{part}-{bound}" if band.id else None
                     reqs.append(
                         b.req(
-                            f"BODE-{part.upper()}-{bound.upper()}",
-                            (band.from_, band.to, h.amplitude, v),
+                            ids.band_id(b.spec, i, part, bound),
                             (*base, part, bound),
                             f"For a sine demand of amplitude {show(h.amplitude, unit)} {span}, "
-                            f"the {part} of the {where} "
-                            f"shall be {word} {shown}.",
+                            f"the {part} of the {where} shall be {word} {shown}.",
                             shown,
                             "dB" if part == "gain" else "deg",
                             word,
                             "Closed-loop harmonic performance stated by the aircraft maker (Bode table).",
                             "test",
                             "stated",
-                            given,
+                            quantity=f"{part} of the {where}, {_g(band.from_)}–{_g(band.to)} Hz",
+                            si=v,
+                            si_unit="-" if part == "gain" else "rad",
+                            # a higher least gain or phase, a lower highest one, is harder to meet
+                            severity=+1 if bound == "min" else -1,
                         )
                     )
             rows.append(tuple(cells))
@@ -320,10 +459,10 @@ def _dynamics(b: _Builder, dyn, verification, figures: bool) -> Section | None:
                     show(s.overshoot, "%") if s.overshoot is not None else "—",
                 )
             )
+            what = f"step {show(s.from_, unit)} to {show(s.to, unit)} of the {where}"
             reqs.append(
                 b.req(
-                    "STEP-TIME",
-                    (s.from_, s.to, s.response_time),
+                    ids.step_id(b.spec, i, "time"),
                     (*base, "response_time"),
                     f"{step}, the output shall enter and stay within 95 % to 105 % of the step within "
                     f"{show(s.response_time, 's')}.",
@@ -333,14 +472,16 @@ def _dynamics(b: _Builder, dyn, verification, figures: bool) -> Section | None:
                     "5 % response time (paper 4.1.1).",
                     "test",
                     "stated",
-                    f"{s.id}-time" if s.id else None,
+                    quantity=f"response time, {what}",
+                    si=s.response_time,
+                    si_unit="s",
+                    severity=-1,
                 )
             )
             if s.overshoot is not None:
                 reqs.append(
                     b.req(
-                        "STEP-OVERSHOOT",
-                        (s.from_, s.to, s.overshoot),
+                        ids.step_id(b.spec, i, "overshoot"),
                         (*base, "overshoot"),
                         f"{step}, the overshoot shall be at most {show(s.overshoot, '%')} of the step.",
                         show(s.overshoot, "%"),
@@ -349,7 +490,10 @@ def _dynamics(b: _Builder, dyn, verification, figures: bool) -> Section | None:
                         "Step overshoot.",
                         "test",
                         "stated",
-                        f"{s.id}-overshoot" if s.id else None,
+                        quantity=f"overshoot, {what}",
+                        si=s.overshoot,
+                        si_unit="-",
+                        severity=-1,
                     )
                 )
         table = Table("Step response", ("step", "response time", "overshoot"), tuple(rows))
@@ -363,7 +507,8 @@ def _dynamics(b: _Builder, dyn, verification, figures: bool) -> Section | None:
 
 
 def _derived(b: _Builder, dyn, verification, unit) -> Section:
-    rows, reqs = [], []
+    rows = []
+    frame = "hinge" if b.spec.dynamics.at == "hinge" else "actuator"
     for drv, unit_of in (
         (dyn.natural_frequency, "wn"),
         (dyn.damping, "-"),
@@ -372,145 +517,221 @@ def _derived(b: _Builder, dyn, verification, unit) -> Section:
     ):
         if drv is None:
             continue
-        cands = "; ".join(
-            ("**" if c.source == drv.governed_by else "")
-            + f"{c.source}: {show(c.value, unit_of)}"
-            + ("**" if c.source == drv.governed_by else "")
-            for c in drv.candidates
-        )
-        rows.append((drv.name.replace("_", " "), show(drv.value, unit_of), drv.governed_by, cands))
+        cands: list = []
+        for c in drv.candidates:
+            text = f"{b.cite_text(c.source)}: {show(c.value, unit_of)}"
+            cands += [Strong(text) if c.source == drv.governed_by else text, "; "]
+        used = ""
         if drv.name in ("max_speed", "max_acceleration"):
-            what = "speed" if drv.name == "max_speed" else "acceleration"
-            path = parse_path(drv.governed_by)
-            reqs.append(
-                b.req(
-                    f"DRV-{what.upper()}",
-                    (drv.value,),
-                    path,
-                    f"The actuator shall reach {'a' if what == 'speed' else 'an'} {what} of at least "
-                    f"{show(drv.value, unit_of)}.",
-                    show(drv.value, unit_of),
-                    unit_of,
-                    "at least",
-                    f"The most severe of the dynamic requirements ({drv.governed_by}) by the paper's "
-                    f"optimistic bounds.",
-                    "analysis",
-                    drv.equation,
-                )
+            used = f" (a candidate of {ids.limit_id(b.spec, frame, drv.name)})"
+        rows.append(
+            (
+                drv.name.replace("_", " "),
+                show(drv.value, unit_of),
+                b.cite_text(drv.governed_by) + used,
+                tuple(cands[:-1]),
             )
-    paras = [
-        "The dynamic requirements are met by the second-order model below (paper 4.1); the governing "
-        "requirement of each figure is in bold among its candidates."
+        )
+    paras: list[Inline] = [
+        "Informative: the dynamic requirements are met by the second-order model below (paper 4.1); these "
+        "figures are how the requirements were derived, not requirements themselves. The governing "
+        "requirement of each figure is in bold among its candidates; the speed and acceleration the model "
+        "needs are candidates of the transient limits."
     ]
     if verification is not None and not verification.unresolved and not math.isnan(verification.limit_factor):
         paras.append(
-            f"A time-domain simulation of the saturated model (paper fig 7) meets every requirement with "
-            f"{_g(verification.limit_factor)} times these speed and acceleration bounds "
+            f"Informative: a time-domain simulation of the saturated model (paper fig 7) meets every requirement "
+            f"with {_g(verification.limit_factor)} times these speed and acceleration bounds "
             f"({show(verification.speed_limit, f'{unit}/s')}, "
             f"{show(verification.acceleration_limit, f'{unit}/s^2')})."
         )
     return Section(
         "",
-        "Derived model",
+        "Derived model (informative)",
         tuple(paras),
         (Table("Derived figures", ("figure", "value", "governed by", "candidates"), tuple(rows)),),
-        requirements=tuple(reqs),
     )
 
 
+# what each limit asks, and the quantity it bounds
 _LIMIT_TEXT = {
-    "max_load": ("move a load of at least", "Largest load to move."),
-    "max_speed": ("reach a speed of at least", "Largest speed."),
-    "max_acceleration": ("reach an acceleration of at least", "Largest acceleration."),
-    "stall_load": ("hold a load of at least", "Load held at zero speed."),
+    "max_load": ("move a load of at least", "load"),
+    "max_speed": ("reach a speed of at least", "speed"),
+    "max_acceleration": ("reach an acceleration of at least", "acceleration"),
+    "stall_load": ("hold a load of at least", "stall load"),
+}
+_KIN_TO_LIMIT = {
+    "actuator_max_force": "max_load",
+    "actuator_max_speed": "max_speed",
+    "actuator_max_acceleration": "max_acceleration",
 }
 
 
-def _limits(b: _Builder, kin) -> Section | None:
-    limits = b.spec.limits
-    if limits is None and not (kin and kin.drivers):
-        return None
+@dataclasses.dataclass(frozen=True)
+class _Cand:
+    value: float
+    source: str  # a spec path, or words
+    derivation: str
+    stated: bool
+    derived_from: tuple[str, ...] = ()
+
+
+def _limits(b: _Builder, dyn, kin, reduced) -> Section | None:
+    """One requirement per quantity and frame: the most severe of its candidates."""
+    spec = b.spec
+    groups: dict[tuple[str, str], list[_Cand]] = {}
+
+    def add(frame, key, cand):
+        groups.setdefault((frame, key), []).append(cand)
+
+    for frame in ("hinge", "actuator"):
+        section = getattr(spec.limits, frame) if spec.limits else None
+        for key in ids.LIMIT_KEYS:
+            v = getattr(section, key) if section is not None else None
+            if v is not None:
+                add(frame, key, _Cand(v, f"limits.{frame}.{key}", "stated", True))
+    if dyn is not None and dyn.feasible:
+        frame = "hinge" if spec.dynamics.at == "hinge" else "actuator"
+        for drv in (dyn.max_speed, dyn.max_acceleration):
+            if drv is not None:
+                add(
+                    frame,
+                    drv.name,
+                    _Cand(drv.value, drv.governed_by, drv.equation, False, tuple(b.cite(drv.governed_by))),
+                )
+    for d in kin.drivers if kin else ():
+        key = _KIN_TO_LIMIT.get(d.name, "travel" if d.name == "actuator_stroke" else None)
+        if key is None:
+            continue
+        how = (
+            f"{d.equation}, at a deflection of {show(d.at_deflection, 'rad')}"
+            if d.at_deflection is not None
+            else d.equation
+        )
+        add("actuator", key, _Cand(d.value, d.governed_by, how, False, tuple(b.cite(d.governed_by))))
+    if reduced is not None:
+        ext = reduced.mission.extremes
+        for key, loc in (
+            ("max_load", ext.max_force),
+            ("max_speed", ext.max_speed),
+            ("max_acceleration", ext.max_acceleration),
+        ):
+            at = f" ({loc.phase})" if loc.phase else ""
+            add("actuator", key, _Cand(loc.value, "mission.profiles", f"largest over the reduced mission{at}", False))
     reqs = []
     for frame in ("hinge", "actuator"):
-        section = getattr(limits, frame) if limits else None
-        if section is None:
-            continue
-        rotary = frame == "hinge" or b.spec.actuator.motion == "rotary"
-        units = {
-            "max_load": "N*m" if rotary else "N",
-            "stall_load": "N*m" if rotary else "N",
-            "max_speed": "rad/s" if rotary else "m/s",
-            "max_acceleration": "rad/s^2" if rotary else "m/s^2",
-        }
-        who = "at the hinge" if frame == "hinge" else "at its output"
-        for key, (words, why) in _LIMIT_TEXT.items():
-            v = getattr(section, key)
-            if v is not None:
-                reqs.append(
-                    b.req(
-                        f"LIM-{frame.upper()}-{key.upper()}",
-                        (v,),
-                        ("limits", frame, key),
-                        f"The actuator shall {words} {show(v, units[key])} {who}.",
-                        show(v, units[key]),
-                        units[key],
-                        "at least",
-                        why + " Stated by the aircraft maker.",
-                        "test",
-                        "stated",
-                    )
-                )
-        if section.travel:
-            u = "rad" if rotary else "m"
-            lo, hi = section.travel
-            reqs.append(
-                b.req(
-                    f"LIM-{frame.upper()}-TRAVEL",
-                    (lo, hi),
-                    ("limits", frame, "travel"),
-                    f"The actuator shall travel from {show(lo, u)} to {show(hi, u)} {who}.",
-                    f"{show(lo, u)} to {show(hi, u)}",
-                    u,
-                    "",
-                    "Travel.",
-                    "inspection",
-                    "stated",
-                )
-            )
-    for d in kin.drivers if kin else ():
-        if d.name == "actuator_stroke":
-            continue
-        what = {
-            "actuator_max_force": "deliver a load",
-            "actuator_max_speed": "reach a speed",
-            "actuator_max_acceleration": "reach an acceleration",
-        }[d.name]
-        reqs.append(
-            b.req(
-                f"ACT-{d.name.upper()}",
-                (d.value,),
-                parse_path(d.governed_by),
-                f"The actuator shall {what} of at least {show(d.value, d.unit)} at its output "
-                f"(the hinge requirement {d.governed_by} at a deflection of {show(d.at_deflection, 'rad')}).",
-                show(d.value, d.unit),
-                d.unit,
-                "at least",
-                "Carried from the hinge by the kinematics.",
-                "analysis",
-                d.equation,
-            )
-        )
+        for key in ids.LIMIT_KEYS:
+            cands = groups.get((frame, key))
+            if cands:
+                reqs.append(_limit_requirement(b, frame, key, cands))
     if not reqs:
         return None
     return Section(
         "",
         "Transient limits",
         (
-            "Rapid-degradation limits (paper section 2), stated directly or carried "
-            "from the hinge through the kinematics.",
+            "Rapid-degradation limits (paper section 2): one requirement per quantity and frame, the most "
+            "severe of the stated limit, what the dynamic requirements need and what the hinge requirements "
+            "need through the kinematics; the other candidates are in the derivation annex (section 6).",
         ),
         requirements=tuple(reqs),
     )
+
+
+def _limit_requirement(b: _Builder, frame: str, key: str, cands: list[_Cand]) -> Requirement:
+    spec = b.spec
+    rid = ids.limit_id(spec, frame, key)
+    rotary = frame == "hinge" or spec.actuator.motion == "rotary"
+    who = "at the hinge" if frame == "hinge" else "at its output"
+    place = "hinge" if frame == "hinge" else "actuator output"
+    position = "rad" if rotary else "m"
+    if key == "travel":
+        stated = next((c for c in cands if c.stated), None)
+        stroke = [c for c in cands if not c.stated]
+        if stated is not None:
+            lo, hi = stated.value
+            gov, value = stated, (lo, hi)
+            text = f"The actuator shall travel from {show(lo, position)} to {show(hi, position)} {who}."
+            shown, bound = f"{show(lo, position)} to {show(hi, position)}", ""
+        else:
+            gov = max(stroke, key=lambda c: c.value)
+            value = gov.value
+            text = (
+                f"The actuator shall provide a stroke of at least {show(value, position)} {who} over the hinge range."
+            )
+            shown, bound = show(value, position), "at least"
+        si_unit, verification, quantity = position, "inspection", f"travel at the {place}"
+        severity = +1
+    else:
+        words, what = _LIMIT_TEXT[key]
+        unit = {
+            "max_load": "N*m" if rotary else "N",
+            "stall_load": "N*m" if rotary else "N",
+            "max_speed": f"{position}/s",
+            "max_acceleration": f"{position}/s^2",
+        }[key]
+        # the most severe; a stated limit wins a tie (it is what the aircraft maker wrote)
+        gov = max(cands, key=lambda c: (c.value, c.stated))
+        value = gov.value
+        shown, bound = show(value, unit), "at least"
+        text = f"The actuator shall {words} {shown} {who}."
+        si_unit, verification, quantity, severity = unit, "test", f"{what} at the {place}", +1
+    others = [c for c in cands if c is not gov]
+    if gov.stated:
+        rationale = "Stated by the aircraft maker."
+    else:
+        rationale = f"Derived from {b.cite_text(gov.source)} ({gov.derivation})."
+    if others:
+        rationale += f" It covers {len(others)} other candidate{'s' * (len(others) > 1)} (derivation annex)."
+    path = ("limits", frame, key) if gov.stated else parse_path(gov.source)
+    for c in cands:
+        cvalue = (
+            f"{show(c.value[0], position)} to {show(c.value[1], position)}"
+            if isinstance(c.value, tuple)
+            else show(c.value, si_unit)
+        )
+        b.candidates.append(
+            Candidate(
+                f"{rid}.{re.sub(r'[^A-Za-z0-9_.-]+', '-', c.source).strip('-')}",
+                rid,
+                quantity,
+                cvalue,
+                c.source,
+                c.derivation,
+                c is gov,
+            )
+        )
+    return b.req(
+        rid,
+        path,
+        text,
+        shown,
+        _display_unit(shown),
+        bound,
+        rationale,
+        verification,
+        gov.derivation,
+        quantity=quantity,
+        si=value,
+        si_unit=si_unit,
+        severity=severity,
+        derived_from=gov.derived_from,
+    )
+
+
+def _display_unit(shown: str) -> str:
+    """The unit of a displayed value: "70 mm/s" -> "mm/s", "-35 mm to 35 mm" -> "mm"."""
+    last = shown.rsplit(" to ", 1)[-1]
+    return last.split(" ", 1)[1] if " " in last else ""
+
+
+def cycles_count(cycles: float) -> int:
+    """The whole number of cycles a test plays: the reduced figure rounded to its 6 significant digits."""
+    return round(float(f"{cycles:.6g}"))
+
+
+def _grouped(n: int) -> str:
+    return f"{n:,}".replace(",", "\u2009")
 
 
 def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
@@ -522,46 +743,66 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     paras.append(
         f"The mission over the life ({m.life_count} flights) is represented by the equivalent simplified "
         "profiles below: they cause the same rolling fatigue and the same motor overheat as the recorded "
-        "flights, which are not supplied."
+        "flights, which are not supplied. Each is supplied as a time series beside this document."
     )
     path = ("mission", "profiles")
+    sine_file, step_file, _ = test_profile_names(b.stem)
+    life = [ids.life_id(b.spec, "life_flights")] if b.spec.endurance and b.spec.endurance.life_flights else []
     if m.equivalent_sine is not None:
         s = m.equivalent_sine
+        n = cycles_count(s.cycles)
+        fat = m.fatigue
         reqs.append(
             b.req(
-                "MIS-FATIGUE",
-                (s.centre, s.amplitude, s.frequency, s.load, s.cycles),
+                ids.mission_id(b.spec, "sine"),
                 path,
-                f"The actuator shall withstand {_g(s.cycles)} cycles of a {_g(s.frequency)} Hz sinusoidal "
+                f"The actuator shall withstand {_grouped(n)} cycles of a {_g(s.frequency)} Hz sinusoidal "
                 f"motion of amplitude {show(s.amplitude, pu)} about {show(s.centre, pu)} under a constant "
                 f"load of {show(s.load, lu)}.",
-                f"{_g(s.cycles)} cycles",
-                "-",
+                f"{_grouped(n)} cycles",
+                "cycles",
                 "at least",
-                f"Same rolling-fatigue damage (j = 3, k = 1) over the life as the mission; proof ratio "
-                f"{_g(s.proof.ratio, 6)}.",
+                f"Same rolling-fatigue damage (j = {_g(fat.j)}, k = {_g(fat.k)}) over the life as the mission; "
+                f"proof ratio {_g(s.proof.ratio, 6)}.",
                 "test",
                 "paper eq 17-18, 4.4.2",
-                test_profile="equivalent_sine.csv",
+                test_profile=sine_file,
+                acceptance=(
+                    f"All {_grouped(n)} cycles completed at the stated motion and load; afterwards the actuator "
+                    "meets the dynamic performance and transient limits of this specification again, and the "
+                    "inspection of its rolling parts shows no spalling."
+                ),
+                quantity="fatigue-equivalent sine cycles",
+                si=float(n),
+                si_unit="-",
+                severity=+1,
+                derived_from=tuple(life),
             )
         )
     if m.equivalent_step is not None:
         st = m.equivalent_step
         reqs.append(
             b.req(
-                "MIS-THERMAL",
-                (st.load, st.duration),
+                ids.mission_id(b.spec, "step"),
                 path,
                 f"The actuator shall hold a stall load of {show(st.load, lu)} for {show(st.duration, 's')} "
-                "from cold without exceeding its thermal limits.",
+                f"from cold without exceeding its thermal limits (thermal model: {st.governing_model}).",
                 show(st.load, lu),
-                lu,
+                _display_unit(show(st.load, lu)),
                 "at least",
-                f"Same worst overheat as the mission ({st.governing_model}); {show(st.share_of_max, '%')} "
-                "of the peak load.",
+                f"Same worst overheat as the mission, computed with the thermal model {st.governing_model}; "
+                f"{show(st.share_of_max, '%')} of the peak load.",
                 "test",
                 "paper eq 20-22, 4.6.2",
-                test_profile="equivalent_step.csv",
+                test_profile=step_file,
+                acceptance=(
+                    "The load is held for the whole step from a cold start; the motor winding and every part "
+                    "stay within their temperature ratings throughout (recorded), with no thermal cut-back."
+                ),
+                quantity="thermally equivalent stall load",
+                si=st.load,
+                si_unit=lu,
+                severity=+1,
             )
         )
     ext = m.extremes
@@ -635,23 +876,25 @@ def _endurance(b: _Builder) -> Section | None:
     if e.life_flights:
         reqs.append(
             b.req(
-                "LIFE-FLIGHTS",
-                (e.life_flights,),
+                ids.life_id(b.spec, "life_flights"),
                 ("endurance", "life_flights"),
-                f"The actuator shall reach a life of {e.life_flights} flights.",
-                str(e.life_flights),
+                f"The actuator shall reach a life of {_grouped(e.life_flights)} flights.",
+                f"{_grouped(e.life_flights)} flights",
                 "flights",
                 "at least",
                 "Stated life.",
                 "analysis",
                 "stated",
+                quantity="life in flights",
+                si=float(e.life_flights),
+                si_unit="-",
+                severity=+1,
             )
         )
     if e.life_hours:
         reqs.append(
             b.req(
-                "LIFE-HOURS",
-                (e.life_hours,),
+                ids.life_id(b.spec, "life_hours"),
                 ("endurance", "life_hours"),
                 f"The actuator shall reach a life of {_g(e.life_hours / 3600)} operating hours.",
                 f"{_g(e.life_hours / 3600)} h",
@@ -660,6 +903,10 @@ def _endurance(b: _Builder) -> Section | None:
                 "Stated life.",
                 "analysis",
                 "stated",
+                quantity="life in operating hours",
+                si=e.life_hours,
+                si_unit="s",
+                severity=+1,
             )
         )
     paras = (
@@ -669,20 +916,40 @@ def _endurance(b: _Builder) -> Section | None:
     return Section("", "Endurance", paras, requirements=tuple(reqs)) if reqs else None
 
 
-# ---- 4, 6 ------------------------------------------------------------------------------------
+def _alone(c: Candidate, candidates: list[Candidate]) -> bool:
+    return sum(x.requirement == c.requirement for x in candidates) == 1
+
+
+def _candidate_source(b: _Builder, c: Candidate) -> str:
+    if c.source == "mission.profiles":
+        return "mission profiles (reduced)"
+    if c.derivation == "stated":
+        return f"stated ({c.source})"
+    return b.cite_text(c.source)
+
+
+# ---- 4, 5, 6 ---------------------------------------------------------------------------------
 
 
 def _verification(reqs: list[Requirement]) -> Section:
-    rows = tuple((r.id, r.verification, r.test_profile or "—") for r in reqs)
+    rows = tuple((r.id, r.verification, r.test_profile or "—", r.acceptance or "—") for r in reqs)
+    files = sorted({r.test_profile for r in reqs if r.test_profile})
+    text = "Each requirement is verified by the method below."
+    if files:
+        text += (
+            f" The equivalent test profiles are supplied as time series beside this document ({', '.join(files)}), "
+            "with the plan that says how to play them; each comes with its acceptance criterion."
+        )
     return Section(
         "4",
         "Verification",
-        (
-            "Each requirement is verified by the method below; the equivalent test "
-            "profiles are supplied as time series beside this document.",
-        ),
-        (Table("Verification matrix", ("requirement", "method", "test profile"), rows),),
+        (text,),
+        (Table("Verification matrix", ("requirement", "method", "test profile", "acceptance"), rows),),
     )
+
+
+def _packaging() -> Section:
+    return Section("5", "Packaging", ("Preservation, packing and marking are as contracted.",))
 
 
 def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
@@ -695,7 +962,8 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
             assumptions.append("The damping ratio is 0.7, the paper's choice for the least response time.")
         else:
             assumptions.append(
-                f"The damping ratio is {_g(dyn.damping.value)}, the least that meets {dyn.damping.governed_by}."
+                f"The damping ratio is {_g(dyn.damping.value)}, the least that meets "
+                f"{b.cite_text(dyn.damping.governed_by)}."
             )
         assumptions.append(
             "The actuator is modelled as a second-order closed loop with speed and acceleration "
@@ -711,19 +979,24 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
     if arch is not None:
         rows = []
         for t in arch.technologies:
+            name: Inline = (Strong(t.name),) if t.name == arch.suitable else t.name
             if t.motor_torque is None:
-                rows.append((t.name, f"{_g(t.min_ratio)}–{_g(t.max_ratio)}", "none", "—", "—"))
+                rows.append((name, f"{_g(t.min_ratio)}–{_g(t.max_ratio)}", "none", "—", "—"))
             else:
                 rows.append(
                     (
-                        ("**" if t.name == arch.suitable else "") + t.name + ("**" if t.name == arch.suitable else ""),
+                        name,
                         f"{_g(t.min_ratio)}–{_g(t.max_ratio)}",
                         f"{_g(t.feasible[0])}–{_g(t.feasible[1])}",
                         f"{_g(t.motor_torque)} N·m, {_g(t.motor_speed * 30 / math.pi)} rpm",
                         f"{_g(t.motor_mass)} kg",
                     )
                 )
-        paras = [f"Peak power {show(arch.peak_power, 'W')} ({arch.force.source} × {arch.speed.source})."]
+        paras = [
+            "Informative: indications for the supplier's architecture choice (paper 4.5), not requirements.",
+            f"Peak power {show(arch.peak_power, 'W')} ({b.cite_text(arch.force.source)} × "
+            f"{b.cite_text(arch.speed.source)}).",
+        ]
         if arch.power_rate is not None:
             paras.append(f"Power rate {show(arch.power_rate, 'W/s')}.")
         if arch.inertia is not None:
@@ -732,24 +1005,54 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
                 f"{show(arch.inertia.share, '%')} of its peak torque on its own rotor."
             )
         if arch.suitable:
-            paras.append(f"Suitable technology (informative): {arch.suitable}.")
+            paras.append(f"Suitable technology: {arch.suitable}.")
         figs = dfig.architecture_figures(b.spec, arch, reduced) if figures else []
         subs.append(
             Section(
-                "6.2",
+                f"6.{len(subs) + 1}",
                 "Architecture indications (informative)",
                 tuple(paras),
                 (Table("Technologies", ("technology", "ratios", "feasible", "lightest motor", "mass"), tuple(rows)),),
                 tuple(figs),
             )
         )
-    trace = tuple((r.id, f"{b.file}:{r.line}", r.source, r.derivation) for r in reqs)
+    listed = [c for c in b.candidates if not (c.governs and c.derivation == "stated" and _alone(c, b.candidates))]
+    if listed:
+        rows = tuple(
+            (
+                c.requirement,
+                c.value,
+                _candidate_source(b, c),
+                c.derivation,
+                "governs" if c.governs else f"covered by {c.requirement}",
+            )
+            for c in listed
+        )
+        subs.append(
+            Section(
+                f"6.{len(subs) + 1}",
+                "Derivation annex",
+                (
+                    "Every candidate value of the transient limits that have more than one, or that are "
+                    "derived: the one that governs the requirement, and the others, which it covers.",
+                ),
+                (
+                    Table(
+                        "Candidates of the transient limits",
+                        ("requirement", "candidate", "from", "derivation", "status"),
+                        rows,
+                    ),
+                ),
+                candidates=tuple(listed),
+            )
+        )
+    trace = tuple((r.id, f"{b.file}:{r.line}", r.source, r.derivation, ", ".join(r.derived_from) or "—") for r in reqs)
     subs.append(
         Section(
             f"6.{len(subs) + 1}",
             "Traceability",
-            ("Every requirement, the spec line it comes from and the derivation behind it.",),
-            (Table("Trace", ("requirement", "spec line", "spec path", "derivation"), trace),),
+            ("Every requirement, the spec line it comes from, the derivation behind it and what it derives from.",),
+            (Table("Trace", ("requirement", "spec line", "spec path", "derivation", "derived from"), trace),),
         )
     )
     return Section("6", "Notes", subsections=tuple(subs))

@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import base64
 import json
-import re
 import tempfile
-import time
 from pathlib import Path
 
+from markupsafe import Markup
+
 from emaspec.errors import UsageError
-from emaspec.report.model import Document, Figure
+from emaspec.report import markup
+from emaspec.report.model import Document, Figure, Strong
 
 FORMATS = {".md": "markdown", ".html": "html", ".pdf": "pdf", ".typ": "typst", ".reqif": "reqif", ".json": "json"}
 
@@ -29,72 +30,69 @@ def _template_dirs(template_dir: Path | None) -> list[str]:
     return [str(d) for d in dirs if d.is_dir()]
 
 
-_TYPST_SPECIAL = re.compile(r"([\\#*_`$<>@\[\]~/=+\-])")
+def _finalize(fmt: str):
+    """Every value a template prints, escaped for ``fmt``; markup made on purpose (Markup) passes."""
+
+    def finalize(value):
+        if isinstance(value, Markup):
+            return value
+        if isinstance(value, tuple) and all(isinstance(p, (str, Strong)) for p in value):
+            return markup.inline(fmt, value)
+        if fmt == "html":
+            return value  # autoescape escapes it
+        return markup.inline(fmt, "" if value is None else str(value))
+
+    return finalize
 
 
-def _typst(text: str) -> str:
-    """Escape text for Typst markup (every character with a markup meaning)."""
-    return _TYPST_SPECIAL.sub(r"\\\1", str(text))
-
-
-def _typst_inline(text: str) -> str:
-    """Like _typst, but **x** becomes strong text (the governing requirement, as the paper underlines it)."""
-    parts = str(text).split("**")
-    return "".join(_typst(p) if i % 2 == 0 else f"*{_typst(p)}*" for i, p in enumerate(parts))
-
-
-def _typst_str(text: str) -> str:
-    return str(text).replace("\\", "\\\\").replace('"', '\\"')
-
-
-def _html_inline(text: str) -> str:
-    from markupsafe import Markup, escape
-
-    parts = str(text).split("**")
-    return Markup(
-        "".join(str(escape(p)) if i % 2 == 0 else f"<strong>{escape(p)}</strong>" for i, p in enumerate(parts))
-    )
-
-
-def _md(text: str) -> str:
-    return str(text).replace("|", "\\|").replace("\n", " ")
-
-
-def _environment(template_dir: Path | None):
+def _environment(template_dir: Path | None, fmt: str):
+    """A sandboxed jinja2 environment: a template (shipped or the user's) cannot reach Python's
+    internals, run commands or read files; it only reads the document model it is given."""
     import jinja2
+    from jinja2.sandbox import ImmutableSandboxedEnvironment
 
-    env = jinja2.Environment(
+    env = ImmutableSandboxedEnvironment(
         loader=jinja2.FileSystemLoader(_template_dirs(template_dir)),
-        autoescape=jinja2.select_autoescape(["html.j2"]),
+        autoescape=fmt == "html",
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
+        finalize=_finalize(fmt),
     )
     env.filters.update(
-        typst=_typst,
-        typst_inline=_typst_inline,
-        typst_str=_typst_str,
-        html_inline=_html_inline,
-        md=_md,
-        b64=lambda b: base64.b64encode(b).decode("ascii"),
+        inline=lambda v: markup.inline(fmt, v),
+        code=lambda v: markup.code(fmt, v),
+        string=lambda v: Markup(markup.escape_typst_string(v)),  # inside a Typst string literal
+        b64=lambda b: Markup(base64.b64encode(b).decode("ascii")),
     )
+    env.globals.update(heading=lambda level: Markup("#" * int(level)))
     return env
+
+
+_FORMAT_OF_TEMPLATE = {"document.md.j2": "markdown", "document.html.j2": "html", "document.typ.j2": "typst"}
 
 
 def _render(name: str, doc: Document, template_dir: Path | None, figure_file=lambda f: f.name) -> str:
     import jinja2
+    from jinja2.sandbox import SecurityError
 
     try:
-        template = _environment(template_dir).get_template(name)
+        template = _environment(template_dir, _FORMAT_OF_TEMPLATE[name]).get_template(name)
         return template.render(doc=doc, figure_file=figure_file)
+    except SecurityError as exc:
+        raise UsageError(f"template {name}: refused by the sandbox: {exc}") from None
     except jinja2.TemplateError as exc:
         where = f"{exc.filename}:{exc.lineno}" if getattr(exc, "lineno", None) else name
         raise UsageError(f"template {where}: {exc.message or exc}") from None
 
 
+def figure_files(doc: Document, stem: str) -> dict[str, bytes]:
+    """The figures' PNG files beside a document, named after its stem (``tvc.fig-bode.png``)."""
+    return {f"{stem}.{f.name}": f.png for f in doc.figures()}
+
+
 def markdown(doc: Document, stem: str, template_dir: Path | None = None) -> tuple[str, dict[str, bytes]]:
     """Markdown text and its figure files {file name: PNG}, named after the document's stem."""
-    files = {f"{stem}.{f.name}": f.png for f in doc.figures()}
-    return _render("document.md.j2", doc, template_dir, lambda f: f"{stem}.{f.name}"), files
+    return _render("document.md.j2", doc, template_dir, lambda f: f"{stem}.{f.name}"), figure_files(doc, stem)
 
 
 def html(doc: Document, template_dir: Path | None = None) -> str:
@@ -102,16 +100,16 @@ def html(doc: Document, template_dir: Path | None = None) -> str:
     return _render("document.html.j2", doc, template_dir)
 
 
-def typst_source(doc: Document, template_dir: Path | None = None) -> tuple[str, dict[str, bytes]]:
-    files = {f.name: f.png for f in doc.figures()}
-    return _render("document.typ.j2", doc, template_dir), files
+def typst_source(doc: Document, stem: str, template_dir: Path | None = None) -> tuple[str, dict[str, bytes]]:
+    """Typst source and its figure files, named after the document's stem."""
+    return _render("document.typ.j2", doc, template_dir, lambda f: f"{stem}.{f.name}"), figure_files(doc, stem)
 
 
 def pdf(doc: Document, template_dir: Path | None = None) -> bytes:
     """The PDF, compiled by Typst in a temporary folder (its figures beside the source)."""
     import typst
 
-    source, files = typst_source(doc, template_dir)
+    source, files = typst_source(doc, "document", template_dir)
     with tempfile.TemporaryDirectory(prefix="emaspec-typst-") as tmp:
         folder = Path(tmp)
         (folder / "document.typ").write_text(source, encoding="utf-8")
@@ -125,11 +123,13 @@ def pdf(doc: Document, template_dir: Path | None = None) -> bytes:
 
 
 def document_json(doc: Document) -> str:
-    """The document model as JSON (figures by file name, not inline)."""
+    """The document model as JSON (figures by file name, not inline; bold runs as {"strong": text})."""
 
     def conv(x):
         if isinstance(x, Figure):
-            return {"id": x.id, "title": x.title, "file": x.name}
+            return {"id": x.id, "number": x.number, "title": x.title, "file": x.name}
+        if isinstance(x, Strong):
+            return {"strong": x.text}
         if hasattr(x, "__dataclass_fields__"):
             return {k: conv(getattr(x, k)) for k in x.__dataclass_fields__}
         if isinstance(x, (list, tuple)):
@@ -140,14 +140,7 @@ def document_json(doc: Document) -> str:
 
 
 def reqif(doc: Document) -> str:
-    """ReqIF 1.2, its times from SOURCE_DATE_EPOCH (or a fixed epoch): byte-identical for the same inputs."""
-    import os
-
+    """ReqIF 1.2, its times the document's date: byte-identical for the same inputs and date."""
     from emaspec.report.reqif import render_reqif
 
-    epoch = os.environ.get("SOURCE_DATE_EPOCH", "0")
-    try:
-        stamp = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(int(epoch)))
-    except (ValueError, OverflowError):
-        stamp = "1970-01-01T00:00:00Z"
-    return render_reqif(doc, stamp)
+    return render_reqif(doc, f"{doc.date}T00:00:00Z")

@@ -1,14 +1,26 @@
 """The requirements document as ReqIF (OMG ReqIF 1.2, formal/2016-07-01), for requirements tools.
 
-One SPEC-OBJECT per requirement (type "Requirement", one string attribute per field), one
-SPEC-OBJECT per section that holds requirements somewhere below it (type "Heading": number and
-title), and one SPECIFICATION whose SPEC-HIERARCHY tree follows the document's sections.
+It follows the ReqIF Implementation Guide (prostep ivip/VDA, v1.8) so that DOORS, Polarion or
+StrictDoc import it as a document and not as a bag of objects:
 
-The output is reproducible: every IDENTIFIER is derived from the actuator id and the object's own
-id or section number (never a random UUID, never the clock), every LAST-CHANGE and the header's
-CREATION-TIME is the ``creation_time`` argument, elements and attributes come in a fixed order.
-The structure follows the normative schema http://www.omg.org/spec/ReqIF/20110401/reqif.xsd
-(unchanged from ReqIF 1.0.1 to 1.2).
+- the whole outline is one SPECIFICATION: every section a SPEC-OBJECT of type "Section" with
+  ``ReqIF.ChapterName`` (its title; the tools number it from its place, which is the
+  document's own numbering since every section 1-6 is there), holding its paragraphs and
+  tables ("Information", ``ReqIF.Text`` as XHTML), its requirements, and in the derivation
+  annex the candidates of the transient limits;
+- a requirement is a SPEC-OBJECT of type "Requirement" whose IDENTIFIER and
+  ``ReqIF.ForeignID`` are the requirement's identifier (stable across revisions:
+  emaspec.spec.ids), with ``ReqIF.Name`` (what it bounds), ``ReqIF.Text`` (the "shall"
+  sentence, XHTML) and the document's other fields as strings; ``Value`` is the number in
+  the unit ``Unit`` says;
+- SPEC-RELATIONS carry the traceability: "Derived from" (a requirement to the ones it is
+  derived from), "Covered by" and "Governs" (a candidate to its requirement);
+- no attribute is empty (an attribute without a value is left out), CREATION-TIME and every
+  LAST-CHANGE are the document's date.
+
+The output is reproducible: identifiers are derived from the actuator id and each object's
+own identity (never a random UUID or the clock), elements come in a fixed order. The
+structure follows the normative schema http://www.omg.org/spec/ReqIF/20110401/reqif.xsd.
 """
 
 from __future__ import annotations
@@ -18,9 +30,11 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from xml.sax.saxutils import escape
 
-from emaspec.report.model import Document, Requirement, Section
+from emaspec.report.markup import escape_xhtml, inline
+from emaspec.report.model import Candidate, Document, Requirement, Section, Table, plain
 
 REQIF_NAMESPACE = "http://www.omg.org/spec/ReqIF/20110401/reqif.xsd"
+XHTML_NAMESPACE = "http://www.w3.org/1999/xhtml"
 # The schema fixes REQ-IF-HEADER/REQ-IF-VERSION to "1.0" (<xsd:element fixed="1.0" ...>) for every
 # ReqIF release that uses the 20110401 schema, 1.2 included: "1.2" there fails schema validation.
 REQIF_VERSION = "1.0"
@@ -28,23 +42,33 @@ TOOL_ID = "emaspec"
 # The string data type's MAX-LENGTH: at least this, more if a value is longer.
 MIN_MAX_LENGTH = 32000
 
-# (key used in identifiers, LONG-NAME) of each Requirement attribute, in output order.
-REQUIREMENT_ATTRIBUTES: tuple[tuple[str, str], ...] = (
-    ("id", "ID"),
-    ("text", "Text"),
-    ("value", "Value"),
-    ("unit", "Unit"),
-    ("bound", "Bound"),
-    ("rationale", "Rationale"),
-    ("verification", "Verification method"),
-    ("test-profile", "Test profile"),
-    ("source", "Source"),
-    ("derivation", "Derivation"),
+# (key, LONG-NAME, XHTML?) of each type's attributes, in output order.
+REQUIREMENT_ATTRIBUTES: tuple[tuple[str, str, bool], ...] = (
+    ("foreign-id", "ReqIF.ForeignID", False),
+    ("name", "ReqIF.Name", False),
+    ("text", "ReqIF.Text", True),
+    ("value", "Value", False),
+    ("unit", "Unit", False),
+    ("bound", "Bound", False),
+    ("rationale", "Rationale", False),
+    ("verification", "Verification method", False),
+    ("test-profile", "Test profile", False),
+    ("acceptance", "Acceptance criterion", False),
+    ("source", "Source", False),
+    ("derivation", "Derivation", False),
 )
-HEADING_ATTRIBUTES: tuple[tuple[str, str], ...] = (
-    ("number", "Number"),
-    ("title", "Title"),
+SECTION_ATTRIBUTES = (("chapter-name", "ReqIF.ChapterName", False),)
+INFORMATION_ATTRIBUTES = (("name", "ReqIF.Name", False), ("text", "ReqIF.Text", True))
+CANDIDATE_ATTRIBUTES = (
+    ("foreign-id", "ReqIF.ForeignID", False),
+    ("name", "ReqIF.Name", False),
+    ("text", "ReqIF.Text", True),
+    ("value", "Value", False),
+    ("source", "Source", False),
+    ("derivation", "Derivation", False),
+    ("status", "Status", False),
 )
+RELATION_TYPES = (("derived-from", "Derived from"), ("covered-by", "Covered by"), ("governs", "Governs"))
 
 # xsd:dateTime (XML Schema 1.0): date, "T", time, optional fraction and optional time zone.
 _DATETIME = re.compile(r"-?\d{4,}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}(\.\d+)?(Z|[+-]\d{2}:\d{2})?")
@@ -57,6 +81,16 @@ _NOT_XML_CHAR = re.compile("[^\t\n\r\u0020-\ud7ff\ue000-\ufffd\U00010000-\U0010f
 # value normalisation would turn a newline or tab into a space, and any parser drops a bare CR.
 _ATTR_ENTITIES = {'"': "&quot;", "\n": "&#10;", "\r": "&#13;", "\t": "&#9;"}
 _TEXT_ENTITIES = {"\r": "&#13;"}
+
+
+@dataclass(frozen=True)
+class _Object:
+    """A SPEC-OBJECT to write: identifier, type key, LONG-NAME, its values {attribute key: (value, xhtml)}."""
+
+    identifier: str
+    type: str
+    long_name: str
+    values: dict
 
 
 @dataclass(frozen=True)
@@ -78,7 +112,15 @@ class _Ids:
         self.used: set[str] = set()
 
     def make(self, *parts: str) -> str:
-        return self.claim(".".join((self.prefix, *parts)))
+        return self.claim(".".join((self.prefix, *(_NOT_NCNAME_CHAR.sub("-", p) for p in parts))))
+
+    def unique(self, *parts: str) -> str:
+        """Like make, with a numeric suffix when the same parts come twice (two identical tables)."""
+        base = ".".join((self.prefix, *(_NOT_NCNAME_CHAR.sub("-", p) for p in parts)))
+        ident, n = base, 2
+        while ident in self.used:
+            ident, n = f"{base}-{n}", n + 1
+        return self.claim(ident)
 
     def claim(self, identifier: str, what: str = "generated identifier") -> str:
         if not _NCNAME.fullmatch(identifier):
@@ -89,58 +131,123 @@ class _Ids:
         return identifier
 
 
+def _slug(text: str) -> str:
+    return re.sub(r"[^a-z0-9]+", "-", plain(text).lower()).strip("-") or "section"
+
+
+def _xhtml_div(body: str) -> str:
+    return f"<xhtml:div>{body}</xhtml:div>"
+
+
+def _xhtml_table(t: Table) -> str:
+    head = "".join(f"<xhtml:th>{escape_xhtml(c)}</xhtml:th>" for c in t.columns)
+    rows = "".join(
+        "<xhtml:tr>" + "".join(f"<xhtml:td>{inline('xhtml', cell)}</xhtml:td>" for cell in row) + "</xhtml:tr>"
+        for row in t.rows
+    )
+    return f"<xhtml:table><xhtml:tr>{head}</xhtml:tr>{rows}</xhtml:table>"
+
+
+def _number_and_unit(value: str, unit: str) -> str:
+    """The displayed value without its unit ("70 mm/s" with unit "mm/s" -> "70"), so Value and Unit agree."""
+    return value.replace(f" {unit}", "").strip() if unit else value
+
+
 def render_reqif(doc: Document, creation_time: str) -> str:
     """The document as a ReqIF XML file (UTF-8 text with its XML declaration).
 
     ``creation_time`` is an xsd:dateTime, e.g. ``2024-05-01T00:00:00Z``: the header's
     CREATION-TIME and every LAST-CHANGE. The same Document and time give the same bytes.
     Raises ValueError on a malformed time, a requirement ID that is not an XML ID or not
-    unique, or text with characters XML cannot carry.
+    unique, or text with characters XML cannot carry (``emaspec check`` reports those first,
+    located in the spec, as EMA-SPEC-030 and EMA-SPEC-017).
     """
     if not _DATETIME.fullmatch(creation_time):
         raise ValueError(f"ReqIF: creation_time {creation_time!r} is not an xsd:dateTime (e.g. 2024-05-01T00:00:00Z)")
     ids = _Ids(doc.actuator_id)
-    # Requirement IDs are claimed first: a generated identifier that collides is the one reported.
-    requirements = doc.requirements()
-    for req in requirements:
+    # Requirement and candidate IDs are claimed first: a generated identifier that collides is the one reported.
+    for req in doc.requirements():
         ids.claim(req.id, "requirement ID")
+    for cand in doc.candidates():
+        ids.claim(cand.id, "candidate ID")
 
     header_id = ids.make("header")
     string_type = ids.make("datatype", "string")
-    req_type = ids.make("type", "requirement")
-    req_attrs = {key: ids.make("attribute", "requirement", key) for key, _ in REQUIREMENT_ATTRIBUTES}
-    heading_type = ids.make("type", "heading")
-    heading_attrs = {key: ids.make("attribute", "heading", key) for key, _ in HEADING_ATTRIBUTES}
+    xhtml_type = ids.make("datatype", "xhtml")
+    types = {
+        "requirement": ("Requirement", REQUIREMENT_ATTRIBUTES),
+        "section": ("Section", SECTION_ATTRIBUTES),
+        "information": ("Information", INFORMATION_ATTRIBUTES),
+        "candidate": ("Candidate", CANDIDATE_ATTRIBUTES),
+    }
+    type_ids = {key: ids.make("type", key) for key in types}
+    attr_ids = {(key, a): ids.make("attribute", key, a) for key, (_, attrs) in types.items() for a, _, _ in attrs}
+    relation_type_ids = {key: ids.make("type", "relation", key) for key, _ in RELATION_TYPES}
     spec_type = ids.make("type", "specification")
     spec_id = ids.make("specification")
 
-    # The section tree, keeping only sections with requirements at or below them; headings in reading order.
-    headings: list[tuple[str, Section]] = []
-    used_numbers: set[str] = set()
-    place = {id(s): i for i, s in enumerate(doc.all_sections(), start=1)}
+    objects: list[_Object] = []
+    relations: list[tuple[str, str, str]] = []  # (relation type key, source, target)
 
-    def node(section: Section) -> _Node | None:
-        if not any(s.requirements for s in section.walk()):
-            return None
-        number = _NOT_NCNAME_CHAR.sub("_", section.number.strip())
-        if not number or number in used_numbers:
-            number = f"s{place[id(section)]}"  # unnumbered or repeated: the section's place in the walk
-        used_numbers.add(number)
-        object_id = ids.make("heading", number)
-        headings.append((object_id, section))
-        children = [_Node(ids.make("hierarchy", "requirement", r.id), r.id) for r in section.requirements]
-        children += [n for n in map(node, section.subsections) if n is not None]
-        return _Node(ids.make("hierarchy", "heading", number), object_id, tuple(children))
+    def node(section: Section, path: tuple[str, ...]) -> _Node:
+        where = (*path, _slug(section.title))
+        section_id = ids.unique("section", *where)
+        objects.append(
+            _Object(
+                section_id,
+                "section",
+                f"{section.number} {section.title}".strip(),
+                {"chapter-name": (plain(section.title), False)},
+            )
+        )
+        children: list[_Node] = []
+        for i, p in enumerate(section.paragraphs):
+            children.append(
+                _leaf(
+                    ids.unique("paragraph", *where, str(i + 1)),
+                    "information",
+                    "",
+                    {"text": (_xhtml_div(inline("xhtml", p)), True)},
+                )
+            )
+        for t in section.tables:
+            if section.candidates:
+                continue  # the derivation annex's table: its candidates are objects of their own below
+            children.append(
+                _leaf(
+                    ids.unique("table", *where, _slug(t.title)),
+                    "information",
+                    t.caption,
+                    {"name": (t.caption, False), "text": (_xhtml_div(_xhtml_table(t)), True)},
+                )
+            )
+        for r in section.requirements:
+            children.append(
+                _leaf(r.id, "requirement", r.id, _requirement_values(doc, r), hierarchy=ids.make("hierarchy", r.id))
+            )
+            relations.extend(("derived-from", r.id, target) for target in r.derived_from)
+        for c in section.candidates:
+            children.append(_leaf(c.id, "candidate", c.id, _candidate_values(c), hierarchy=ids.make("hierarchy", c.id)))
+            relations.append(("governs" if c.governs else "covered-by", c.id, c.requirement))
+        children += [node(sub, where) for sub in section.subsections]
+        return _Node(ids.unique("hierarchy", "section", *where), section_id, tuple(children))
 
-    tree = tuple(n for n in map(node, doc.sections) if n is not None)
+    def _leaf(object_id, type_key, long_name, values, hierarchy=None) -> _Node:
+        objects.append(_Object(object_id, type_key, long_name, values))
+        return _Node(hierarchy or ids.make("hierarchy", object_id.removeprefix(ids.prefix + ".")), object_id)
 
-    req_values = [(req, _requirement_values(doc, req)) for req in requirements]
-    heading_values = [(object_id, {"number": s.number, "title": s.title}) for object_id, s in headings]
-    longest = max((len(v) for _, vals in req_values + heading_values for v in vals.values()), default=0)
+    tree = tuple(node(s, ()) for s in doc.sections)
+    known = {o.identifier for o in objects}
+    relations = [r for r in relations if r[2] in known]
+
+    longest = max((len(v) for o in objects for v, xhtml in o.values.values() if not xhtml), default=0)
     max_length = max(MIN_MAX_LENGTH, longest)
 
     t = creation_time
-    out: list[str] = ['<?xml version="1.0" encoding="UTF-8"?>', f"<REQ-IF{_attrs(xmlns=REQIF_NAMESPACE)}>"]
+    out: list[str] = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<REQ-IF{_attrs(xmlns=REQIF_NAMESPACE)} xmlns:xhtml="{XHTML_NAMESPACE}">',
+    ]
     w = out.append
 
     w("  <THE-HEADER>")
@@ -167,34 +274,46 @@ def render_reqif(doc: Document, creation_time: str) -> str:
         f"        <DATATYPE-DEFINITION-STRING"
         f"{_attrs(IDENTIFIER=string_type, LAST_CHANGE=t, LONG_NAME='String', MAX_LENGTH=str(max_length))}/>"
     )
+    w(f"        <DATATYPE-DEFINITION-XHTML{_attrs(IDENTIFIER=xhtml_type, LAST_CHANGE=t, LONG_NAME='XHTML')}/>")
     w("      </DATATYPES>")
 
     w("      <SPEC-TYPES>")
-    for type_id, name, defs, attrs in (
-        (req_type, "Requirement", REQUIREMENT_ATTRIBUTES, req_attrs),
-        (heading_type, "Heading", HEADING_ATTRIBUTES, heading_attrs),
-    ):
-        w(f"        <SPEC-OBJECT-TYPE{_attrs(IDENTIFIER=type_id, LAST_CHANGE=t, LONG_NAME=name)}>")
+    for key, (name, attrs) in types.items():
+        w(f"        <SPEC-OBJECT-TYPE{_attrs(IDENTIFIER=type_ids[key], LAST_CHANGE=t, LONG_NAME=name)}>")
         w("          <SPEC-ATTRIBUTES>")
-        for key, long_name in defs:
-            definition = _attrs(IDENTIFIER=attrs[key], LAST_CHANGE=t, LONG_NAME=long_name)
-            w(f"            <ATTRIBUTE-DEFINITION-STRING{definition}>")
+        for a, long_name, xhtml in attrs:
+            kind = "XHTML" if xhtml else "STRING"
+            definition = _attrs(IDENTIFIER=attr_ids[(key, a)], LAST_CHANGE=t, LONG_NAME=long_name)
+            w(f"            <ATTRIBUTE-DEFINITION-{kind}{definition}>")
             w("              <TYPE>")
-            w(f"                <DATATYPE-DEFINITION-STRING-REF>{string_type}</DATATYPE-DEFINITION-STRING-REF>")
+            w(
+                f"                <DATATYPE-DEFINITION-{kind}-REF>{xhtml_type if xhtml else string_type}"
+                f"</DATATYPE-DEFINITION-{kind}-REF>"
+            )
             w("              </TYPE>")
-            w("            </ATTRIBUTE-DEFINITION-STRING>")
+            w(f"            </ATTRIBUTE-DEFINITION-{kind}>")
         w("          </SPEC-ATTRIBUTES>")
         w("        </SPEC-OBJECT-TYPE>")
+    for key, name in RELATION_TYPES:
+        w(f"        <SPEC-RELATION-TYPE{_attrs(IDENTIFIER=relation_type_ids[key], LAST_CHANGE=t, LONG_NAME=name)}/>")
     w(f"        <SPECIFICATION-TYPE{_attrs(IDENTIFIER=spec_type, LAST_CHANGE=t, LONG_NAME='Specification')}/>")
     w("      </SPEC-TYPES>")
 
     w("      <SPEC-OBJECTS>")
-    for req, values in req_values:
-        out.extend(_spec_object(req.id, req.id, t, req_type, req_attrs, values))
-    for object_id, values in heading_values:
-        long_name = f"{values['number']} {values['title']}".strip()
-        out.extend(_spec_object(object_id, long_name, t, heading_type, heading_attrs, values))
+    for o in objects:
+        out.extend(_spec_object(o, t, type_ids[o.type], {a: attr_ids[(o.type, a)] for a, _, _ in types[o.type][1]}))
     w("      </SPEC-OBJECTS>")
+
+    if relations:
+        w("      <SPEC-RELATIONS>")
+        for kind, source, target in relations:
+            rel_id = ids.unique("relation", kind, source, target)
+            w(f"        <SPEC-RELATION{_attrs(IDENTIFIER=rel_id, LAST_CHANGE=t)}>")
+            w(f"          <SOURCE><SPEC-OBJECT-REF>{source}</SPEC-OBJECT-REF></SOURCE>")
+            w(f"          <TARGET><SPEC-OBJECT-REF>{target}</SPEC-OBJECT-REF></TARGET>")
+            w(f"          <TYPE><SPEC-RELATION-TYPE-REF>{relation_type_ids[kind]}</SPEC-RELATION-TYPE-REF></TYPE>")
+            w("        </SPEC-RELATION>")
+        w("      </SPEC-RELATIONS>")
 
     w("      <SPECIFICATIONS>")
     w(f"        <SPECIFICATION{_attrs(IDENTIFIER=spec_id, LAST_CHANGE=t, LONG_NAME=doc.title)}>")
@@ -215,36 +334,60 @@ def render_reqif(doc: Document, creation_time: str) -> str:
     return "\n".join(out) + "\n"
 
 
-def _requirement_values(doc: Document, req: Requirement) -> dict[str, str]:
+def _requirement_values(doc: Document, req: Requirement) -> dict:
     where = f"{doc.spec_file}:{req.line}" if doc.spec_file else f"line {req.line}"
     values = {
-        "id": req.id,
-        "text": req.text,
-        "value": req.value,
+        "foreign-id": req.id,
+        "name": req.quantity or req.id,
+        "text": _xhtml_div(escape_xhtml(req.text)),
+        "value": _number_and_unit(req.value, req.unit),
         "unit": req.unit,
         "bound": req.bound,
         "rationale": req.rationale,
         "verification": req.verification,
         "test-profile": req.test_profile,
+        "acceptance": req.acceptance,
         "source": f"{req.source} ({where})" if req.source else where,
         "derivation": req.derivation,
     }
-    for key, long_name in REQUIREMENT_ATTRIBUTES:
-        _check_chars(values[key], f"requirement {req.id}, {long_name}")
-    return values
+    xhtml = {a for a, _, x in REQUIREMENT_ATTRIBUTES if x}
+    return {k: (v, k in xhtml) for k, v in values.items() if v}
 
 
-def _spec_object(
-    object_id: str, long_name: str, t: str, type_id: str, attr_ids: dict[str, str], values: dict[str, str]
-) -> Iterator[str]:
-    yield f"        <SPEC-OBJECT{_attrs(IDENTIFIER=object_id, LAST_CHANGE=t, LONG_NAME=long_name)}>"
+def _candidate_values(c: Candidate) -> dict:
+    status = "governs" if c.governs else f"covered by {c.requirement}"
+    text = f"{c.quantity}: {c.value} from {c.source} ({c.derivation}); {status}."
+    values = {
+        "foreign-id": c.id,
+        "name": c.quantity,
+        "text": _xhtml_div(escape_xhtml(text)),
+        "value": c.value,
+        "source": c.source,
+        "derivation": c.derivation,
+        "status": status,
+    }
+    return {k: (v, k == "text") for k, v in values.items() if v}
+
+
+def _spec_object(o: _Object, t: str, type_id: str, attr_ids: dict[str, str]) -> Iterator[str]:
+    name = o.long_name or o.identifier
+    yield f"        <SPEC-OBJECT{_attrs(IDENTIFIER=o.identifier, LAST_CHANGE=t, LONG_NAME=name)}>"
     yield "          <VALUES>"
-    for key, value in values.items():
-        yield f"            <ATTRIBUTE-VALUE-STRING{_attrs(THE_VALUE=value)}>"
-        yield "              <DEFINITION>"
-        yield f"                <ATTRIBUTE-DEFINITION-STRING-REF>{attr_ids[key]}</ATTRIBUTE-DEFINITION-STRING-REF>"
-        yield "              </DEFINITION>"
-        yield "            </ATTRIBUTE-VALUE-STRING>"
+    for key, (value, xhtml) in o.values.items():
+        if xhtml:
+            _check_chars(value, f"{o.identifier}, {key}")
+            yield "            <ATTRIBUTE-VALUE-XHTML>"
+            yield "              <DEFINITION>"
+            yield f"                <ATTRIBUTE-DEFINITION-XHTML-REF>{attr_ids[key]}</ATTRIBUTE-DEFINITION-XHTML-REF>"
+            yield "              </DEFINITION>"
+            yield f"              <THE-VALUE>{value}</THE-VALUE>"
+            yield "            </ATTRIBUTE-VALUE-XHTML>"
+        else:
+            yield f"            <ATTRIBUTE-VALUE-STRING{_attrs(THE_VALUE=value)}>"
+            yield "              <DEFINITION>"
+            yield f"                <ATTRIBUTE-DEFINITION-STRING-REF>{attr_ids[key]}</ATTRIBUTE-DEFINITION-STRING-REF>"
+            yield "              </DEFINITION>"
+            yield "            </ATTRIBUTE-VALUE-STRING>"
     yield "          </VALUES>"
     yield "          <TYPE>"
     yield f"            <SPEC-OBJECT-TYPE-REF>{type_id}</SPEC-OBJECT-TYPE-REF>"

@@ -10,9 +10,11 @@ value "at the hinge" is always rotary (a control-surface deflection and its mome
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+import datetime
+import re
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, WrapValidator, model_validator
 from pydantic_core import PydanticCustomError
 
 from emaspec import units as u
@@ -20,14 +22,76 @@ from emaspec.spec.quantity import Gain, motion_quantity, quantity
 
 FORMAT_VERSION = 1
 
+IDENTIFIER_PATTERN = r"^[A-Za-z_][A-Za-z0-9_.-]*$"
+IDENTIFIER_MAX = 64
 Identifier = Annotated[
     str,
     Field(
-        pattern=r"^[A-Za-z_][A-Za-z0-9_.-]*$",
-        max_length=64,
+        pattern=IDENTIFIER_PATTERN,
+        max_length=IDENTIFIER_MAX,
         description="Stable identifier: a letter or _, then letters, digits, _ . - (valid as an XML ID).",
     ),
 ]
+
+
+# ---- values that may carry their requirement's own identifier ---------------------------------
+#
+# A requirement-bearing value takes the plain form (``max_speed: 70 mm/s``) or the mapping
+# ``max_speed: {value: 70 mm/s, id: LIM-SPEED}``. The field then holds the plain value (an SI
+# float, or the pair of a travel) like any other, and its section keeps the id: ``id_of(name)``.
+
+
+class _WithId:
+    """A validated value and the identifier written beside it (only between the two validators)."""
+
+    def __init__(self, value: Any, ident: str | None) -> None:
+        self.value, self.id = value, ident
+
+
+def _accept_id(value: Any, handler):
+    if not isinstance(value, dict):
+        return handler(value)
+    extra = sorted(set(value) - {"value", "id"})
+    if extra or "value" not in value:
+        raise PydanticCustomError(
+            "id_form",
+            "takes a value, or the mapping {form}{why}",
+            {"form": "{value: ..., id: ...}", "why": f' (unknown key "{extra[0]}")' if extra else ' (no "value")'},
+        )
+    ident = value.get("id")
+    if ident is not None and not (
+        isinstance(ident, str) and re.fullmatch(IDENTIFIER_PATTERN, ident) and len(ident) <= IDENTIFIER_MAX
+    ):
+        raise PydanticCustomError(
+            "id_form",
+            "id must be a letter or _, then letters, digits, _ . - (at most {n} characters), got {shown}",
+            {"n": IDENTIFIER_MAX, "shown": repr(ident)},
+        )
+    return _WithId(handler(value["value"]), ident)
+
+
+class _IdJsonSchema:
+    """The JSON Schema of an identifiable value: its own, or {value: its own, id: Identifier}."""
+
+    def __get_pydantic_json_schema__(self, core_schema, handler):
+        plain = handler(core_schema)
+        stated = {
+            "type": "object",
+            "properties": {
+                "value": plain,
+                "id": {"type": "string", "pattern": IDENTIFIER_PATTERN, "maxLength": IDENTIFIER_MAX},
+            },
+            "required": ["value"],
+            "additionalProperties": False,
+        }
+        description = plain.get("description", "")
+        return {"anyOf": [plain, stated], "description": description}
+
+
+def identifiable(field_type):
+    """``field_type``, also accepted as ``{value: ..., id: ...}`` (the requirement's own identifier)."""
+    return Annotated[field_type, WrapValidator(_accept_id), _IdJsonSchema()]
+
 
 # fields whose kind does not depend on a frame
 Duration = quantity(u.TIME, gt=0)
@@ -52,6 +116,28 @@ DynamicsAmplitude = motion_quantity(u.LENGTH, u.ANGLE, "dynamics", gt=0)
 
 class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+class _Identified(_Section):
+    """A section whose values may carry their own requirement identifier (see ``identifiable``)."""
+
+    _ids: dict[str, str] = PrivateAttr(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _keep_ids(self):
+        ids = {}
+        for name in type(self).model_fields:
+            value = getattr(self, name)
+            if isinstance(value, _WithId):
+                if value.id is not None:
+                    ids[name] = value.id
+                object.__setattr__(self, name, value.value)
+        self._ids = ids
+        return self
+
+    def id_of(self, name: str) -> str | None:
+        """The identifier the spec gives the requirement of field ``name``, if any."""
+        return self._ids.get(name)
 
 
 class Actuator(_Section):
@@ -136,30 +222,51 @@ class Dynamics(_Section):
     )
 
 
-class ActuatorLimits(_Section):
-    """Transient requirements stated directly at the actuator output (linear or rotary)."""
+_ID_NOTE = " Takes its requirement's own id as {value: ..., id: ...}."
 
-    max_load: ActuatorLoad | None = Field(None, description="Largest load to move. [N] or [N*m]")
-    max_speed: ActuatorSpeed | None = Field(None, description="Largest speed. [m/s] or [rad/s]")
-    max_acceleration: ActuatorAcceleration | None = Field(
-        None, description="Largest acceleration. [m/s^2] or [rad/s^2]"
+
+class ActuatorLimits(_Identified):
+    """Transient requirements stated directly at the actuator output (linear or rotary).
+
+    Each value may carry its requirement's own identifier: ``max_speed: {value: 70 mm/s, id: LIM-SPEED}``.
+    """
+
+    max_load: identifiable(ActuatorLoad) | None = Field(
+        None, description="Largest load to move. [N] or [N*m]" + _ID_NOTE
     )
-    stall_load: ActuatorLoad | None = Field(None, description="Load held at zero speed. [N] or [N*m]")
-    travel: tuple[ActuatorPosition, ActuatorPosition] | None = Field(
-        None, description="[min, max] output position. [m] or [rad]"
+    max_speed: identifiable(ActuatorSpeed) | None = Field(
+        None, description="Largest speed. [m/s] or [rad/s]" + _ID_NOTE
+    )
+    max_acceleration: identifiable(ActuatorAcceleration) | None = Field(
+        None, description="Largest acceleration. [m/s^2] or [rad/s^2]" + _ID_NOTE
+    )
+    stall_load: identifiable(ActuatorLoad) | None = Field(
+        None, description="Load held at zero speed. [N] or [N*m]" + _ID_NOTE
+    )
+    travel: identifiable(tuple[ActuatorPosition, ActuatorPosition]) | None = Field(
+        None, description="[min, max] output position. [m] or [rad]" + _ID_NOTE
     )
 
 
-class HingeLimits(_Section):
-    """Transient requirements stated at the control-surface hinge (always rotary)."""
+class HingeLimits(_Identified):
+    """Transient requirements stated at the control-surface hinge (always rotary).
 
-    max_load: Torque | None = Field(None, description="Largest hinge moment. [N*m]")
-    max_speed: quantity(u.ANGULAR_SPEED, gt=0) | None = Field(None, description="Largest deflection rate. [rad/s]")
-    max_acceleration: quantity(u.ANGULAR_ACCELERATION, gt=0) | None = Field(
-        None, description="Largest deflection acceleration. [rad/s^2]"
+    Each value may carry its requirement's own identifier: ``max_load: {value: 1.9 kN*m, id: HINGE-LOAD}``.
+    """
+
+    max_load: identifiable(Torque) | None = Field(None, description="Largest hinge moment. [N*m]" + _ID_NOTE)
+    max_speed: identifiable(quantity(u.ANGULAR_SPEED, gt=0)) | None = Field(
+        None, description="Largest deflection rate. [rad/s]" + _ID_NOTE
     )
-    stall_load: Torque | None = Field(None, description="Hinge moment held at zero rate. [N*m]")
-    travel: tuple[Angle, Angle] | None = Field(None, description="[min, max] deflection. [rad]")
+    max_acceleration: identifiable(quantity(u.ANGULAR_ACCELERATION, gt=0)) | None = Field(
+        None, description="Largest deflection acceleration. [rad/s^2]" + _ID_NOTE
+    )
+    stall_load: identifiable(Torque) | None = Field(
+        None, description="Hinge moment held at zero rate. [N*m]" + _ID_NOTE
+    )
+    travel: identifiable(tuple[Angle, Angle]) | None = Field(
+        None, description="[min, max] deflection. [rad]" + _ID_NOTE
+    )
 
 
 class Limits(_Section):
@@ -269,11 +376,13 @@ class Exponents(_Section):
     k: quantity(u.DIMENSIONLESS, gt=0) = Field(description="Speed exponent k. [-]")
 
 
-class Endurance(_Section):
+class Endurance(_Identified):
     """Life and the damage laws it is counted with (paper section 4.4)."""
 
-    life_flights: int | None = Field(None, gt=0, description="Life in flights. [-]")
-    life_hours: Duration | None = Field(None, description="Life in operating time. [s]")
+    life_flights: identifiable(Annotated[int, Field(gt=0)]) | None = Field(
+        None, description="Life in flights. [-]" + _ID_NOTE
+    )
+    life_hours: identifiable(Duration) | None = Field(None, description="Life in operating time. [s]" + _ID_NOTE)
     flight_duration: Duration | None = Field(None, description="Duration of a typical flight. [s]")
     fatigue: Exponents = Field(
         default_factory=lambda: Exponents(j=3, k=1), description="Rolling fatigue exponents; paper: j = 3, k = 1."
@@ -466,6 +575,10 @@ class Equivalents(_Section):
     step_duration: NonNegativeDuration | None = Field(None, description="Or a stated step duration. [s]")
     time_interval: Duration = Field(60.0, description="Length of the time intervals of the damage integrals. [s]")
     stroke_bins: int = Field(100, ge=4, le=2000, description="Bins of the damage distribution over the stroke. [-]")
+    sine_id: Identifier | None = Field(None, description="Identifier of the fatigue requirement (the equivalent sine).")
+    step_id: Identifier | None = Field(
+        None, description="Identifier of the thermal requirement (the equivalent stall step)."
+    )
 
 
 class Mission(_Section):
@@ -530,6 +643,85 @@ class Architecture(_Section):
     )
 
 
+class Person(_Section):
+    """Someone who signs the document: a name and a role."""
+
+    name: str = Field(min_length=1, max_length=200, description="Name, e.g. J. Martin.")
+    role: str | None = Field(None, max_length=200, description="Role or function, e.g. Actuation systems engineer.")
+
+
+def _people(value: Any) -> Any:
+    return [value] if isinstance(value, dict) else value
+
+
+class _OneOrList:
+    """The JSON Schema of a list that also takes its one item alone."""
+
+    def __get_pydantic_json_schema__(self, core_schema, handler):
+        plain = handler(core_schema)
+        return {"anyOf": [plain["items"], plain], "description": plain.get("description", "")}
+
+
+People = Annotated[list[Person], WrapValidator(lambda v, handler: handler(_people(v))), _OneOrList()]
+
+
+class Revision(_Section):
+    """One entry of the revision history."""
+
+    revision: str = Field(min_length=1, max_length=20, description="Revision or issue, e.g. A, B, 2.")
+    date: datetime.date = Field(description="Date of the revision, ISO 8601 (2026-05-01).")
+    description: str = Field(min_length=1, max_length=2000, description="What changed.")
+    author: str | None = Field(None, max_length=200, description="Who made the change.")
+
+
+class DocumentControl(_Section):
+    """Document control (MIL-STD-961 front matter): number, revision, status, signatures, history.
+
+    Rendered as the document's title block and its revision-history table; the date is also the
+    date of the ReqIF file. Without a date the document takes SOURCE_DATE_EPOCH, else today.
+    """
+
+    number: str | None = Field(None, max_length=64, description="Document number, e.g. ELV-SPEC-0042.")
+    title: str | None = Field(None, max_length=200, description="Title; default: the actuator's name.")
+    revision: str | None = Field(
+        None, max_length=20, description="Revision or issue; default: the last entry of the revision history."
+    )
+    date: datetime.date | None = Field(None, description="Date of this revision, ISO 8601 (2026-05-01).")
+    status: Literal["draft", "in review", "approved", "released", "superseded"] = Field(
+        "draft", description="Status of this revision."
+    )
+    organisation: str | None = Field(None, max_length=200, description="Issuing organisation (the aircraft maker).")
+    classification: str | None = Field(None, max_length=200, description="Security or commercial classification.")
+    distribution: str | None = Field(
+        None, max_length=1000, description="Distribution statement, e.g. who may receive the document."
+    )
+    prepared_by: People = Field(default_factory=list, description="Who prepared it: {name, role}, or a list.")
+    checked_by: People = Field(default_factory=list, description="Who checked it: {name, role}, or a list.")
+    approved_by: People = Field(default_factory=list, description="Who approved it: {name, role}, or a list.")
+    revisions: list[Revision] = Field(default_factory=list, description="Revision history, oldest first.")
+
+    @model_validator(mode="after")
+    def _history_ends_here(self) -> DocumentControl:
+        if self.revisions and self.revision is not None and self.revisions[-1].revision != self.revision:
+            raise PydanticCustomError(
+                "incomplete",
+                "revision {rev} is not the last entry of the revision history ({last})",
+                {"rev": repr(self.revision), "last": repr(self.revisions[-1].revision)},
+            )
+        dates = [r.date for r in self.revisions]
+        if dates != sorted(dates):
+            raise PydanticCustomError("incomplete", "the revision history must be listed oldest first", {})
+        return self
+
+    @property
+    def current_revision(self) -> str | None:
+        return self.revision or (self.revisions[-1].revision if self.revisions else None)
+
+    @property
+    def current_date(self) -> datetime.date | None:
+        return self.date or (self.revisions[-1].date if self.revisions else None)
+
+
 class Spec(_Section):
     """An emaspec requirement spec, format version 1."""
 
@@ -540,6 +732,9 @@ class Spec(_Section):
         default_factory=list, description="Finding codes suppressed for this spec, e.g. EMA-SPEC-015."
     )
     actuator: Actuator
+    document: DocumentControl | None = Field(
+        None, description="Document control: number, revision, status, signatures, revision history."
+    )
     dynamics: Dynamics | None = None
     limits: Limits | None = None
     motor: Motor | None = None

@@ -24,12 +24,12 @@ def test_every_format_and_the_outline(tvc_doc):
         files = outputs_for(tvc_doc, "tvc", fmt, None)
         assert files
     md = outputs_for(tvc_doc, "tvc", "markdown", None)["tvc.md"].decode()
-    # the MIL-STD-961 outline, numbered; no 5 (packaging) without inputs for it
+    # the MIL-STD-961 outline, numbered, every main section present (5 as contracted)
     heads = re.findall(r"^## (\d) ", md, re.M)
-    assert heads == ["1", "2", "3", "4", "6"]
+    assert heads == ["1", "2", "3", "4", "5", "6"]
     assert md.count(" shall ") >= 20
-    # the governing requirement of each driver is marked among its candidates
-    assert "**dynamics.harmonic.bands[3].phase.min" in md
+    # the governing requirement of each driver is marked among its candidates, by its identifier
+    assert "**TVC-01-BODE-4-PHASE-MIN: 53" in md
 
 
 def test_ids_are_valid_xml_ids_and_unique(tvc_doc):
@@ -69,14 +69,22 @@ def test_changing_one_requirement_changes_only_its_lines(tmp_path):
     ]
     old_id = next(r.id for r in before.requirements() if r.source == "dynamics.steps[1].response_time")
     new_id = next(r.id for r in after.requirements() if r.source == "dynamics.steps[1].response_time")
-    derived = ("max speed", "max acceleration", "DRV-", "simulation of the saturated model", "natural frequency")
+    # what derives from it: the model's figures, the speed and acceleration limits it governs
+    # (their requirement, derivation-annex entry and trace), the verified model limits
+    derived = (
+        "max speed",
+        "max acceleration",
+        "-LIM-ACT-MAX-",
+        "simulation of the saturated model",
+        "natural frequency",
+    )
     for line in changed:
         assert (
             old_id in line or new_id in line or "0.15 s" in line or "0.16 s" in line or any(d in line for d in derived)
         ), line
     # every other requirement keeps its ID
     keep = {r.id for r in before.requirements()} - {old_id}
-    assert keep <= {r.id for r in after.requirements()} | {r.id for r in before.requirements() if "DRV" in r.id}
+    assert keep <= {r.id for r in after.requirements()}
 
 
 def test_a_failed_render_leaves_no_file(cli, tmp_path):
@@ -103,20 +111,6 @@ def test_template_dir_overrides_by_name(cli, tmp_path):
     out = tmp_path / "x.md"
     assert cli("render", str(SPECS / "tvc.yaml"), "-o", str(out), "--template-dir", str(tmp_path)).code == 0
     assert out.read_text() == "custom TVC-01\n"
-
-
-def test_reqif_round_trips_ids_and_texts(tvc_doc):
-    reqif = pytest.importorskip("reqif.parser")
-    xml = outputs_for(tvc_doc, "tvc", "reqif", None)["tvc.reqif"].decode()
-    bundle = reqif.ReqIFParser.parse_from_string(xml)
-    objects = bundle.core_content.req_if_content.spec_objects
-    found = {}
-    for o in objects:
-        values = {v.definition_ref: v.value for v in o.attributes}
-        found[o.identifier] = values
-    for r in tvc_doc.requirements():
-        assert r.id in found
-        assert r.text in found[r.id].values()
 
 
 def test_compare_states_the_direction_of_severity(cli, tmp_path):

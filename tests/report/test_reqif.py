@@ -1,9 +1,15 @@
-"""The ReqIF renderer: parsed back by strictdoc's `reqif`, valid against the OMG schema, reproducible."""
+"""The ReqIF renderer: parsed back by strictdoc's `reqif`, valid against the OMG schema, reproducible.
+
+The import by a real requirements tool (StrictDoc 0.30) of the shipped specs' documents is
+tests/report/test_strictdoc.py.
+"""
 
 from __future__ import annotations
 
 import dataclasses
+import html
 import os
+import re
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -49,6 +55,7 @@ REQS = (
         "analysis",
         bound="at least",
         derivation="eq. (7)",
+        derived_from=("TVC-01-R001",),
     ),
     _req(
         "TVC-01-R003",
@@ -154,6 +161,7 @@ def test_well_formed_with_declaration(xml):
         "DATATYPES",
         "SPEC-TYPES",
         "SPEC-OBJECTS",
+        "SPEC-RELATIONS",
         "SPECIFICATIONS",
     ]
 
@@ -195,70 +203,78 @@ def test_requirements_round_trip(bundle):
         values = _values(bundle, obj)
         assert obj.long_name == req.id
         assert obj.last_change == T
-        assert values["ID"] == req.id
-        assert values["Text"] == req.text
-        assert values["Value"] == req.value
-        assert values["Unit"] == req.unit
-        assert values["Rationale"] == req.rationale  # newline and tab kept
+        # the ReqIF Implementation Guide's standard attributes
+        assert values["ReqIF.ForeignID"] == req.id
+        assert values["ReqIF.Name"] == req.id  # no quantity given: the identifier
+        text = values["ReqIF.Text"]
+        assert text.startswith("<xhtml:div>") and html.unescape(re.sub("<[^>]+>", "", text)) == req.text
+        # Value is the number in the unit Unit names (not "0.12 s" beside "s")
+        assert values.get("Value", "") == req.value.replace(f" {req.unit}", "")
+        assert values.get("Unit", "") == req.unit
+        assert values.get("Rationale", "") == req.rationale  # newline and tab kept
         assert values["Verification method"] == req.verification
         assert values["Derivation"] == req.derivation
-        assert values["Bound"] == req.bound
-        assert values["Test profile"] == req.test_profile
+        assert values.get("Bound", "") == req.bound
+        assert values.get("Test profile", "") == req.test_profile
         assert f"specs/tvc.yaml:{req.line}" in values["Source"]
         assert req.source in values["Source"]
-        # every attribute of the type is given, empty ones included
-        assert set(values) == {
-            "ID",
-            "Text",
-            "Value",
-            "Unit",
-            "Bound",
-            "Rationale",
-            "Verification method",
-            "Test profile",
-            "Source",
-            "Derivation",
-        }
+        # no attribute is empty: one without a value is left out (StrictDoc refuses THE-VALUE="")
+        assert all(v for v in values.values())
+
+
+def test_derived_from_is_a_relation(bundle):
+    (relation,) = _content(bundle).spec_relations
+    assert (relation.source, relation.target) == ("TVC-01-R002", "TVC-01-R001")
+    kind = bundle.lookup.get_spec_type_by_ref(relation.relation_type_ref)
+    assert kind.long_name == "Derived from"
 
 
 def test_escaping_kept_in_the_file(xml):
     assert "&amp;" in xml and "&lt;" in xml and "&quot;" in xml
     assert "2°" in xml and "5 µm" in xml  # UTF-8, not character references
     assert "Peak hinge moment times 1.5.&#10;See" in xml
+    # inside the XHTML text the markup of the requirement stays text
+    assert "&lt;see 3.1&gt;" in xml and "<see" not in xml
 
 
 def _tree(bundle, hierarchies):
     out = []
     for h in hierarchies or []:
         obj = bundle.get_spec_object_by_ref(h.spec_object)
-        if _type_name(bundle, obj) == "Heading":
-            v = _values(bundle, obj)
-            out.append((f"{v['Number']} {v['Title']}", _tree(bundle, h.children)))
+        kind = _type_name(bundle, obj)
+        if kind == "Section":
+            out.append((_values(bundle, obj)["ReqIF.ChapterName"], _tree(bundle, h.children)))
+        elif kind == "Information":
+            out.append("info")
         else:
             out.append(obj.identifier)
     return out
 
 
-def test_hierarchy_follows_the_sections(bundle):
+def test_hierarchy_is_the_whole_outline(bundle):
     (spec,) = _content(bundle).specifications
     assert spec.long_name == _document().title
     assert spec.last_change == T
-    # sections without requirements (1 Scope, 3.3 Interfaces, 6 Notes) are left out
+    # every section, each with its paragraphs and tables as information, its requirements
+    # and its subsections, in reading order
     assert _tree(bundle, spec.children) == [
+        ("Scope", ["info"]),
         (
-            "3 Requirements",
+            "Requirements",
             [
                 (
-                    "3.1 Performance & dynamics",
-                    ["TVC-01-R001", "TVC-01-R002", ("3.1.1 Sensors", ["TVC-01-R003"])],
+                    "Performance & dynamics",
+                    ["TVC-01-R001", "TVC-01-R002", ("Sensors", ["TVC-01-R003"])],
                 ),
-                ("3.2 Environment", ["TVC-01-R004"]),
+                ("Environment", ["TVC-01-R004"]),
+                ("Interfaces", ["info"]),
             ],
         ),
-        ("4 Verification", ["TVC-01-R005"]),
+        ("Verification", ["TVC-01-R005"]),
+        ("Notes", ["info"]),
     ]
-    levels = [(h.level, h.spec_object) for h in bundle.iterate_specification_hierarchy(spec)]
-    assert [lv for lv, _ in levels] == [1, 2, 3, 3, 3, 4, 2, 3, 1, 2]
+    levels = [h.level for h in bundle.iterate_specification_hierarchy(spec)]
+    assert levels == [1, 2, 1, 2, 3, 3, 3, 4, 2, 3, 2, 3, 1, 2, 1, 2]
 
 
 def test_every_hierarchy_points_to_an_object(bundle):
@@ -322,4 +338,4 @@ def test_empty_document():
     bundle = reqif_parser.ReqIFParser.parse_from_string(out)
     assert bundle.exceptions == []
     (spec,) = _content(bundle).specifications
-    assert not spec.children
+    assert [bundle.get_spec_object_by_ref(h.spec_object).long_name for h in spec.children] == ["1 Scope"]

@@ -1,0 +1,120 @@
+"""Escaping the document's text for each output: the one mechanism every renderer uses.
+
+The document model holds plain text only (emaspec.report.model), much of it written by
+whoever wrote the spec. Each output format has one escaper here; the templates apply it to
+every value they print (the jinja2 ``finalize`` hook in emaspec.report.render, HTML's
+autoescape), and the ReqIF writer applies the XHTML one. What a template or filter makes
+as markup on purpose is a ``markupsafe.Markup`` and passes unescaped; nothing else does.
+
+- Markdown (CommonMark/GFM): every character that opens an inline construct (emphasis,
+  code, links and images, raw HTML, entities, tables, math, strike-through, autolinks) is
+  backslash-escaped, and a text that would open a block (heading, list, quote, rule) at
+  the start of a line has its marker escaped; text is always on one line.
+- Typst: every markup character is backslash-escaped (code ``#``, math ``$``, raw, labels,
+  references, comments, headings, lists, URLs), text on one line.
+- HTML and XHTML: ``& < > " '`` as entities (markupsafe; the XML escaper also for ReqIF).
+"""
+
+from __future__ import annotations
+
+import re
+
+from markupsafe import Markup
+from markupsafe import escape as _html_escape
+
+from emaspec.report.model import Inline, Strong
+
+FORMATS = ("markdown", "typst", "html", "xhtml")
+
+
+def one_line(text: str) -> str:
+    """Every run of white space (newlines included) one space: text can never start a new line."""
+    return re.sub(r"\s+", " ", str(text))
+
+
+_MD_INLINE = re.compile(r"([\\`*_{}\[\]<>#+!|~&$^@])")
+# what opens a block at the start of a line once the inline characters are escaped: a bullet
+# ("- "), an ordered item ("1. ", "1) ") or a rule ("- - -"); "-25 deg" or "0.2 s" open none
+_MD_BLOCK_START = re.compile(r"^(?:-(?=\s|$)|\d{1,9}(?=[.)](?:\s|$))|-(?=[ \t]*-[ \t]*-[- \t]*$))")
+
+
+def escape_markdown(text: str) -> str:
+    """Plain text as Markdown that renders as that text and nothing else."""
+    t = _MD_INLINE.sub(r"\\\1", one_line(text))
+    t = re.sub(r"(?i)\b(www)\.", r"\1\\.", t).replace("://", ":\\/\\/")  # no GFM autolink
+    m = _MD_BLOCK_START.match(t)
+    if m:
+        t = f"\\{t}" if t.startswith("-") else f"{t[: m.end()]}\\{t[m.end() :]}"
+    return t
+
+
+_TYPST_SPECIAL = re.compile(r"([\\#*_`$<>@\[\]~/=+\-.])")
+
+
+def escape_typst(text: str) -> str:
+    """Plain text as Typst markup that typesets as that text.
+
+    A zero-width space after a dot or bracket that a letter follows lets a long spec path
+    (``dynamics.harmonic.bands[0].gain.min``) wrap in a narrow table column; numbers keep theirs.
+    """
+    t = _TYPST_SPECIAL.sub(r"\\\1", one_line(text))
+    return re.sub(r"(\\[.\]])(?=[A-Za-z_])", "\\1\u200b", t)
+
+
+def escape_typst_string(text: str) -> str:
+    """Text inside a Typst string literal ("...")."""
+    return str(text).replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n").replace("\r", "\\r")
+
+
+def escape_html(text: str) -> str:
+    return str(_html_escape(str(text)))
+
+
+def escape_xhtml(text: str) -> str:
+    """Text as XML character data or attribute value (ReqIF XHTML)."""
+    return (
+        str(text)
+        .replace("&", "&amp;")
+        .replace("<", "&lt;")
+        .replace(">", "&gt;")
+        .replace('"', "&quot;")
+        .replace("'", "&#39;")
+    )
+
+
+ESCAPE = {"markdown": escape_markdown, "typst": escape_typst, "html": escape_html, "xhtml": escape_xhtml}
+_STRONG = {
+    "markdown": "**{}**",
+    "typst": "*{}*",
+    "html": "<strong>{}</strong>",
+    "xhtml": "<xhtml:strong>{}</xhtml:strong>",
+}
+
+
+def inline(fmt: str, value: Inline) -> Markup:
+    """A model text (plain, or runs of plain and Strong) escaped for ``fmt``, its emphasis as markup."""
+    escape = ESCAPE[fmt]
+    if isinstance(value, Markup):
+        return value
+    if isinstance(value, tuple):
+        parts = []
+        for p in value:
+            if isinstance(p, Strong):
+                inner = escape(p.text)
+                parts.append(_STRONG[fmt].format(inner) if inner else "")
+            else:
+                parts.append(escape(p))
+        return Markup("".join(parts))
+    return Markup(escape("" if value is None else value))
+
+
+def code(fmt: str, text: str) -> Markup:
+    """Text as inline code: a Markdown code span (fence longer than any backtick run), Typst raw, HTML code."""
+    text = one_line(text)
+    if fmt == "markdown":
+        fence = "`" * (max((len(r) for r in re.findall(r"`+", text)), default=0) + 1)
+        pad = " " if text.startswith("`") or text.endswith("`") else ""
+        return Markup(f"{fence}{pad}{text}{pad}{fence}")
+    if fmt == "typst":
+        return Markup(f'#raw("{escape_typst_string(text)}")')
+    return Markup(f"<code>{escape_html(text)}</code>")

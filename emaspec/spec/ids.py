@@ -1,0 +1,113 @@
+"""Requirement identifiers: the spec's own ``id:`` where given, else derived from the requirement's path.
+
+An identifier names what a requirement is about, never its value, so that it survives every
+revision that keeps that meaning (a requirements tool then sees a change, not a delete and an
+add). Derived identifiers are the actuator id and a readable form of the spec path:
+
+- ``dynamics.harmonic.bands[3].phase.min`` -> ``TVC-01-BODE-4-PHASE-MIN`` (band 4, counted from 1);
+  a band with ``id: bode-high`` -> ``bode-high-PHASE-MIN``;
+- ``dynamics.steps[1].response_time`` -> ``TVC-01-STEP-2-TIME`` (``small-step-TIME`` with an id);
+- ``limits.actuator.max_speed`` -> ``AIL-01-LIM-ACT-MAX-SPEED``; ``limits.hinge.travel`` ->
+  ``AIL-01-LIM-HINGE-TRAVEL``; or the value's own id (``{value: 70 mm/s, id: LIM-SPEED}``).
+  The one requirement of a quantity in a frame takes this identifier whichever candidate
+  governs it (stated, derived from the dynamics, carried through the kinematics);
+- ``endurance.life_flights`` -> ``AIL-01-LIFE-FLIGHTS``; the mission's equivalent profiles ->
+  ``AIL-01-MIS-FATIGUE`` and ``AIL-01-MIS-THERMAL`` (or ``mission.equivalents.sine_id``/``step_id``).
+
+Kept by: a change of any value, of units or layout, comments, reordering the items that
+carry an ``id:``, adding or removing other requirements. Changed by: renaming an id, and
+inserting, removing or reordering bands or steps *without* an id before the item (their
+number is their place): give those an ``id:`` to pin them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+from emaspec.spec.model import Spec
+
+LIMIT_KEYS = ("max_load", "max_speed", "max_acceleration", "stall_load", "travel")
+FRAME_TAG = {"hinge": "HINGE", "actuator": "ACT"}
+
+
+@dataclass(frozen=True)
+class RequirementId:
+    """One identifier the document can carry: the spec path it belongs to, and whether the spec gave it."""
+
+    path: tuple
+    id: str
+    given: bool
+    id_path: tuple  # where a given id is written (for located messages); the value's path otherwise
+
+
+def _tag(text: str) -> str:
+    return text.replace("_", "-").upper()
+
+
+def band_id(spec: Spec, i: int, part: str, bound: str) -> str:
+    band = spec.dynamics.harmonic.bands[i]
+    stem = band.id or f"{spec.actuator.id}-BODE-{i + 1}"
+    return f"{stem}-{part.upper()}-{bound.upper()}"
+
+
+def step_id(spec: Spec, i: int, what: str) -> str:
+    """``what``: "time" (the response time) or "overshoot"."""
+    step = spec.dynamics.steps[i]
+    return f"{step.id or f'{spec.actuator.id}-STEP-{i + 1}'}-{what.upper()}"
+
+
+def limit_id(spec: Spec, frame: str, key: str) -> str:
+    """The one requirement of ``key`` (max_speed, travel, ...) in ``frame`` (hinge or actuator)."""
+    section = getattr(spec.limits, frame) if spec.limits else None
+    given = section.id_of(key) if section is not None else None
+    return given or f"{spec.actuator.id}-LIM-{FRAME_TAG[frame]}-{_tag(key)}"
+
+
+def life_id(spec: Spec, key: str) -> str:
+    """``key``: life_flights or life_hours."""
+    given = spec.endurance.id_of(key) if spec.endurance else None
+    return given or f"{spec.actuator.id}-LIFE-{_tag(key.removeprefix('life_'))}"
+
+
+def mission_id(spec: Spec, what: str) -> str:
+    """``what``: "sine" (the fatigue requirement) or "step" (the thermal one)."""
+    eq = spec.mission.equivalents if spec.mission else None
+    given = getattr(eq, f"{what}_id") if eq is not None else None
+    return given or f"{spec.actuator.id}-MIS-{'FATIGUE' if what == 'sine' else 'THERMAL'}"
+
+
+def requirement_ids(spec: Spec) -> Iterator[RequirementId]:
+    """Every identifier the document of ``spec`` can carry, in spec order (derived ones included)."""
+    d = spec.dynamics
+    if d is not None and d.harmonic is not None:
+        for i, band in enumerate(d.harmonic.bands):
+            for part in ("gain", "phase"):
+                bounds = getattr(band, part)
+                for bound in ("min", "max"):
+                    if bounds is not None and getattr(bounds, bound) is not None:
+                        path = ("dynamics", "harmonic", "bands", i, part, bound)
+                        where = ("dynamics", "harmonic", "bands", i, "id") if band.id else path
+                        yield RequirementId(path, band_id(spec, i, part, bound), band.id is not None, where)
+    for i, step in enumerate(d.steps if d is not None else ()):
+        base = ("dynamics", "steps", i)
+        where = (*base, "id") if step.id else None
+        yield RequirementId((*base, "response_time"), step_id(spec, i, "time"), step.id is not None, where or base)
+        if step.overshoot is not None:
+            yield RequirementId((*base, "overshoot"), step_id(spec, i, "overshoot"), step.id is not None, where or base)
+    for frame in ("hinge", "actuator"):
+        section = getattr(spec.limits, frame) if spec.limits else None
+        for key in LIMIT_KEYS:
+            given = section is not None and section.id_of(key) is not None
+            path = ("limits", frame, key)
+            yield RequirementId(path, limit_id(spec, frame, key), given, (*path, "id") if given else path)
+    if spec.endurance is not None:
+        for key in ("life_flights", "life_hours"):
+            path = ("endurance", key)
+            given = spec.endurance.id_of(key) is not None
+            yield RequirementId(path, life_id(spec, key), given, (*path, "id") if given else path)
+    if spec.mission is not None:
+        for what in ("sine", "step"):
+            path = ("mission", "equivalents", f"{what}_id")
+            given = getattr(spec.mission.equivalents, f"{what}_id") is not None
+            yield RequirementId(path, mission_id(spec, what), given, path)
