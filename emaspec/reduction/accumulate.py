@@ -1,0 +1,373 @@
+"""Accumulate: one streaming pass over a profile's actuator-frame chunks into small partial results.
+
+Each partial result carries its state across chunk boundaries and merges associatively
+across profiles (emaspec.reduction.merge):
+
+- extremes (max |F|, |V|, |a| with when and where; stroke used);
+- damage integrals Q+ and Q- (paper eq 17, 18) for rolling fatigue and wear with the
+  spec's exponents (endurance.fatigue, endurance.wear), per time interval and per stroke
+  bin, totals per flight phase;
+- the square load averaged over one-second blocks, for the thermal analysis (the
+  filters' time constants are minutes: a 1 s block mean changes the filtered value by
+  about (1 s / tau)^2 / 12 < 1e-6 relative, and keeps the thermal passes cheap);
+- the severe points (paper eq 19): Pareto fronts of (|a|, |F|) and the fastest point.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from emaspec.errors import UsageError
+from emaspec.output import reduced as doc
+from emaspec.physics import fatigue
+from emaspec.physics.architecture import front_indices
+from emaspec.reduction.transform import ProfileStream
+from emaspec.spec.model import ProfileRef, Spec
+
+THERMAL_BLOCK = 1.0  # [s] block of the square-load means (module docstring)
+DEFAULT_FATIGUE = (3.0, 1.0)  # paper 4.4.1: rolling fatigue j = 3, k = 1
+DEFAULT_WEAR = (1.0, 1.0)  # wear j = 1, k = 1
+
+
+def damage_laws(spec: Spec) -> tuple[tuple[float, float], tuple[float, float]]:
+    """((j, k) of rolling fatigue, (j, k) of wear): the spec's ``endurance`` exponents, else the paper's."""
+    e = spec.endurance
+    if e is None:
+        return DEFAULT_FATIGUE, DEFAULT_WEAR
+    return (e.fatigue.j, e.fatigue.k), (e.wear.j, e.wear.k)
+
+
+@dataclass
+class _Located:
+    value: float = -1.0
+    time: float = math.nan
+    position: float = math.nan
+    phase: str | None = None
+
+    def model(self) -> doc.Located:
+        return doc.Located(value=max(self.value, 0.0), time=self.time, position=self.position, phase=self.phase)
+
+
+@dataclass
+class _Extremes:
+    force: _Located = field(default_factory=_Located)
+    speed: _Located = field(default_factory=_Located)
+    accel: _Located = field(default_factory=_Located)
+    low: float = math.inf
+    high: float = -math.inf
+
+    def merge(self, other: _Extremes) -> _Extremes:
+        out = _Extremes()
+        for name in ("force", "speed", "accel"):
+            a, b = getattr(self, name), getattr(other, name)
+            setattr(out, name, a if a.value >= b.value else b)
+        out.low, out.high = min(self.low, other.low), max(self.high, other.high)
+        return out
+
+    def model(self) -> doc.Extremes:
+        return doc.Extremes(
+            max_force=self.force.model(),
+            max_speed=self.speed.model(),
+            max_acceleration=self.accel.model(),
+            stroke_min=self.low,
+            stroke_max=self.high,
+            stroke_used=self.high - self.low,
+        )
+
+
+@dataclass
+class _PhaseTotals:
+    """Per flight phase: duration, damage sums (trapezoid intervals by their start's label), extremes."""
+
+    duration: float = 0.0
+    fatigue: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    wear: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    max_force: float = 0.0
+    max_speed: float = 0.0
+    max_acceleration: float = 0.0
+
+
+@dataclass
+class _Thermal:
+    """Square-load means over THERMAL_BLOCK blocks (filled by the kernel), and the plain sums."""
+
+    step: float
+    per_block: int = 0
+    blocks: list = field(default_factory=list)  # arrays of block means [N^2]
+    partial_sum: float = 0.0
+    partial_n: int = 0
+    sum_sq: float = 0.0
+    samples: int = 0
+
+    def series(self) -> tuple[np.ndarray, float]:
+        """The block means [N^2] and the block length [s] (the last partial block included)."""
+        blocks = list(self.blocks)
+        if self.partial_n:
+            blocks.append(np.array([self.partial_sum / self.partial_n]))
+        return (np.concatenate(blocks) if blocks else np.zeros(0)), self.per_block * self.step
+
+
+@dataclass(eq=False)
+class DamageSums:
+    """Q+ and Q- of one law (paper eq 17-18), totals, per time interval and per stroke bin: mergeable.
+
+    The arrays carry an under- and an overflow slot (emaspec.physics.fatigue._binned); the time
+    intervals grow with the record (edges k * interval from the record's start), so a short
+    flight holds a few bins, not a fixed horizon's.
+    """
+
+    law: tuple[float, float, float]  # (preload [N], j, k)
+    time_edges: np.ndarray
+    stroke_edges: np.ndarray
+    total: np.ndarray
+    by_time: np.ndarray
+    by_stroke: np.ndarray
+
+    def merge(self, other: DamageSums) -> DamageSums:
+        """Both records' damage; time bins padded to the longer (their edges share the prefix)."""
+        if self.law != other.law or not np.array_equal(self.stroke_edges, other.stroke_edges):
+            raise ValueError("cannot merge damage sums of different laws or stroke bins")
+        a, b = (self, other) if self.time_edges.size >= other.time_edges.size else (other, self)
+        by_time = a.by_time.copy()
+        by_time[:, : b.by_time.shape[1] - 1] += b.by_time[:, :-1]
+        by_time[:, -1] += b.by_time[:, -1]
+        by_stroke = self.by_stroke + other.by_stroke
+        return DamageSums(self.law, a.time_edges, self.stroke_edges, self.total + other.total, by_time, by_stroke)
+
+    def scaled(self, factor: float) -> DamageSums:
+        """Every sum times ``factor``: a record that occurs ``factor`` times."""
+        return DamageSums(
+            self.law,
+            self.time_edges,
+            self.stroke_edges,
+            self.total * factor,
+            self.by_time * factor,
+            self.by_stroke * factor,
+        )
+
+    def result(self) -> fatigue.DamageResult:
+        """The sums as emaspec.physics.fatigue.DamageResult (no peak rates: the reduction uses none)."""
+        frozen = lambda a: np.array(a, dtype=float)  # noqa: E731
+        preload, j, k = self.law
+        return fatigue.DamageResult(
+            q_plus=float(self.total[0]),
+            q_minus=float(self.total[1]),
+            time_edges=self.time_edges,
+            q_plus_time=frozen(self.by_time[0, 1:-1]),
+            q_minus_time=frozen(self.by_time[1, 1:-1]),
+            stroke_edges=self.stroke_edges,
+            q_plus_stroke=frozen(self.by_stroke[0, 1:-1]),
+            q_minus_stroke=frozen(self.by_stroke[1, 1:-1]),
+            peak_plus=None,
+            peak_minus=None,
+            preload=preload,
+            j=j,
+            k=k,
+            exact=False,
+        )
+
+
+@dataclass
+class _Severe:
+    """The mission's severe points so far (paper eq 19): fronts of each chunk merged with the last."""
+
+    a: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    f: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    v: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    fastest: tuple[float, float, float] | None = None  # (a, F, V) at the largest |V|
+
+    def add(self, a: np.ndarray, f: np.ndarray, v: np.ndarray) -> None:
+        idx = front_indices(a, f)
+        self._merge(a[idx], f[idx], v[idx])
+        i = int(np.argmax(np.abs(v)))
+        if self.fastest is None or abs(v[i]) > abs(self.fastest[2]):
+            self.fastest = (float(a[i]), float(f[i]), float(v[i]))
+
+    def _merge(self, a, f, v) -> None:
+        a, f, v = np.concatenate((self.a, a)), np.concatenate((self.f, f)), np.concatenate((self.v, v))
+        keep = front_indices(a, f)
+        self.a, self.f, self.v = a[keep], f[keep], v[keep]
+
+    def points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The fronts plus the fastest point."""
+        if self.fastest is None:
+            return self.a, self.f, self.v
+        fa, ff, fv = self.fastest
+        return np.append(self.a, fa), np.append(self.f, ff), np.append(self.v, fv)
+
+
+class _Phases:
+    """Flight-phase labels as small integer codes, in order of first appearance (the kernel's phase index)."""
+
+    def __init__(self) -> None:
+        self.names: list[str] = []
+        self._index: dict[str, int] = {}
+
+    def codes(self, labels) -> np.ndarray:
+        """The code of each label (-1 for a chunk without labels), one dictionary look-up a run of equal labels."""
+        if labels is None:
+            return None
+        labels = np.asarray(labels)
+        n = labels.size
+        out = np.empty(n, dtype=np.int64)
+        if n == 0:
+            return out
+        starts = np.flatnonzero(labels[1:] != labels[:-1]) + 1
+        bounds = np.concatenate(([0], starts, [n]))
+        for lo, hi in itertools.pairwise(bounds):
+            name = str(labels[lo])
+            code = self._index.get(name)
+            if code is None:
+                code = self._index[name] = len(self.names)
+                self.names.append(name)
+            out[lo:hi] = code
+        return out
+
+
+@dataclass
+class ProfileResult:
+    """One profile's partial results, before the document; ``laws`` the (j, k) of fatigue and wear."""
+
+    ref: ProfileRef
+    stream: ProfileStream
+    extremes: _Extremes
+    fatigue: DamageSums
+    wear: DamageSums
+    phases: dict[str, _PhaseTotals]
+    heat: _Thermal
+    duration: float
+    phase_time: dict[str, float]
+    severe: _Severe
+    laws: tuple[tuple[float, float], tuple[float, float]]
+
+
+def accumulate_profile(
+    spec: Spec,
+    ref: ProfileRef,
+    stream: ProfileStream,
+    stroke: tuple[float, float],
+    progress: Callable[[int], None] | None = None,
+) -> ProfileResult:
+    """One streaming pass over a profile: every partial result of the module docstring.
+
+    ``stroke`` [m or rad] is the range the damage is binned over (about zero deflection).
+    The per-sample work is one compiled loop a chunk (emaspec.reduction.kernel).
+    """
+    from emaspec.reduction import kernel
+
+    eq = spec.mission.equivalents
+    preload = spec.transmission.preload if spec.transmission and spec.transmission.preload else 0.0
+    laws = damage_laws(spec)
+    (fj, fk), (wj, wk) = laws
+    law_array = np.array([preload, fj, fk, wj, wk])
+    stroke_edges = np.linspace(stroke[0], stroke[1], eq.stroke_bins + 1)
+    n_time = 1
+    time_edges = np.arange(n_time + 1) * eq.time_interval
+    total = np.zeros(4)
+    by_time = np.zeros((4, n_time + 2))
+    by_stroke = np.zeros((4, stroke_edges.size + 1))
+    carry, extremes = kernel.new_carry(), kernel.new_extremes()
+    phases = _Phases()
+    phase_time, phase_damage, phase_max = np.zeros(0), np.zeros((4, 0)), np.zeros((3, 0))
+    severe = _Severe()
+    heat = None
+    heat_state = np.zeros(5)
+    no_phase = None
+    t_first = t_last = math.nan
+    for c in stream:
+        if heat is None:
+            heat = _Thermal(stream.step)
+            heat.per_block = max(1, round(THERMAL_BLOCK / stream.step))
+            heat_state[0] = heat.per_block
+            t_first = float(c.t[0])
+        t_last = float(c.t[-1])
+        need = max(1, math.ceil((t_last - t_first) / eq.time_interval))
+        if need > n_time:  # the record goes on: more time intervals (the edges k * interval keep their prefix)
+            grown = np.zeros((4, need + 2))
+            grown[:, : n_time + 1] = by_time[:, :-1]
+            grown[:, -1] = by_time[:, -1]
+            by_time, n_time = grown, need
+            time_edges = np.arange(n_time + 1) * eq.time_interval
+        if c.phase is None:
+            if no_phase is None or no_phase.size < c.t.size:
+                no_phase = np.full(c.t.size, -1, dtype=np.int64)
+            codes = no_phase[: c.t.size]
+        else:
+            codes = phases.codes(c.phase)
+        if len(phases.names) > phase_time.size:
+            grow = len(phases.names) - phase_time.size
+            phase_time = np.concatenate((phase_time, np.zeros(grow)))
+            phase_damage = np.concatenate((phase_damage, np.zeros((4, grow))), axis=1)
+            phase_max = np.concatenate((phase_max, np.zeros((3, grow))), axis=1)
+        blocks = np.empty(c.t.size // heat.per_block + 1)
+        done = kernel.accumulate(
+            *(np.ascontiguousarray(v, dtype=np.float64) for v in (c.t, c.x, c.v, c.a, c.load)),
+            codes,
+            t_first,
+            law_array,
+            time_edges,
+            stroke_edges,
+            carry,
+            total,
+            by_time,
+            by_stroke,
+            phase_time,
+            phase_damage,
+            phase_max,
+            extremes,
+            heat_state,
+            blocks,
+        )
+        if done:
+            heat.blocks.append(blocks[:done].copy())
+        severe.add(c.a, c.load, c.v)
+        if progress:
+            progress(c.t.size)
+    if heat is None:
+        raise UsageError(f"profile {ref.id}: no samples")
+    heat.partial_sum, heat.partial_n = float(heat_state[1]), int(heat_state[2])
+    heat.sum_sq, heat.samples = float(heat_state[3]), int(heat_state[4])
+    fat = DamageSums((preload, fj, fk), time_edges, stroke_edges, total[:2], by_time[:2], by_stroke[:2])
+    wear = DamageSums((preload, wj, wk), time_edges, stroke_edges, total[2:], by_time[2:], by_stroke[2:])
+    totals = {
+        name: _PhaseTotals(
+            duration=float(phase_time[i]),
+            fatigue=phase_damage[:2, i].copy(),
+            wear=phase_damage[2:, i].copy(),
+            max_force=float(phase_max[0, i]),
+            max_speed=float(phase_max[1, i]),
+            max_acceleration=float(phase_max[2, i]),
+        )
+        for i, name in enumerate(phases.names)
+    }
+    return ProfileResult(
+        ref,
+        stream,
+        _extremes_of(extremes, phases.names),
+        fat,
+        wear,
+        totals,
+        heat,
+        t_last - t_first,
+        {p: v.duration for p, v in totals.items()},
+        severe,
+        laws,
+    )
+
+
+def _extremes_of(e: np.ndarray, names: list[str]) -> _Extremes:
+    """The kernel's extremes array as located extremes (phase codes back to names)."""
+    from emaspec.reduction import kernel
+
+    def located(base: int) -> _Located:
+        code = int(e[base + 3]) if np.isfinite(e[base + 3]) else -1
+        return _Located(float(e[base]), float(e[base + 1]), float(e[base + 2]), names[code] if code >= 0 else None)
+
+    return _Extremes(
+        located(kernel.E_F), located(kernel.E_V), located(kernel.E_A), float(e[kernel.E_XMIN]), float(e[kernel.E_XMAX])
+    )
