@@ -69,6 +69,42 @@ class CheckContext:
             "architecture", lambda: analyse_architecture(self.spec, self.dynamics(), self.kinematics())
         )
 
+    def strength(self):
+        """The transmission's part limits against the transient load (emaspec.analyses.strength), or None."""
+        from emaspec.analyses.strength import analyse_strength
+
+        return self.analysis("strength", lambda: analyse_strength(self.spec, self.kinematics()))
+
+    def motor(self):
+        """The spec motor at the output, against the limits and the steps (emaspec.analyses.motor), or None."""
+        from emaspec.analyses.motor import analyse_motor
+
+        return self.analysis("motor", lambda: analyse_motor(self.spec, self.architecture()))
+
+    def reduction(self):
+        """The reduced mission (emaspec.reduction.reduce_spec), once per spec; None when it cannot be made
+        (a profile that cannot be read is EMA-MIS-001's finding). Deep stage only: it reads the data."""
+        from emaspec.errors import EmaspecError
+        from emaspec.reduction import reduce_spec
+
+        def compute():
+            if self.spec.mission is None:
+                return None
+            try:
+                return reduce_spec(self.spec, self.folder / Path(self.file).name, self.dynamics())
+            except EmaspecError:
+                return None
+
+        return self.analysis("reduction", compute)
+
+    def motor_duty(self):
+        """The spec motor under the reduced mission (emaspec.analyses.motor.MotorDuty), or None (deep stage)."""
+        from emaspec.reduction import motor_duty_of
+
+        return self.analysis(
+            "motor_duty", lambda: motor_duty_of(self.spec, self.reduction()) if self.reduction() else None
+        )
+
     def verification(self):
         """The time-domain verification of the dynamic drivers, or None (deep stage only)."""
         from emaspec.analyses.verification import verify_dynamics
@@ -87,6 +123,9 @@ class Rule:
     #: error was found (an analysis of a broken spec would mislead); "deep" ones only
     #: under ``check --deep`` (time-domain simulation, data files).
     stage: ClassVar[str] = "spec"
+    #: the check options (emaspec.runner.CheckOptions fields) under which the rule can fire
+    #: at all, for its failing example: ``{"skip_non_specs": True}``
+    example_options: ClassVar[dict] = {}
 
     def __init_subclass__(cls, **kwargs) -> None:
         super().__init_subclass__(**kwargs)
@@ -130,6 +169,16 @@ class Rule:
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         """Findings on a validated spec; loader-emitted rules have none to add here."""
         return iter(())
+
+
+def matches(code: str, patterns: tuple[str, ...]) -> bool:
+    """Whether ``code`` is one of ``patterns``, codes or prefixes (``EMA-SPEC`` is every EMA-SPEC rule)."""
+    return any(code == p or code.startswith(p.rstrip("-") + "-") for p in patterns)
+
+
+def known_pattern(pattern: str) -> bool:
+    """Whether a code or prefix (of --select, --ignore, ``ignore:``, ``# emaspec: ignore[...]``) names a rule."""
+    return any(matches(code, (pattern,)) for code in RULES)
 
 
 def run_checks(ctx: CheckContext) -> list[Finding]:

@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 from pathlib import Path
+from typing import ClassVar
 
+from pydantic import BaseModel
+
+from emaspec.analyses.constraints import path_text
 from emaspec.checks.findings import Finding
-from emaspec.checks.registry import RULES, CheckContext, Rule
+from emaspec.checks.registry import CheckContext, Rule, known_pattern
 from emaspec.fileio import PathProblem, is_within, real_path
+from emaspec.spec.ids import RequirementId, requirement_ids
 
 # ---- emitted by the loader (emaspec.spec.load) --------------------------------------------
 
@@ -58,7 +64,9 @@ class Quantity(Rule):
 
     Why: a value in the wrong dimension ("0.12 m" for a time) or in an unknown unit is a
     typo that would otherwise change every derived number. A linear value on a rotary
-    actuator (or the reverse) is caught here too.
+    actuator (or the reverse) is caught here too, and so is a bare number where a
+    dimension is expected (``amplitude: 0.5`` would be half a metre if read as SI): the
+    message names the unit to write.
 
     Failing example:
         emaspec: 1
@@ -153,6 +161,24 @@ class Version(Rule):
     """
 
     code, name, level = "EMA-SPEC-013", "spec.version", "error"
+
+
+class NotASpec(Rule):
+    """A YAML file with no top-level ``emaspec:`` key, passed over (``check --skip-non-specs``).
+
+    Why: the pre-commit hook is handed every YAML file of a repository (workflows,
+    compose files); those are not specs and must not block a commit. Under
+    ``--skip-non-specs`` (the hook's default) such a file gets this info and nothing else;
+    without it, a file given to ``check`` is a spec, and a missing version is EMA-SPEC-013.
+
+    Failing example:
+        name: CI
+        on: [push]
+        jobs: {}
+    """
+
+    code, name, level = "EMA-SPEC-022", "spec.not-a-spec", "info"
+    example_options: ClassVar[dict] = {"skip_non_specs": True}
 
 
 # ---- checks on a validated spec -----------------------------------------------------------
@@ -324,9 +350,11 @@ class BoundsOrder(Rule):
 
 
 class UnknownCode(Rule):
-    """The spec's ``ignore`` list names a code that no rule has.
+    """A suppression names a code that no rule has: the spec's ``ignore`` list or a
+    ``# emaspec: ignore[...]`` comment.
 
     Why: a misspelt code suppresses nothing, and the finding it was meant for still fails.
+    A prefix (``EMA-SPEC``) is fine where it names at least one rule.
 
     Failing example:
         emaspec: 1
@@ -338,7 +366,7 @@ class UnknownCode(Rule):
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for i, code in enumerate(ctx.spec.ignore):
-            if code not in RULES:
+            if not known_pattern(code):
                 yield self.at(
                     ctx, ("ignore", i), f'ignore names "{code}", which is not a rule code (see `emaspec rules`)'
                 )
@@ -366,9 +394,13 @@ class ZeroStep(Rule):
 
 
 class DuplicateId(Rule):
-    """Two items of one list share an ``id`` (bands, steps, profiles) or a ``name`` (load phases).
+    """Two items of one list share an ``id`` (bands, steps, profiles) or a ``name`` (load phases),
+    or two requirements of the document would carry the same identifier.
 
     Why: IDs name requirements in the document and in requirement tools; they must be unique.
+    A requirement's identifier is its own ``id:`` (a band's or step's, ``{value: ..., id: ...}``
+    on a limit or a life, ``mission.equivalents.sine_id``/``step_id``) or one derived from its
+    path (emaspec.spec.ids); a given id may not repeat another, given or derived.
 
     Failing example:
         emaspec: 1
@@ -392,6 +424,7 @@ class DuplicateId(Rule):
             lists.append((("mission", "profiles"), spec.mission.profiles, "id"))
         if spec.load:
             lists.append((("load", "phases"), spec.load.phases, "name"))
+        reported: set[tuple] = set()
         for path, items, key in lists:
             seen: dict[str, int] = {}
             for i, item in enumerate(items):
@@ -399,8 +432,23 @@ class DuplicateId(Rule):
                 if ident is None:
                     continue
                 if ident in seen:
+                    reported.add((*path, i, key))
                     yield self.at(ctx, (*path, i, key), f'{key} "{ident}" is used already by item {seen[ident] + 1}')
                 seen.setdefault(ident, i)
+        first: dict[str, RequirementId] = {}
+        for rid in requirement_ids(spec):
+            earlier = first.setdefault(rid.id, rid)
+            if earlier is rid or rid.id_path in reported or not (rid.given or earlier.given):
+                continue
+            reported.add(rid.id_path)
+            at = rid if rid.given else earlier
+            other = earlier if at is rid else rid
+            yield self.at(
+                ctx,
+                at.id_path,
+                f'requirement identifier "{rid.id}" of {path_text(at.path)} is the identifier of '
+                f"{path_text(other.path)} too ({ctx.where(other.id_path)})",
+            )
 
 
 class EmptyBand(Rule):
@@ -428,11 +476,12 @@ class EmptyBand(Rule):
                 yield self.at(ctx, ("dynamics", "harmonic", "bands", i), f"band {i + 1} bounds neither gain nor phase")
 
 
-class StepOutsideTravel(Rule):
-    """A step demand goes beyond the travel stated in the same frame.
+class DemandOutsideTravel(Rule):
+    """A step demand, or the harmonic amplitude, goes beyond the travel stated in the same frame.
 
-    Why: the actuator could never be tested on that step; either the step or the travel
-    is wrong.
+    Why: the actuator could never be tested on that demand; either the demand or the
+    travel is wrong. A step's ``from`` and ``to`` are positions; the harmonic demand is
+    x0* sin(w t) about the zero position (paper eq 1), so it spans [-x0*, x0*].
 
     Failing example:
         emaspec: 1
@@ -440,11 +489,15 @@ class StepOutsideTravel(Rule):
         limits:
           actuator: {travel: [-40 mm, 40 mm]}
         dynamics:
+          harmonic:
+            amplitude: 50 mm
+            bands:
+              - {from: 0 Hz, to: 1 Hz, gain: {min: -3 dB}}
           steps:
             - {from: 0 mm, to: 50 mm, response_time: 0.5 s}
     """
 
-    code, name, level = "EMA-SPEC-019", "spec.step-outside-travel", "error"
+    code, name, level = "EMA-SPEC-019", "spec.demand-outside-travel", "error"
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         dynamics, limits = ctx.spec.dynamics, ctx.spec.limits
@@ -453,13 +506,26 @@ class StepOutsideTravel(Rule):
             return
         low, high = frame_limits.travel
         unit = "rad" if dynamics.at == "hinge" or ctx.spec.actuator.motion == "rotary" else "m"
+        travel = f"the {dynamics.at} travel [{low:g}, {high:g}] {unit} ({ctx.where(('limits', dynamics.at, 'travel'))})"
+        if dynamics.harmonic:
+            x0 = dynamics.harmonic.amplitude
+            if x0 > high or -x0 < low:
+                limit = high if x0 > high else -low
+                yield self.at(
+                    ctx,
+                    ("dynamics", "harmonic", "amplitude"),
+                    f"the harmonic demand spans [{-x0:g}, {x0:g}] {unit} about zero (eq 1), beyond {travel}",
+                    value=x0,
+                    limit=limit,
+                    unit=unit,
+                )
         for i, step in enumerate(dynamics.steps):
             for key, x in (("from", step.from_), ("to", step.to)):
                 if not low <= x <= high:
                     yield self.at(
                         ctx,
                         ("dynamics", "steps", i, key),
-                        f"step {i + 1} {key} lies outside the {dynamics.at} travel [{low:g}, {high:g}] {unit}",
+                        f"step {i + 1} {key} lies outside {travel}",
                         value=x,
                         limit=high if x > high else low,
                         unit=unit,
@@ -524,3 +590,45 @@ class KBetaTableOrder(Rule):
                         limit=table[j - 1][0],
                         unit="Pa",
                     )
+
+
+class TextCharacters(Rule):
+    """A text of the spec holds a character that XML 1.0 cannot carry (a control character, U+FFFE).
+
+    Why: every text of the spec (names, descriptions, ids, document control) reaches the
+    requirements document, and its ReqIF and HTML forms are XML: such a character makes
+    them unreadable by a requirements tool. Found here, before anything is rendered.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: "Aileron\\x01", motion: linear}
+    """
+
+    code, name, level = "EMA-SPEC-030", "spec.text-characters", "error"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        for path, text in _texts(ctx.spec, ()):
+            bad = _NOT_XML_CHAR.search(text)
+            if bad:
+                yield self.at(
+                    ctx,
+                    path,
+                    f"{path_text(path)} holds U+{ord(bad.group()):04X} (character {bad.start() + 1}), "
+                    "which XML 1.0 cannot carry (ReqIF, HTML)",
+                )
+
+
+# Characters XML 1.0 cannot carry at all, not even as character references (XML 1.0, 2.2 Char).
+_NOT_XML_CHAR = re.compile("[^\t\n\r\u0020-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+
+
+def _texts(value, path: tuple) -> Iterator[tuple[tuple, str]]:
+    """Every string in a validated spec with its spec path (YAML keys, list indices)."""
+    if isinstance(value, str):
+        yield path, value
+    elif isinstance(value, BaseModel):
+        for name, info in type(value).model_fields.items():
+            yield from _texts(getattr(value, name), (*path, info.alias or name))
+    elif isinstance(value, (list, tuple)):
+        for i, item in enumerate(value):
+            yield from _texts(item, (*path, i))

@@ -25,7 +25,13 @@ import numpy as np
 from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
 from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
-from emaspec.reduction.document import reduced_document, rest_time, thermal_models, write_test_profiles
+from emaspec.reduction.document import (
+    reduced_document,
+    rest_time,
+    thermal_models,
+    thermal_start,
+    write_test_profiles,
+)
 from emaspec.reduction.merge import merge_life
 from emaspec.reduction.transform import ProfileStream
 from emaspec.spec.model import ProfileRef, Spec
@@ -62,7 +68,6 @@ def reduce_profile(
     dynamics=None,
     chunk_rows: int = 1_000_000,
     progress: Callable[[int], None] | None = None,
-    duration_hint: float | None = None,
     allow_outside: bool = False,
 ) -> ProfileResult:
     """One streaming pass over one profile: its partial results (emaspec.reduction.accumulate).
@@ -70,7 +75,8 @@ def reduce_profile(
     The data must come from inside ``folder`` unless ``allow_outside`` (emaspec.reduction.read).
     """
     stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, allow_outside)
-    return accumulate_profile(spec, ref, stream, stroke_range(spec), progress, duration_hint)
+    fastest = min(tc for _, model in thermal_models(spec) for tc in model.time_constants)
+    return accumulate_profile(spec, ref, stream, stroke_range(spec), progress, fastest)
 
 
 def reduce_spec(
@@ -95,17 +101,51 @@ def reduce_spec(
     ]
     life = merge_life(results)
     vds = severe_points_van_de_straete(spec, life.acceleration, life.force, life.speed)
-    return reduced_document(spec, spec_file, results, life, vds)
+    document = reduced_document(spec, spec_file, results, life, vds)
+    duty = motor_duty_of(spec, document)
+    if duty is None:
+        return document
+    entry = doc.MotorDuty(
+        **{k: v for k, v in vars(duty).items() if k in doc.MotorDuty.model_fields and k != "temperature_limit"},
+        temperature_limit=duty.temperature_limit.value if duty.temperature_limit else None,
+        temperature_limit_source=duty.temperature_limit.source if duty.temperature_limit else None,
+    )
+    return document.model_copy(update={"mission": document.mission.model_copy(update={"motor": entry})})
+
+
+def motor_duty_of(spec: Spec, document: doc.ReducedDocument):
+    """The spec motor under the reduced mission (emaspec.analyses.motor.MotorDuty), or None.
+
+    Sized on the largest filtered RMS load of the profiles (the spec's thermal model, else
+    the paper's envelope) and the equivalent stall step, filtered by the spec's model.
+    """
+    from emaspec.analyses.motor import motor_duty
+
+    if not document.profiles:
+        return None
+    rms = max(p.thermal.rms_filtered for p in document.profiles)
+    step = document.mission.equivalent_step
+    model = thermal_models(spec)[0][1] if spec.thermal else None
+    return motor_duty(
+        spec,
+        rms,
+        "spec model" if spec.thermal else "envelope",
+        step.load if step else None,
+        step.duration if step else None,
+        model,
+    )
 
 
 __all__ = [
     "ProfileResult",
     "damage_laws",
+    "motor_duty_of",
     "profile_stream",
     "reduce_profile",
     "reduce_spec",
     "rest_time",
     "stroke_range",
     "thermal_models",
+    "thermal_start",
     "write_test_profiles",
 ]
