@@ -143,6 +143,17 @@ def _emit(text: str, output: Path | None) -> None:
         write_atomic(output, text)
 
 
+def _guard(outputs, reports, options, *extra) -> None:
+    """An output must not land on an input of the run (a spec, its profiles, its configuration): exit 2."""
+    from emaspec.fileio import refuse_overwriting
+    from emaspec.runner import inputs_of
+
+    outputs = [o for o in outputs if o is not None]
+    if outputs:
+        inputs = [p for r in reports for p in inputs_of(r, options)] + [e for e in extra if e is not None]
+        refuse_overwriting(outputs, inputs)
+
+
 def _make_folder(folder: Path) -> None:
     """Create an output's missing folders, as render does for its output folder."""
     try:
@@ -237,6 +248,7 @@ def check(
         chosen = fmt.value
         if chosen == "auto":
             chosen = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
+        _guard([output], report.files, options)
         _emit(render(report, chosen), output)
     except EmaspecError as exc:
         raise _fail(exc) from None
@@ -259,7 +271,9 @@ def drivers(
     ] = False,
     figures: Annotated[
         Optional[Path],
-        typer.Option("--figures", metavar="DIR", help="Write each spec's pass-region figure here, as <spec>.pass-region.png."),
+        typer.Option(
+            "--figures", metavar="DIR", help="Write each spec's pass-region figure here, as <spec>.pass-region.png."
+        ),
     ] = None,
     config: ConfigFile = None,
     no_config: NoConfig = False,
@@ -284,9 +298,13 @@ def drivers(
     try:
         if figures is not None and no_verify:
             raise UsageError("--figures draws the time-domain verification: it cannot go with --no-verify")
-        docs, failed, texts = [], [], []
+        docs, failed, texts, checked = [], [], [], []
+        options = _options(no_config, config)
         for spec in specs:
-            result = compute_drivers(spec, _options(no_config, config), verify=not no_verify)
+            result = compute_drivers(spec, options, verify=not no_verify)
+            checked.append(result.check)
+            if figures is not None:
+                _guard([figures / f"{spec.stem}.pass-region.png"], [result.check], options)
             if any(f.level == "error" for f in result.check.findings):
                 failed.append(result.check)
             elif not result.has_drivers:
@@ -305,6 +323,7 @@ def drivers(
             texts.append(render(Report(tuple(failed)), "json" if fmt is DriversFormat.json else "text"))
         if docs:
             texts.append({"text": out.to_text, "json": out.to_json, "yaml": out.to_yaml}[fmt.value](docs))
+        _guard([output], checked, options)
         _emit("".join(texts), output)
     except EmaspecError as exc:
         raise _fail(exc) from None
@@ -351,11 +370,15 @@ def reduce(
     from emaspec.runner import Report, compute_drivers
 
     try:
-        checked = compute_drivers(spec, _options(no_config, config, allow_outside=allow_outside), verify=False)
+        options = _options(no_config, config, allow_outside=allow_outside)
+        checked = compute_drivers(spec, options, verify=False)
         if any(f.level == "error" for f in checked.check.findings):
             _emit(render(Report((checked.check,)), "text"), None)
             raise typer.Exit(1)
-        from emaspec.reduction import reduce_spec, write_test_profiles
+        from emaspec.reduction import TEST_PROFILE_FILES, reduce_spec, write_test_profiles
+
+        bench = () if test_profiles is None else (test_profiles / n for n in TEST_PROFILE_FILES)
+        _guard([output, *bench], [checked.check], options)
 
         with _progress("reducing") as advance:
             document = reduce_spec(
@@ -376,12 +399,17 @@ def synth(
     output: Annotated[
         Path, typer.Option("--output", "-o", metavar="FILE", help="Profile file: .csv, .csv.gz or .parquet.")
     ],
-    seed: Annotated[int, typer.Option("--seed", metavar="N", help="Seed of the generator.")] = 1,
+    seed: Annotated[
+        int, typer.Option("--seed", min=0, max=2**64 - 1, metavar="N", help="Seed of the generator, 0 to 2**64-1.")
+    ] = 1,
     rate: Annotated[
-        float, typer.Option("--rate", min=1.0, metavar="HZ", help="Sample rate, at least 1 Hz. [Hz]")
+        float, typer.Option("--rate", min=1.0, max=1e5, metavar="HZ", help="Sample rate, 1 Hz to 100 kHz. [Hz]")
     ] = 10.0,
     scale: Annotated[
-        float, typer.Option("--scale", min=0.01, metavar="X", help="Stretch every phase's duration (at least 0.01).")
+        float,
+        typer.Option(
+            "--scale", min=0.01, max=1000.0, metavar="X", help="Stretch every phase's duration, 0.01 to 1000."
+        ),
     ] = 1.0,
     config: ConfigFile = None,
     no_config: NoConfig = False,
@@ -407,6 +435,9 @@ def synth(
 
             _emit(render(Report((report,)), "text"), None)
             raise typer.Exit(1)
+        from emaspec.fileio import refuse_overwriting
+
+        refuse_overwriting([output], [spec])  # synth reads the spec alone (its profile it may write again)
         from emaspec.analyses.load import load_model
         from emaspec.profile.synth import write_flight
 
@@ -515,7 +546,10 @@ def render(
                 failed.append(report)
                 continue
             for folder, stem, f in targets:
-                written = write_all(folder, outputs_for(doc, stem or path.stem, f, template_dir))
+                files = outputs_for(doc, stem or path.stem, f, template_dir)
+                templates = template_dir.glob("*") if template_dir is not None else ()
+                _guard([folder / n for n in files], [report], _options(no_config, None), reduced, *templates)
+                written = write_all(folder, files)
                 typer.echo(f"wrote {', '.join(str(p) for p in written if p.suffix != '.png')}", err=True)
         if failed:
             _emit(render_findings(Report(tuple(failed)), "text"), None)
@@ -566,6 +600,9 @@ def compare(
             raise typer.Exit(1)
         rows = cmp.compare(fa, fb)
         writer = {"text": cmp.to_text, "markdown": cmp.to_markdown, "json": cmp.to_json}[fmt.value]
+        from emaspec.runner import CheckOptions
+
+        _guard([output], [ra, rb], CheckOptions())
         _emit(writer(str(a), str(b), rows), output)
     except EmaspecError as exc:
         raise _fail(exc) from None

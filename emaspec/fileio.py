@@ -5,6 +5,7 @@ from __future__ import annotations
 import errno
 import hashlib
 import os
+import stat
 import tempfile
 from pathlib import Path
 
@@ -17,26 +18,69 @@ def write_atomic(path: str | Path, text: str) -> None:
 
 
 def write_atomic_bytes(path: str | Path, data: bytes) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder, then rename.
+    """Write ``data`` to ``path`` whole or not at all: a temporary file beside it, then a rename.
 
     A reader never sees a half-written file, and a failure leaves the old file in place.
+    What is not a regular file is never replaced by one: a character device or a FIFO
+    (``-o /dev/stdout``, a pipe) is written through; a symlink keeps pointing where it
+    did, the file it names being replaced atomically; a folder, a socket or a block device
+    is refused. Missing parent folders are created.
     """
     path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise UsageError(f"{path}: folder {folder} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
-        os.chmod(tmp, _mode_for(path))  # mkstemp makes 0600; keep what a plain write would give
+        status = os.stat(path)  # follows a symlink: what the path leads to
+    except FileNotFoundError:
+        status = None
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot write: {exc.strerror}") from None
+    if status is not None and not stat.S_ISREG(status.st_mode):
+        _write_through(path, status.st_mode, data)
+        return
+    target = _resolved_link(path) if path.is_symlink() else path
+    folder = target.parent if str(target.parent) else Path(".")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot create the folder {folder}: {exc.strerror}") from None
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+        os.chmod(tmp, _mode_for(target))  # mkstemp makes 0600; keep what a plain write would give
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
-        os.replace(tmp, path)
+        os.replace(tmp, target)
     except OSError as exc:
-        Path(tmp).unlink(missing_ok=True)
-        raise UsageError(f"{path}: cannot write: {exc.strerror}") from None
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
+        raise UsageError(f"{path}: cannot write: {exc.strerror or exc}") from None
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _write_through(path: Path, mode: int, data: bytes) -> None:
+    """A character device or a FIFO is written in place (a rename would replace the node)."""
+    if stat.S_ISDIR(mode):
+        raise UsageError(f"{path}: cannot write: is a folder, not a file")
+    if not (stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)):
+        kind = "a socket" if stat.S_ISSOCK(mode) else "a block device" if stat.S_ISBLK(mode) else "not a file"
+        raise UsageError(f"{path}: cannot write: is {kind}; write the output to a file, a pipe or a terminal")
+    try:
+        with open(path, "wb", buffering=0) as handle:
+            view = memoryview(data)
+            while view:
+                view = view[handle.write(view) :]
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot write: {exc.strerror or exc}") from None
+
+
+def _resolved_link(path: Path) -> Path:
+    """The file a symlink leads to (through every link), which is written instead of the link."""
+    try:
+        return real_path(path)
+    except PathProblem as exc:
+        raise UsageError(f"{path}: cannot write: {exc}") from None
 
 
 def _mode_for(path: Path) -> int:
@@ -102,3 +146,41 @@ def _path_reason(exc: OSError) -> str:
 def is_within(path: Path, root: Path) -> bool:
     """Whether the real ``path`` lies inside the real folder ``root`` (both from real_path)."""
     return path == root or path.is_relative_to(root)
+
+
+def refuse_overwriting(outputs, inputs) -> None:
+    """UsageError when an output would land on an input of the run (a spec, a profile, a configuration).
+
+    Compared after resolving symlinks and ``..`` (real_path), and by device and inode, so a
+    hard link or a second name of the same file is caught too. Outputs that are devices or
+    FIFOs (``/dev/stdout``) are written through, never replaced, and are not compared.
+    """
+    seen: dict[object, Path] = {}
+    for item in inputs:
+        for key in _identities(Path(item)):
+            seen.setdefault(key, Path(item))
+    for out in outputs:
+        out = Path(out)
+        try:
+            if not stat.S_ISREG(os.stat(out).st_mode):
+                continue
+        except OSError:
+            pass
+        clash = next((seen[key] for key in _identities(out) if key in seen), None)
+        if clash is not None:
+            same = "" if str(clash) == str(out) else f" ({clash})"
+            raise UsageError(f"{out}: is an input of this run{same}; write the output elsewhere")
+
+
+def _identities(path: Path) -> list[object]:
+    keys: list[object] = []
+    try:
+        keys.append(real_path(path))
+    except PathProblem:
+        return keys
+    try:
+        status = os.stat(path)
+        keys.append((status.st_dev, status.st_ino))
+    except OSError:
+        pass
+    return keys

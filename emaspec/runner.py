@@ -206,6 +206,22 @@ def compute_drivers(path: str | Path, options: CheckOptions = CheckOptions(), ve
     return DriversReport(report, dynamics, verification, ctx.kinematics(), ctx.architecture())
 
 
+def inputs_of(report: FileReport, options: CheckOptions = CheckOptions()) -> list[Path]:
+    """The files a run on this spec reads: the spec, its profiles, its configuration (for -o checks)."""
+    path = Path(report.file)
+    files = [path]
+    spec = report.loaded.spec if report.loaded is not None else None
+    if spec is not None and spec.mission is not None:
+        files += [path.parent / ref.file for ref in spec.mission.profiles]
+    if options.config is not None:
+        files.append(Path(options.config))
+    elif options.use_config:
+        found = find_config(path.resolve().parent)
+        if found:
+            files.append(found[0])
+    return files
+
+
 def _selected(code: str, options: CheckOptions, spec_ignore: tuple[str, ...]) -> bool:
     if options.select and not matches(code, options.select):
         return False

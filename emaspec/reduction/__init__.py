@@ -26,6 +26,7 @@ from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
 from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
 from emaspec.reduction.document import (
+    TEST_PROFILE_FILES,
     reduced_document,
     rest_time,
     thermal_models,
@@ -137,6 +138,7 @@ def motor_duty_of(spec: Spec, document: doc.ReducedDocument):
 
 
 __all__ = [
+    "TEST_PROFILE_FILES",
     "ProfileResult",
     "damage_laws",
     "motor_duty_of",
