@@ -37,6 +37,17 @@ class QuantityError(ValueError):
     """A spec value that is not a quantity of the expected kind."""
 
 
+class OutOfRange(QuantityError):
+    """A finite quantity outside the magnitudes physics here is done with (MAGNITUDE)."""
+
+
+# Every value in SI is 0 or of a magnitude in this window. No actuator quantity comes near
+# its ends (a life of 1e5 h is 3.6e8 s, a rotor inertia 1e-7 kg*m^2), and every closed form
+# of the paper (squares, cubes, products of a few values, eq 10's 4 x0 / tm^2) stays far
+# inside the float range; a response time of 1e-200 s made tm^2 underflow to 0.
+MAGNITUDE = (1e-15, 1e15)
+
+
 @cache
 def registry():
     """The process-wide pint registry, built once from ``units.txt``."""
@@ -106,11 +117,11 @@ def to_si(value: object, kind: Kind) -> float:
     if not isinstance(value, str):
         number = _as_float(value)
         _require_finite(number, value)
-        return number
+        return _in_window(number, value, kind)
     number, unit = split_number(value)
     _require_finite(number, value)
     if unit in ("", "1") and _si_dims(kind.si) == _dims("1"):
-        return number
+        return _in_window(number, value, kind)
     if not unit:
         raise QuantityError(
             f'must be {kind.name} (e.g. "{kind.example}"), got "{value}" without a unit; '
@@ -136,6 +147,16 @@ def to_si(value: object, kind: Kind) -> float:
     si = float(written.to(target).magnitude)
     if not math.isfinite(si):
         raise QuantityError(f"must be a finite number, got {value!r} (beyond the float range in {kind.unit_label})")
+    return _in_window(si, value, kind)
+
+
+def _in_window(si: float, written: object, kind: Kind) -> float:
+    low, high = MAGNITUDE
+    if si != 0.0 and not low <= abs(si) <= high:
+        shown = f'"{written}"' if isinstance(written, str) else repr(written)
+        raise OutOfRange(
+            f"must be 0 or of a magnitude from {low:g} to {high:g} {kind.unit_label} (no actuator's), got {shown}"
+        )
     return si
 
 

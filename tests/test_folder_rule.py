@@ -53,3 +53,13 @@ def test_reduce_and_render_refuse_it_and_write_nothing(cli, linked_out, tmp_path
     assert not (tmp_path / "r.yaml").exists() and not (tmp_path / "doc.json").exists()
     assert cli("reduce", "--allow-outside", str(linked_out), "-o", str(tmp_path / "r.yaml")).code == 0
     assert cli("render", "--allow-outside", str(linked_out), "-o", str(tmp_path / "doc.json")).code == 0
+
+
+def test_a_profile_symlink_loop_is_located_at_its_line(cli, tmp_path):
+    # Path.resolve() raised RuntimeError here (an internal error, exit 2)
+    (tmp_path / "loop.csv").symlink_to(tmp_path / "loop.csv")
+    (tmp_path / "spec.yaml").write_text(SPEC.replace("flight.h5", "loop.csv"))
+    for deep in ((), ("--deep",)):
+        run = cli("check", *deep, str(tmp_path / "spec.yaml"))
+        assert run.code == 1
+        assert ':7:26: [error] EMA-SPEC-011 referenced file "loop.csv" cannot be opened: symlink loop' in run.out

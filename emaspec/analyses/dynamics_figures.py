@@ -21,6 +21,7 @@ from emaspec.physics import saturated as sat
 from emaspec.spec.model import Spec
 
 MAX_POINTS = 2000  # any series handed to a document is decimated to this
+TRACE_SAMPLES = 200_000  # steps of a step trace at most (the shipped specs use a few thousand)
 
 
 @dataclass(frozen=True)
@@ -140,9 +141,12 @@ def step_traces(spec: Spec, result: DynamicsResult, limits: tuple[float, float] 
     traces = []
     for i, step in enumerate(spec.dynamics.steps):
         duration = 2.0 * step.response_time
-        xs = np.array(sat.simulate_step(loop, step.from_, step.to, duration, dt))
+        # a figure of MAX_POINTS points needs no more than TRACE_SAMPLES steps (wn*dt stays far
+        # below RK4's 0.2 there); a finer verification rate would only cost memory and time
+        step_dt = max(dt, duration / TRACE_SAMPLES)
+        xs = np.array(sat.simulate_step(loop, step.from_, step.to, duration, step_dt))
         stride = max(1, math.ceil(len(xs) / MAX_POINTS))
-        t = np.arange(len(xs)) * dt
+        t = np.arange(len(xs)) * step_dt
         traces.append(StepTrace(i, t[::stride], xs[::stride], step.from_, step.to, step.response_time, step.overshoot))
     return traces
 

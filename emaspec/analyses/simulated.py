@@ -29,6 +29,9 @@ PHASE_ATOL = 1e-3
 OVERSHOOT_ATOL = 1e-6
 SAMPLES_PER_PERIOD = 20  # the least at the highest frequency of the table
 MAX_WN_DT = 0.2  # RK4 at wn*dt = 0.2 errs by about 1e-5 per period on the linear model
+# RK4 steps one simulation may take (bounded time): about 0.3 s compiled, and the pass region
+# runs each requirement a few hundred times; at the default 10 kHz it is 2000 s of response
+MAX_SAMPLES = 20_000_000
 
 
 @dataclass(frozen=True)
@@ -78,6 +81,38 @@ def resolution_problems(spec: Spec, result: DynamicsResult) -> list[Unresolved]:
                 f"(needs wn*dt <= {MAX_WN_DT}, at least {wn / MAX_WN_DT:.4g} Hz)",
             )
         )
+    if not out and result.damping is not None:
+        out.extend(_too_long(spec, result, dt))
+    return out
+
+
+def _too_long(spec: Spec, result: DynamicsResult, dt: float) -> list[Unresolved]:
+    """Requirements whose simulation would take more than MAX_SAMPLES steps of dt [s] (bounded time)."""
+    wn, xi = result.natural_frequency.value, result.damping.value
+    speed = result.max_speed.value if result.max_speed else math.inf
+    acceleration = result.max_acceleration.value if result.max_acceleration else math.inf
+    model = sat.Loop(wn, xi, speed, acceleration)
+    rate = f"{1.0 / dt:g} Hz"
+    out = []
+    for i, step in enumerate(spec.dynamics.steps):
+        samples = step_duration(step, model) / dt
+        if samples > MAX_SAMPLES:
+            why = f"{samples:.3g} samples at {rate} (at most {MAX_SAMPLES:g}); lower dynamics.verification.sample_rate"
+            out.append(Unresolved(("dynamics", "steps", i, "response_time"), f"the step's simulation would take {why}"))
+    for point in result.harmonic_points:
+        period = 2 * math.pi / point.omega
+        samples = (max(3, math.ceil(10.0 / (xi * wn) / period)) + 2) * period / dt
+        if samples > MAX_SAMPLES:
+            f = point.omega / (2 * math.pi)
+            out.append(
+                Unresolved(
+                    ("dynamics", "harmonic", "bands", point.band),
+                    f"the simulation at {f:.4g} Hz ({samples * dt / period:.3g} periods, until the transient"
+                    f" has gone) would take {samples:.3g} samples at {rate} (at most {MAX_SAMPLES:g}); lower"
+                    " dynamics.verification.sample_rate or raise lowest_frequency",
+                )
+            )
+            break
     return out
 
 

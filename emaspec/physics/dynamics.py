@@ -143,20 +143,26 @@ def normalised_response_time(xi: float, band: float = SETTLING_BAND) -> float:
         raise ValueError("damping must be positive")
     if xi < 1.0:
         w = math.sqrt(1.0 - xi * xi)
-        m = overshoot(xi)
-        k = 0
-        while m ** (k + 1) > band:
-            k += 1
+        # k: the last extremum outside the band, the least k >= 0 with M^(k+1) <= band, in
+        # closed form with ln M = -pi xi / w taken exactly (a loop on M^k never ends where
+        # M rounds to 1, at xi = 1e-300; this is the same k for every xi, and bounded time)
+        k = max(0, math.ceil(math.log(band) * w / (-math.pi * xi)) - 1)
+        if k > 0 and math.exp(-math.pi * xi / w * k) <= band:  # rounding of the ceil: M^k already inside
+            k -= 1
         sign = 1.0 if k % 2 else -1.0  # deviation at extremum k: +M, -M^2, +M^3 ...
         lo = k * math.pi / w
         hi = (k + 1) * math.pi / w
         if k == 0:
             return _bisect(lambda t: (1.0 - band) - step_response(t, xi), 0.0, hi)
         return _bisect(lambda t: sign * (step_response(t, xi) - 1.0) - band, lo, hi)
+    # overdamped, the slow pole -xi + sqrt(xi^2 - 1) ~ -1/(2 xi) sets the time: ln(1/band) 2 xi,
+    # reached within 1100 doublings for any finite xi (2^1100 is beyond the float range)
     hi = 1.0
-    while step_response(hi, xi) < 1.0 - band:
+    for _ in range(1100):
+        if step_response(hi, xi) >= 1.0 - band:
+            return _bisect(lambda t: (1.0 - band) - step_response(t, xi), 0.0, hi)
         hi *= 2.0
-    return _bisect(lambda t: (1.0 - band) - step_response(t, xi), 0.0, hi)
+    raise ValueError(f"no finite response time at damping {xi:g}")
 
 
 def response_time(wn: float, xi: float) -> float:

@@ -63,6 +63,7 @@ def synthetic_flight(
     ``moment(phase, q, alpha, beta)``), or None for a zero moment. ``scale`` stretches every
     phase's duration (scale 100 gives a 125 h record for tests).
     """
+    check_arguments(rate, seed, scale)
     rng = np.random.Generator(np.random.PCG64(seed))
     dt = 1.0 / rate
     lo, hi = _hinge_range(spec)
@@ -103,6 +104,32 @@ def synthetic_flight(
         moment += 0.01 * np.sqrt(np.mean(moment**2)) * rng.standard_normal(moment.size)
     t = np.arange(beta.size) * dt
     return {"t": t, "beta": beta, "q": q, "alpha": alpha, "moment": moment, "phase": phase}
+
+
+# The flight is made whole in memory, about 200 bytes a sample at its peak (measured: 4.5 M
+# samples, 0.9 GB): 10 M samples is 2 GB, a 125 h flight at 20 Hz. Rates past 100 kHz are
+# no flight record's; a scale past 1000 is 52 days of flight.
+MAX_SAMPLES = 10_000_000
+RATE_RANGE = (1.0, 100_000.0)  # [Hz]
+SCALE_RANGE = (0.01, 1000.0)  # [-]
+SEED_RANGE = (0, 2**64 - 1)  # PCG64 takes a non-negative integer; 64 bits is all it draws from
+
+
+def check_arguments(rate: float, seed: int, scale: float) -> None:
+    """Refuse what the generator cannot make: each argument out of its range, or too many samples."""
+    from emaspec.errors import UsageError
+
+    for name, value, (low, high) in (("rate", rate, RATE_RANGE), ("scale", scale, SCALE_RANGE)):
+        if not (isinstance(value, int | float) and math.isfinite(value) and low <= value <= high):
+            raise UsageError(f"{name} must be a number from {low:g} to {high:g}, not {value!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not SEED_RANGE[0] <= seed <= SEED_RANGE[1]:
+        raise UsageError(f"seed must be an integer from 0 to 2**64 - 1, not {seed!r}")
+    samples = sum(max(2, round(ph.duration * scale * rate)) for ph in PHASES)
+    if samples > MAX_SAMPLES:
+        raise UsageError(
+            f"a flight of {samples} samples (rate {rate:g} Hz, scale {scale:g}) is more than the {MAX_SAMPLES}"
+            " the generator holds in memory; lower the rate or the scale"
+        )
 
 
 def _hinge_range(spec: Spec) -> tuple[float, float]:

@@ -28,6 +28,7 @@ from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
 from emaspec.physics import fatigue, thermal
 from emaspec.physics.architecture import front_indices
+from emaspec.profile.readers import ProfileError
 from emaspec.reduction.transform import ProfileStream
 from emaspec.spec.model import ProfileRef, Spec
 
@@ -35,6 +36,10 @@ THERMAL_BLOCK = 1.0  # [s] longest block of the square-load means (module docstr
 THERMAL_TOLERANCE = 1e-6  # [-] what a block may cost the filtered square load, relative to its change
 DEFAULT_FATIGUE = (3.0, 1.0)  # paper 4.4.1: rolling fatigue j = 3, k = 1
 DEFAULT_WEAR = (1.0, 1.0)  # wear j = 1, k = 1
+# time intervals of the damage integrals one profile may hold (4 sums each, 32 MB at most):
+# a 16 h flight at the default 60 s is 960; only a time_interval far below the record's
+# sampling step reaches it, and the document bins the distribution to 2000 values anyway
+MAX_TIME_INTERVALS = 1_000_000
 
 
 def damage_laws(spec: Spec) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -286,6 +291,7 @@ def accumulate_profile(
     heat_state = np.zeros(5)
     no_phase = None
     t_first = t_last = math.nan
+    rows = 0
     for c in stream:
         if heat is None:
             heat = _Thermal(stream.step)
@@ -294,6 +300,11 @@ def accumulate_profile(
             t_first = float(c.t[0])
         t_last = float(c.t[-1])
         need = max(1, math.ceil((t_last - t_first) / eq.time_interval))
+        if need > MAX_TIME_INTERVALS:
+            raise UsageError(
+                f"profile {ref.id}: mission.equivalents.time_interval {eq.time_interval:g} s cuts its"
+                f" {t_last - t_first:g} s into more than {MAX_TIME_INTERVALS} intervals; give a longer one"
+            )
         if need > n_time:  # the record goes on: more time intervals (the edges k * interval keep their prefix)
             grown = np.zeros((4, need + 2))
             grown[:, : n_time + 1] = by_time[:, :-1]
@@ -330,6 +341,9 @@ def accumulate_profile(
             heat_state,
             blocks,
         )
+        if not (np.isfinite(total).all() and np.isfinite(heat_state[1:4]).all()):
+            raise _overflow(ref, c, laws, rows)
+        rows += c.t.size
         if done:
             heat.blocks.append(blocks[:done].copy())
         severe.add(c.a, c.load, c.v)
@@ -365,6 +379,21 @@ def accumulate_profile(
         severe,
         laws,
     )
+
+
+def _overflow(ref: ProfileRef, c, laws, rows: int) -> ProfileError:
+    """The row where the damage integrals |F|^j |V|^k or the square load leave the float range."""
+    (fj, fk), (wj, wk) = laws
+    with np.errstate(all="ignore"):
+        rates = np.abs(c.load) ** max(fj, wj) * np.abs(c.v) ** max(fk, wk) + c.load * c.load
+    bad = ~np.isfinite(rates)
+    i = int(np.argmax(bad)) if bad.any() else 0
+    name = ref.columns.load if ref.columns else "load"
+    message = (
+        f"the load {c.load[i]:.6g} at the actuator (speed {c.v[i]:.6g}) puts the damage integrals"
+        f" |F|^{fj:g}|V|^{fk:g}, |F|^{wj:g}|V|^{wk:g} or F^2 beyond the float range"
+    )
+    return ProfileError(ref.file, message, name, rows + i + 1)
 
 
 def _extremes_of(e: np.ndarray, names: list[str]) -> _Extremes:

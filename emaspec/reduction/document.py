@@ -23,7 +23,7 @@ from emaspec.physics import architecture as arch
 from emaspec.physics import fatigue, thermal
 from emaspec.reduction.accumulate import ProfileResult, damage_laws
 from emaspec.reduction.merge import Life
-from emaspec.spec.model import Spec
+from emaspec.spec.model import MAX_STEP_DURATION, Spec
 
 THERMAL_POINTS = 500  # points of the thermal series in the document: enough for fig 22, far from raw
 TIME_BINS = 200  # time intervals kept in the document a profile (capped series)
@@ -378,6 +378,9 @@ def _equivalent_step_model(governing, extremes, models, worst) -> doc.Equivalent
     )
 
 
+TEST_PROFILE_FILES = ("equivalent_sine.csv", "equivalent_step.csv", "test_profiles.yaml")
+
+
 def write_test_profiles(document: doc.ReducedDocument, folder: Path) -> list[Path]:
     """The equivalent profiles as time series for a test bench, in ``folder`` (created if needed).
 
@@ -402,18 +405,23 @@ def write_test_profiles(document: doc.ReducedDocument, folder: Path) -> list[Pat
         s = m.equivalent_sine
         t = np.linspace(0.0, 1.0 / s.frequency, 201)
         x = s.centre + s.amplitude * np.sin(2 * np.pi * s.frequency * t)
-        path = folder / "equivalent_sine.csv"
+        path = folder / TEST_PROFILE_FILES[0]
         write_csv(path, {"t": t, "position": x, "load": np.full_like(t, s.load)})
         written.append(path)
         plan["profiles"].append({"file": path.name, "repeat": s.cycles, "what": "fatigue-equivalent sine, one cycle"})
     if m.equivalent_step is not None:
         st = m.equivalent_step
+        if not st.duration <= MAX_STEP_DURATION:  # a step from a record's phase is bounded by the record only
+            raise UsageError(
+                f"the equivalent step lasts {st.duration:g} s: at 1 s a sample that is more than the"
+                f" {MAX_STEP_DURATION:g} rows a test profile holds; state mission.equivalents.step_duration"
+            )
         t = np.arange(0.0, st.duration + 1.0, 1.0)
-        path = folder / "equivalent_step.csv"
+        path = folder / TEST_PROFILE_FILES[1]
         write_csv(path, {"t": t, "position": np.zeros_like(t), "load": np.where(t < st.duration, st.load, 0.0)})
         written.append(path)
         plan["profiles"].append({"file": path.name, "repeat": 1, "what": "thermally equivalent stall step, from cold"})
-    path = folder / "test_profiles.yaml"
+    path = folder / TEST_PROFILE_FILES[2]
     write_atomic(path, yaml.safe_dump(doc._round(plan), sort_keys=False))
     written.append(path)
     return written

@@ -93,6 +93,10 @@ def identifiable(field_type):
     return Annotated[field_type, WrapValidator(_accept_id), _IdJsonSchema()]
 
 
+# The equivalent stall step is a bench test (written at 1 s a sample by --test-profiles): 10
+# days is 864 000 samples, and 50 times the 5-time-constant settling of any motor (10-20 min)
+MAX_STEP_DURATION = 864_000.0  # [s]
+
 # fields whose kind does not depend on a frame
 Duration = quantity(u.TIME, gt=0)
 NonNegativeDuration = quantity(u.TIME, ge=0)
@@ -608,7 +612,9 @@ class Equivalents(_Section):
     step_phase: str | None = Field(
         "cruise", description="Flight phase whose duration the equivalent thermal step lasts; paper: the cruise."
     )
-    step_duration: NonNegativeDuration | None = Field(None, description="Or a stated step duration. [s]")
+    step_duration: (
+        quantity(u.TIME, ge=0, le=MAX_STEP_DURATION, hint="; a stall step longer than 10 days is no bench test") | None
+    ) = Field(None, description="Or a stated step duration, at most 10 days. [s]")
     time_interval: Duration = Field(60.0, description="Length of the time intervals of the damage integrals. [s]")
     stroke_bins: int = Field(100, ge=4, le=2000, description="Bins of the damage distribution over the stroke. [-]")
     sine_id: Identifier | None = Field(None, description="Identifier of the fatigue requirement (the equivalent sine).")

@@ -32,7 +32,7 @@ _STRING_FORM = {"type": "string", "pattern": r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE]
 
 def _error(exc: QuantityError) -> PydanticCustomError:
     text = str(exc)
-    kind = "non_finite" if "finite" in text else "quantity"
+    kind = "out_of_range" if isinstance(exc, units.OutOfRange) else "non_finite" if "finite" in text else "quantity"
     return PydanticCustomError(kind, "{msg}", {"msg": text})
 
 
@@ -127,7 +127,7 @@ def motion_quantity(linear: Kind, rotary: Kind, frame: str, *, gt=None, ge=None)
                 last = exc
                 continue
             return _check_bounds(x, value, gt, ge, None, None, kind, "")
-        if "finite" in str(last):
+        if "finite" in str(last) or isinstance(last, units.OutOfRange):
             raise _error(last)
         if len(kinds) == 1 and "must be" in str(last):
             why = (info.context or {}).get(f"{frame}_why", f"the {frame} is {motion}")

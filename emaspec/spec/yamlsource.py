@@ -9,6 +9,7 @@ the node count, so an alias bomb is an error, not a hang.
 from __future__ import annotations
 
 import re
+import sys
 from dataclasses import dataclass, field
 
 import yaml
@@ -22,6 +23,8 @@ Path = tuple[str | int, ...]
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 MAX_NODES = 200_000
+_LARGEST_FLOAT = sys.float_info.max
+_TOO_LONG = object()
 MAX_DEPTH = 64
 _PLAIN_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
 
@@ -203,14 +206,30 @@ class _Builder:
             self.smap.quoted.append((_mark(node), Mark(node.end_mark.line + 1, node.end_mark.column + 1)))
         self.smap.written.setdefault(path, node.value)
         try:
-            return self.loader.construct_object(node, deep=True)
+            value = self.loader.construct_object(node, deep=True)
         except yaml.MarkedYAMLError as exc:
             raise SourceError(
                 "EMA-SPEC-001", f"YAML error: {exc.problem or 'cannot construct value'}", _mark(node)
             ) from None
+        except ValueError:  # an integer of more digits than Python converts (sys.get_int_max_str_digits)
+            value = _TOO_LONG
+        # every number of a spec becomes a float: an integer beyond the float range cannot be a value
+        if value is _TOO_LONG or (
+            isinstance(value, int) and not isinstance(value, bool) and abs(value) > _LARGEST_FLOAT
+        ):
+            name = next((str(p) for p in reversed(path) if isinstance(p, str)), "the value")
+            message = f"{name} must be a finite number, got an integer of {len(node.value)} digits"
+            raise SourceError("EMA-SPEC-008", message, _mark(node))
+        return value
 
     def _mapping(self, node: yaml.MappingNode, path: Path) -> dict:
-        self.loader.flatten_mapping(node)  # resolves "<<" merge keys
+        try:
+            self.loader.flatten_mapping(node)  # resolves "<<" merge keys
+        except yaml.MarkedYAMLError as exc:  # a merge key on a scalar, or on a list of scalars
+            mark = exc.problem_mark or exc.context_mark
+            raise SourceError(
+                "EMA-SPEC-001", f"YAML error: {exc.problem}", _mark(mark) if mark else _mark(node)
+            ) from None
         out: dict[str, object] = {}
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):

@@ -326,10 +326,14 @@ def test_inf_in_parquet_and_after_scaling(tmp_path):
     table["F"][5] = np.inf
     write_parquet(tmp_path / "p.parquet", table)
     _located(_raises(tmp_path / "p.parquet"), "F", 6)
-    table["F"][5] = 1e300
+    table["F"][5] = 1e12
     write_parquet(tmp_path / "p.parquet", table)
-    assert read_profile(tmp_path / "p.parquet", BASIC).load[5] == 1e300
-    _located(_raises(tmp_path / "p.parquet", scale={"load": 1e10}), "F", 6)
+    assert read_profile(tmp_path / "p.parquet", BASIC).load[5] == 1e12
+    # beyond the bound once scaled (1e22 > 1e15 SI, emaspec.units.MAGNITUDE); 1e300 itself, whose
+    # cube the fatigue integral would take to inf, is refused the same way (issue 13)
+    exc = _raises(tmp_path / "p.parquet", scale={"load": 1e10})
+    _located(exc, "F", 6)
+    assert "beyond the 1e+15" in str(exc)
 
 
 def test_parquet_nulls_and_types(tmp_path):

@@ -29,6 +29,7 @@ from emaspec.profile.readers.base import (
     UNIFORM_TOLERANCE,
     ProfileError,
 )
+from emaspec.units import MAGNITUDE
 
 _LISTED = 40  # available columns named in a "missing column" message
 _SHOWN = 40  # characters of a cell's text quoted in a message
@@ -210,18 +211,31 @@ def scaled(data: dict[str, np.ndarray], factors: Mapping[str, float]) -> dict[st
 
 
 def check_values(file: str, columns: Mapping[str, str], data: dict[str, np.ndarray], offset: int) -> None:
-    """Finite numbers; ``offset`` is the number of rows before ``data`` (labels are checked as read)."""
+    """Finite numbers within MAGNITUDE; ``offset`` is the number of rows before ``data``.
+
+    The bound is the spec's own (emaspec.units.MAGNITUDE, 1e15 in SI): no measured load,
+    position or time comes near it, and the damage and thermal integrals (F^3 |V|, F^2
+    summed over a flight) stay inside the float range. Labels are checked as they are read.
+    """
+    high = MAGNITUDE[1]
     for role in columns:
         if role == "phase":
             continue
         values = data[role]
-        bad = ~np.isfinite(values)
+        with np.errstate(invalid="ignore"):
+            bad = ~(np.abs(values) <= high)  # NaN compares False: caught with inf and the too large
         if not bad.any():
             continue
         first = int(np.argmax(bad))
         span = f"rows {offset + 1}-{offset + values.size}"
-        message = f"value {values[first]} is not finite ({int(bad.sum())} NaN or inf in {span})"
-        raise ProfileError(file, message, columns[role], offset + first + 1)
+        if np.isfinite(values[first]):
+            message = f"value {values[first]:.6g} is beyond the {high:g} (SI) any measurement stays under"
+        else:
+            message = f"value {values[first]} is not finite"
+        odd = int(np.count_nonzero(~np.isfinite(values)))
+        counts = [f"{odd} NaN or inf"] if odd else []
+        counts += [f"{int(bad.sum()) - odd} beyond {high:g}"] if bad.sum() > odd else []
+        raise ProfileError(file, f"{message} ({', '.join(counts)} in {span})", columns[role], offset + first + 1)
 
 
 def label_problem(word: str) -> str | None:
