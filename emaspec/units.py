@@ -154,9 +154,8 @@ def _in_window(si: float, written: object, kind: Kind) -> float:
     low, high = MAGNITUDE
     if si != 0.0 and not low <= abs(si) <= high:
         shown = f'"{written}"' if isinstance(written, str) else repr(written)
-        raise OutOfRange(
-            f"must be 0 or of a magnitude from {low:g} to {high:g} {kind.unit_label} (no actuator's), got {shown}"
-        )
+        unit = "" if kind.si == "1" else f" {kind.unit_label}"
+        raise OutOfRange(f"must be 0 or of a magnitude from {low:g} to {high:g}{unit} (no actuator's), got {shown}")
     return si
 
 
