@@ -52,6 +52,48 @@ class Damage(_Doc):
     q_minus: float = Field(description="Side carrying negative loads.")
 
 
+class DynamicLoad(_Doc):
+    """The equivalent dynamic load of a rolling screw (or bearing) over the travelled distance.
+
+    F_RMC = (integral |F|^3 |V| dt / integral |V| dt)^(1/3), the root mean cube of the load
+    weighted by distance (the Lundberg-Palmgren cube law of screw and ball-bearing
+    catalogues, paper section 2); with the distance in revolutions L, the basic dynamic load
+    rating it implies at 10^6 revolutions is C = F_RMC (L / 10^6)^(1/3): the catalogue value
+    the screw's rating must exceed.
+    """
+
+    f_rmc: float = Field(description="Root mean cube load over the distance. [N or N*m]")
+    distance: float = Field(description="Distance travelled, integral of |V| dt. [m or rad]")
+    revolutions: float | None = Field(
+        None, description="The distance in screw turns (distance / lead) or output revolutions (rotary). [-]"
+    )
+    rating: float | None = Field(
+        None, description="F_RMC (revolutions / 10^6)^(1/3): the dynamic load rating needed. [N or N*m]"
+    )
+
+
+class CycleCount(_Doc):
+    """A rainflow count (ASTM E1049-85; half cycles count 0.5), binned: 32 ranges by 32 means of one width."""
+
+    width: float | None = Field(description="Bin width, a power of two in SI units; null without cycles.")
+    range_edges: list[float] = Field(description="Range bin edges, k width for k = 0..32. [N, N*m, m or rad]")
+    mean_edges: list[float] = Field(description="Mean bin edges, (k - 16) width for k = 0..32. [N, N*m, m or rad]")
+    cells: list[list[float]] = Field(
+        description="The non-zero cells of the matrix: [range bin, mean bin, cycles], bins from 0."
+    )
+    cycles: float = Field(description="Cycles in all. [-]")
+    spectrum: list[float] = Field(
+        description="Load spectrum: cycles whose range is at least range_edges[k], k = 0..31. [-]"
+    )
+
+
+class Cycles(_Doc):
+    """Rainflow counts of the actuator load and of the actuator position (stroke)."""
+
+    load: CycleCount
+    stroke: CycleCount
+
+
 class PhaseFigures(_Doc):
     """One flight phase of one profile."""
 
@@ -62,6 +104,8 @@ class PhaseFigures(_Doc):
     max_force: float = Field(description="[N or N*m]")
     max_speed: float = Field(description="[m/s or rad/s]")
     max_acceleration: float = Field(description="[m/s^2 or rad/s^2]")
+    dynamic_load: DynamicLoad | None = None
+    cycles: Cycles | None = Field(None, description="The phase's samples counted as one series, in time order.")
 
 
 class Adaptation(_Doc):
@@ -147,6 +191,8 @@ class ProfileReduction(_Doc):
     phases: list[PhaseFigures] = Field(default_factory=list)
     thermal: ThermalFigures | None = None
     power: Power | None = None
+    dynamic_load: DynamicLoad | None = None
+    cycles: Cycles | None = None
 
 
 class Distribution(_Doc):
@@ -252,6 +298,8 @@ class MissionReduction(_Doc):
     severe_points: SeverePoints | None = None
     van_de_straete: MissionVanDeStraete | None = None
     motor: MotorDuty | None = None
+    dynamic_load: DynamicLoad | None = None
+    cycles: Cycles | None = Field(None, description="Every profile's counts times its count.")
 
 
 class ReducedDocument(_Doc):

@@ -28,6 +28,7 @@ from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
 from emaspec.physics import fatigue, thermal
 from emaspec.physics.architecture import front_indices
+from emaspec.physics.rainflow import Rainflow
 from emaspec.reduction.transform import ProfileStream
 from emaspec.spec.model import ProfileRef, Spec
 
@@ -85,7 +86,8 @@ class _Extremes:
 
 @dataclass
 class _PhaseTotals:
-    """Per flight phase: duration, damage sums (trapezoid intervals by their start's label), extremes."""
+    """Per flight phase: duration, damage sums (trapezoid intervals by their start's label), extremes,
+    the integrals of |F|^3 |V| and |V| (equivalent dynamic load), the rainflow counts of load and stroke."""
 
     duration: float = 0.0
     fatigue: np.ndarray = field(default_factory=lambda: np.zeros(2))
@@ -93,6 +95,10 @@ class _PhaseTotals:
     max_force: float = 0.0
     max_speed: float = 0.0
     max_acceleration: float = 0.0
+    cube: float = 0.0  # integral of |F|^3 |V| dt [N^3 m or N^3 m^3 rad]
+    distance: float = 0.0  # integral of |V| dt [m or rad]
+    load_cycles: Rainflow | None = None
+    stroke_cycles: Rainflow | None = None
 
 
 @dataclass
@@ -177,6 +183,20 @@ class DamageSums:
         )
 
 
+@dataclass(frozen=True)
+class DynamicLoadSums:
+    """The integrals of |F|^3 |V| dt [N^3 m] and |V| dt [m] (or with N*m, rad): the equivalent dynamic load."""
+
+    cube: float
+    distance: float
+
+    def scaled(self, factor: float) -> DynamicLoadSums:
+        return DynamicLoadSums(self.cube * factor, self.distance * factor)
+
+    def merge(self, other: DynamicLoadSums) -> DynamicLoadSums:
+        return DynamicLoadSums(self.cube + other.cube, self.distance + other.distance)
+
+
 @dataclass
 class _Severe:
     """The mission's severe points so far (paper eq 19): fronts of each chunk merged with the last."""
@@ -249,6 +269,9 @@ class ProfileResult:
     phase_time: dict[str, float]
     severe: _Severe
     laws: tuple[tuple[float, float], tuple[float, float]]
+    dynamic_load: DynamicLoadSums
+    load_cycles: Rainflow
+    stroke_cycles: Rainflow
 
 
 def accumulate_profile(
@@ -275,12 +298,14 @@ def accumulate_profile(
     stroke_edges = np.linspace(stroke[0], stroke[1], eq.stroke_bins + 1)
     n_time = 1
     time_edges = np.arange(n_time + 1) * eq.time_interval
-    total = np.zeros(4)
-    by_time = np.zeros((4, n_time + 2))
-    by_stroke = np.zeros((4, stroke_edges.size + 1))
+    total = np.zeros(kernel.ROWS)
+    by_time = np.zeros((kernel.BINNED, n_time + 2))
+    by_stroke = np.zeros((kernel.BINNED, stroke_edges.size + 1))
     carry, extremes = kernel.new_carry(), kernel.new_extremes()
     phases = _Phases()
-    phase_time, phase_damage, phase_max = np.zeros(0), np.zeros((4, 0)), np.zeros((3, 0))
+    phase_time, phase_damage, phase_max = np.zeros(0), np.zeros((kernel.ROWS, 0)), np.zeros((3, 0))
+    load_cycles, stroke_cycles = Rainflow(), Rainflow()
+    phase_cycles: list[tuple[Rainflow, Rainflow]] = []
     severe = _Severe()
     heat = None
     heat_state = np.zeros(5)
@@ -295,7 +320,7 @@ def accumulate_profile(
         t_last = float(c.t[-1])
         need = max(1, math.ceil((t_last - t_first) / eq.time_interval))
         if need > n_time:  # the record goes on: more time intervals (the edges k * interval keep their prefix)
-            grown = np.zeros((4, need + 2))
+            grown = np.zeros((kernel.BINNED, need + 2))
             grown[:, : n_time + 1] = by_time[:, :-1]
             grown[:, -1] = by_time[:, -1]
             by_time, n_time = grown, need
@@ -309,7 +334,8 @@ def accumulate_profile(
         if len(phases.names) > phase_time.size:
             grow = len(phases.names) - phase_time.size
             phase_time = np.concatenate((phase_time, np.zeros(grow)))
-            phase_damage = np.concatenate((phase_damage, np.zeros((4, grow))), axis=1)
+            phase_damage = np.concatenate((phase_damage, np.zeros((kernel.ROWS, grow))), axis=1)
+            phase_cycles += [(Rainflow(), Rainflow()) for _ in range(grow)]
             phase_max = np.concatenate((phase_max, np.zeros((3, grow))), axis=1)
         blocks = np.empty(c.t.size // heat.per_block + 1)
         done = kernel.accumulate(
@@ -332,6 +358,7 @@ def accumulate_profile(
         )
         if done:
             heat.blocks.append(blocks[:done].copy())
+        _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles)
         severe.add(c.a, c.load, c.v)
         if progress:
             progress(c.t.size)
@@ -339,16 +366,22 @@ def accumulate_profile(
         raise UsageError(f"profile {ref.id}: no samples")
     heat.partial_sum, heat.partial_n = float(heat_state[1]), int(heat_state[2])
     heat.sum_sq, heat.samples = float(heat_state[3]), int(heat_state[4])
+    for count in (load_cycles, stroke_cycles, *(x for pair in phase_cycles for x in pair)):
+        count.finish()
     fat = DamageSums((preload, fj, fk), time_edges, stroke_edges, total[:2], by_time[:2], by_stroke[:2])
     wear = DamageSums((preload, wj, wk), time_edges, stroke_edges, total[2:], by_time[2:], by_stroke[2:])
     totals = {
         name: _PhaseTotals(
             duration=float(phase_time[i]),
-            fatigue=phase_damage[:2, i].copy(),
-            wear=phase_damage[2:, i].copy(),
+            fatigue=phase_damage[0:2, i].copy(),
+            wear=phase_damage[2:4, i].copy(),
             max_force=float(phase_max[0, i]),
             max_speed=float(phase_max[1, i]),
             max_acceleration=float(phase_max[2, i]),
+            cube=float(phase_damage[kernel.R_CUBE, i]),
+            distance=float(phase_damage[kernel.R_SPEED, i]),
+            load_cycles=phase_cycles[i][0],
+            stroke_cycles=phase_cycles[i][1],
         )
         for i, name in enumerate(phases.names)
     }
@@ -364,7 +397,23 @@ def accumulate_profile(
         {p: v.duration for p, v in totals.items()},
         severe,
         laws,
+        DynamicLoadSums(float(total[kernel.R_CUBE]), float(total[kernel.R_SPEED])),
+        load_cycles,
+        stroke_cycles,
     )
+
+
+def _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles) -> None:
+    """The chunk into the rainflow counts of the whole record and of each phase (its samples in time order)."""
+    load_cycles.add(c.load)
+    stroke_cycles.add(c.x)
+    if c.phase is None or codes.size == 0:
+        return
+    starts = np.concatenate(([0], np.flatnonzero(codes[1:] != codes[:-1]) + 1, [codes.size]))
+    for lo, hi in itertools.pairwise(starts):
+        load, stroke = phase_cycles[int(codes[lo])]
+        load.add(c.load[lo:hi])
+        stroke.add(c.x[lo:hi])
 
 
 def _extremes_of(e: np.ndarray, names: list[str]) -> _Extremes:

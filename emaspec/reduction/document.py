@@ -21,7 +21,8 @@ from emaspec.fileio import sha256_of
 from emaspec.output import reduced as doc
 from emaspec.physics import architecture as arch
 from emaspec.physics import fatigue, thermal
-from emaspec.reduction.accumulate import ProfileResult, damage_laws
+from emaspec.physics.rainflow import Rainflow
+from emaspec.reduction.accumulate import DynamicLoadSums, ProfileResult, damage_laws
 from emaspec.reduction.merge import Life
 from emaspec.spec.model import Spec
 
@@ -225,6 +226,8 @@ def reduced_document(
                         max_force=p.max_force,
                         max_speed=p.max_speed,
                         max_acceleration=p.max_acceleration,
+                        dynamic_load=_dynamic_load(spec, DynamicLoadSums(p.cube, p.distance)),
+                        cycles=_cycles(p.load_cycles, p.stroke_cycles),
                     )
                     for name, p in sorted(r.phases.items())
                 ],
@@ -238,6 +241,8 @@ def reduced_document(
                     envelope_model=env[0],
                 ),
                 power=power,
+                dynamic_load=_dynamic_load(spec, r.dynamic_load),
+                cycles=_cycles(r.load_cycles, r.stroke_cycles),
             )
         )
     life_ext = life.extremes
@@ -279,6 +284,8 @@ def reduced_document(
         thermal_series=series,
         severe_points=severe,
         van_de_straete=vds,
+        dynamic_load=_dynamic_load(spec, life.dynamic_load),
+        cycles=_cycles(life.load_cycles, life.stroke_cycles),
     )
     rotary = spec.actuator.motion == "rotary"
     return doc.ReducedDocument(
@@ -436,3 +443,40 @@ def _severe_points(life: Life, van_de_straete):
             least_peak_torque=van_de_straete.best_torque,
         )
     return points, vds
+
+
+def _dynamic_load(spec: Spec, sums: DynamicLoadSums) -> doc.DynamicLoad | None:
+    """F_RMC = (int |F|^3 |V| dt / int |V| dt)^(1/3) [N or N*m], and the rating it implies (doc.DynamicLoad)."""
+    if not sums.distance > 0.0:
+        return None
+    f_rmc = (sums.cube / sums.distance) ** (1.0 / 3.0)
+    lead = spec.transmission.screw_pitch if spec.transmission and spec.transmission.screw_pitch else None
+    lead = lead or spec.architecture.screw_pitch
+    if spec.actuator.motion == "rotary":
+        return doc.DynamicLoad(f_rmc=f_rmc, distance=sums.distance, revolutions=sums.distance / (2.0 * math.pi))
+    if lead is None:  # no screw lead stated: the distance cannot be counted in turns
+        return doc.DynamicLoad(f_rmc=f_rmc, distance=sums.distance)
+    turns = sums.distance / lead
+    return doc.DynamicLoad(
+        f_rmc=f_rmc, distance=sums.distance, revolutions=turns, rating=f_rmc * (turns / 1e6) ** (1.0 / 3.0)
+    )
+
+
+def _cycle_count(count: Rainflow) -> doc.CycleCount:
+    _, spectrum = count.spectrum()
+    i, j = np.nonzero(count.hist)
+    return doc.CycleCount(
+        width=count.width,
+        range_edges=count.range_edges().tolist(),
+        mean_edges=count.mean_edges().tolist(),
+        cells=[[float(a), float(b), float(count.hist[a, b])] for a, b in zip(i, j, strict=True)],
+        cycles=float(count.hist.sum()),
+        spectrum=spectrum.tolist(),
+    )
+
+
+def _cycles(load: Rainflow | None, stroke: Rainflow | None) -> doc.Cycles | None:
+    """Rainflow counts of load and stroke as document entries, or None without any sample."""
+    if load is None or stroke is None:
+        return None
+    return doc.Cycles(load=_cycle_count(load), stroke=_cycle_count(stroke))

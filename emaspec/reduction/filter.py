@@ -3,8 +3,10 @@
 The model's speed and acceleration limits are given in the dynamics frame; where the
 dynamics are stated at the actuator and the record is at the hinge, they are carried to
 the hinge by the reduction ratio at zero deflection (the model's wn and xi are the same in
-both frames). Without the filter, speed and acceleration are backward differences of the
-position (first order; the first two samples of a record get 0).
+both frames). Without the filter, speed and acceleration are second-order differences of
+the position: central inside the record, one-sided of second order at its two ends
+(v_0 = (-3 x_0 + 4 x_1 - x_2) / 2dt, a_0 = (2 x_0 - 5 x_1 + 4 x_2 - x_3) / dt^2), so a
+record cut into files, or one cycle repeated, travels the distance the whole record does.
 """
 
 from __future__ import annotations
@@ -37,20 +39,31 @@ def dynamic_filter(spec: Spec, ref: ProfileRef, dynamics, ratio_at_zero: float |
 
 
 class Differences:
-    """Backward differences carried across chunks: v_i = (x_i - x_{i-1})/dt, a_i = (v_i - v_{i-1})/dt."""
+    """Second-order differences of a chunked record (module docstring), carried across chunks.
+
+    Each chunk is differenced with the last three samples of the one before and the first three
+    of the one after (``after``; None for the record's last chunk): inside the record every
+    sample gets the central formulas, only the record's ends the one-sided ones.
+    """
 
     def __init__(self) -> None:
-        self.last_x: float | None = None
-        self.last_v = 0.0
+        self.tail = np.zeros(0)
 
-    def __call__(self, x: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-        prev = np.concatenate(([x[0] if self.last_x is None else self.last_x], x[:-1]))
-        v = (x - prev) / dt
-        prev_v = np.concatenate(([self.last_v], v[:-1]))
-        a = (v - prev_v) / dt
-        if self.last_x is None and a.size:
-            a[0] = 0.0
-            if a.size > 1:
-                a[1] = 0.0
-        self.last_x, self.last_v = float(x[-1]), float(v[-1])
-        return v, a
+    def __call__(self, x: np.ndarray, dt: float, after: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        x = np.asarray(x, dtype=float)
+        n, before = x.size, self.tail
+        ext = np.concatenate((before, x, after if after is not None else np.zeros(0)))
+        lo = before.size
+        self.tail = ext[max(lo + n - 3, 0) : lo + n].copy()
+        if ext.size < 2:
+            return np.zeros(n), np.zeros(n)
+        v = np.gradient(ext, dt, edge_order=2 if ext.size >= 3 else 1)
+        a = np.zeros(ext.size)
+        if ext.size >= 3:
+            a[1:-1] = (ext[2:] - 2.0 * ext[1:-1] + ext[:-2]) / (dt * dt)
+            if ext.size >= 4:
+                a[0] = (2.0 * ext[0] - 5.0 * ext[1] + 4.0 * ext[2] - ext[3]) / (dt * dt)
+                a[-1] = (2.0 * ext[-1] - 5.0 * ext[-2] + 4.0 * ext[-3] - ext[-4]) / (dt * dt)
+            else:
+                a[0], a[-1] = a[1], a[1]
+        return v[lo : lo + n], a[lo : lo + n]

@@ -13,6 +13,8 @@ previous chunk:
   crosses them, each piece taking the integral of the interval's linear rate over its
   fraction of the interval (as emaspec.physics.fatigue._binned: exact for the trapezoid);
   and to the flight phase of its start sample, with its duration;
+- the integrals of |F|^3 |V| and |V| (the equivalent dynamic load of a rolling screw over
+  the travelled distance), totals and per phase;
 - the extremes of |F|, |V|, |a| (first occurrence), the stroke used, per-phase maxima;
 - the square load F^2, linear between samples (the thermal filter's first-order hold),
   integrated by trapezoids into thermal blocks of ``per_block`` sampling intervals: each
@@ -35,11 +37,13 @@ from numba import njit
 
 UNLOADED_SHARE = 2.0**-1.5  # emaspec.physics.fatigue.UNLOADED_SHARE: the relieved side loses 0.354 |F|
 
+# integrands, one row each: the damage rates of both laws and sides (binned over time and stroke),
+# then |F|^3 |V| and |V| (the equivalent dynamic load, totals and per phase only)
+ROWS, BINNED = 6, 4
+R_CUBE, R_SPEED = 4, 5
 # carry: the last sample of the previous chunk
-C_HAS, C_T, C_X, C_R = 0, 1, 2, 3  # C_R .. C_R + 3: rates [law 0 side +, law 0 side -, law 1 +, law 1 -]
-C_CODE = 7
-C_F2 = 8  # F^2 of the last sample
-CARRY_SIZE = 9
+C_HAS, C_T, C_X, C_CODE, C_F2, C_R = 0, 1, 2, 3, 4, 5  # C_F2: its F^2; C_R .. C_R + 5: its integrands
+CARRY_SIZE = C_R + ROWS
 # extremes: value, time, position, phase code of |F|, |V|, |a|; then stroke min, max
 E_F, E_V, E_A, E_XMIN, E_XMAX = 0, 4, 8, 12, 13
 EXTREMES_SIZE = 14
@@ -136,9 +140,10 @@ def accumulate(  # pragma: no cover - compiled
     t [s] (absolute, non-decreasing), x [m or rad], v, a, f [N or N*m] float64 arrays of the
     chunk; code the global phase code of each sample (-1: none); t_first [s] the record's
     first time (damage time bins count from it); laws [preload N, j0, k0, j1, k1];
-    total (4,), by_time (4, n_time + 2), by_stroke (4, n_stroke + 2), rows law-major
-    (fatigue +, fatigue -, wear +, wear -), with under- and overflow slots; phase_time (P,),
-    phase_damage (4, P), phase_max (3, P) for |F|, |V|, |a|; extremes and carry as laid out
+    total (ROWS,) with rows law-major (fatigue +, fatigue -, wear +, wear -) then |F|^3 |V|
+    and |V|; by_time (4, n_time + 2), by_stroke (4, n_stroke + 2) for the damage rows, with
+    under- and overflow slots; phase_time (P,), phase_damage (ROWS, P), phase_max (3, P) for
+    |F|, |V|, |a|; extremes and carry as laid out
     above; heat [per_block, partial_sum, partial_n, sum_sq, samples]: the trapezoids of F^2
     over the current block's intervals (in units of the sampling step), their count, and the
     plain sums; blocks receives the means of the completed thermal blocks [N^2].
@@ -147,7 +152,7 @@ def accumulate(  # pragma: no cover - compiled
     n = t.shape[0]
     per_block = int(heat[0])
     nb = 0
-    r = np.empty(4)
+    r = np.empty(ROWS)
     for i in range(n):
         fi = f[i]
         vi = v[i]
@@ -176,6 +181,8 @@ def accumulate(  # pragma: no cover - compiled
                 rm *= s
             r[2 * law] = rp
             r[2 * law + 1] = rm
+        r[R_CUBE] = af * af * af * av
+        r[R_SPEED] = av
         # the interval from the previous sample
         bt = _bin(ti, time_edges)
         bs = _bin(xi, stroke_edges)
@@ -189,11 +196,15 @@ def accumulate(  # pragma: no cover - compiled
             c0 = int(carry[C_CODE])
             if c0 >= 0:
                 phase_time[c0] += dt
-            for row in range(4):
+            for row in range(ROWS):
                 ra = carry[C_R + row]
                 rb = r[row]
                 c = (ra + rb) * hdt
                 total[row] += c
+                if c0 >= 0:
+                    phase_damage[row, c0] += c
+                if row >= BINNED:
+                    continue
                 if bt == bt0:
                     by_time[row, bt] += c
                 else:
@@ -202,8 +213,6 @@ def accumulate(  # pragma: no cover - compiled
                     by_stroke[row, bs] += c
                 else:
                     _split(by_stroke, row, x0, xi, bs0, bs, stroke_edges, hdt, ra, rb, c)
-                if c0 >= 0:
-                    phase_damage[row, c0] += c
         sq = fi * fi
         if carry[C_HAS] != 0.0:
             # square-load blocks: the trapezoid of the interval ending here, in sampling steps
@@ -217,7 +226,7 @@ def accumulate(  # pragma: no cover - compiled
         carry[C_HAS] = 1.0
         carry[C_T] = ti
         carry[C_X] = xi
-        for row in range(4):
+        for row in range(ROWS):
             carry[C_R + row] = r[row]
         carry[C_CODE] = ci
         carry[C_F2] = sq

@@ -12,7 +12,8 @@ import numpy as np
 
 from emaspec.output.reduced import MAX_SERIES
 from emaspec.physics.architecture import front_indices
-from emaspec.reduction.accumulate import DamageSums, ProfileResult, _Extremes
+from emaspec.physics.rainflow import Rainflow
+from emaspec.reduction.accumulate import DamageSums, DynamicLoadSums, ProfileResult, _Extremes
 
 
 @dataclass(frozen=True)
@@ -22,6 +23,9 @@ class Life:
     fatigue: DamageSums
     wear: DamageSums
     extremes: _Extremes
+    dynamic_load: DynamicLoadSums
+    load_cycles: Rainflow
+    stroke_cycles: Rainflow
     # severe points (paper eq 19): acceleration, load, speed at the actuator, and the profile of each
     acceleration: np.ndarray
     force: np.ndarray
@@ -32,13 +36,17 @@ class Life:
 def merge_life(results: list[ProfileResult]) -> Life:
     """Every profile scaled by its count, merged."""
     life_fat = life_wear = life_ext = None
+    dynamic, load_cycles, stroke_cycles = DynamicLoadSums(0.0, 0.0), Rainflow(), Rainflow()
     for r in results:
         fat, wear = r.fatigue.scaled(r.ref.count), r.wear.scaled(r.ref.count)
         life_fat = fat if life_fat is None else life_fat.merge(fat)
         life_wear = wear if life_wear is None else life_wear.merge(wear)
         life_ext = r.extremes if life_ext is None else life_ext.merge(r.extremes)
+        dynamic = dynamic.merge(r.dynamic_load.scaled(r.ref.count))
+        load_cycles = load_cycles.merge(r.load_cycles.scaled(r.ref.count))
+        stroke_cycles = stroke_cycles.merge(r.stroke_cycles.scaled(r.ref.count))
     a, f, v, who = _severe_points(results)
-    return Life(life_fat, life_wear, life_ext, a, f, v, who)
+    return Life(life_fat, life_wear, life_ext, dynamic, load_cycles, stroke_cycles, a, f, v, who)
 
 
 def _severe_points(results: list[ProfileResult]):

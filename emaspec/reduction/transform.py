@@ -117,7 +117,7 @@ class ProfileStream:
         ratio_at_zero = float(link.ratio(0.0)) if link is not None else None
         filt = None
         diff = Differences()
-        for cols in raw_chunks(spec, ref, self.folder, self.chunk_rows):
+        for cols, after in _with_next(raw_chunks(spec, ref, self.folder, self.chunk_rows)):
             t, pos, load = cols["time"], cols["position"], cols["load"]
             if self.samples == 0:
                 self.step = float(t[1] - t[0]) if t.size > 1 else 1.0
@@ -128,7 +128,7 @@ class ProfileStream:
                 new_pos, rate, acc = filt(pos)
             else:
                 new_pos = pos
-                rate, acc = diff(pos, self.step)
+                rate, acc = diff(pos, self.step, after)
             new_load = _recomputed_load(self.model, cols, new_pos) if ref.adapt.load_model else load
             self.change.add(pos, new_pos, load, new_load)
             phase = cols.get("phase")
@@ -137,6 +137,17 @@ class ProfileStream:
                 yield Chunk(t, x, v, a, f, new_pos, phase)
             else:
                 yield Chunk(t, new_pos, rate, acc, new_load, None, phase)
+
+
+def _with_next(chunks) -> Iterator[tuple[dict, np.ndarray | None]]:
+    """Each chunk with the first three positions of the next one (None for the last): one chunk of look-ahead."""
+    current = None
+    for cols in chunks:
+        if current is not None:
+            yield current, cols["position"][:3]
+        current = cols
+    if current is not None:
+        yield current, None
 
 
 def _to_actuator(link, zero: float, beta, rate, acc, moment):

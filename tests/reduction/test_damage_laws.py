@@ -2,9 +2,9 @@
 
 Reference: paper eq 18 (no preload, F_tr = 0): Q+ = integral of |F|^j [F >= 0] |V|^k dt.
 On a record at the actuator with a constant load F > 0 and a constant speed V (a position
-ramp, no dynamic filter: speeds are backward differences, so the first sample's speed is 0),
-the trapezoid over samples t_i = i dt, i = 0 .. n-1, gives exactly
-Q+ = F^j V^k dt ((0 + 1)/2 + (n - 2)) = F^j V^k (T - dt/2), T = (n - 1) dt, and Q- = 0.
+ramp, no dynamic filter: speeds are second-order differences, exact on a ramp, its ends
+included), the trapezoid over samples t_i = i dt, i = 0 .. n-1, gives exactly
+Q+ = F^j V^k T, T = (n - 1) dt, and Q- = 0.
 Changing j from 3 to 3.333 (roller screws) multiplies Q+ by F^0.333 exactly; changing k
 multiplies it by V^(k' - k). Tolerances: 1e-12 relative, the rounding of a few thousand sums.
 """
@@ -57,7 +57,7 @@ def test_fatigue_exponent_j_changes_q_by_the_closed_form(tmp_path):
     roller = _reduce(tmp_path, fj=3.333)
     duration = (N - 1) * DT
     q3 = base.profiles[0].fatigue.q_plus
-    assert q3 == pytest.approx(F**3 * V * (duration - DT / 2), rel=1e-12)
+    assert q3 == pytest.approx(F**3 * V * duration, rel=1e-12)
     assert roller.profiles[0].fatigue.q_plus / q3 == pytest.approx(F**0.333, rel=1e-12)
     assert roller.profiles[0].fatigue.j == 3.333 and roller.mission.fatigue.j == 3.333
     # over the life: times the count (10), for both laws alike
@@ -72,7 +72,7 @@ def test_speed_exponent_k_and_the_wear_law(tmp_path):
     changed = _reduce(tmp_path, fk=1.5, wj=2, wk=0.5)
     duration = (N - 1) * DT
     assert changed.profiles[0].fatigue.q_plus / base.profiles[0].fatigue.q_plus == pytest.approx(V**0.5, rel=1e-12)
-    assert changed.profiles[0].wear.q_plus == pytest.approx(F**2 * V**0.5 * (duration - DT / 2), rel=1e-12)
+    assert changed.profiles[0].wear.q_plus == pytest.approx(F**2 * V**0.5 * duration, rel=1e-12)
     assert (changed.profiles[0].wear.j, changed.profiles[0].wear.k) == (2.0, 0.5)
     # per flight phase and in the equivalent sine, the same laws (the sine's proof runs them)
     sine = changed.mission.equivalent_sine

@@ -35,11 +35,11 @@ def _record(n=200_000, seed=3):
 
 
 def _run(chunks, preload, laws, time_edges, stroke_edges, per_block, phases=4):
-    total = np.zeros(4)
-    by_time = np.zeros((4, time_edges.size + 1))
-    by_stroke = np.zeros((4, stroke_edges.size + 1))
+    total = np.zeros(kernel.ROWS)
+    by_time = np.zeros((kernel.BINNED, time_edges.size + 1))
+    by_stroke = np.zeros((kernel.BINNED, stroke_edges.size + 1))
     carry, extremes = kernel.new_carry(), kernel.new_extremes()
-    phase_time, phase_damage, phase_max = np.zeros(phases), np.zeros((4, phases)), np.zeros((3, phases))
+    phase_time, phase_damage, phase_max = np.zeros(phases), np.zeros((kernel.ROWS, phases)), np.zeros((3, phases))
     heat = np.array([per_block, 0.0, 0.0, 0.0, 0.0])
     blocks = []
     law_array = np.array([preload, *laws[0], *laws[1]])
@@ -71,6 +71,10 @@ def test_damage_equals_the_numpy_accumulator(preload, laws):
         ref = acc.result()
         rows = slice(2 * law, 2 * law + 2)
         np.testing.assert_allclose(got[0][rows], [ref.q_plus, ref.q_minus], rtol=RTOL)
+        # the equivalent dynamic load's integrals, |F|^3 |V| and |V|, by the same trapezoids
+        cube, speed = np.abs(f) ** 3 * np.abs(v), np.abs(v)
+        for row, rate in ((kernel.R_CUBE, cube), (kernel.R_SPEED, speed)):
+            assert got[0][row] == pytest.approx(float(np.sum(0.5 * (rate[:-1] + rate[1:]) * np.diff(t))), rel=RTOL)
         np.testing.assert_allclose(got[1][rows, 1:-1], [ref.q_plus_time, ref.q_minus_time], rtol=RTOL, atol=0)
         scale = max(ref.q_plus, ref.q_minus)  # bins near zero: relative to the total
         np.testing.assert_allclose(
