@@ -67,7 +67,8 @@ def test_text_format_carries_value_limit_unit(cli):
 def test_parsable_format(cli):
     run = cli("check", "--no-config", "--format", "parsable", BAD)
     assert run.out.splitlines() == [
-        f'{BAD}:6:49: [error] response_time must be a duration (e.g. "0.12 s"), got "0.12 m" (EMA-SPEC-004)'
+        f"{BAD}:6:49: [error] dynamics.steps[0].response_time must be a duration "
+        '(e.g. "0.12 s"), got "0.12 m" (EMA-SPEC-004)'
     ]
 
 
@@ -75,7 +76,9 @@ def test_github_format(cli):
     run = cli("check", "--no-config", "--format", "github", BAD)
     assert run.code == 1
     (line,) = run.out.splitlines()
-    assert line.startswith(f"::error file={BAD},line=6,col=49,title=EMA-SPEC-004::response_time must be")
+    assert line.startswith(
+        f"::error file={BAD},line=6,col=49,title=EMA-SPEC-004::dynamics.steps[0].response_time must be"
+    )
 
 
 def test_auto_is_github_on_github_actions(cli):

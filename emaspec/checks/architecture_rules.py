@@ -27,12 +27,14 @@ class RatioRangeEmpty(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for i, r in enumerate(ctx.spec.architecture.reducers):
             if r.min_ratio > r.max_ratio:
+                path = ("architecture", "reducers", i)
                 yield self.at(
                     ctx,
-                    ("architecture", "reducers", i, "max_ratio"),
-                    f"reducer {r.name}: max_ratio is below min_ratio",
+                    (*path, "max_ratio"),
+                    f"{ctx.name(path)} ({r.name}): max_ratio {r.max_ratio:g} is below min_ratio {r.min_ratio:g}",
                     value=r.max_ratio,
                     limit=r.min_ratio,
+                    unit="-",
                 )
 
 
@@ -56,14 +58,14 @@ class NoTechnology(Rule):
         a = ctx.architecture()
         if a is not None and a.suitable is None:
             where = ("architecture",) if ("architecture",) in ctx.source.keys else parse_path(a.force.source)
-            unit = "m" if ctx.spec.actuator.motion == "linear" else "rad"
-            load = "N" if unit == "m" else "N*m"
+            linear = ctx.spec.actuator.motion == "linear"
+            load, speed = ("N", "m/s") if linear else ("N*m", "rad/s")
             yield self.at(
                 ctx,
                 where,
                 f"no reducer technology ({', '.join(t.name for t in a.technologies)}) meets "
-                f"{a.force.value:.4g} {load} (from {a.force.source}) at {a.speed.value:.4g} {unit}/s "
-                f"(from {a.speed.source})",
+                f"{ctx.show(None, a.force.value, load)} (from {a.force.source}) at "
+                f"{ctx.show(None, a.speed.value, speed)} (from {a.speed.source})",
             )
 
 
@@ -89,9 +91,11 @@ class InertiaShare(Rule):
         if a is None or a.inertia is None:
             return
         share, limit = a.inertia.share, ctx.spec.architecture.inertia_threshold
+        threshold = ("architecture", "inertia_threshold")
         text = (
-            f"the {a.inertia.motor_source} spends {100 * share:.2f} % of its {a.inertia.motor_torque:.3g} N*m "
-            f"peak torque on its own rotor at ratio {a.inertia.ratio:.3g} ({a.inertia.ratio_source})"
+            f"the {a.inertia.motor_source} spends {ctx.show(threshold, share)} of its "
+            f"{ctx.show(None, a.inertia.motor_torque, 'N*m')} peak torque on its own rotor at ratio "
+            f"{a.inertia.ratio:.4g} ({a.inertia.ratio_source})"
         )
         path = parse_path(a.acceleration.source) if a.acceleration else ("transmission",)
         finding = self.at(

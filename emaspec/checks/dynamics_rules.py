@@ -35,8 +35,9 @@ class DampingBreaksBound(Rule):
             yield self.at(
                 ctx,
                 ("dynamics", "damping"),
-                f"damping {result.damping.value:g} gives {100 * b.value:.2f} % overshoot, above the "
-                f"{100 * b.limit:g} % of {c.path} ({ctx.where(c.source)}); it needs damping >= {b.needed:.4f}",
+                f"damping {result.damping.value:g} gives {ctx.show(c.source, b.value)} overshoot, above the "
+                f"{ctx.show(c.source, b.limit)} of {c.path} ({ctx.where(c.source)}); "
+                f"it needs damping >= {b.needed:.4f}",
                 value=b.value,
                 limit=b.limit,
                 unit="-",
@@ -69,7 +70,7 @@ class Conflict(Rule):
         result = ctx.dynamics()
         if not result or not result.conflict:
             return
-        names = "; ".join(f"{c.path} ({c.text}, {ctx.where(c.source)})" for c in result.conflict)
+        names = "; ".join(f"{c.path} {_stated(ctx, c.source)} ({ctx.where(c.source)})" for c in result.conflict)
         if result.damping_given:
             yield self.at(
                 ctx,
@@ -151,11 +152,12 @@ class MotorSaturation(Rule):
             )
             level = "error" if min(nonlinear) < 0 else "warning"
             reach = "beyond even the saturated 4/pi bound (eq 4)" if level == "error" else "the response saturates"
+            path = ("dynamics", "harmonic", "bands", band)
             finding = self.at(
                 ctx,
-                ("dynamics", "harmonic", "bands", band),
-                f"at {omega / (2 * math.pi):.3g} Hz the amplitude is {-margin * 100:.0f} % above the motor's "
-                f"{what} limit: {reach}",
+                path,
+                f"{ctx.name(path)}: at {ctx.show((*path, 'to'), omega / (2 * math.pi))} the amplitude is "
+                f"{-margin * 100:.0f} % above the motor's {what} limit: {reach}",
                 value=1.0,
                 limit=1.0 + margin,
                 unit="-",
@@ -192,11 +194,12 @@ class LimitsBelowDrivers(Rule):
         for key, driver in (("max_speed", result.max_speed), ("max_acceleration", result.max_acceleration)):
             stated = getattr(frame, key)
             if driver and stated is not None and stated < driver.value * (1 - 1e-9):
+                path = ("limits", ctx.spec.dynamics.at, key)
                 yield self.at(
                     ctx,
-                    ("limits", ctx.spec.dynamics.at, key),
-                    f"{key} is below the {driver.value:.4g} {driver.unit} that {driver.governed_by} needs "
-                    f"({driver.equation})",
+                    path,
+                    f"{ctx.name(path)} {ctx.show(path, stated)} is below the {ctx.show(path, driver.value)} "
+                    f"that {driver.governed_by} needs ({driver.equation})",
                     value=stated,
                     limit=driver.value,
                     unit=driver.unit,
@@ -226,12 +229,14 @@ class ModelLimitFactor(Rule):
         if not v or v.unresolved or math.isnan(v.limit_factor) or v.limit_factor <= 1.0:
             return
         failed = next(c for c in v.checks if not c.passed)
+        drivers = ctx.dynamics()
         yield self.at(
             ctx,
             parse_path(failed.path),
             f"with the paper's speed and acceleration bounds the saturated model misses {failed.path} "
-            f"({failed.simulated:.4g} against {failed.limit:.4g}); it meets every requirement with "
-            f"k = {v.limit_factor:.3f} times them: {v.speed_limit:.4g} and {v.acceleration_limit:.4g}",
+            f"({_simulated(ctx, failed)}); it meets every requirement with k = {v.limit_factor:.3f} times them: "
+            f"max speed {ctx.show(None, v.speed_limit, drivers.max_speed.unit)} and max acceleration "
+            f"{ctx.show(None, v.acceleration_limit, drivers.max_acceleration.unit)}",
             value=v.limit_factor,
             limit=1.0,
             unit="-",
@@ -268,8 +273,24 @@ class Unverifiable(Rule):
             yield self.at(
                 ctx,
                 parse_path(c.path),
-                f"the saturated model misses {c.path} even with limits 1024 times the paper's "
-                f"bounds: {c.simulated:.5g} against {c.limit:.5g}",
+                f"the saturated model misses {c.path} even with limits 1024 times the paper's bounds: "
+                f"{_simulated(ctx, c)}",
                 value=c.simulated,
                 limit=c.limit,
             )
+
+
+def _stated(ctx: CheckContext, path: tuple) -> str:
+    """A requirement as the spec states it: ``-75 deg over 0 Hz to 7 Hz``, ``0.12 s``."""
+    text = ctx.stated(path)
+    if "bands" in path:
+        band = path[: path.index("bands") + 2]
+        text += f" over {ctx.stated((*band, 'from'))} to {ctx.stated((*band, 'to'))}"
+    return text
+
+
+def _simulated(ctx: CheckContext, c) -> str:
+    """What the simulation gave against the limit, both in the spec's units (and at which frequency)."""
+    path = parse_path(c.path)
+    at = f" at {ctx.show((*path[:4], 'to'), c.frequency)}" if c.frequency is not None else ""
+    return f"{ctx.show(path, c.simulated)} against {ctx.show(path, c.limit)}{at}"

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator
 
 from emaspec.checks.findings import Finding
@@ -13,8 +12,10 @@ def _mech(ctx: CheckContext) -> tuple:
     return ("kinematics", ctx.spec.kinematics.mechanism)
 
 
-def _deg(x: float) -> str:
-    return f"{math.degrees(x):.4g} deg"
+def _angle(ctx: CheckContext, x: float) -> str:
+    """A deflection [rad] in the unit of the hinge range (or the spec's angles)."""
+    rng = ctx.kinematics().range_source if ctx.spec.kinematics else None
+    return ctx.show((*rng, 0), x) if rng else ctx.show(None, x, "rad")
 
 
 class MotionMismatch(Rule):
@@ -76,7 +77,7 @@ class CannotAssemble(Rule):
                 ctx,
                 _mech(ctx),
                 f"the {k.kind} mechanism cannot assemble at a deflection of "
-                f"{_deg(k.unassembled)} (range from {ctx.where(k.range_source)})",
+                f"{_angle(ctx, k.unassembled)} (range from {ctx.where(k.range_source)})",
             )
 
 
@@ -101,7 +102,7 @@ class DeadPoint(Rule):
             yield self.at(
                 ctx,
                 k.range_source,
-                f"the reduction ratio vanishes (dead point) at {_deg(k.dead_point)}, inside the hinge range",
+                f"the reduction ratio vanishes (dead point) at {_angle(ctx, k.dead_point)}, inside the hinge range",
             )
 
 
@@ -125,10 +126,12 @@ class TransmissionAngle(Rule):
         limit = ctx.spec.kinematics.min_transmission_angle if ctx.spec.kinematics else 0.0
         if k and k.dead_point is None and k.min_transmission and k.min_transmission[0] < limit:
             angle, at = k.min_transmission
+            minimum = ("kinematics", "min_transmission_angle")
             yield self.at(
                 ctx,
                 k.range_source,
-                f"transmission angle {_deg(angle)} at {_deg(at)}, under the {_deg(limit)} minimum",
+                f"transmission angle {ctx.show(minimum, angle)} at {_angle(ctx, at)}, under the "
+                f"{ctx.show(minimum, limit)} of {ctx.name(minimum)}",
                 value=angle,
                 limit=limit,
                 unit="rad",
@@ -156,11 +159,12 @@ class SimplifiedError(Rule):
         tol = ctx.spec.kinematics.simplified_tolerance if ctx.spec.kinematics else 1.0
         if k and k.simplified_error and k.simplified_error[0] > tol:
             err, at = k.simplified_error
+            tolerance = ("kinematics", "simplified_tolerance")
             yield self.at(
                 ctx,
                 _mech(ctx),
-                f"the simplified ratio (eq 15-16) errs by {100 * err:.1f} % at {_deg(at)}, "
-                f"above the {100 * tol:g} % tolerance; the exact geometry is used",
+                f"the simplified ratio (eq 15-16) errs by {ctx.show(tolerance, err)} at {_angle(ctx, at)}, "
+                f"above the {ctx.show(tolerance, tol)} of {ctx.name(tolerance)}; the exact geometry is used",
                 value=err,
                 limit=tol,
                 unit="-",
@@ -195,11 +199,13 @@ class StrokeOutsideTravel(Rule):
         low, high = float(k.output.min()) - zero, float(k.output.max()) - zero
         t_low, t_high = limits.travel
         if low < t_low or high > t_high:
+            travel = ("limits", "actuator", "travel")
             yield self.at(
                 ctx,
-                ("limits", "actuator", "travel"),
-                f"the hinge range ({ctx.where(k.range_source)}) needs the actuator from {low:.4g} to "
-                f"{high:.4g} {k.unit} about its zero-deflection position, outside this travel",
+                travel,
+                f"the hinge range ({ctx.where(k.range_source)}) needs the actuator from "
+                f"{ctx.show((*travel, 0), low)} to {ctx.show((*travel, 1), high)} about its zero-deflection "
+                f"position, outside {ctx.name(travel)} {ctx.range(travel, t_low, t_high)}",
                 value=high if high > t_high else low,
                 limit=t_high if high > t_high else t_low,
                 unit=k.unit,
@@ -229,11 +235,12 @@ class HingeTravelOutsideRange(Rule):
         mech = getattr(k, k.mechanism) if k else None
         rng = getattr(mech, "hinge_range", None)
         if travel and rng and (travel[0] < rng[0] - 1e-12 or travel[1] > rng[1] + 1e-12):
+            path, range_path = ("limits", "hinge", "travel"), ("kinematics", k.mechanism, "hinge_range")
             yield self.at(
                 ctx,
-                ("limits", "hinge", "travel"),
-                f"hinge travel [{_deg(travel[0])}, {_deg(travel[1])}] reaches beyond the hinge range "
-                f"[{_deg(rng[0])}, {_deg(rng[1])}] of {ctx.where(('kinematics', k.mechanism, 'hinge_range'))}",
+                path,
+                f"{ctx.name(path)} {ctx.range(path, *travel)} reaches beyond {ctx.name(range_path)} "
+                f"{ctx.range(range_path, *rng)} ({ctx.where(range_path)})",
             )
 
 
@@ -270,11 +277,12 @@ class ActuatorLimitsBelow(Rule):
             key = keys.get(d.name)
             stated = getattr(limits, key) if key else None
             if stated is not None and stated < d.value * (1 - 1e-9):
+                path = ("limits", "actuator", key)
                 yield self.at(
                     ctx,
-                    ("limits", "actuator", key),
-                    f"{key} is below the {d.value:.4g} {d.unit} that {d.governed_by} needs at "
-                    f"{_deg(d.at_deflection)} ({d.equation})",
+                    path,
+                    f"{ctx.name(path)} {ctx.show(path, stated)} is below the {ctx.show(path, d.value)} that "
+                    f"{d.governed_by} needs at {_angle(ctx, d.at_deflection)} ({d.equation})",
                     value=stated,
                     limit=d.value,
                     unit=d.unit,

@@ -17,6 +17,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, ClassVar
 
 from emaspec.checks.findings import Finding, Level
+from emaspec.spec.shown import Shown
+from emaspec.spec.yamlsource import path_text
 
 if TYPE_CHECKING:
     from emaspec.spec.model import Spec
@@ -48,6 +50,30 @@ class CheckContext:
         """``file:line:col`` of the value at ``path``, for messages that name other requirements."""
         mark = self.source.value(path)
         return f"{self.file}:{mark.line}:{mark.column}"
+
+    # ---- how messages say things: one name an item, numbers in the spec's own units ----
+
+    @staticmethod
+    def name(path: tuple) -> str:
+        """The one name of an item: ``dynamics.steps[1]`` (0-based, as ``drivers`` says it)."""
+        return path_text(path)
+
+    def show(self, path: tuple | None, si: float, unit: str | None = None) -> str:
+        """An SI value as the spec writes it at ``path`` (``"5 mm"``); ``unit`` (an SI label,
+        "m/s") names its kind where path is None or holds another kind (emaspec.spec.shown)."""
+        return self._shown().show(path, si, unit)
+
+    def range(self, path: tuple, low: float, high: float) -> str:
+        """``[-5 mm, 5 mm]``: the pair at ``path`` in the spec's units."""
+        return self._shown().range(path, low, high)
+
+    def stated(self, path: tuple) -> str:
+        """The value at ``path`` as the user wrote it (``"-75 deg"``)."""
+        written = self.source.written.get(tuple(path))
+        return str(written) if written is not None else "(default)"
+
+    def _shown(self) -> Shown:
+        return self.analysis("shown", lambda: Shown.of(self.spec, self.source))
 
     def dynamics(self):
         """The dynamic drivers (emaspec.analyses.dynamics), or None without dynamics."""

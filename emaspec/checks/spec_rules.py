@@ -199,30 +199,33 @@ class BandOrder(Rule):
         harmonic = ctx.spec.dynamics and ctx.spec.dynamics.harmonic
         if not harmonic:
             return
-        previous = None
+        previous, previous_index = None, 0
         for i, band in enumerate(harmonic.bands):
             path = ("dynamics", "harmonic", "bands", i)
             if not band.from_ < band.to:
                 yield self.at(
                     ctx,
                     (*path, "to"),
-                    f"band {i + 1}: to must be above from",
+                    f"{ctx.name(path)}: to ({ctx.show((*path, 'to'), band.to)}) must be above "
+                    f"from ({ctx.show((*path, 'from'), band.from_)})",
                     value=band.to,
                     limit=band.from_,
                     unit="Hz",
                 )
                 continue
             if previous is not None and band.from_ < previous.to:
+                before = (*path[:-1], previous_index)
                 yield self.at(
                     ctx,
                     (*path, "from"),
-                    f"band {i + 1} starts at {band.from_:g} Hz, inside band {i} "
-                    f"(which ends at {previous.to:g} Hz); list bands in order, without overlap",
+                    f"{ctx.name(path)} starts at {ctx.show((*path, 'from'), band.from_)}, inside "
+                    f"{ctx.name(before)} (which ends at {ctx.show((*before, 'to'), previous.to)}); "
+                    "list bands in order, without overlap",
                     value=band.from_,
                     limit=previous.to,
                     unit="Hz",
                 )
-            previous = band
+            previous, previous_index = band, i
 
 
 class MissingFile(Rule):
@@ -314,19 +317,22 @@ class BoundsOrder(Rule):
         for frame in ("hinge", "actuator"):
             limits = spec.limits and getattr(spec.limits, frame)
             if limits and limits.travel:
-                pairs.append((("limits", frame, "travel"), *limits.travel, ""))
+                unit = "rad" if frame == "hinge" or spec.actuator.motion == "rotary" else "m"
+                pairs.append((("limits", frame, "travel"), *limits.travel, unit))
         if spec.kinematics and spec.kinematics.three_bar:
             pairs.append((("kinematics", "three_bar", "hinge_range"), *spec.kinematics.three_bar.hinge_range, "rad"))
         for path, low, high, unit in pairs:
             if low is not None and high is not None and not low < high:
-                where = "max" if path[-1] in ("gain", "phase") else 1
+                named = path[-1] in ("gain", "phase")
+                lower, upper = ((*path, "min"), (*path, "max")) if named else ((*path, 0), (*path, 1))
                 yield self.at(
                     ctx,
-                    (*path, where),
-                    f"{path[-1]}: the upper bound must be above the lower one",
+                    upper,
+                    f"{ctx.name(path)} [{ctx.show(lower, low)}, {ctx.show(upper, high)}]: "
+                    "the upper bound must be above the lower one",
                     value=high,
                     limit=low,
-                    unit=unit or None,
+                    unit=unit,
                 )
 
 
@@ -371,7 +377,12 @@ class ZeroStep(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for i, step in enumerate(ctx.spec.dynamics.steps if ctx.spec.dynamics else ()):
             if step.from_ == step.to:
-                yield self.at(ctx, ("dynamics", "steps", i, "to"), f"step {i + 1} has zero magnitude")
+                path = ("dynamics", "steps", i)
+                yield self.at(
+                    ctx,
+                    (*path, "to"),
+                    f"{ctx.name(path)} has zero magnitude: from and to are both {ctx.show((*path, 'to'), step.to)}",
+                )
 
 
 class DuplicateId(Rule):
@@ -408,7 +419,9 @@ class DuplicateId(Rule):
                 if ident is None:
                     continue
                 if ident in seen:
-                    yield self.at(ctx, (*path, i, key), f'{key} "{ident}" is used already by item {seen[ident] + 1}')
+                    yield self.at(
+                        ctx, (*path, i, key), f'{key} "{ident}" is used already by {ctx.name((*path, seen[ident]))}'
+                    )
                 seen.setdefault(ident, i)
 
 
@@ -434,7 +447,8 @@ class EmptyBand(Rule):
         for i, band in enumerate(harmonic.bands if harmonic else ()):
             bounds = [b for b in (band.gain, band.phase) if b is not None]
             if all(b.min is None and b.max is None for b in bounds):
-                yield self.at(ctx, ("dynamics", "harmonic", "bands", i), f"band {i + 1} bounds neither gain nor phase")
+                path = ("dynamics", "harmonic", "bands", i)
+                yield self.at(ctx, path, f"{ctx.name(path)} bounds neither gain nor phase")
 
 
 class StepOutsideTravel(Rule):
@@ -462,13 +476,16 @@ class StepOutsideTravel(Rule):
             return
         low, high = frame_limits.travel
         unit = "rad" if dynamics.at == "hinge" or ctx.spec.actuator.motion == "rotary" else "m"
+        travel = ("limits", dynamics.at, "travel")
         for i, step in enumerate(dynamics.steps):
             for key, x in (("from", step.from_), ("to", step.to)):
                 if not low <= x <= high:
+                    path = ("dynamics", "steps", i, key)
                     yield self.at(
                         ctx,
-                        ("dynamics", "steps", i, key),
-                        f"step {i + 1} {key} lies outside the {dynamics.at} travel [{low:g}, {high:g}] {unit}",
+                        path,
+                        f"{ctx.name(path)} {ctx.show(path, x)} lies outside {ctx.name(travel)} "
+                        f"{ctx.range(travel, low, high)}",
                         value=x,
                         limit=high if x > high else low,
                         unit=unit,
@@ -491,10 +508,12 @@ class TorqueOrder(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         motor = ctx.spec.motor
         if motor and motor.peak_torque and motor.nominal_torque and motor.nominal_torque > motor.peak_torque:
+            nominal, peak = ("motor", "nominal_torque"), ("motor", "peak_torque")
             yield self.at(
                 ctx,
-                ("motor", "nominal_torque"),
-                "nominal_torque must not exceed peak_torque",
+                nominal,
+                f"nominal_torque {ctx.show(nominal, motor.nominal_torque)} must not exceed "
+                f"peak_torque {ctx.show(peak, motor.peak_torque)}",
                 value=motor.nominal_torque,
                 limit=motor.peak_torque,
                 unit="N*m",
@@ -525,10 +544,12 @@ class KBetaTableOrder(Rule):
             table = phase.k_beta_table or []
             for j in range(1, len(table)):
                 if not table[j][0] > table[j - 1][0]:
+                    path = ("load", "phases", i, "k_beta_table")
                     yield self.at(
                         ctx,
-                        ("load", "phases", i, "k_beta_table", j, 0),
-                        f"q must increase along k_beta_table of phase {phase.name}",
+                        (*path, j, 0),
+                        f"q must increase along {ctx.name(path)} (phase {phase.name}): "
+                        f"{ctx.show((*path, j, 0), table[j][0])} after {ctx.show((*path, j - 1, 0), table[j - 1][0])}",
                         value=table[j][0],
                         limit=table[j - 1][0],
                         unit="Pa",

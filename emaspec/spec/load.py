@@ -19,7 +19,7 @@ from pydantic import BaseModel, ValidationError
 
 from emaspec.errors import SourceError, UsageError
 from emaspec.spec.model import FORMAT_VERSION, Spec
-from emaspec.spec.yamlsource import InlineIgnore, Mark, SourceMap, inline_ignores, load_yaml
+from emaspec.spec.yamlsource import InlineIgnore, Mark, SourceMap, inline_ignores, load_yaml, path_text
 
 # pydantic error type -> finding code
 _CODES = {
@@ -112,7 +112,7 @@ def parse_spec_text(text: str, file: str = "<string>") -> ParsedSpec:
     try:
         spec = Spec.model_validate(data, context=_frames(data))
     except ValidationError as exc:
-        problems = tuple(_problem(source, err) for err in exc.errors(include_url=False))
+        problems = tuple(_problem(source, err) for err in _one_error_a_typo(exc.errors(include_url=False)))
         return ParsedSpec(file, None, source, problems, ignore, inline)
     return ParsedSpec(file, spec, source, (), ignore, inline)
 
@@ -144,6 +144,22 @@ def _frames(data: dict) -> dict[str, str]:
     return context
 
 
+def _one_error_a_typo(errors: list[dict]) -> list[dict]:
+    """One typo, one error: an unknown key that is a close match of a key missing beside it
+    is reported alone (unknown key, did you mean the missing one?), not with the missing twin."""
+    missing = {(tuple(e["loc"][:-1]), e["loc"][-1]) for e in errors if e["type"] == "missing" and e["loc"]}
+    twins = set()
+    for e in errors:
+        if e["type"] == "extra_forbidden" and e["loc"]:
+            parent = tuple(e["loc"][:-1])
+            names = [str(name) for where, name in missing if where == parent]
+            near = difflib.get_close_matches(str(e["loc"][-1]), names, n=1, cutoff=0.6)
+            if near:
+                e["near"] = near[0]
+                twins.add((parent, near[0]))
+    return [e for e in errors if not (e["type"] == "missing" and (tuple(e["loc"][:-1]), e["loc"][-1]) in twins)]
+
+
 def _problem(source: SourceMap, err: dict) -> SourceError:
     loc = tuple(err["loc"])
     kind = err["type"]
@@ -151,13 +167,11 @@ def _problem(source: SourceMap, err: dict) -> SourceError:
     name = _name(loc)
     if kind == "extra_forbidden":
         known = _known_keys(loc[:-1])
-        near = difflib.get_close_matches(str(loc[-1]), known, n=1, cutoff=0.6)
+        near = [err["near"]] if "near" in err else difflib.get_close_matches(str(loc[-1]), known, n=1, cutoff=0.6)
         hint = f'; did you mean "{near[0]}"?' if near else f"; known keys: {', '.join(known)}"
-        where = ".".join(map(str, loc[:-1])) or "the top level"
-        return SourceError(code, f'unknown key "{loc[-1]}" in {where}{hint}', source.key(loc))
+        return SourceError(code, f'unknown key "{loc[-1]}" in {_name(loc[:-1])}{hint}', source.key(loc))
     if kind == "missing":
-        where = ".".join(map(str, loc[:-1])) or "the top level"
-        return SourceError(code, f'{where} needs "{loc[-1]}"', source.key(loc[:-1]))
+        return SourceError(code, f'{_name(loc[:-1])} needs "{loc[-1]}"', source.key(loc[:-1]))
     message = err["msg"].replace("Value error, ", "")
     if kind in ("incomplete",):
         return SourceError(code, f"{name}: {message}", source.key(loc))
@@ -167,14 +181,8 @@ def _problem(source: SourceMap, err: dict) -> SourceError:
 
 
 def _name(loc: tuple) -> str:
-    """A readable name of a location: ``response_time``, ``travel[2]``, ``steps[1]``."""
-    if not loc:
-        return "the spec"
-    last = loc[-1]
-    if isinstance(last, int):
-        parent = next((str(p) for p in reversed(loc) if isinstance(p, str)), "item")
-        return f"{parent}[{last + 1}]"
-    return str(last)
+    """The one name of a location, as every message says it: ``dynamics.steps[1].to`` (0-based)."""
+    return path_text(loc) if loc else "the top level"
 
 
 def _shown(value: object) -> str:

@@ -20,6 +20,7 @@ from pydantic import PlainValidator, ValidationInfo, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
 from emaspec import units
+from emaspec.spec.shown import GAIN, MotionKind, in_unit, unit_of
 from emaspec.units import Kind, QuantityError
 
 _STRING_FORM = {"type": "string", "pattern": r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*\S*.*$"}
@@ -32,19 +33,21 @@ def _error(exc: QuantityError) -> PydanticCustomError:
 
 
 def _check_bounds(x: float, written: object, gt, ge, lt, le, kind: Kind, hint: str) -> float:
-    scale, unit = (100.0, "%") if kind is units.FRACTION else (1.0, "" if kind.si == "1" else f" {kind.unit_label}")
     broken = (
-        (gt is not None and not x > gt and f"above {gt * scale:g}")
-        or (ge is not None and not x >= ge and f"at least {ge * scale:g}")
-        or (lt is not None and not x < lt and f"below {lt * scale:g}")
-        or (le is not None and not x <= le and f"at most {le * scale:g}")
+        (gt is not None and not x > gt and ("above", gt))
+        or (ge is not None and not x >= ge and ("at least", ge))
+        or (lt is not None and not x < lt and ("below", lt))
+        or (le is not None and not x <= le and ("at most", le))
     )
     if broken:
+        # the bound in the unit the value was written in: "at most 90 deg", not "1.571 rad"
+        unit = unit_of(written) or ("%" if kind is units.FRACTION else None)
+        bound = in_unit(broken[1], kind, unit)
         shown = f'"{written}"' if isinstance(written, str) else f"{written!r}"
         raise PydanticCustomError(
             "out_of_range",
-            "must be {bound}{unit}, got {shown}{hint}",
-            {"bound": broken, "unit": unit, "shown": shown, "hint": hint},
+            "must be {how} {bound}, got {shown}{hint}",
+            {"how": broken[0], "bound": bound, "shown": shown, "hint": hint},
         )
     return x
 
@@ -64,7 +67,7 @@ def quantity(kind: Kind, *, gt=None, ge=None, lt=None, le=None, hint: str = ""):
         return _check_bounds(x, value, gt, ge, lt, le, kind, hint)
 
     text = f'{kind.name} with units, e.g. "{kind.example}"; a bare number is SI [{kind.unit_label}]'
-    return Annotated[float, PlainValidator(validate), _schema(text)]
+    return Annotated[float, PlainValidator(validate), _schema(text), kind]
 
 
 def motion_quantity(linear: Kind, rotary: Kind, frame: str, *, gt=None, ge=None):
@@ -98,7 +101,7 @@ def motion_quantity(linear: Kind, rotary: Kind, frame: str, *, gt=None, ge=None)
         f"[{rotary.unit_label}] for rotary motion of the {frame}; with units, e.g. "
         f'"{linear.example}" or "{rotary.example}"; a bare number is SI'
     )
-    return Annotated[float, PlainValidator(validate), _schema(text)]
+    return Annotated[float, PlainValidator(validate), _schema(text), MotionKind(linear, rotary, frame)]
 
 
 def _validate_gain(value: object) -> float:
@@ -112,4 +115,5 @@ Gain = Annotated[
     float,
     PlainValidator(_validate_gain),
     _schema('a Bode gain: "0.7 dB" (20*log10 of the amplitude ratio) or a bare amplitude ratio [-]'),
+    GAIN,
 ]

@@ -88,7 +88,7 @@ def test_damping_breaking_an_overshoot_names_both_places(tmp_path):
     )
     (f,) = _findings(tmp_path, text)
     assert f.code == "EMA-DYN-001" and (f.line, f.column) == (4, 12)  # the damping value
-    assert "4.60 % overshoot" in f.message and "s.yaml:6:63" in f.message  # the overshoot value
+    assert "4.599 % overshoot" in f.message and "s.yaml:6:63" in f.message  # the overshoot value
 
 
 def test_overshoot_against_a_resonance_gain_conflict_names_both(tmp_path):
