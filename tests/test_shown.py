@@ -53,23 +53,22 @@ def test_every_written_quantity_shows_as_written(name):
 
 def test_bare_numbers_and_derived_figures_take_the_specs_units():
     text = HEAD + (
-        "limits:\n  actuator: {travel: [-40 mm, 40 mm], max_load: 20 kN, max_speed: 0.07}\n"
-        "transmission: {screw_pitch: 5 mm}\n"
+        "limits:\n  actuator: {travel: [-40 mm, 40 mm], max_load: 20 kN}\ntransmission: {screw_pitch: 5 mm}\n"
     )
     loaded = load_spec_text(text)
     shown = Shown.of(loaded.spec, loaded.source)
-    assert shown.show(("limits", "actuator", "max_speed"), 0.07) == "70 mm/s"  # bare SI: the positions' mm, over s
+    assert shown.show(("limits", "actuator", "max_speed"), 0.07) == "70 mm/s"  # not written: the positions' mm over s
     assert shown.show(None, 0.5, "m/s^2") == shown.show(None, 0.5, "m/s**2") == "500 mm/s^2"
     assert shown.show(None, 0.5, "rad/s") == "0.5 rad/s"  # no angle written: SI
     assert shown.show(None, 31_703.5, "N") == "31.7 kN"
     assert shown.show(("transmission", "screw_pitch"), 0.005) == "5 mm"  # per revolution, as written
     assert shown.show(None, 0.0459879, "-") == "0.04599"
     rotary = load_spec_text(
-        "emaspec: 1\nactuator: {id: A, name: n, motion: rotary}\nlimits:\n  hinge: {travel: [-20 deg, 0.3]}\n"
+        "emaspec: 1\nactuator: {id: A, name: n, motion: rotary}\nlimits:\n  hinge: {travel: [-20 deg, 0.3 rad]}\n"
     )
     shown = Shown.of(rotary.spec, rotary.source)
-    assert shown.range(("limits", "hinge", "travel"), -0.349066, 0.3) == "[-20 deg, 17.19 deg]"
-    assert shown.show(None, 1.0, "rad/s") == "57.3 deg/s"
+    assert shown.range(("limits", "hinge", "travel"), -0.349066, 0.3) == "[-20 deg, 0.3 rad]"
+    assert shown.show(None, 1.0, "rad/s") == "57.3 deg/s"  # the first angle written was in deg
 
 
 def test_number_has_no_exponent_in_the_usual_range():
@@ -103,6 +102,7 @@ def test_one_name_an_item(tmp_path, code):
 
 def test_messages_in_the_specs_units(tmp_path):
     codes = ("EMA-SPEC-019", "EMA-KIN-007", "EMA-DYN-005", "EMA-KIN-008", "EMA-DYN-002", "EMA-DYN-006")
+    codes += ("EMA-MOT-001", "EMA-THM-002")
     messages = {f.code: f.message for code in codes for f in _example_findings(tmp_path, code) if f.code == code}
     assert "[-40 mm, 40 mm]" in messages["EMA-SPEC-019"] and "50 mm" in messages["EMA-SPEC-019"]
     assert "[-30 deg, 20 deg]" in messages["EMA-KIN-007"] and "[-25 deg, 20 deg]" in messages["EMA-KIN-007"]
@@ -110,7 +110,9 @@ def test_messages_in_the_specs_units(tmp_path):
     assert "20 kN is below the 31.7 kN" in messages["EMA-KIN-008"]
     assert "-10 deg over 0 Hz to 2 Hz" in messages["EMA-DYN-002"]
     # EMA-DYN-006 used to print "... times them: 0.6406 and 4.893": every number has its unit now
-    assert re.search(r"max speed [\d.]+ mm/s and max acceleration [\d.]+ mm/s\^2", messages["EMA-DYN-006"])
+    assert "efficiency 90 %" in messages["EMA-MOT-001"] and "28 kN" in messages["EMA-MOT-001"]
+    assert "70 degC ambient" in messages["EMA-THM-002"] and "(5819 N for 40 min)" in messages["EMA-THM-002"]
+    assert re.search(r"V = [\d.]+ mm/s \(.*\) and A = [\d.]+ mm/s\^2", messages["EMA-DYN-006"])
     assert re.search(r"\([\d.]+ s against 0.15 s\)", messages["EMA-DYN-006"])
 
 

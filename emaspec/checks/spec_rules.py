@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 from pathlib import Path
 from typing import ClassVar
 
+from pydantic import BaseModel
+
+from emaspec.analyses.constraints import path_text
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import CheckContext, Rule, known_pattern
+from emaspec.spec.ids import RequirementId, requirement_ids
 
 # ---- emitted by the loader (emaspec.spec.load) --------------------------------------------
 
@@ -58,7 +63,9 @@ class Quantity(Rule):
 
     Why: a value in the wrong dimension ("0.12 m" for a time) or in an unknown unit is a
     typo that would otherwise change every derived number. A linear value on a rotary
-    actuator (or the reverse) is caught here too.
+    actuator (or the reverse) is caught here too, and so is a bare number where a
+    dimension is expected (``amplitude: 0.5`` would be half a metre if read as SI): the
+    message names the unit to write.
 
     Failing example:
         emaspec: 1
@@ -386,9 +393,13 @@ class ZeroStep(Rule):
 
 
 class DuplicateId(Rule):
-    """Two items of one list share an ``id`` (bands, steps, profiles) or a ``name`` (load phases).
+    """Two items of one list share an ``id`` (bands, steps, profiles) or a ``name`` (load phases),
+    or two requirements of the document would carry the same identifier.
 
     Why: IDs name requirements in the document and in requirement tools; they must be unique.
+    A requirement's identifier is its own ``id:`` (a band's or step's, ``{value: ..., id: ...}``
+    on a limit or a life, ``mission.equivalents.sine_id``/``step_id``) or one derived from its
+    path (emaspec.spec.ids); a given id may not repeat another, given or derived.
 
     Failing example:
         emaspec: 1
@@ -412,6 +423,7 @@ class DuplicateId(Rule):
             lists.append((("mission", "profiles"), spec.mission.profiles, "id"))
         if spec.load:
             lists.append((("load", "phases"), spec.load.phases, "name"))
+        reported: set[tuple] = set()
         for path, items, key in lists:
             seen: dict[str, int] = {}
             for i, item in enumerate(items):
@@ -419,10 +431,25 @@ class DuplicateId(Rule):
                 if ident is None:
                     continue
                 if ident in seen:
+                    reported.add((*path, i, key))
                     yield self.at(
                         ctx, (*path, i, key), f'{key} "{ident}" is used already by {ctx.name((*path, seen[ident]))}'
                     )
                 seen.setdefault(ident, i)
+        first: dict[str, RequirementId] = {}
+        for rid in requirement_ids(spec):
+            earlier = first.setdefault(rid.id, rid)
+            if earlier is rid or rid.id_path in reported or not (rid.given or earlier.given):
+                continue
+            reported.add(rid.id_path)
+            at = rid if rid.given else earlier
+            other = earlier if at is rid else rid
+            yield self.at(
+                ctx,
+                at.id_path,
+                f'requirement identifier "{rid.id}" of {path_text(at.path)} is the identifier of '
+                f"{path_text(other.path)} too ({ctx.where(other.id_path)})",
+            )
 
 
 class EmptyBand(Rule):
@@ -451,11 +478,12 @@ class EmptyBand(Rule):
                 yield self.at(ctx, path, f"{ctx.name(path)} bounds neither gain nor phase")
 
 
-class StepOutsideTravel(Rule):
-    """A step demand goes beyond the travel stated in the same frame.
+class DemandOutsideTravel(Rule):
+    """A step demand, or the harmonic amplitude, goes beyond the travel stated in the same frame.
 
-    Why: the actuator could never be tested on that step; either the step or the travel
-    is wrong.
+    Why: the actuator could never be tested on that demand; either the demand or the
+    travel is wrong. A step's ``from`` and ``to`` are positions; the harmonic demand is
+    x0* sin(w t) about the zero position (paper eq 1), so it spans [-x0*, x0*].
 
     Failing example:
         emaspec: 1
@@ -463,11 +491,15 @@ class StepOutsideTravel(Rule):
         limits:
           actuator: {travel: [-40 mm, 40 mm]}
         dynamics:
+          harmonic:
+            amplitude: 50 mm
+            bands:
+              - {from: 0 Hz, to: 1 Hz, gain: {min: -3 dB}}
           steps:
             - {from: 0 mm, to: 50 mm, response_time: 0.5 s}
     """
 
-    code, name, level = "EMA-SPEC-019", "spec.step-outside-travel", "error"
+    code, name, level = "EMA-SPEC-019", "spec.demand-outside-travel", "error"
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         dynamics, limits = ctx.spec.dynamics, ctx.spec.limits
@@ -476,7 +508,22 @@ class StepOutsideTravel(Rule):
             return
         low, high = frame_limits.travel
         unit = "rad" if dynamics.at == "hinge" or ctx.spec.actuator.motion == "rotary" else "m"
-        travel = ("limits", dynamics.at, "travel")
+        path = ("limits", dynamics.at, "travel")
+        travel = f"{ctx.name(path)} {ctx.range(path, low, high)} ({ctx.where(path)})"
+        if dynamics.harmonic:
+            x0 = dynamics.harmonic.amplitude
+            if x0 > high or -x0 < low:
+                limit = high if x0 > high else -low
+                amplitude = ("dynamics", "harmonic", "amplitude")
+                yield self.at(
+                    ctx,
+                    amplitude,
+                    f"the harmonic demand spans [{ctx.show(amplitude, -x0)}, {ctx.show(amplitude, x0)}] about "
+                    f"zero (eq 1), beyond {travel}",
+                    value=x0,
+                    limit=limit,
+                    unit=unit,
+                )
         for i, step in enumerate(dynamics.steps):
             for key, x in (("from", step.from_), ("to", step.to)):
                 if not low <= x <= high:
@@ -484,8 +531,7 @@ class StepOutsideTravel(Rule):
                     yield self.at(
                         ctx,
                         path,
-                        f"{ctx.name(path)} {ctx.show(path, x)} lies outside {ctx.name(travel)} "
-                        f"{ctx.range(travel, low, high)}",
+                        f"{ctx.name(path)} {ctx.show(path, x)} lies outside {travel}",
                         value=x,
                         limit=high if x > high else low,
                         unit=unit,
@@ -554,3 +600,45 @@ class KBetaTableOrder(Rule):
                         limit=table[j - 1][0],
                         unit="Pa",
                     )
+
+
+class TextCharacters(Rule):
+    """A text of the spec holds a character that XML 1.0 cannot carry (a control character, U+FFFE).
+
+    Why: every text of the spec (names, descriptions, ids, document control) reaches the
+    requirements document, and its ReqIF and HTML forms are XML: such a character makes
+    them unreadable by a requirements tool. Found here, before anything is rendered.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: "Aileron\\x01", motion: linear}
+    """
+
+    code, name, level = "EMA-SPEC-030", "spec.text-characters", "error"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        for path, text in _texts(ctx.spec, ()):
+            bad = _NOT_XML_CHAR.search(text)
+            if bad:
+                yield self.at(
+                    ctx,
+                    path,
+                    f"{path_text(path)} holds U+{ord(bad.group()):04X} (character {bad.start() + 1}), "
+                    "which XML 1.0 cannot carry (ReqIF, HTML)",
+                )
+
+
+# Characters XML 1.0 cannot carry at all, not even as character references (XML 1.0, 2.2 Char).
+_NOT_XML_CHAR = re.compile("[^\t\n\r\u0020-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+
+
+def _texts(value, path: tuple) -> Iterator[tuple[tuple, str]]:
+    """Every string in a validated spec with its spec path (YAML keys, list indices)."""
+    if isinstance(value, str):
+        yield path, value
+    elif isinstance(value, BaseModel):
+        for name, info in type(value).model_fields.items():
+            yield from _texts(getattr(value, name), (*path, info.alias or name))
+    elif isinstance(value, (list, tuple)):
+        for i, item in enumerate(value):
+            yield from _texts(item, (*path, i))

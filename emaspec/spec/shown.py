@@ -8,8 +8,8 @@ the model), and formats any SI number:
 - at a path where the spec wrote a unit, in that unit (``ctx.show(path, x)``);
 - elsewhere (a bare SI number, a derived figure), in the unit the spec first used for that
   kind of value anywhere ("mm" for every length if the travel was in mm), a speed or an
-  acceleration in the unit of the positions over s or s^2 ("deg/s"), a share in %, else
-  in SI.
+  acceleration in the unit of the positions over s or s^2 ("deg/s"), a share in %, a
+  temperature in degC, else in SI.
 
 Every number carries its unit; a dimensionless one carries none.
 """
@@ -46,6 +46,8 @@ _DERIVED = {
     units.ANGULAR_SPEED: (units.ANGLE, "/s"),
     units.ANGULAR_ACCELERATION: (units.ANGLE, "/s^2"),
 }
+# where the spec wrote no value of the kind: a share reads as a percentage, a temperature in degC
+_DISPLAY = {units.FRACTION: "%", units.TEMPERATURE: "degC"}
 KINDS: dict[str, Kind] = {
     k.unit_label: k for k in vars(units).values() if isinstance(k, Kind) and k is not units.FRACTION
 }
@@ -77,12 +79,12 @@ def in_unit(si: float, kind: Kind, unit: str | None) -> str:
     if kind is GAIN and unit and unit.lower() == "db" and si > 0:
         return f"{number(20 * math.log10(si))} dB"
     if unit and kind is not GAIN:
-        try:
-            one = units.to_si(f"1 {unit}", kind)  # exactly as the loader read it, fills and % included
+        try:  # exactly as the loader reads it, fills, % and offsets (degC) included
+            zero, one = units.to_si(f"0 {unit}", kind), units.to_si(f"1 {unit}", kind)
         except QuantityError:
-            one = 0.0
-        if one:
-            return f"{number(si / one)} {unit}" if unit != "%" else f"{number(si / one)} %"
+            zero = one = 0.0
+        if one != zero:
+            return f"{number((si - zero) / (one - zero))} {unit}"
     label = kind.unit_label
     return number(si) if label == "1" else f"{number(si)} {label}"
 
@@ -137,7 +139,7 @@ class Shown:
         base, suffix = _DERIVED.get(kind, (None, ""))
         if base in first:
             return first[base] + suffix
-        return "%" if kind is units.FRACTION else None  # a share reads as a percentage
+        return _DISPLAY.get(kind)
 
     def _first_units(self) -> dict[Kind, str]:
         if self._first is None:
@@ -154,7 +156,7 @@ class Shown:
         if unit.lower() == "db":
             return kind is GAIN
         try:
-            return bool(units.to_si(f"1 {unit}", kind))
+            return units.to_si(f"1 {unit}", kind) != units.to_si(f"0 {unit}", kind)
         except QuantityError:
             return False
 
