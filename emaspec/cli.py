@@ -398,12 +398,21 @@ def synth(
             _emit(render(Report((report,)), "text"), None)
             raise typer.Exit(1)
         from emaspec.analyses.load import load_model
-        from emaspec.profile.synth import write_flight
+        from emaspec.profile.synth import missing_phases, write_flight
 
         spec_ = report.loaded.spec
-        n = write_flight(spec_, output, load_model(spec_), rate=rate, seed=seed, scale=scale)
+        model = load_model(spec_)
+        n = write_flight(spec_, output, model, rate=rate, seed=seed, scale=scale)
     except EmaspecError as exc:
         raise _fail(exc) from None
+    missing = missing_phases(model)
+    if missing:
+        where = report.loaded.source.value(("load", "phases") if model else ())
+        typer.echo(
+            f"{report.loaded.file}:{where.line}:{where.column}: warning: the load model has no phase "
+            f"{', '.join(missing)}: the hinge moment is written as zero there",
+            err=True,
+        )
     typer.echo(f"wrote {output}: {n} samples at {rate:g} Hz (seed {seed})")
 
 

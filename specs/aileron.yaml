@@ -87,6 +87,8 @@ kinematics:
 load:                           # T = q (k_c + k_alpha alpha + k_beta beta), paper eq 12
   phases:
     # k_beta sized so that cruise at q = 10 kPa, 20 deg deflection gives about 1.9 kN*m, under max_load
+    # taxi and take-off: slats and flaps out (paper 4.2.2); on the ground q is tiny, the moment too
+    - {name: taxi, k_c: 0.03 N*m/Pa, k_alpha: -0.15 N*m/Pa/rad, k_beta: -0.75 N*m/Pa/rad}
     - {name: take-off, k_c: 0.03 N*m/Pa, k_alpha: -0.15 N*m/Pa/rad, k_beta: -0.75 N*m/Pa/rad}
     - {name: climb, k_c: 0.02 N*m/Pa, k_alpha: -0.10 N*m/Pa/rad, k_beta: -0.62 N*m/Pa/rad}
     # cruise: k_beta = f(q) (paper fig 12), its magnitude falling with q (the surface twists)
@@ -95,6 +97,8 @@ load:                           # T = q (k_c + k_alpha alpha + k_beta beta), pap
       k_alpha: -0.10 N*m/Pa/rad
       k_beta_table: [[5 kPa, -0.64 N*m/Pa/rad], [10 kPa, -0.60 N*m/Pa/rad], [15 kPa, -0.55 N*m/Pa/rad]]
     - {name: descent, k_c: 0.02 N*m/Pa, k_alpha: -0.10 N*m/Pa/rad, k_beta: -0.62 N*m/Pa/rad}
+    # approach: flaps partly out, between the clean descent and the landing configuration
+    - {name: approach, k_c: 0.025 N*m/Pa, k_alpha: -0.12 N*m/Pa/rad, k_beta: -0.70 N*m/Pa/rad}
     - {name: landing, k_c: 0.03 N*m/Pa, k_alpha: -0.15 N*m/Pa/rad, k_beta: -0.78 N*m/Pa/rad}
 
 mission:

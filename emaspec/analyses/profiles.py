@@ -2,11 +2,19 @@
 
 Each problem is located twice: the finding stands on the spec's ``mission.profiles[i]``
 entry, and its message names the data's own place (file, column, row, 1-based data rows).
+
+One streaming pass a profile, chunk by chunk (bounded memory, whatever the record's
+length): the limits row by row, and for the load-model comparison mergeable sums per
+flight phase (the squares of the recorded moment and of its gap to the model, and the
+least-squares normal equations of eq 12 for the fit hint), so the figures do not depend
+on the chunk size. The pass also gives each profile's duration and the phase labels it
+holds (the flight-duration and missing-phase checks).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +25,7 @@ from emaspec.spec.model import ProfileRef, Spec
 
 @dataclass(frozen=True)
 class ProfileProblem:
-    """One problem of profile ``index``: kind is unreadable, limit or load-model."""
+    """One problem of profile ``index``: kind is unreadable, limit, load-model or phases."""
 
     index: int
     kind: str
@@ -25,6 +33,26 @@ class ProfileProblem:
     value: float | None = None
     limit: float | None = None
     unit: str | None = None
+    names: tuple[str, ...] = ()  # the phase labels of a "phases" problem
+
+
+@dataclass(frozen=True)
+class ProfileSummary:
+    """What the pass saw of a readable profile: its duration [s] (last time - first) and its phase labels."""
+
+    index: int
+    duration: float
+    samples: int
+    phases: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class ProfilesCheck:
+    problems: tuple[ProfileProblem, ...]
+    summaries: tuple[ProfileSummary, ...]
+
+    def of(self, kind: str) -> list[ProfileProblem]:
+        return [p for p in self.problems if p.kind == kind]
 
 
 def _limits(spec: Spec, ref: ProfileRef):
@@ -34,41 +62,56 @@ def _limits(spec: Spec, ref: ProfileRef):
     return frame, ("rad" if rotary else "m"), ("N*m" if rotary else "N")
 
 
-def check_profiles(spec: Spec, folder: Path, chunk_rows: int = 1_000_000) -> list[ProfileProblem]:
-    """Every profile read through, chunk by chunk: the first problem of each kind, per profile."""
+def check_profiles(spec: Spec, folder: Path, chunk_rows: int = 1_000_000) -> ProfilesCheck:
+    """Every profile read through once, chunk by chunk: the first problem of each kind, and what it holds."""
     from emaspec.profile.readers import ProfileError, iter_chunks
 
     problems: list[ProfileProblem] = []
+    summaries: list[ProfileSummary] = []
     for i, ref in enumerate(spec.mission.profiles if spec.mission else ()):
         path = folder / ref.file
         if not path.is_file():
             continue  # EMA-SPEC-011 says so already
         columns, scales = column_map(ref), column_scales(spec, ref)
         frame, pos_unit, load_unit = _limits(spec, ref)
+        gap = _LoadGap(spec) if _compares_load(spec, ref) else None
         found: dict[str, ProfileProblem] = {}
-        row0, last = 0, None
+        row0, last, first_t, labels = 0, None, None, set()
         try:
             for cols in iter_chunks(path, columns, scales, chunk_rows):
                 if frame is not None:
                     _limit_problems(i, ref, cols, frame, pos_unit, load_unit, row0, last, found)
+                if gap is not None:
+                    gap.add(cols)
+                if "phase" in cols:
+                    labels.update(str(x) for x in np.unique(cols["phase"]))
+                if first_t is None and cols["time"].size:
+                    first_t = float(cols["time"][0])
                 row0 += cols["time"].size
                 last = (float(cols["time"][-1]), float(cols["position"][-1]))
         except ProfileError as exc:
             problems.append(ProfileProblem(i, "unreadable", str(exc)))
             continue
         problems.extend(found.values())
-        if (
-            spec.load
-            and ref.columns
-            and ref.columns.q
-            and ref.columns.alpha
-            and ref.columns.phase
-            and ref.at == "hinge"
-        ):
-            gap = _load_model_gap(spec, ref, path, columns, scales)
-            if gap is not None and gap[0] > spec.mission.load_tolerance:
-                problems.append(ProfileProblem(i, "load-model", gap[1], gap[0], spec.mission.load_tolerance, "-"))
-    return problems
+        if last is not None:
+            summaries.append(ProfileSummary(i, last[0] - first_t, row0, tuple(sorted(labels))))
+        missing = sorted(labels - set(_phase_names(spec))) if spec.load and "phase" in columns else []
+        if missing:
+            text = f"{ref.file}: flight phases {', '.join(missing)}"
+            problems.append(ProfileProblem(i, "phases", text, float(len(missing)), 0.0, "phases", tuple(missing)))
+        result = gap.result(ref) if gap is not None else None
+        if result is not None and result[0] > spec.mission.load_tolerance:
+            problems.append(ProfileProblem(i, "load-model", result[1], result[0], spec.mission.load_tolerance, "-"))
+    return ProfilesCheck(tuple(problems), tuple(summaries))
+
+
+def _phase_names(spec: Spec) -> list[str]:
+    return [p.name for p in spec.load.phases] if spec.load else []
+
+
+def _compares_load(spec: Spec, ref: ProfileRef) -> bool:
+    c = ref.columns
+    return bool(spec.load and c and c.q and c.alpha and c.phase and ref.at == "hinge")
 
 
 def _limit_problems(i, ref, cols, frame, pos_unit, load_unit, row0, last, found) -> None:
@@ -113,41 +156,68 @@ def _limit_problems(i, ref, cols, frame, pos_unit, load_unit, row0, last, found)
         )
 
 
-def _load_model_gap(spec, ref, path, columns, scales) -> tuple[float, str] | None:
-    """RMS gap between recorded and modelled hinge moment over RMS moment, and a message naming the worst phase."""
-    from emaspec.analyses.load import phase_moment, phases
-    from emaspec.physics.load import LoadFitError, fit_hinge_load
-    from emaspec.profile.readers import read_profile
+@dataclass
+class _PhaseGap:
+    """Mergeable sums of one flight phase: samples, sum of T^2, sum of (T - T_model)^2, the fit's normal equations."""
 
-    p = read_profile(path, columns, scales)
-    known = phases(spec)
-    model = np.zeros_like(p.load)
-    covered = np.zeros(p.load.size, dtype=bool)
-    for name in np.unique(p.phase):
-        if str(name) in known:
-            sel = p.phase == name
-            model[sel] = phase_moment(spec, str(name), p.q[sel], p.alpha[sel], p.position[sel])
-            covered |= sel
-    if not covered.any():
-        return None
-    ref_rms = float(np.sqrt(np.mean(p.load[covered] ** 2)))
-    if ref_rms == 0.0:
-        return None
-    worst, worst_gap = None, -1.0
-    for name in np.unique(p.phase[covered]):
-        sel = p.phase == name
-        gap = float(np.sqrt(np.mean((p.load[sel] - model[sel]) ** 2))) / ref_rms
-        if gap > worst_gap:
-            worst, worst_gap = str(name), gap
-    total = float(np.sqrt(np.mean((p.load[covered] - model[covered]) ** 2))) / ref_rms
-    hint = ""
-    try:
-        fit = fit_hinge_load(p.q[covered], p.alpha[covered], p.position[covered], p.load[covered], p.phase[covered])
-        f = fit.phase(worst)
-        hint = f"; the record fits k_c={f.k_c:.4g}, k_alpha={f.k_alpha:.4g}, k_beta={f.k_beta:.4g} there"
-    except LoadFitError as exc:
-        hint = f"; no fit: {exc}"
-    return total, (
-        f"{ref.file}: the recorded hinge moment differs from load.phases by {100 * total:.1f} % RMS "
-        f"(worst phase {worst}: {100 * worst_gap:.1f} %){hint}"
-    )
+    n: int = 0
+    load_sq: float = 0.0
+    gap_sq: float = 0.0
+    fit: object = None
+
+
+@dataclass
+class _LoadGap:
+    """The recorded hinge moment against the load model (eq 12), accumulated chunk by chunk.
+
+    Only the phases the model has count (EMA-MIS-004 names the others). The figures:
+    total = sqrt(sum gap^2 / sum T^2) over those phases (RMS gap over RMS moment), and per
+    phase sqrt(sum_p gap^2 / n_p) / RMS moment.
+    """
+
+    spec: Spec
+    phases: dict = field(default_factory=dict)
+
+    def add(self, cols: dict) -> None:
+        from emaspec.analyses.load import phase_moment, phases
+        from emaspec.physics.load import NormalEquations
+
+        known = phases(self.spec)
+        labels = cols["phase"]
+        for name in np.unique(labels):
+            if str(name) not in known:
+                continue
+            sel = labels == name
+            q, alpha, beta, load = cols["q"][sel], cols["alpha"][sel], cols["position"][sel], cols["load"][sel]
+            gap = load - phase_moment(self.spec, str(name), q, alpha, beta)
+            p = self.phases.setdefault(str(name), _PhaseGap(fit=NormalEquations()))
+            p.n += int(load.size)
+            p.load_sq += float(np.dot(load, load))
+            p.gap_sq += float(np.dot(gap, gap))
+            p.fit.add(q, alpha, beta, load)
+
+    def result(self, ref: ProfileRef) -> tuple[float, str] | None:
+        """(RMS gap over RMS moment [-], a message naming the worst phase and its fit), or None."""
+        from emaspec.physics.load import LoadFitError
+
+        n = sum(p.n for p in self.phases.values())
+        load_sq = sum(p.load_sq for p in self.phases.values())
+        if n == 0 or load_sq == 0.0:
+            return None
+        ref_rms = math.sqrt(load_sq / n)
+        worst, worst_gap = None, -1.0
+        for name in sorted(self.phases):
+            p = self.phases[name]
+            gap = math.sqrt(p.gap_sq / p.n) / ref_rms
+            if gap > worst_gap:
+                worst, worst_gap = name, gap
+        total = math.sqrt(sum(p.gap_sq for p in self.phases.values()) / load_sq)
+        try:
+            k_c, k_alpha, k_beta = self.phases[worst].fit.solve(worst)
+            hint = f"; the record fits k_c={k_c:.4g}, k_alpha={k_alpha:.4g}, k_beta={k_beta:.4g} there"
+        except LoadFitError as exc:
+            hint = f"; no fit: {exc}"
+        return total, (
+            f"{ref.file}: the recorded hinge moment differs from load.phases by {100 * total:.1f} % RMS "
+            f"(worst phase {worst}: {100 * worst_gap:.1f} %){hint}"
+        )

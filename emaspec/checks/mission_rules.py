@@ -11,8 +11,7 @@ from emaspec.checks.registry import CheckContext, Rule
 def _problems(ctx: CheckContext, kind: str):
     from emaspec.analyses.profiles import check_profiles
 
-    found = ctx.analysis("profiles", lambda: check_profiles(ctx.spec, ctx.folder))
-    return [p for p in found if p.kind == kind]
+    return ctx.analysis("profiles", lambda: check_profiles(ctx.spec, ctx.folder)).of(kind)
 
 
 class UnreadableProfile(Rule):
@@ -96,3 +95,44 @@ class LoadModelDisagrees(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for p in _problems(ctx, "load-model"):
             yield self.at(ctx, ("mission", "profiles", p.index), p.message, value=p.value, limit=p.limit, unit="-")
+
+
+class PhasesNotInLoadModel(Rule):
+    """A profile labels flight phases that ``load.phases`` lacks (``--deep``).
+
+    Why: the load model (eq 12) is per flight phase; in a phase it lacks, the record's
+    hinge moment is neither compared with the model (EMA-MIS-003 sees only the phases it
+    has) nor recomputed by ``adapt.load_model`` (the recorded moment is kept), and
+    ``emaspec synth`` would write a zero moment there. Add the phases to ``load.phases``,
+    or check the labels for a typo.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        kinematics:
+          three_bar: {hinge_range: [-25 deg, 20 deg], arm: 80 mm, arm_angle: 90 deg, actuator_pivot: [-350 mm, 40 mm]}
+        load:
+          phases:
+            - {name: cruise, k_c: 0.02 N*m/Pa, k_alpha: -0.1 N*m/Pa/rad, k_beta: -0.6 N*m/Pa/rad}
+        mission:
+          profiles:
+            - id: flight
+              file: profiles/aileron-flight.csv.gz
+              count: 1
+              columns: {time: t, position: beta, load: moment, q: q, alpha: alpha, phase: phase}
+              units: {position: deg, alpha: deg}
+    """
+
+    code, name, level, stage = "EMA-MIS-004", "mission.phases-not-in-load-model", "warning", "deep"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        for p in _problems(ctx, "phases"):
+            yield self.at(
+                ctx,
+                ("mission", "profiles", p.index, "columns", "phase"),
+                f"{p.message} are not in load.phases ({ctx.where(('load', 'phases'))}): their hinge moment is "
+                "neither compared with the load model nor recomputed by it",
+                value=p.value,
+                limit=p.limit,
+                unit=p.unit,
+            )

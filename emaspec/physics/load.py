@@ -426,3 +426,62 @@ def _rank_message(name: str, q, alpha, beta, s, vt, norms) -> str:
         f"the columns q, q·α, q·β are linearly dependent {where}{hint}: {which} cannot be determined;"
         " the record needs angles of attack and surface deflections that vary independently"
     )
+
+
+@dataclass
+class NormalEquations:
+    """Mergeable least-squares sums of eq 12 over one phase's samples, for records read chunk by chunk.
+
+    With the design X = [q, q alpha, q beta] and the moment y: n, X^T X, X^T y, and the range
+    of alpha and beta (for the rank message). Sums add across chunks in any order, so a
+    fit from them does not depend on how the record was split (up to rounding). ``solve``
+    gives (k_c, k_alpha, k_beta) as fit_hinge_load does on the whole phase: columns scaled
+    to unit norm, the rank tested at RANK_RTOL on the singular values (the square roots of
+    the scaled X^T X's eigenvalues; its smallest is resolved to ~eps of the largest, far
+    below the RANK_RTOL^2 = 1e-12 the test needs).
+    """
+
+    n: int = 0
+    xtx: np.ndarray = None
+    xty: np.ndarray = None
+    ranges: np.ndarray = None  # [[alpha_min, beta_min], [alpha_max, beta_max]]
+
+    def __post_init__(self) -> None:
+        self.xtx = np.zeros((3, 3)) if self.xtx is None else self.xtx
+        self.xty = np.zeros(3) if self.xty is None else self.xty
+        self.ranges = np.array([[np.inf, np.inf], [-np.inf, -np.inf]]) if self.ranges is None else self.ranges
+
+    def add(self, q, alpha, beta, moment) -> None:
+        """Add samples q [Pa], alpha [rad], beta [rad], moment [N*m] (equal lengths)."""
+        q, alpha, beta, y = (np.asarray(x, dtype=float) for x in (q, alpha, beta, moment))
+        if q.size == 0:
+            return
+        design = np.column_stack([q, q * alpha, q * beta])
+        self.n += q.size
+        self.xtx += design.T @ design
+        self.xty += design.T @ y
+        self.ranges[0] = np.minimum(self.ranges[0], (alpha.min(), beta.min()))
+        self.ranges[1] = np.maximum(self.ranges[1], (alpha.max(), beta.max()))
+
+    def merge(self, other: NormalEquations) -> NormalEquations:
+        ranges = np.array([np.minimum(self.ranges[0], other.ranges[0]), np.maximum(self.ranges[1], other.ranges[1])])
+        return NormalEquations(self.n + other.n, self.xtx + other.xtx, self.xty + other.xty, ranges)
+
+    def solve(self, name: str) -> tuple[float, float, float]:
+        """(k_c, k_alpha, k_beta) of phase ``name``; LoadFitError when the sums cannot separate them."""
+        if self.n < MIN_PHASE_SAMPLES:
+            raise LoadFitError(
+                f"phase {name!r} has {self.n} sample{'s' if self.n != 1 else ''}; fitting k_c, k_alpha"
+                f" and k_beta needs at least {MIN_PHASE_SAMPLES} (3 coefficients and one residual)"
+            )
+        norms = np.sqrt(np.diag(self.xtx))
+        norms = np.where(norms > 0.0, norms, 1.0)
+        scaled = self.xtx / np.outer(norms, norms)
+        eig, vec = np.linalg.eigh(scaled)  # ascending
+        s = np.sqrt(np.clip(eig[::-1], 0.0, None))
+        vt = vec[:, ::-1].T
+        if s[-1] <= RANK_RTOL * s[0]:
+            q_any = np.array([1.0 if self.xtx[0, 0] > 0 else 0.0])
+            raise LoadFitError(_rank_message(name, q_any, self.ranges[:, 0], self.ranges[:, 1], s, vt, norms))
+        coef = np.linalg.solve(scaled, self.xty / norms) / norms
+        return float(coef[0]), float(coef[1]), float(coef[2])

@@ -14,8 +14,11 @@ spec's profile), and gives tests profiles of any length. Assumptions, all stated
   0.5 deg in cruise up to 3 deg on approach) plus roll manoeuvres (half-sine pulses of
   5 s) whose rate and size grow from cruise to landing; clipped to 90 % of the hinge
   range and rate-limited to the hinge max_speed when the spec gives one;
-- hinge moment T [N*m] by the spec's load model for the phase (eq 12), 0 where the
-  spec has no such phase, plus 1 % measurement noise.
+- hinge moment T [N*m] by the spec's load model for the phase (eq 12), plus 1 % measurement
+  noise. A phase the load model lacks gets a zero moment (there is nothing to compute it
+  from, and inventing coefficients would hide the gap): ``missing_phases`` names them and
+  ``emaspec synth`` warns, and ``check --deep`` warns on such a profile (EMA-MIS-004). The
+  phases are kept so that the flight's timeline, and its taxi control check, stay whole.
 
 Everything comes from one seeded numpy Generator (PCG64): the same seed gives the same
 samples on every machine.
@@ -52,6 +55,12 @@ PHASES = (
     Phase("approach", 300.0, 5000.0, 3000.0, 0.10, math.radians(3.0), 30.0, math.radians(10.0)),
     Phase("landing", 60.0, 3000.0, 500.0, 0.12, math.radians(2.0), 15.0, math.radians(12.0)),
 )
+
+
+def missing_phases(model=None) -> tuple[str, ...]:
+    """The synthetic flight's phases that the load model lacks (all of them without a model), in flight order."""
+    known = model.phases if model is not None else frozenset()
+    return tuple(p.name for p in PHASES if p.name not in known)
 
 
 def synthetic_flight(

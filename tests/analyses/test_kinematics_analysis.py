@@ -112,7 +112,7 @@ def test_load_model_of_the_spec():
     assert phase_moment(spec, "cruise", 10e3, 0.05, 0.3) == pytest.approx(10e3 * (0.02 - 0.1 * 0.05 - 0.60 * 0.3))
     # between table points: linear in q (7.5 kPa -> -0.62)
     assert phase_moment(spec, "cruise", 7.5e3, 0.0, 1.0) == pytest.approx(7.5e3 * (0.02 - 0.62))
-    with pytest.raises(UsageError, match=r"phases defined in load\.phases: take-off, climb, cruise"):
+    with pytest.raises(UsageError, match=r"phases defined in load\.phases: taxi, take-off, climb, cruise"):
         phase_moment(spec, "cruze", 1.0, 0.0, 0.0)
 
 
