@@ -73,7 +73,7 @@ thermal:
 
 endurance:
   life_flights: 20000
-  flight_duration: 2 h
+  flight_duration: 75 min        # the mission's typical flight (the synthetic one lasts 4485 s)
   fatigue: {j: 3, k: 1}         # rolling fatigue, paper eq 17
   wear: {j: 1, k: 1}            # wear, paper eq 17
 

@@ -4,6 +4,7 @@ from emaspec.checks import (  # noqa: F401  (registers the rules)
     architecture_rules,
     dynamics_rules,
     kinematics_rules,
+    life_rules,
     mission_rules,
     motor_rules,
     spec_rules,
