@@ -53,6 +53,7 @@ motor:                          # candidate high-speed motor (paper 4.5.2: high 
   max_speed: 12000 rpm          # 70 mm/s / 5 mm * 12 * 60 = 10 080 rpm, plus margin
   winding_resistance: 0.5 ohm
   mass: 2.2 kg
+  insulation_class: F           # IEC 60085, 155 degC: the winding mean is held to 145 degC (IEC 60034-1)
 
 transmission:
   screw_pitch: 5 mm             # the paper's default lead (4.5.1)
@@ -70,6 +71,8 @@ thermal:
   k_R: 0.5                      # paper 4.6.2 studies k_R in [1/4, 1]
   k_C: 0.25                     # and k_C in [1/4, 1/2]
   rest_share: 50 %              # on-ground preparation, paper 4.6.2
+  ambient_temperature: 70 degC  # hot-day operating temperature outside the pressurised zone
+  resistance: 2.5 K/W           # winding to ambient: 0.9 N*m nominal = 9 A, 40.5 W, 101 K rise (class F)
 
 endurance:
   life_flights: 20000

@@ -428,7 +428,7 @@ _LIMIT_TEXT = {
 
 def _limits(b: _Builder, kin) -> Section | None:
     limits = b.spec.limits
-    if limits is None and not (kin and kin.drivers):
+    if limits is None and not (kin and kin.drivers) and b.spec.transmission is None:
         return None
     reqs = []
     for frame in ("hinge", "actuator"):
@@ -500,6 +500,7 @@ def _limits(b: _Builder, kin) -> Section | None:
                 d.equation,
             )
         )
+    reqs += _part_limits(b, kin)
     if not reqs:
         return None
     return Section(
@@ -538,7 +539,8 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 f"{_g(s.cycles)} cycles",
                 "-",
                 "at least",
-                f"Same rolling-fatigue damage (j = 3, k = 1) over the life as the mission; proof ratio "
+                f"Same rolling-fatigue damage (j = {_g(m.fatigue.j)}, k = {_g(m.fatigue.k)}) over the life as the "
+                "mission; proof ratio "
                 f"{_g(s.proof.ratio, 6)}.",
                 "test",
                 "paper eq 17-18, 4.4.2",
@@ -553,7 +555,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 (st.load, st.duration),
                 path,
                 f"The actuator shall hold a stall load of {show(st.load, lu)} for {show(st.duration, 's')} "
-                "from cold without exceeding its thermal limits.",
+                f"from cold without exceeding {_thermal_limit(m.motor)}.",
                 show(st.load, lu),
                 lu,
                 "at least",
@@ -627,6 +629,71 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     return Section("", "Mission profiles", tuple(paras), tuple(tables), tuple(figs), tuple(reqs))
 
 
+def _thermal_limit(duty) -> str:
+    """What the stall step must not exceed: the stated winding limit at the stated ambient, else the motor's own."""
+    if duty is None or duty.temperature_limit is None or duty.ambient_temperature is None:
+        return "its thermal limits"
+    c = 273.15
+    return (
+        f"a winding temperature of {_g(duty.temperature_limit - c)} °C "
+        f"({duty.temperature_limit_source.replace('degC', '°C')}) at an "
+        f"ambient temperature of {_g(duty.ambient_temperature - c)} °C"
+    )
+
+
+def _part_limits(b: _Builder, kin) -> list[Requirement]:
+    """The transmission's part limits against the transient load (paper section 2; emaspec.analyses.strength)."""
+    from emaspec.analyses.strength import analyse_strength
+
+    result = analyse_strength(b.spec, kin)
+    if result is None:
+        return []
+    load = f"{show(result.load.value, 'N')} ({path_text(result.load.source)})"
+    text = {
+        "static_load": (
+            "TRN-STATIC-LOAD",
+            "The rolling parts of the transmission shall have a static load rating of at least {limit}, above "
+            "the transient maximum load of {load}.",
+            "Rolling mechanisms must not deform plastically under the transient maximum load (paper section 2).",
+        ),
+        "buckling": (
+            "TRN-BUCKLING",
+            "The rod shall carry at least {limit} without buckling at full extension, above the transient "
+            "maximum load of {load}.",
+            "The static structure must not buckle under the transient maximum load (paper section 2).",
+        ),
+        "rod_end_pressure": (
+            "TRN-ROD-END",
+            "The rod end shall withstand a contact pressure of at least {limit} on its projected bearing area of "
+            f"{_g(b.spec.transmission.rod_end_area * 1e6 if b.spec.transmission.rod_end_area else 0.0)} mm², "
+            "above the {value} the transient maximum load of {load} gives.",
+            "Sliding mechanisms have a maximum contact pressure against plastic deformation (paper section 2).",
+        ),
+    }
+    reqs = []
+    for part in result.parts:
+        kind, sentence, why = text[part.name]
+        unit = "MPa" if part.unit == "Pa" else part.unit
+        scale = 1e-6 if part.unit == "Pa" else 1.0
+        limit = show(part.limit * scale, unit) if unit == "MPa" else show(part.limit, unit)
+        value = show(part.value * scale, unit) if unit == "MPa" else show(part.value, unit)
+        reqs.append(
+            b.req(
+                kind,
+                (part.limit,),
+                part.limit_path,
+                sentence.format(limit=limit, load=load, value=value),
+                limit,
+                unit,
+                "at least",
+                f"{why} Margin {show(part.margin, '%')}.",
+                "analysis",
+                part.equation,
+            )
+        )
+    return reqs
+
+
 def _endurance(b: _Builder) -> Section | None:
     e = b.spec.endurance
     if e is None:
@@ -636,9 +703,10 @@ def _endurance(b: _Builder) -> Section | None:
         reqs.append(
             b.req(
                 "LIFE-FLIGHTS",
-                (e.life_flights,),
+                (e.life_flights, e.flight_duration) if e.flight_duration else (e.life_flights,),
                 ("endurance", "life_flights"),
-                f"The actuator shall reach a life of {e.life_flights} flights.",
+                f"The actuator shall reach a life of {e.life_flights} flights"
+                + (f" of {_g(e.flight_duration / 3600)} h (a typical flight)." if e.flight_duration else "."),
                 str(e.life_flights),
                 "flights",
                 "at least",
