@@ -25,7 +25,8 @@ from emaspec.spec.model import ProfileRef, Spec
 
 @dataclass(frozen=True)
 class ProfileProblem:
-    """One problem of profile ``index``: kind is unreadable, limit, load-model or phases."""
+    """One problem of profile ``index``: kind is unreadable, limit, load-model, phases, or load-model-agrees
+    (not a problem: the figures of a record within the load model's tolerance)."""
 
     index: int
     kind: str
@@ -100,8 +101,9 @@ def check_profiles(spec: Spec, folder: Path, chunk_rows: int = 1_000_000) -> Pro
             text = f"{ref.file}: flight phases {', '.join(missing)}"
             problems.append(ProfileProblem(i, "phases", text, float(len(missing)), 0.0, "phases", tuple(missing)))
         result = gap.result(ref) if gap is not None else None
-        if result is not None and result[0] > spec.mission.load_tolerance:
-            problems.append(ProfileProblem(i, "load-model", result[1], result[0], spec.mission.load_tolerance, "-"))
+        if result is not None:
+            kind = "load-model" if result[0] > spec.mission.load_tolerance else "load-model-agrees"
+            problems.append(ProfileProblem(i, kind, result[1], result[0], spec.mission.load_tolerance, "-"))
     return ProfilesCheck(tuple(problems), tuple(summaries))
 
 

@@ -71,7 +71,8 @@ class LoadModelDisagrees(Rule):
 
     Why: paper 4.2: load and position must be consistent; if the load model does not
     describe the record, either its coefficients or the record are off. The message gives
-    the worst flight phase and the coefficients a least-squares fit finds there.
+    the worst flight phase and the coefficients a least-squares fit finds there. Within
+    the tolerance the same figures come as an info (how well the model fits its record).
 
     Failing example:
         emaspec: 1
@@ -95,6 +96,11 @@ class LoadModelDisagrees(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for p in _problems(ctx, "load-model"):
             yield self.at(ctx, ("mission", "profiles", p.index), p.message, value=p.value, limit=p.limit, unit="-")
+        for p in _problems(ctx, "load-model-agrees"):
+            # within the tolerance: said as an info, so the fit of the model to its record stays visible
+            text = p.message.replace("differs from load.phases by", "agrees with load.phases within", 1)
+            f = self.at(ctx, ("mission", "profiles", p.index), text, value=p.value, limit=p.limit, unit="-")
+            yield Finding(**{**f.__dict__, "level": "info"})
 
 
 class PhasesNotInLoadModel(Rule):

@@ -72,6 +72,31 @@ class Quantity(Rule):
 
     code, name, level = "EMA-SPEC-004", "spec.quantity", "error"
 
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        """The profiles' column units, which the loader keeps as text: each a unit of its column's kind."""
+        from emaspec import units
+        from emaspec.profile.columns import column_kinds
+
+        for i, ref in enumerate(ctx.spec.mission.profiles if ctx.spec.mission else ()):
+            for role, kind in column_kinds(ctx.spec, ref).items():
+                unit = getattr(ref.units, role)
+                if unit is None:
+                    continue
+                try:
+                    units.to_si(f"1 {unit}", kind)
+                except units.QuantityError:
+                    unit_of = kind.example.split(" ", 1)[-1]
+                    frame = (
+                        f": the {role} of a record at the {ref.at} of a {ctx.spec.actuator.motion} actuator"
+                        if role in ("position", "load")
+                        else ""
+                    )
+                    yield self.at(
+                        ctx,
+                        ("mission", "profiles", i, "units", role),
+                        f'units.{role}: "{unit}" is not a unit of {kind.name} (e.g. "{unit_of}"){frame}',
+                    )
+
 
 class UnknownKey(Rule):
     """A key that the format does not know.

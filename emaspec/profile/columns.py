@@ -7,8 +7,8 @@ from emaspec.errors import UsageError
 from emaspec.spec.model import ProfileRef, Spec
 
 
-def column_scales(spec: Spec, ref: ProfileRef) -> dict[str, float]:
-    """SI factor of each column from ``units`` (position and load kinds follow the record's frame)."""
+def column_kinds(spec: Spec, ref: ProfileRef) -> dict[str, units.Kind]:
+    """The kind of each column the record has (position and load kinds follow the record's frame)."""
     rotary = ref.at == "hinge" or spec.actuator.motion == "rotary"
     kinds = {
         "time": units.TIME,
@@ -17,13 +17,15 @@ def column_scales(spec: Spec, ref: ProfileRef) -> dict[str, float]:
         "q": units.PRESSURE,
         "alpha": units.ANGLE,
     }
-    written = ref.units
-    scales = {}
     present = column_map(ref)
-    for role, kind in kinds.items():
-        if role not in present:
-            continue
-        unit = getattr(written, role)
+    return {role: kind for role, kind in kinds.items() if role in present}
+
+
+def column_scales(spec: Spec, ref: ProfileRef) -> dict[str, float]:
+    """SI factor of each column from ``units`` (position and load kinds follow the record's frame)."""
+    scales = {}
+    for role, kind in column_kinds(spec, ref).items():
+        unit = getattr(ref.units, role)
         if unit is None:
             scales[role] = 1.0
             continue
