@@ -623,6 +623,7 @@ def _limits(b: _Builder, dyn, kin, reduced) -> Section | None:
             cands = groups.get((frame, key))
             if cands:
                 reqs.append(_limit_requirement(b, frame, key, cands))
+    reqs += _part_limits(b, kin)
     if not reqs:
         return None
     return Section(
@@ -785,7 +786,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 ids.mission_id(b.spec, "step"),
                 path,
                 f"The actuator shall hold a stall load of {show(st.load, lu)} for {show(st.duration, 's')} "
-                f"from cold without exceeding its thermal limits (thermal model: {st.governing_model}).",
+                f"from cold without exceeding {_thermal_limit(m.motor)} (thermal model: {st.governing_model}).",
                 show(st.load, lu),
                 _display_unit(show(st.load, lu)),
                 "at least",
@@ -867,6 +868,75 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     return Section("", "Mission profiles", tuple(paras), tuple(tables), tuple(figs), tuple(reqs))
 
 
+def _thermal_limit(duty) -> str:
+    """What the stall step must not exceed: the stated winding limit at the stated ambient, else the motor's own."""
+    if duty is None or duty.temperature_limit is None or duty.ambient_temperature is None:
+        return "its thermal limits"
+    c = 273.15
+    return (
+        f"a winding temperature of {_g(duty.temperature_limit - c)} °C "
+        f"({duty.temperature_limit_source.replace('degC', '°C')}) at an "
+        f"ambient temperature of {_g(duty.ambient_temperature - c)} °C"
+    )
+
+
+def _part_limits(b: _Builder, kin) -> list[Requirement]:
+    """The transmission's part limits against the transient load (paper section 2; emaspec.analyses.strength)."""
+    from emaspec.analyses.strength import analyse_strength
+
+    result = analyse_strength(b.spec, kin)
+    if result is None:
+        return []
+    load = f"{show(result.load.value, 'N')} ({path_text(result.load.source)})"
+    text = {
+        "static_load": (
+            "The rolling parts of the transmission shall have a static load rating of at least {limit}, above "
+            "the transient maximum load of {load}.",
+            "Rolling mechanisms must not deform plastically under the transient maximum load (paper section 2).",
+            "static load rating",
+        ),
+        "buckling": (
+            "The rod shall carry at least {limit} without buckling at full extension, above the transient "
+            "maximum load of {load}.",
+            "The static structure must not buckle under the transient maximum load (paper section 2).",
+            "buckling load",
+        ),
+        "rod_end_pressure": (
+            "The rod end shall withstand a contact pressure of at least {limit} on its projected bearing area of "
+            f"{_g(b.spec.transmission.rod_end_area * 1e6 if b.spec.transmission.rod_end_area else 0.0)} mm², "
+            "above the {value} the transient maximum load of {load} gives.",
+            "Sliding mechanisms have a maximum contact pressure against plastic deformation (paper section 2).",
+            "rod-end contact pressure",
+        ),
+    }
+    reqs = []
+    for part in result.parts:
+        sentence, why, quantity = text[part.name]
+        unit = "MPa" if part.unit == "Pa" else part.unit
+        scale = 1e-6 if part.unit == "Pa" else 1.0
+        limit = f"{_g(part.limit * scale)} MPa" if unit == "MPa" else show(part.limit, unit)
+        value = f"{_g(part.value * scale)} MPa" if unit == "MPa" else show(part.value, unit)
+        reqs.append(
+            b.req(
+                ids.part_id(b.spec, part.name),
+                part.limit_path,
+                sentence.format(limit=limit, load=load, value=value),
+                limit,
+                _display_unit(limit),
+                "at least",
+                f"{why} Margin {show(part.margin, '%')}.",
+                "analysis",
+                part.equation,
+                quantity=quantity,
+                si=part.limit,
+                si_unit=part.unit,
+                severity=+1,
+                derived_from=tuple(b.cite(path_text(result.load.source))),
+            )
+        )
+    return reqs
+
+
 def _endurance(b: _Builder) -> Section | None:
     e = b.spec.endurance
     if e is None:
@@ -877,7 +947,8 @@ def _endurance(b: _Builder) -> Section | None:
             b.req(
                 ids.life_id(b.spec, "life_flights"),
                 ("endurance", "life_flights"),
-                f"The actuator shall reach a life of {_grouped(e.life_flights)} flights.",
+                f"The actuator shall reach a life of {_grouped(e.life_flights)} flights"
+                + (f" of {_g(e.flight_duration / 3600)} h (a typical flight)." if e.flight_duration else "."),
                 f"{_grouped(e.life_flights)} flights",
                 "flights",
                 "at least",
