@@ -79,7 +79,11 @@ def mission_id(spec: Spec, what: str) -> str:
     return given or f"{spec.actuator.id}-MIS-{'FATIGUE' if what == 'sine' else 'THERMAL'}"
 
 
-PART_KEYS = {"static_load": "rolling_static_load", "buckling": "buckling_load", "rod_end_pressure": "rod_end_max_pressure"}
+PART_KEYS = {
+    "static_load": "rolling_static_load",
+    "buckling": "buckling_load",
+    "rod_end_pressure": "rod_end_max_pressure",
+}
 PART_TAG = {"static_load": "STATIC-LOAD", "buckling": "BUCKLING", "rod_end_pressure": "ROD-END"}
 
 
