@@ -23,7 +23,8 @@ import numpy as np
 from emaspec.physics import architecture as arch
 from emaspec.spec.model import Spec
 
-RATIO_POINTS = 400  # log-spaced ratios a technology
+RATIO_POINTS = 400  # log-spaced ratios a technology (fig 18; the figures are refined off the grid)
+RATIO_TOL = 1e-12  # of the log ratio, for the feasible range's ends and the lightest motor
 
 
 @dataclass(frozen=True)
@@ -137,6 +138,14 @@ def _lead(spec: Spec) -> float:
 
 
 def _technology(ref, name, lo, hi, force, speed, accel, lead) -> Technology:
+    """The technology over its ratios: the grid for fig 18, its figures refined off the grid.
+
+    The feasible ratios' ends are found by bisection on the margin (physics.architecture
+    .ratio_margin) between the grid's last feasible and first infeasible ratio; the
+    lightest motor by golden-section search of the torque over the grid's best cell, its
+    ends compared too (the optimum often sits on the speed limit, an end of the feasible
+    range): both to RATIO_TOL, so the figures do not depend on the grid.
+    """
     ratios = np.geomspace(lo, hi, RATIO_POINTS) if hi > lo else np.array([lo])
     k = lead / (2 * math.pi * ratios)  # output per motor radian
     load_torque = force * k
@@ -146,17 +155,51 @@ def _technology(ref, name, lo, hi, force, speed, accel, lead) -> Technology:
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(needed) & (ref.speed_at(np.where(np.isfinite(needed), needed, 1.0)) >= motor_speed)
     mass = np.where(np.isfinite(needed), ref.mass_at(np.where(np.isfinite(needed), needed, 1.0)), np.inf)
-    if not ok.any():
-        return Technology(name, lo, hi, None, None, None, None, None, None, ratios, needed, motor_speed, mass, ok)
-    i = int(np.argmin(np.where(ok, needed, np.inf)))
-    t = float(needed[i])
-    feasible = (float(ratios[ok].min()), float(ratios[ok].max()))
+
+    def per_rad(x: float) -> float:  # output per motor radian at log ratio x
+        return lead / (2 * math.pi * math.exp(x))
+
+    def margin(x: float) -> float:
+        kk = per_rad(x)
+        return arch.ratio_margin(ref, force * kk, accel / kk, speed / kk)
+
+    def torque(x: float) -> float:
+        kk = per_rad(x)
+        return arch.motor_torque_needed(ref, force * kk, accel / kk)
+
+    def ok_at(x: float) -> bool:
+        return margin(x) >= 0
+
+    logs = np.log(ratios)
+    idx = np.flatnonzero(ok)
+    if idx.size:
+        first, last = logs[idx[0]], logs[idx[-1]]
+        i = int(idx[np.argmin(needed[idx])])
+        cell = (logs[max(i - 1, 0)], logs[min(i + 1, len(logs) - 1)])
+    else:  # none on the grid: a feasible window narrower than its cells, where the margin peaks
+        first = last = arch.golden_minimum(lambda x: -margin(x), logs[0], logs[-1], RATIO_TOL)
+        if not ok_at(first):
+            return Technology(name, lo, hi, None, None, None, None, None, None, ratios, needed, motor_speed, mass, ok)
+        cell = (logs[0], logs[-1])
+    below = logs[max(int(np.searchsorted(logs, first)) - 1, 0)]
+    above = logs[min(int(np.searchsorted(logs, last, "right")), len(logs) - 1)]
+    x_lo = logs[0] if ok_at(logs[0]) else arch.bisect_edge(ok_at, first, below, RATIO_TOL)
+    x_hi = logs[-1] if ok_at(logs[-1]) else arch.bisect_edge(ok_at, last, above, RATIO_TOL)
+    cell = (max(cell[0], x_lo), min(cell[1], x_hi))
+    return _refined(name, lo, hi, x_lo, x_hi, cell, margin, torque, ref, ratios, needed, motor_speed, mass, ok)
+
+
+def _refined(name, lo, hi, x_lo, x_hi, cell, margin, torque, ref, ratios, needed, motor_speed, mass, ok):
+    """The technology with its feasible range [x_lo, x_hi] (log ratios) and the least torque over ``cell``."""
+    best = arch.golden_minimum(torque, cell[0], cell[1], RATIO_TOL)
+    best = min((best, x_lo, x_hi), key=lambda x: torque(x) if margin(x) >= 0 else math.inf)
+    t = torque(best)
     return Technology(
         name,
         lo,
         hi,
-        feasible,
-        float(ratios[i]),
+        (math.exp(x_lo), math.exp(x_hi)),
+        math.exp(best),
         t,
         float(ref.speed_at(t)),
         float(ref.mass_at(t)),

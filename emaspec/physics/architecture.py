@@ -96,6 +96,62 @@ def motor_torque_needed(ref: ReferenceMotor, load_torque: float, motor_accel: fl
     return hi
 
 
+def ratio_margin(ref: ReferenceMotor, load_torque: float, motor_accel: float, motor_speed: float) -> float:
+    """How far the scaled motor for one ratio is from infeasible [-]: >= 0 feasible, < 0 not.
+
+    load_torque [N*m] and motor_accel [rad/s^2] as motor_torque_needed, motor_speed [rad/s]
+    the speed the output asks at the motor. Where a motor exists (g(T) = T - J(T) a - T_load
+    reaches 0, see motor_torque_needed) the margin is its speed's: Omega(T)/motor_speed - 1;
+    where none does, g's largest value over its own torque (negative). Continuous in the
+    ratio except where both are negative, so a root finder brackets each end of the
+    feasible ratios.
+    """
+    e = 5 / 3.5
+    if motor_accel > 0:
+        c = ref.inertia * motor_accel / ref.torque**e
+        t_peak = (1.0 / (c * e)) ** (1.0 / (e - 1.0))
+        top = t_peak - c * t_peak**e - load_torque
+        if top < 0:
+            return top / t_peak
+    torque = motor_torque_needed(ref, load_torque, motor_accel)
+    if motor_speed <= 0:
+        return math.inf
+    return float(ref.speed_at(torque)) / motor_speed - 1.0
+
+
+def golden_minimum(f, lo: float, hi: float, xtol: float) -> float:
+    """The x in [lo, hi] where a unimodal f is least, by golden-section search to xtol (ends compared too)."""
+    g = (math.sqrt(5) - 1) / 2
+    x0, x1 = lo, hi
+    c, d = x1 - g * (x1 - x0), x0 + g * (x1 - x0)
+    fc, fd = f(c), f(d)
+    for _ in range(300):
+        if x1 - x0 <= xtol:
+            break
+        if fc <= fd:
+            x1, d, fd = d, c, fc
+            c = x1 - g * (x1 - x0)
+            fc = f(c)
+        else:
+            x0, c, fc = c, d, fd
+            d = x0 + g * (x1 - x0)
+            fd = f(d)
+    return min((0.5 * (x0 + x1), lo, hi), key=f)
+
+
+def bisect_edge(ok, inside: float, outside: float, xtol: float) -> float:
+    """The edge between ``inside`` (ok(x) true) and ``outside`` (false), to xtol, on the inside."""
+    for _ in range(300):
+        if abs(outside - inside) <= xtol:
+            break
+        mid = 0.5 * (inside + outside)
+        if ok(mid):
+            inside = mid
+        else:
+            outside = mid
+    return inside
+
+
 # ---- Van de Straete (paper eq 19) ------------------------------------------------------------
 
 
@@ -175,22 +231,7 @@ def min_peak_torque_ratio(a, f, inertia: float, lo: float, hi: float) -> tuple[f
     def peak(n: float) -> float:
         return float(np.max(np.abs(inertia * n * a + f / n)))
 
-    x0, x1 = math.log(lo), math.log(hi)
-    g = (math.sqrt(5) - 1) / 2
-    c, d = x1 - g * (x1 - x0), x0 + g * (x1 - x0)
-    fc, fd = peak(math.exp(c)), peak(math.exp(d))
-    for _ in range(200):
-        if x1 - x0 < 1e-12:
-            break
-        if fc <= fd:
-            x1, d, fd = d, c, fc
-            c = x1 - g * (x1 - x0)
-            fc = peak(math.exp(c))
-        else:
-            x0, c, fc = c, d, fd
-            d = x0 + g * (x1 - x0)
-            fd = peak(math.exp(d))
-    best = min((math.exp(0.5 * (x0 + x1)), lo, hi), key=peak)
+    best = math.exp(golden_minimum(lambda x: peak(math.exp(x)), math.log(lo), math.log(hi), 1e-12))
     return best, peak(best)
 
 
