@@ -259,7 +259,9 @@ def drivers(
     ] = False,
     figures: Annotated[
         Optional[Path],
-        typer.Option("--figures", metavar="DIR", help="Write each spec's pass-region figure here, as <spec>.pass-region.png."),
+        typer.Option(
+            "--figures", metavar="DIR", help="Write each spec's pass-region figure here, as <spec>.pass-region.png."
+        ),
     ] = None,
     config: ConfigFile = None,
     no_config: NoConfig = False,

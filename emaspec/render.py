@@ -53,7 +53,12 @@ def build(spec_path: Path, reduced=None, reduce: bool = True, use_config: bool =
         return report, None
     spec = report.loaded.spec
     if reduced is None and reduce and spec.mission is not None:
-        reduced = reduce_spec(spec, spec_path, drivers.dynamics)
+        limits = None
+        if drivers.dynamics is not None and drivers.dynamics.feasible and drivers.dynamics.natural_frequency:
+            from emaspec.analyses.verification import filter_limits
+
+            limits = filter_limits(spec, drivers.dynamics, drivers.verification)
+        reduced = reduce_spec(spec, spec_path, drivers.dynamics, limits=limits)
     sha = sha256_of(spec_path)
     doc = build_document(spec, report.loaded.source, spec_path.name, sha, drivers, reduced)
     return report, doc

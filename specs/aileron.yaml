@@ -109,7 +109,7 @@ mission:
       units: {time: s, position: deg, load: N*m, q: Pa, alpha: deg}
       adapt: {dynamics: true, load_model: false}
   equivalents:
-    damage_share: 90 %          # paper 4.4.2
+    damage_share: 90 %          # emaspec's default (the paper gives no share): the band the sine is fitted to
     sine_frequency: 0.45 Hz     # paper 4.4.2
     sine_load_share: 50 %       # 1/2 F_max, paper 4.4.2
     step_phase: cruise          # paper 4.6.2: a stall step of cruise duration

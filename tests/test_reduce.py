@@ -147,3 +147,37 @@ def test_periodic_thermal_start_matches_the_closed_form():
     periodic = _thermal_peak(model, series, 1.0, 2250.0, periodic=True)[0]
     assert cold == pytest.approx(1 - a, abs=2e-5)
     assert periodic == pytest.approx(1 - (1 - y0) * a, abs=2e-5) and periodic > cold
+
+
+def test_the_filter_takes_the_verified_limits_and_says_so(aileron, document):
+    # issue 10: the mission filter (paper 4.2.1) uses the verified model limits, never limits
+    # the verification shows to miss (the aileron's stated 70 mm/s and 0.08 m/s^2 miss the
+    # large step), carried to the hinge by the ratio at zero deflection (the record's frame)
+    from emaspec.analyses.kinematics import linkage
+    from emaspec.analyses.verification import verify_dynamics
+
+    spec, dynamics = aileron
+    pair = verify_dynamics(spec, dynamics).limits
+    f = document.profiles[0].adaptation.dynamic_filter
+    lam0 = abs(float(linkage(spec).ratio(0.0)))
+    assert f.source == "verified" and "stated limits.actuator limits miss dynamics.steps[1]" in f.note
+    assert f.speed_limit == pytest.approx(pair.speed / lam0, rel=1e-12)
+    assert f.acceleration_limit == pytest.approx(pair.acceleration / lam0, rel=1e-12)
+    assert (f.natural_frequency, f.damping) == (dynamics.natural_frequency.value, dynamics.damping.value)
+
+
+def test_the_document_says_how_the_profiles_were_adapted(document):
+    # the "filtered through that model" sentence only where a profile was filtered, with its limits
+    from emaspec.report.build import _filtered
+
+    said = _filtered(document)
+    assert said.startswith("Recorded profiles were filtered through that model, with the limits 13.")
+    assert "deg/s" in said and "at the hinge (the verified model limits" in said
+    profile = document.profiles[0]
+    raw = profile.model_copy(
+        update={
+            "adaptation": profile.adaptation.model_copy(update={"dynamics_filtered": False, "dynamic_filter": None})
+        }
+    )
+    unfiltered = document.model_copy(update={"profiles": [raw]})
+    assert "filtered through that model" not in _filtered(unfiltered) and "not filtered" in _filtered(unfiltered)

@@ -231,15 +231,17 @@ class ModelLimitFactor(Rule):
         v = ctx.verification()
         if not v or v.unresolved or v.failing_unsaturated:
             return
-        unit = ctx.dynamics().position_unit
+        result = ctx.dynamics()
+        unit = result.position_unit
         for lin in v.linear_only:
             finding = self.at(
                 ctx,
                 parse_path(lin.path),
                 f"no pair of speed and acceleration limits meets {lin.path}: the saturated model meets it only "
-                f"where it never saturates on that step (V >= {lin.speed:.4g} {unit}/s, "
-                f"A >= {lin.acceleration:.4g} {unit}/s^2)",
+                f"where it never saturates on that step (V >= {lin.speed:.4g} {unit}/s against the paper's "
+                f"{result.max_speed.value:.4g} {unit}/s, A >= {lin.acceleration:.4g} {unit}/s^2)",
                 value=lin.speed,
+                limit=result.max_speed.value,
                 unit=f"{unit}/s",
             )
             yield Finding(**{**finding.__dict__, "level": "warning"})
@@ -336,4 +338,5 @@ class StatedLimitsMiss(Rule):
             f"{missed.limit:.4g}); the mission filter uses {instead} instead",
             value=missed.simulated,
             limit=missed.limit,
+            unit={"response_time": "s", "phase": "rad"}.get(missed.quantity, "-"),
         )

@@ -64,11 +64,33 @@ class PhaseFigures(_Doc):
     max_acceleration: float = Field(description="[m/s^2 or rad/s^2]")
 
 
+class DynamicFilter(_Doc):
+    """The saturated second-order model a profile's position went through (paper 4.1.2, 4.2.1, fig 7)."""
+
+    natural_frequency: float = Field(description="wn of the spec's dynamic model. [rad/s]")
+    damping: float = Field(description="xi. [-]")
+    speed_limit: float | None = Field(
+        None, description="Speed limit V in the record's frame; null where none (the linear loop). [m/s or rad/s]"
+    )
+    acceleration_limit: float | None = Field(
+        None, description="Acceleration limit A in the record's frame; null where none. [m/s^2 or rad/s^2]"
+    )
+    source: str = Field(
+        description="Where V and A come from: stated (the spec's max_speed and max_acceleration, with which the "
+        "model meets every dynamic requirement), verified (the least pair of the model's pass region), linear "
+        "(no limit: only the unsaturated loop meets a step), paper (the paper's bounds, unverified)."
+    )
+    note: str = Field("", description="The same in one sentence.")
+
+
 class Adaptation(_Doc):
     """How much the dynamic (and load) adaptation changed the record (paper 4.1.2, 4.2.1)."""
 
     dynamics_filtered: bool
     load_recomputed: bool
+    dynamic_filter: DynamicFilter | None = Field(
+        None, description="The model the position was filtered through, where it was (dynamics_filtered)."
+    )
     position_rms: float = Field(description="RMS of the position change. [m or rad]")
     position_max: float = Field(description="Largest position change. [m or rad]")
     position_relative_rms: float = Field(description="RMS change over RMS position. [-]")
@@ -180,7 +202,13 @@ class Proof(_Doc):
 
 
 class EquivalentSine(_Doc):
-    """The sinusoidal profile with the mission's fatigue damage over the life (paper 4.4.2)."""
+    """The sinusoidal profile with the mission's fatigue damage over the life (paper 4.4.2).
+
+    Its amplitude gives its own damage band the mission's width (damage_share), never more
+    than the stroke the mission used: the sine stays inside it. Where that leaves its band
+    narrower than the mission's by more than a stroke bin, ``band_matched`` is false, ``note``
+    says so, and ``equivalent_two_level`` is the profile that matches.
+    """
 
     centre: float = Field(description="Centre of the motion. [m or rad]")
     amplitude: float = Field(description="Amplitude. [m or rad]")
@@ -188,6 +216,38 @@ class EquivalentSine(_Doc):
     frequency: float = Field(description="[Hz]")
     load: float = Field(description="Constant load. [N or N*m]")
     cycles: float = Field(description="Cycles over the life. [-]")
+    side: str = Field(description="The contact side matched: plus or minus.")
+    proof: Proof
+    band_matched: bool = Field(
+        True, description="Its damage band is the mission's to a stroke bin (false: see equivalent_two_level)."
+    )
+    note: str = Field("", description="Where the band is not matched: why, in one sentence.")
+
+
+class SineLevel(_Doc):
+    """One level of a two-level profile: a sine about ``centre``, repeated ``cycles`` times."""
+
+    centre: float = Field(description="Centre of the motion. [m or rad]")
+    amplitude: float = Field(description="Amplitude. [m or rad]")
+    cycles: float = Field(description="Cycles over the life. [-]")
+
+
+class EquivalentTwoLevel(_Doc):
+    """Two sine levels at the two ends of the stroke used, with the mission's damage and damage band.
+
+    Where no single sine inside the stroke used has the mission's damage band (its damage
+    is nearer the stroke's ends than a sine's), two sines of amplitude a, centred at
+    c -+ (R - a) (c, R the centre and half of the stroke used), the same frequency and load as
+    the equivalent sine, half the cycles each. Damage (paper eq 17-18, constant load, k = 1):
+    each cycle F_side^j 4 a on the side the load presses; its band holding damage_share s of
+    the damage is R - 2 a (1 - s) either side of c, so a = (R - h) / (2 (1 - s)) for the
+    mission's half-width h (emaspec.physics.fatigue.end_sine_amplitude).
+    """
+
+    levels: list[SineLevel]
+    frequency: float = Field(description="[Hz]")
+    load: float = Field(description="Constant load. [N or N*m]")
+    cycles: float = Field(description="Cycles over the life, both levels. [-]")
     side: str = Field(description="The contact side matched: plus or minus.")
     proof: Proof
 
@@ -227,6 +287,7 @@ class MissionReduction(_Doc):
     distribution: Distribution
     time_distributions: list[TimeDistribution] = Field(default_factory=list)
     equivalent_sine: EquivalentSine | None = None
+    equivalent_two_level: EquivalentTwoLevel | None = None
     equivalent_step: EquivalentStep | None = None
     thermal_series: ThermalSeries | None = None
     severe_points: SeverePoints | None = None

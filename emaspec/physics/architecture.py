@@ -53,7 +53,8 @@ class ReferenceMotor:
 
     def inertia_at(self, torque):
         """J = J_ref (T/T_ref)^(5/3.5) [kg*m^2] (scaling law of paper ref [16])."""
-        return self.inertia * (np.asarray(torque, dtype=float) / self.torque) ** (5 / 3.5)
+        with np.errstate(over="ignore"):  # beyond the float range: inf, no warning
+            return self.inertia * (np.asarray(torque, dtype=float) / self.torque) ** (5 / 3.5)
 
     def speed_at(self, torque):
         """Omega_max = Omega_ref (T/T_ref)^(-1/3.5) [rad/s]."""
@@ -61,11 +62,25 @@ class ReferenceMotor:
 
     def mass_at(self, torque):
         """M = M_ref (T/T_ref)^(3/3.5) [kg]."""
-        return self.mass * (np.asarray(torque, dtype=float) / self.torque) ** (3 / 3.5)
+        with np.errstate(over="ignore"):
+            return self.mass * (np.asarray(torque, dtype=float) / self.torque) ** (3 / 3.5)
 
     def torque_for_speed(self, speed: float) -> float:
         """The largest torque [N*m] whose scaled motor still reaches ``speed`` [rad/s]."""
         return self.torque * (self.max_speed / speed) ** 3.5
+
+
+def _rotor_law(ref: ReferenceMotor, motor_accel: float) -> tuple[float, float, float]:
+    """(c, e, T_peak) of J(T) a = c T^e and of the torque where g(T) = T - c T^e - T_load peaks.
+
+    g'(T) = 1 - c e T^(e-1) = 0 at T_peak = (c e)^(-1/(e-1)), where c T^e = T/e, so
+    g(T_peak) = T_peak (1 - 1/e) - T_load with no power to overflow. T_peak is inf where
+    it passes the float range (a negligible rotor).
+    """
+    e = 5 / 3.5
+    c = ref.inertia * motor_accel / ref.torque**e
+    log_peak = -math.log(c * e) / (e - 1.0) if c > 0 else math.inf
+    return c, e, math.exp(log_peak) if log_peak < 700.0 else math.inf
 
 
 def motor_torque_needed(ref: ReferenceMotor, load_torque: float, motor_accel: float) -> float:
@@ -73,18 +88,24 @@ def motor_torque_needed(ref: ReferenceMotor, load_torque: float, motor_accel: fl
 
     load_torque [N*m] the load reflected to the motor, motor_accel [rad/s^2]. J(T) grows
     as T^1.43, so g(T) = T - J(T) a - T_load is concave: its smallest root, if any, is found
-    by bisection below the maximum of g; inf when no motor of this family is strong
-    enough to accelerate even its own rotor.
+    by bisection below the maximum of g (from a bracket doubled up from T_load); inf when
+    no motor of this family is strong enough to accelerate even its own rotor.
     """
     if motor_accel <= 0:
         return load_torque
-    e = 5 / 3.5
-    c = ref.inertia * motor_accel / ref.torque**e  # J(T) a = c T^e
-    t_peak = (1.0 / (c * e)) ** (1.0 / (e - 1.0))  # where g'(T) = 0
-    g = lambda t: t - c * t**e - load_torque  # noqa: E731
-    if g(t_peak) < 0:
+    c, e, t_peak = _rotor_law(ref, motor_accel)
+    if t_peak * (1.0 - 1.0 / e) < load_torque:
         return math.inf
-    lo, hi = 0.0, t_peak
+    log_c = math.log(c)
+
+    def g(t: float) -> float:  # in logs: c t^e passes the float range long before g's root does
+        power = log_c + e * math.log(t) if t > 0 else -math.inf
+        return t - (math.exp(power) if power < 700.0 else math.inf) - load_torque
+
+    hi = max(float(load_torque), 1e-300)
+    while hi < t_peak and g(hi) < 0:
+        hi = min(2.0 * hi, t_peak)
+    lo = 0.0
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         if g(mid) >= 0:
@@ -106,13 +127,10 @@ def ratio_margin(ref: ReferenceMotor, load_torque: float, motor_accel: float, mo
     ratio except where both are negative, so a root finder brackets each end of the
     feasible ratios.
     """
-    e = 5 / 3.5
     if motor_accel > 0:
-        c = ref.inertia * motor_accel / ref.torque**e
-        t_peak = (1.0 / (c * e)) ** (1.0 / (e - 1.0))
-        top = t_peak - c * t_peak**e - load_torque
-        if top < 0:
-            return top / t_peak
+        _, e, t_peak = _rotor_law(ref, motor_accel)
+        if t_peak * (1.0 - 1.0 / e) < load_torque:
+            return (1.0 - 1.0 / e) - load_torque / t_peak
     torque = motor_torque_needed(ref, load_torque, motor_accel)
     if motor_speed <= 0:
         return math.inf

@@ -574,3 +574,41 @@ def equivalent_sine_cycles(
     if per_cycle <= 0.0:
         raise ValueError("the equivalent profile does no damage (zero amplitude, or zero load without preload)")
     return total_damage / per_cycle
+
+
+def sine_amplitude_for_band(band_half_width: float, share: float) -> float:
+    """Amplitude A [m] of the sine whose own ``share``-band is ``band_half_width`` wide either side.
+
+    Notes: over a cycle of x = c + A sin(w t) the damage of eq 17-18 per unit stroke is
+    F^j |V|^(k-1) (|V| dt = dx): uniform over [c - A, c + A] for k = 1 (the paper's
+    fatigue and wear laws), so the narrowest band holding ``share`` of it is
+    share * A either side of c, and A = band_half_width / share. (For k != 1 the
+    density is (1 - u^2)^((k-1)/2), u = (x - c)/A, and this A is only a first estimate:
+    the proof's band shows the difference.)
+    """
+    if not 0.0 < share <= 1.0:
+        raise ValueError(f"share {share} must be in (0, 1]")
+    return band_half_width / share
+
+
+def end_sine_amplitude(half_stroke: float, band_half_width: float, share: float) -> float:
+    """Amplitude a [m] of the two end sines whose ``share``-band is ``band_half_width`` wide (k = 1).
+
+    The two-level profile: two sine levels of amplitude a at the two ends of the stroke
+    used, centred at c -+ (R - a) (R the half stroke), the same frequency and load, half
+    the cycles each; it stays inside [c - R, c + R] and puts the damage at the stroke's
+    ends, where a single sine inside the stroke cannot (its band is at most share * R).
+
+    Notes (k = 1, so each level's damage is uniform over its 2a, and each holds half):
+    for a <= R/2 the levels do not overlap, and a band holding share >= 1/2 of the damage
+    spans both: it leaves out 1 - share of it at the outer ends, each unit of damage
+    share being 4a of stroke there, so its half-width is h = R - 2 a (1 - share), and
+    a = (R - h) / (2 (1 - share)). At a = R/2 the levels touch and give the full-stroke
+    sine's uniform band (h = share R); as a -> 0, h -> R. band_half_width is clipped to
+    [share R, R] (a in (0, R/2]); where it reaches R the levels are points (a = 0),
+    which the caller bounds by its stroke resolution.
+    """
+    if not 0.5 <= share < 1.0:
+        raise ValueError(f"share {share} must be in [0.5, 1) for the two end sines")
+    h = min(max(band_half_width, share * half_stroke), half_stroke)
+    return (half_stroke - h) / (2.0 * (1.0 - share))

@@ -51,12 +51,28 @@ def stroke_range(spec: Spec) -> tuple[float, float]:
     raise UsageError("reduce needs limits.actuator.travel (or kinematics) to bin the damage over the stroke")
 
 
-def profile_stream(spec: Spec, ref: ProfileRef, folder: Path, dynamics=None, chunk_rows: int = 1_000_000):
-    """The profile's actuator-frame chunks, with the spec's mechanism and load model handed in."""
+def filter_limits(spec: Spec, dynamics, limits=None):
+    """The dynamic filter's limits: ``limits`` where given, else the verified ones (a time-domain
+    verification of the spec's dynamics, emaspec.analyses.verification); None without dynamics."""
+    if limits is not None or dynamics is None or not dynamics.feasible or dynamics.natural_frequency is None:
+        return limits
+    if not any(ref.adapt.dynamics for ref in spec.mission.profiles):
+        return None
+    from emaspec.analyses.verification import filter_limits as choose
+    from emaspec.analyses.verification import verify_dynamics
+
+    return choose(spec, dynamics, verify_dynamics(spec, dynamics))
+
+
+def profile_stream(
+    spec: Spec, ref: ProfileRef, folder: Path, dynamics=None, chunk_rows: int = 1_000_000, limits=None
+) -> ProfileStream:
+    """The profile's actuator-frame chunks, with the spec's mechanism, load model and filter limits handed in."""
     from emaspec.analyses.kinematics import linkage
     from emaspec.analyses.load import load_model
 
-    return ProfileStream(spec, ref, folder, chunk_rows, dynamics, linkage(spec), load_model(spec))
+    limits = filter_limits(spec, dynamics, limits)
+    return ProfileStream(spec, ref, folder, chunk_rows, dynamics, linkage(spec), load_model(spec), limits)
 
 
 def reduce_profile(
@@ -66,9 +82,10 @@ def reduce_profile(
     dynamics=None,
     chunk_rows: int = 1_000_000,
     progress: Callable[[int], None] | None = None,
+    limits=None,
 ) -> ProfileResult:
     """One streaming pass over one profile: its partial results (emaspec.reduction.accumulate)."""
-    stream = profile_stream(spec, ref, folder, dynamics, chunk_rows)
+    stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, limits)
     return accumulate_profile(spec, ref, stream, stroke_range(spec), progress)
 
 
@@ -78,14 +95,22 @@ def reduce_spec(
     dynamics=None,
     chunk_rows: int = 1_000_000,
     progress: Callable[[int], None] | None = None,
+    limits=None,
 ) -> doc.ReducedDocument:
-    """Reduce every profile of the spec's mission: the reduced document (no raw samples)."""
+    """Reduce every profile of the spec's mission: the reduced document (no raw samples).
+
+    ``dynamics``: the DynamicsResult whose model filters the positions; ``limits``: its
+    FilterLimits (emaspec.analyses.verification.filter_limits), else found here by the
+    time-domain verification.
+    """
     if spec.mission is None:
         raise UsageError("the spec has no mission section: nothing to reduce")
     from emaspec.analyses.architecture import severe_points_van_de_straete
 
+    limits = filter_limits(spec, dynamics, limits)
     results = [
-        reduce_profile(spec, ref, spec_file.parent, dynamics, chunk_rows, progress) for ref in spec.mission.profiles
+        reduce_profile(spec, ref, spec_file.parent, dynamics, chunk_rows, progress, limits)
+        for ref in spec.mission.profiles
     ]
     life = merge_life(results)
     vds = severe_points_van_de_straete(spec, life.acceleration, life.force, life.speed)
@@ -95,6 +120,7 @@ def reduce_spec(
 __all__ = [
     "ProfileResult",
     "damage_laws",
+    "filter_limits",
     "profile_stream",
     "reduce_profile",
     "reduce_spec",

@@ -196,6 +196,7 @@ def reduced_document(
                 adaptation=doc.Adaptation(
                     dynamics_filtered=r.stream.filtered,
                     load_recomputed=r.ref.adapt.load_model,
+                    dynamic_filter=_dynamic_filter(r.stream),
                     **r.stream.change.summary(),
                 ),
                 extremes=ext.model(),
@@ -236,7 +237,7 @@ def reduced_document(
         fatigue=(fat_life.q_plus_stroke + fat_life.q_minus_stroke).tolist(),
         wear=(wear_life.q_plus_stroke + wear_life.q_minus_stroke).tolist(),
     )
-    sine = _equivalent_sine(spec, fat_life, life_ext, preload, eq, fatigue_law)
+    sine, two_level = _equivalent_sine(spec, fat_life, life_ext, preload, eq, fatigue_law)
     step = _equivalent_step_model(governing, life_ext, models, worst) if governing else None
     series = None
     if worst[3] is not None:
@@ -262,6 +263,7 @@ def reduced_document(
         distribution=distribution,
         time_distributions=[_time_distribution(r.ref.id, r.fatigue.result()) for r in results],
         equivalent_sine=sine,
+        equivalent_two_level=two_level,
         equivalent_step=step,
         thermal_series=series,
         severe_points=severe,
@@ -288,6 +290,21 @@ def reduced_document(
     )
 
 
+def _dynamic_filter(stream) -> doc.DynamicFilter | None:
+    """The model and limits the stream's filter used (its limits in the record's frame), or None."""
+    if not stream.filtered:
+        return None
+    finite = lambda x: float(x) if math.isfinite(x) else None  # noqa: E731
+    return doc.DynamicFilter(
+        natural_frequency=stream.dynamics.natural_frequency.value,
+        damping=stream.dynamics.damping.value,
+        speed_limit=finite(stream.filter.vm),
+        acceleration_limit=finite(stream.filter.am),
+        source=stream.limits.source,
+        note=stream.limits.note,
+    )
+
+
 def _step_duration(spec: Spec, r: ProfileResult) -> tuple[float, str]:
     eq = spec.mission.equivalents
     if eq.step_duration is not None:
@@ -297,56 +314,107 @@ def _step_duration(spec: Spec, r: ProfileResult) -> tuple[float, str]:
     return r.duration, "whole flight"
 
 
-def _equivalent_sine(spec, fat_life, extremes, preload, eq, law) -> doc.EquivalentSine | None:
-    """The sine with the mission's fatigue damage, its band the mission's (paper 4.4.2), and its proof."""
+def _equivalent_sine(spec, fat_life, extremes, preload, eq, law):
+    """(the equivalent sine, the two-level profile or None), each with its proof (paper 4.4.2).
+
+    The sine's amplitude gives its own band the mission's half-width h (a sine's damage is
+    uniform over its stroke for k = 1: A = h / share), but never more than the stroke the
+    mission used, [low, high]: the sine stays inside it (its centre moved in where needed).
+    Where even the full-stroke sine's band misses the mission's by more than a stroke bin,
+    the sine says so and the two end sines (emaspec.physics.fatigue.end_sine_amplitude)
+    are the profile that matches.
+    """
     per_bin = fat_life.q_plus_stroke + fat_life.q_minus_stroke
     if not np.any(per_bin > 0):
-        return None
-    centre, half = fatigue.damage_band(fat_life.stroke_edges, per_bin, eq.damage_share)
-    # the damage of a sine spreads evenly over its stroke (|V| dt = dx): the band holding
-    # `share` of it is share * amplitude wide on each side, so the amplitude is half / share
-    amplitude = half / eq.damage_share
+        return None, None
+    edges = fat_life.stroke_edges
+    centre, half = fatigue.damage_band(edges, per_bin, eq.damage_share)
     side = "plus" if fat_life.q_plus >= fat_life.q_minus else "minus"
     target = max(fat_life.q_plus, fat_life.q_minus)
-    f_max = extremes.force.value
-    load = eq.sine_load_share * f_max * (1.0 if side == "plus" else -1.0)
-    cycles = fatigue.equivalent_sine_cycles(target, amplitude, eq.sine_frequency, load, preload, *law)
-    proof = _prove_sine(
-        centre, amplitude, eq.sine_frequency, load, preload, cycles, fat_life.stroke_edges, eq, side, law
-    )
-    half_stroke = 0.5 * (extremes.high - extremes.low)
-    return doc.EquivalentSine(
-        centre=centre,
-        amplitude=amplitude,
-        half_stroke_share=amplitude / half_stroke if half_stroke > 0 else 0.0,
-        frequency=eq.sine_frequency,
-        load=load,
-        cycles=cycles,
-        side=side,
-        proof=doc.Proof(
+    load = eq.sine_load_share * extremes.force.value * (1.0 if side == "plus" else -1.0)
+    low, high = extremes.low, extremes.high
+    half_stroke = 0.5 * (high - low)
+    amplitude = min(fatigue.sine_amplitude_for_band(half, eq.damage_share), half_stroke)
+    band_centre = centre
+    centre = min(max(centre, low + amplitude), high - amplitude)  # inside the stroke used
+    bin_width = float(np.max(np.diff(edges)))
+
+    def proven(levels):  # [(centre, amplitude, cycles)] -> doc.Proof
+        obtained, band = _prove_levels(levels, eq.sine_frequency, load, preload, edges, eq, side, law)
+        return doc.Proof(
             target=target,
-            obtained=proof[0],
-            ratio=proof[0] / target,
-            band_target=[centre, half],
-            band_obtained=list(proof[1]),
+            obtained=obtained,
+            ratio=obtained / target,
+            band_target=[band_centre, half],
+            band_obtained=band,
+        )
+
+    cycles = fatigue.equivalent_sine_cycles(target, amplitude, eq.sine_frequency, load, preload, *law)
+    proof = proven([(centre, amplitude, cycles)])
+    matched = proof.band_obtained[1] >= half - bin_width
+    note, two_level = "", None
+    if not matched and not 0.5 <= eq.damage_share < 1.0:
+        note = (
+            f"No sine inside the stroke the mission used matches its damage band, and the two-level profile needs "
+            f"a damage_share from 50 % to under 100 % (it is {100 * eq.damage_share:g} %)."
+        )
+    elif not matched:
+        mid = 0.5 * (low + high)
+        a = max(fatigue.end_sine_amplitude(half_stroke, half, eq.damage_share), 0.5 * bin_width)
+        a = min(a, 0.5 * half_stroke)
+        n = fatigue.equivalent_sine_cycles(target, a, eq.sine_frequency, load, preload, *law)
+        levels = [(mid - (half_stroke - a), a, 0.5 * n), (mid + (half_stroke - a), a, 0.5 * n)]
+        two_level = doc.EquivalentTwoLevel(
+            levels=[doc.SineLevel(centre=c, amplitude=x, cycles=k) for c, x, k in levels],
+            frequency=eq.sine_frequency,
+            load=load,
+            cycles=n,
+            side=side,
+            proof=proven(levels),
+        )
+        unit = "rad" if spec.actuator.motion == "rotary" else "m"
+        note = (
+            f"No sine inside the stroke the mission used matches its damage band: the band holding "
+            f"{100 * eq.damage_share:g} % of the damage is {half:.4g} {unit} either side of its centre, a sine's at "
+            f"most {eq.damage_share:g} times its amplitude ({proof.band_obtained[1]:.4g} {unit} at the full stroke); "
+            f"the two-level profile matches it."
+        )
+    return (
+        doc.EquivalentSine(
+            centre=centre,
+            amplitude=amplitude,
+            half_stroke_share=amplitude / half_stroke if half_stroke > 0 else 0.0,
+            frequency=eq.sine_frequency,
+            load=load,
+            cycles=cycles,
+            side=side,
+            proof=proof,
+            band_matched=matched,
+            note=note,
         ),
+        two_level,
     )
 
 
-def _prove_sine(centre, amplitude, frequency, load, preload, cycles, stroke_edges, eq, side, law):
-    """Run the damage integrals on one sampled cycle of the sine and scale by the cycles."""
+def _prove_levels(levels, frequency, load, preload, stroke_edges, eq, side, law):
+    """Run the damage integrals on one sampled cycle of each sine level, scaled by its cycles.
+
+    Returns (the damage on ``side``, [centre, half-width] of its damage_share band).
+    """
     n = 20000  # samples a cycle: trapezoid error ~ (2 pi / n)^2 / 12 ~ 1e-8
     period = 1.0 / frequency
     t = np.linspace(0.0, period, n + 1)
     w = 2 * math.pi * frequency
-    x = centre + amplitude * np.sin(w * t)
-    v = amplitude * w * np.cos(w * t)
-    acc = fatigue.DamageAccumulator(np.array([0.0, period]), stroke_edges)
-    acc.add(t, x, v, np.full_like(t, load), preload, *law)
-    res = acc.result()
-    obtained = (res.q_plus if side == "plus" else res.q_minus) * cycles
-    band = fatigue.damage_band(stroke_edges, res.q_plus_stroke + res.q_minus_stroke, eq.damage_share)
-    return obtained, band
+    obtained, per_bin = 0.0, 0.0
+    for centre, amplitude, cycles in levels:
+        acc = fatigue.DamageAccumulator(np.array([0.0, period]), stroke_edges)
+        acc.add(
+            t, centre + amplitude * np.sin(w * t), amplitude * w * np.cos(w * t), np.full_like(t, load), preload, *law
+        )
+        res = acc.result()
+        obtained += (res.q_plus if side == "plus" else res.q_minus) * cycles
+        per_bin = per_bin + (res.q_plus_stroke + res.q_minus_stroke) * cycles
+    return obtained, list(fatigue.damage_band(stroke_edges, per_bin, eq.damage_share))
 
 
 def _equivalent_step_model(governing, extremes, models, worst) -> doc.EquivalentStep:
@@ -373,7 +441,8 @@ def write_test_profiles(document: doc.ReducedDocument, folder: Path) -> list[Pat
     """The equivalent profiles as time series for a test bench, in ``folder`` (created if needed).
 
     ``equivalent_sine.csv``: one cycle (200 samples) of position and load, to repeat
-    ``cycles`` times; ``equivalent_step.csv``: the stall step, load held for its duration
+    ``cycles`` times; ``equivalent_two_level_1.csv`` and ``_2.csv`` likewise, one a level,
+    where the reduction gives the two-level profile; ``equivalent_step.csv``: the stall step, load held for its duration
     then released, at 1 s. ``test_profiles.yaml`` says how to play them. Each file is written
     whole (temporary file, then renamed).
     """
@@ -397,6 +466,17 @@ def write_test_profiles(document: doc.ReducedDocument, folder: Path) -> list[Pat
         write_csv(path, {"t": t, "position": x, "load": np.full_like(t, s.load)})
         written.append(path)
         plan["profiles"].append({"file": path.name, "repeat": s.cycles, "what": "fatigue-equivalent sine, one cycle"})
+    if m.equivalent_two_level is not None:
+        tl = m.equivalent_two_level
+        t = np.linspace(0.0, 1.0 / tl.frequency, 201)
+        for i, level in enumerate(tl.levels, start=1):
+            x = level.centre + level.amplitude * np.sin(2 * np.pi * tl.frequency * t)
+            path = folder / f"equivalent_two_level_{i}.csv"
+            write_csv(path, {"t": t, "position": x, "load": np.full_like(t, tl.load)})
+            written.append(path)
+            plan["profiles"].append(
+                {"file": path.name, "repeat": level.cycles, "what": f"fatigue-equivalent two-level profile, level {i}"}
+            )
     if m.equivalent_step is not None:
         st = m.equivalent_step
         t = np.arange(0.0, st.duration + 1.0, 1.0)

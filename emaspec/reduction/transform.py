@@ -88,7 +88,8 @@ class ProfileStream:
     """Iterates a profile's actuator-frame chunks; ``change`` and the counters fill in as it goes.
 
     ``link`` is the mechanism (needed for a record at the hinge), ``model`` the load model
-    (needed with ``adapt.load_model``), ``dynamics`` the DynamicsResult of the filter.
+    (needed with ``adapt.load_model``), ``dynamics`` the DynamicsResult of the filter and
+    ``limits`` its speed and acceleration limits (emaspec.analyses.verification.FilterLimits).
     """
 
     spec: Spec
@@ -98,8 +99,10 @@ class ProfileStream:
     dynamics: object | None = None
     link: object | None = None
     model: object | None = None
+    limits: object | None = None
     change: Change = field(default_factory=Change)
     filtered: bool = False
+    filter: object | None = None  # the ProfileFilter used (its limits in the record's frame)
     samples: int = 0
     step: float = math.nan
     sha256: str = ""
@@ -121,8 +124,8 @@ class ProfileStream:
             t, pos, load = cols["time"], cols["position"], cols["load"]
             if self.samples == 0:
                 self.step = float(t[1] - t[0]) if t.size > 1 else 1.0
-                filt = dynamic_filter(spec, ref, self.dynamics, ratio_at_zero, self.step)
-                self.filtered = filt is not None
+                filt = dynamic_filter(spec, ref, self.dynamics, self.limits, ratio_at_zero, self.step)
+                self.filtered, self.filter = filt is not None, filt
             self.samples += t.size
             if filt is not None:
                 new_pos, rate, acc = filt(pos)

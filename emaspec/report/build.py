@@ -524,7 +524,37 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
         "flights, which are not supplied."
     )
     path = ("mission", "profiles")
-    if m.equivalent_sine is not None:
+    law = f"j = {_g(m.fatigue.j)}, k = {_g(m.fatigue.k)}"
+    if m.equivalent_two_level is not None:
+        tl, s = m.equivalent_two_level, m.equivalent_sine
+        paras.append(
+            f"No sinusoidal motion inside the stroke the mission used ({show(m.extremes.stroke_used, pu)}) spreads "
+            f"its rolling fatigue as the mission does (its damage lies nearer the stroke's ends): the equivalent "
+            f"profile is the two-level one, a sine at each end of the stroke (the nearest sine, amplitude "
+            f"{show(s.amplitude, pu)} about {show(s.centre, pu)}, would leave its damage band at "
+            f"{show(s.proof.band_obtained[1], pu)} either side instead of {show(s.proof.band_target[1], pu)})."
+        )
+        levels = " and ".join(
+            f"{_g(x.cycles)} cycles of amplitude {show(x.amplitude, pu)} about {show(x.centre, pu)}" for x in tl.levels
+        )
+        reqs.append(
+            b.req(
+                "MIS-FATIGUE",
+                (*((x.centre, x.amplitude, x.cycles) for x in tl.levels), tl.frequency, tl.load),
+                path,
+                f"The actuator shall withstand a {_g(tl.frequency)} Hz sinusoidal motion under a constant load of "
+                f"{show(tl.load, lu)}: {levels}.",
+                f"{_g(tl.cycles)} cycles",
+                "-",
+                "at least",
+                f"Same rolling-fatigue damage ({law}) over the life as the mission, and the same damage band over "
+                f"the stroke; proof ratio {_g(tl.proof.ratio, 6)}.",
+                "test",
+                "paper eq 17-18, 4.4.2",
+                test_profile="equivalent_two_level_1.csv, equivalent_two_level_2.csv",
+            )
+        )
+    elif m.equivalent_sine is not None:
         s = m.equivalent_sine
         reqs.append(
             b.req(
@@ -537,7 +567,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 f"{_g(s.cycles)} cycles",
                 "-",
                 "at least",
-                f"Same rolling-fatigue damage (j = 3, k = 1) over the life as the mission; proof ratio "
+                f"Same rolling-fatigue damage ({law}) over the life as the mission; proof ratio "
                 f"{_g(s.proof.ratio, 6)}.",
                 "test",
                 "paper eq 17-18, 4.4.2",
@@ -671,6 +701,37 @@ def _endurance(b: _Builder) -> Section | None:
 # ---- 4, 6 ------------------------------------------------------------------------------------
 
 
+def _filtered(reduced) -> str:
+    """How the recorded profiles were adapted: through the model, with which limits, or as recorded."""
+    filtered = [p for p in reduced.profiles if p.adaptation.dynamics_filtered]
+    if not filtered:
+        return (
+            "Recorded profiles were used as recorded, not filtered through the dynamic model, for their "
+            "damage and overheat."
+        )
+    f = filtered[0].adaptation.dynamic_filter
+    limits = ""
+    if f is not None:
+        unit = "rad" if filtered[0].provenance.at == "hinge" or reduced.position_unit == "rad" else "m"
+        where = "at the hinge" if filtered[0].provenance.at == "hinge" else "at the actuator"
+        if f.speed_limit is None:
+            limits = f", with no speed or acceleration limit ({f.note})"
+        else:
+            limits = (
+                f", with the limits {show(f.speed_limit, f'{unit}/s')} and {show(f.acceleration_limit, f'{unit}/s^2')} "
+                f"{where} ({f.note})"
+            )
+    some = (
+        "Recorded profiles were"
+        if len(filtered) == len(reduced.profiles)
+        else "Recorded profiles with adapt.dynamics were"
+    )
+    return (
+        f"{some} filtered through that model{limits} and carried to the actuator by the kinematics "
+        "before their damage and overheat were computed."
+    )
+
+
 def _verified_limits(v, unit: str) -> str:
     """What the time-domain simulation of the saturated model (paper fig 7) shows, in one paragraph."""
     if v.failing_unsaturated:
@@ -727,10 +788,7 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
             "saturations (paper figs 6, 7)."
         )
     if reduced is not None:
-        assumptions.append(
-            "Recorded profiles were filtered through that model and carried to the actuator by the "
-            "kinematics before their damage and overheat were computed."
-        )
+        assumptions.append(_filtered(reduced))
     if assumptions:
         subs.append(Section("6.1", "Assumptions", tuple(assumptions)))
     if arch is not None:

@@ -457,7 +457,13 @@ class ProfileRef(_Section):
 class Equivalents(_Section):
     """The equivalent simplified profiles the reduction gives (paper 4.4.2, 4.6.2)."""
 
-    damage_share: Share = Field(0.9, description="Share of the damage the sine's stroke band holds; paper 90 %. [-]")
+    damage_share: Share = Field(
+        0.9,
+        description="Share of the mission's damage held by the band over the stroke the equivalent sine is fitted "
+        "to (the narrowest holding it). emaspec's default, not the paper's (4.4.2 gives none): a sine's damage is "
+        "uniform over its stroke (k = 1), so its band of any share s is s A either side and A does not depend on s "
+        "for a sine-like mission; 90 % leaves out the sparse tails of a record that would widen a 100 % band. [-]",
+    )
     sine_frequency: quantity(u.FREQUENCY, gt=0) = Field(
         0.45, description="Frequency of the equivalent sine; paper 0.45 Hz. [Hz]"
     )
