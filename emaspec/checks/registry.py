@@ -117,7 +117,9 @@ class CheckContext:
             if self.spec.mission is None:
                 return None
             try:
-                return reduce_spec(self.spec, self.folder / Path(self.file).name, self.dynamics())
+                return reduce_spec(
+                    self.spec, self.folder / Path(self.file).name, self.dynamics(), allow_outside=self.allow_outside
+                )
             except EmaspecError:
                 return None
 

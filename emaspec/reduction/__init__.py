@@ -51,14 +51,36 @@ def stroke_range(spec: Spec) -> tuple[float, float]:
     raise UsageError("reduce needs limits.actuator.travel (or kinematics) to bin the damage over the stroke")
 
 
+def filter_limits(spec: Spec, dynamics, limits=None):
+    """The dynamic filter's limits: ``limits`` where given, else the verified ones (a time-domain
+    verification of the spec's dynamics, emaspec.analyses.verification); None without dynamics."""
+    if limits is not None or dynamics is None or not dynamics.feasible or dynamics.natural_frequency is None:
+        return limits
+    if not any(ref.adapt.dynamics for ref in spec.mission.profiles):
+        return None
+    from emaspec.analyses.verification import filter_limits as choose
+    from emaspec.analyses.verification import verify_dynamics
+
+    return choose(spec, dynamics, verify_dynamics(spec, dynamics))
+
+
 def profile_stream(
-    spec: Spec, ref: ProfileRef, folder: Path, dynamics=None, chunk_rows: int = 1_000_000, allow_outside: bool = False
-):
-    """The profile's actuator-frame chunks, with the spec's mechanism and load model handed in."""
+    spec: Spec,
+    ref: ProfileRef,
+    folder: Path,
+    dynamics=None,
+    chunk_rows: int = 1_000_000,
+    limits=None,
+    allow_outside: bool = False,
+) -> ProfileStream:
+    """The profile's actuator-frame chunks, with the spec's mechanism, load model and filter limits handed in."""
     from emaspec.analyses.kinematics import linkage
     from emaspec.analyses.load import load_model
 
-    return ProfileStream(spec, ref, folder, chunk_rows, dynamics, linkage(spec), load_model(spec), allow_outside)
+    limits = filter_limits(spec, dynamics, limits)
+    return ProfileStream(
+        spec, ref, folder, chunk_rows, dynamics, linkage(spec), load_model(spec), limits, allow_outside
+    )
 
 
 def reduce_profile(
@@ -68,13 +90,14 @@ def reduce_profile(
     dynamics=None,
     chunk_rows: int = 1_000_000,
     progress: Callable[[int], None] | None = None,
+    limits=None,
     allow_outside: bool = False,
 ) -> ProfileResult:
     """One streaming pass over one profile: its partial results (emaspec.reduction.accumulate).
 
     The data must come from inside ``folder`` unless ``allow_outside`` (emaspec.reduction.read).
     """
-    stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, allow_outside)
+    stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, limits, allow_outside)
     fastest = min(tc for _, model in thermal_models(spec) for tc in model.time_constants)
     return accumulate_profile(spec, ref, stream, stroke_range(spec), progress, fastest)
 
@@ -85,18 +108,23 @@ def reduce_spec(
     dynamics=None,
     chunk_rows: int = 1_000_000,
     progress: Callable[[int], None] | None = None,
+    limits=None,
     allow_outside: bool = False,
 ) -> doc.ReducedDocument:
     """Reduce every profile of the spec's mission: the reduced document (no raw samples).
 
-    Every profile's data must come from the spec's folder unless ``allow_outside``.
+    ``dynamics``: the DynamicsResult whose model filters the positions; ``limits``: its
+    FilterLimits (emaspec.analyses.verification.filter_limits), else found here by the
+    time-domain verification. Every profile's data must come from the spec's folder unless
+    ``allow_outside``.
     """
     if spec.mission is None:
         raise UsageError("the spec has no mission section: nothing to reduce")
     from emaspec.analyses.architecture import severe_points_van_de_straete
 
+    limits = filter_limits(spec, dynamics, limits)
     results = [
-        reduce_profile(spec, ref, spec_file.parent, dynamics, chunk_rows, progress, allow_outside=allow_outside)
+        reduce_profile(spec, ref, spec_file.parent, dynamics, chunk_rows, progress, limits, allow_outside)
         for ref in spec.mission.profiles
     ]
     life = merge_life(results)
@@ -139,6 +167,7 @@ def motor_duty_of(spec: Spec, document: doc.ReducedDocument):
 __all__ = [
     "ProfileResult",
     "damage_laws",
+    "filter_limits",
     "motor_duty_of",
     "profile_stream",
     "reduce_profile",
