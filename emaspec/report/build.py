@@ -792,7 +792,6 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     elif m.equivalent_sine is not None:
         s = m.equivalent_sine
         n = cycles_count(s.cycles)
-        fat = m.fatigue
         reqs.append(
             b.req(
                 ids.mission_id(b.spec, "sine"),
