@@ -354,7 +354,7 @@ def reduce(
         chosen = fmt.value if fmt else ("json" if output and output.suffix == ".json" else "yaml")
         text = out.to_json(document) if chosen == "json" else out.to_yaml(document)
         if test_profiles is not None:
-            write_test_profiles(document, test_profiles)
+            write_test_profiles(document, test_profiles, checked.check.loaded.spec)
         _emit(text, output)
     except EmaspecError as exc:
         raise _fail(exc) from None
@@ -448,70 +448,60 @@ def render(
     reduced: Annotated[
         Optional[Path], typer.Option("--reduced", metavar="FILE", help="A reduced document from emaspec reduce.")
     ] = None,
+    reduced_mismatch_ok: Annotated[
+        bool,
+        typer.Option(
+            "--reduced-mismatch-ok", help="Render with a --reduced document of another spec or revision (noted)."
+        ),
+    ] = False,
     no_reduce: Annotated[bool, typer.Option("--no-reduce", help="Do not reduce the mission profiles.")] = False,
     template_dir: Annotated[
         Optional[Path],
-        typer.Option("--template-dir", metavar="DIR", help="Templates that override the shipped ones by name."),
+        typer.Option(
+            "--template-dir",
+            metavar="DIR",
+            help="Templates that override the shipped ones by name (run sandboxed: no commands, no files).",
+        ),
     ] = None,
     allow_outside: AllowOutside = False,
     no_config: NoConfig = False,
 ) -> None:
     """Render the requirements document: Markdown, HTML, PDF, ReqIF, JSON.
 
+    Every output of the run is written, or none (a failure or a kill leaves the old ones).
+
     \b
     Exit codes:
       0    written
-      1    a spec has error-level findings (printed, nothing written for it)
-      2    emaspec could not run
+      1    a spec has error-level findings (printed; nothing written)
+      2    emaspec could not run (nothing written)
       130  interrupted (Ctrl-C)
     """
     from emaspec.output.formats import render as render_findings
-    from emaspec.render import build, load_reduced, outputs_for, write_all
-    from emaspec.report.render import FORMATS
+    from emaspec.render import render_run
     from emaspec.runner import Report, spec_files
 
-    failed = []
     try:
-        files = spec_files(list(specs))
-        if not files:
-            raise UsageError("no spec files to render")
-        formats = [f.strip() for v in fmt or () for f in v.split(",") if f.strip()]
-        for f in formats:
-            if f not in FORMATS.values():
-                raise UsageError(f"unknown format {f!r}; known: {', '.join(sorted(FORMATS.values()))}")
-        targets = []  # (folder, stem or None, format)
-        for out in output:
-            suffix = out.suffix.lower()
-            if suffix and suffix not in FORMATS and not out.is_dir():
-                raise UsageError(f"{out}: unknown output extension {suffix}; known: {', '.join(sorted(FORMATS))}")
-            fmt_of = FORMATS.get(suffix)
-            if fmt_of and not out.is_dir():
-                if len(files) > 1:
-                    raise UsageError(f"{out}: several specs need a folder as output (with --format)")
-                targets.append((out.parent, out.stem, fmt_of))
-            else:
-                if not formats:
-                    raise UsageError(f"{out}: a folder output needs --format")
-                out.mkdir(parents=True, exist_ok=True)
-                targets += [(out, None, f) for f in formats]
-        shared = load_reduced(reduced) if reduced else None
-        if shared is not None and len(files) > 1:
-            raise UsageError("--reduced applies to one spec")
-        for path in files:
-            report, doc = build(
-                path, shared, reduce=not no_reduce, use_config=not no_config, allow_outside=allow_outside
-            )
-            if doc is None:
-                failed.append(report)
-                continue
-            for folder, stem, f in targets:
-                written = write_all(folder, outputs_for(doc, stem or path.stem, f, template_dir))
-                typer.echo(f"wrote {', '.join(str(p) for p in written if p.suffix != '.png')}", err=True)
-        if failed:
-            _emit(render_findings(Report(tuple(failed)), "text"), None)
+        formats = [f for v in fmt or () for f in v.split(",") if f.strip()]
+        run = render_run(
+            spec_files(list(specs)),
+            list(output),
+            formats,
+            reduced_path=reduced,
+            reduced_mismatch_ok=reduced_mismatch_ok,
+            reduce=not no_reduce,
+            template_dir=template_dir,
+            use_config=not no_config,
+            allow_outside=allow_outside,
+        )
+        if run.failed:
+            _emit(render_findings(Report(tuple(run.failed)), "text"), None)
+            typer.echo("emaspec: nothing written (a spec has errors)", err=True)
+        elif run.documents:
+            typer.echo(f"wrote {', '.join(str(p) for p in run.documents)}", err=True)
     except EmaspecError as exc:
         raise _fail(exc) from None
-    raise typer.Exit(1 if failed else 0)
+    raise typer.Exit(1 if run.failed else 0)
 
 
 class CompareFormat(StrEnum):

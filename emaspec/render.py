@@ -1,24 +1,76 @@
-"""``emaspec render``: specs -> document model -> files, each written whole or not at all.
+"""``emaspec render``: specs -> document models -> files, every output of the run written or none.
 
-The library behind the command: check each spec (errors stop it), derive its drivers,
-reduce its mission (or read ``--reduced``), build the document, and write every asked
-format. Outputs are first made in memory, then written through temporary files and
-renamed; a failure writes nothing more and removes what this render had written.
+The library behind the command: check each spec (errors stop the run), derive its drivers,
+reduce its mission (or read ``--reduced``, which must come from the same spec), build the
+document, make every asked format in memory, then write all of it as one transaction
+(emaspec.transaction): a failure, an interrupt or a kill never leaves a mix of old and new
+outputs. Two outputs that would land on the same file (two specs called ``actuator.yaml``
+in different folders, an output over an input) are refused before anything is written.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from emaspec.errors import UsageError
-from emaspec.fileio import sha256_of, write_atomic, write_atomic_bytes
+from emaspec.fileio import sha256_of
+
+# format name -> its file extension; every name and alias the command line accepts
+EXTENSIONS = {"markdown": ".md", "html": ".html", "pdf": ".pdf", "typst": ".typ", "reqif": ".reqif", "json": ".json"}
+ALIASES = {"md": "markdown", "htm": "html", "typ": "typst", "xml": "reqif"}
+SUFFIXES = {**{ext: fmt for fmt, ext in EXTENSIONS.items()}, ".markdown": "markdown", ".htm": "html"}
+
+
+def format_name(name: str) -> str:
+    """A format as named on the command line (``md``, ``Markdown``, ``typ``...) -> its canonical name."""
+    key = name.strip().lower()
+    key = ALIASES.get(key, key)
+    if key not in EXTENSIONS:
+        known = ", ".join(sorted(EXTENSIONS))
+        raise UsageError(f"unknown format {name!r}; known: {known} (aliases: {', '.join(sorted(ALIASES))})")
+    return key
 
 
 @dataclass(frozen=True)
-class Rendered:
-    spec: str
-    files: tuple[Path, ...]
+class Target:
+    """Where one format goes: a folder, and the file stem (None: each spec's own stem)."""
+
+    folder: Path
+    stem: str | None
+    fmt: str
+    given: Path  # the -o as given, for messages
+
+
+def plan_targets(outputs: list[Path], formats: list[str], n_specs: int) -> list[Target]:
+    """The targets of ``-o`` and ``-f``: a file output takes its format from its extension, a folder
+    output every ``-f`` format. A conflict (``-o x.pdf -f html``) is a usage error."""
+    formats = list(dict.fromkeys(format_name(f) for f in formats))
+    targets: list[Target] = []
+    for out in outputs:
+        suffix = out.suffix.lower()
+        if out.is_dir() or not suffix:
+            if not formats:
+                raise UsageError(f"{out}: a folder output needs --format")
+            targets += [Target(out, None, f, out) for f in formats]
+            continue
+        if suffix not in SUFFIXES:
+            known = ", ".join(sorted(SUFFIXES))
+            raise UsageError(f"{out}: unknown output extension {suffix}; known: {known} (or a folder)")
+        if n_specs > 1:
+            raise UsageError(f"{out}: several specs need a folder as output (with --format)")
+        fmt = SUFFIXES[suffix]
+        if formats and fmt not in formats:
+            raise UsageError(
+                f"-o {out} is {fmt} by its extension, but --format asks {', '.join(formats)}: "
+                "give a folder for --format, or drop --format"
+            )
+        targets.append(Target(out.parent, out.stem, fmt, out))
+    if formats and not any(t.stem is None for t in targets):
+        missing = [f for f in formats if f not in {t.fmt for t in targets}]
+        if missing:
+            raise UsageError(f"--format {', '.join(missing)} has no output: give a folder (-o DIR)")
+    return targets
 
 
 def load_reduced(path: Path):
@@ -30,7 +82,7 @@ def load_reduced(path: Path):
 
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
         raise UsageError(f"{path}: cannot read the reduced document: {str(exc).splitlines()[0]}") from None
     if not isinstance(data, dict) or data.get("emaspec_reduced") != 1:
         raise UsageError(f"{path}: not a reduced document (emaspec_reduced: 1)")
@@ -41,7 +93,28 @@ def load_reduced(path: Path):
         raise UsageError(f"{path}: {'.'.join(map(str, first['loc']))}: {first['msg']}") from None
 
 
-def build(spec_path: Path, reduced=None, reduce: bool = True, use_config: bool = True, allow_outside: bool = False):
+def check_reduced_matches(reduced, reduced_path: Path, spec, spec_path: Path, sha: str) -> str | None:
+    """None when ``reduced`` was made from this very spec (same actuator id, same file digest);
+    else the mismatch in words, naming both."""
+    recorded = reduced.spec or {}
+    same = recorded.get("id") == spec.actuator.id and recorded.get("sha256") == sha
+    if same:
+        return None
+    return (
+        f"{reduced_path} was reduced from {recorded.get('id')} ({recorded.get('file')}, sha256 "
+        f"{str(recorded.get('sha256'))[:12]}…), but the spec rendered is {spec.actuator.id} "
+        f"({spec_path}, sha256 {sha[:12]}…)"
+    )
+
+
+def build(
+    spec_path: Path,
+    reduced=None,
+    reduce: bool = True,
+    use_config: bool = True,
+    allow_outside: bool = False,
+    reduced_note: str | None = None,
+):
     """(FileReport, Document or None): the document of one spec, None when it has errors."""
     from emaspec.reduction import reduce_spec
     from emaspec.report.build import build_document
@@ -55,14 +128,20 @@ def build(spec_path: Path, reduced=None, reduce: bool = True, use_config: bool =
     if reduced is None and reduce and spec.mission is not None:
         reduced = reduce_spec(spec, spec_path, drivers.dynamics)
     sha = sha256_of(spec_path)
-    doc = build_document(spec, report.loaded.source, spec_path.name, sha, drivers, reduced)
+    doc = build_document(spec, report.loaded.source, spec_path.name, sha, drivers, reduced, reduced_note=reduced_note)
     return report, doc
 
 
 def outputs_for(doc, stem: str, fmt: str, template_dir: Path | None) -> dict[str, bytes]:
-    """{file name: bytes} of one format (Markdown brings its figure files)."""
+    """{file name: bytes} of one format (Markdown and Typst bring their figure files), and the files the
+    document cites (its equivalent test profiles)."""
     from emaspec.report import render as r
 
+    attached = {a.name: a.data for a in doc.attachments}
+    return {**_format_files(r, doc, stem, fmt, template_dir), **attached}
+
+
+def _format_files(r, doc, stem: str, fmt: str, template_dir: Path | None) -> dict[str, bytes]:
     if fmt == "markdown":
         text, figures = r.markdown(doc, stem, template_dir)
         return {f"{stem}.md": text.encode(), **figures}
@@ -80,19 +159,108 @@ def outputs_for(doc, stem: str, fmt: str, template_dir: Path | None) -> dict[str
     raise UsageError(f"unknown format {fmt!r}")
 
 
-def write_all(folder: Path, files: dict[str, bytes]) -> list[Path]:
-    """Write every file whole; if one fails, remove the ones this call wrote, then raise."""
-    written: list[Path] = []
-    try:
-        for name, data in files.items():
-            path = folder / name
-            write_atomic_bytes(path, data)
-            written.append(path)
-    except BaseException:
-        for path in written:
-            path.unlink(missing_ok=True)
-        raise
-    return written
+@dataclass
+class RenderRun:
+    """What a render run did: the specs with errors (nothing written then), the files written."""
+
+    failed: list = field(default_factory=list)  # FileReports of specs with error-level findings
+    written: list[Path] = field(default_factory=list)
+    documents: list[Path] = field(default_factory=list)  # the documents among them (no figures)
 
 
-__all__ = ["Rendered", "build", "load_reduced", "outputs_for", "write_all", "write_atomic"]
+def render_run(
+    spec_paths: list[Path],
+    outputs: list[Path],
+    formats: list[str],
+    *,
+    reduced_path: Path | None = None,
+    reduced_mismatch_ok: bool = False,
+    reduce: bool = True,
+    template_dir: Path | None = None,
+    use_config: bool = True,
+    allow_outside: bool = False,
+) -> RenderRun:
+    """Render every spec to every target as one transaction; a spec with errors means nothing is written.
+
+    Raises UsageError (exit 2) before writing anything for: a bad option, a reduced document
+    of another spec (unless ``reduced_mismatch_ok``), two outputs on one file, an output over
+    an input, a failed format (template, Typst), or files that cannot be written.
+    """
+    from emaspec import transaction
+
+    if not spec_paths:
+        raise UsageError("no spec files to render")
+    targets = plan_targets(outputs, formats, len(spec_paths))
+    shared = load_reduced(reduced_path) if reduced_path else None
+    if shared is not None and len(spec_paths) > 1:
+        raise UsageError("--reduced applies to one spec")
+    run = RenderRun()
+    files: dict[Path, tuple[bytes, Path]] = {}  # resolved target -> (bytes, the spec it is of)
+    shown: dict[Path, Path] = {}  # resolved target -> the path as the user will read it
+    inputs = _inputs(spec_paths, reduced_path, template_dir)
+    for path in spec_paths:
+        note = None
+        if shared is not None:
+            from emaspec.spec.load import parse_spec
+
+            parsed = parse_spec(path)
+            if parsed.spec is not None:
+                mismatch = check_reduced_matches(shared, reduced_path, parsed.spec, path, sha256_of(path))
+                if mismatch and not reduced_mismatch_ok:
+                    raise UsageError(f"{mismatch}; give --reduced-mismatch-ok to render it anyway")
+                note = mismatch
+        report, doc = build(
+            path, shared, reduce=reduce, use_config=use_config, allow_outside=allow_outside, reduced_note=note
+        )
+        if doc is None:
+            run.failed.append(report)
+            continue
+        for t in targets:
+            for name, data in outputs_for(doc, t.stem or path.stem, t.fmt, template_dir).items():
+                target = t.folder / name
+                key = target.resolve()
+                if key in inputs:
+                    raise UsageError(f"{target}: is an input of this render ({inputs[key]}); refusing to replace it")
+                if key in files and (files[key][1] != path or files[key][0] != data):
+                    other = files[key][1]
+                    raise UsageError(
+                        f"{other} and {path} would both write {target}: render specs of the same file name "
+                        "to separate folders (one -o each), or rename one"
+                    )
+                files[key] = (data, path)
+                shown[key] = target
+            run.documents.append(t.folder / f"{t.stem or path.stem}{EXTENSIONS[t.fmt]}")
+    if run.failed:
+        return run  # all or nothing: a spec with errors writes nothing for any spec
+    for folder in sorted({p.parent for p in shown.values()}):
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
+    transaction.write_files({shown[k]: data for k, (data, _) in files.items()})
+    run.written = list(shown.values())
+    return run
+
+
+def _inputs(spec_paths: list[Path], reduced_path: Path | None, template_dir: Path | None) -> dict[Path, Path]:
+    """Every file the run reads, resolved: the specs, their profiles, the reduced document, the templates."""
+    from emaspec.spec.load import parse_spec
+
+    found: dict[Path, Path] = {}
+    for path in spec_paths:
+        found[path.resolve()] = path
+        try:
+            spec = parse_spec(path).spec
+        except UsageError:
+            spec = None
+        for p in spec.mission.profiles if spec is not None and spec.mission else ():
+            found[(path.parent / p.file).resolve()] = path.parent / p.file
+    if reduced_path is not None:
+        found[reduced_path.resolve()] = reduced_path
+    if template_dir is not None and template_dir.is_dir():
+        for t in template_dir.iterdir():
+            found[t.resolve()] = t
+    return found
+
+
+__all__ = ["RenderRun", "build", "format_name", "load_reduced", "outputs_for", "plan_targets", "render_run"]

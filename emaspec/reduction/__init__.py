@@ -25,12 +25,12 @@ import numpy as np
 from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
 from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
+from emaspec.reduction.bench import test_profile_files, write_test_profiles
 from emaspec.reduction.document import (
     reduced_document,
     rest_time,
     thermal_models,
     thermal_start,
-    write_test_profiles,
 )
 from emaspec.reduction.merge import merge_life
 from emaspec.reduction.transform import ProfileStream
@@ -100,6 +100,7 @@ __all__ = [
     "reduce_spec",
     "rest_time",
     "stroke_range",
+    "test_profile_files",
     "thermal_models",
     "thermal_start",
     "write_test_profiles",

@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 
 from emaspec import __version__
-from emaspec.errors import UsageError
 from emaspec.fileio import sha256_of
 from emaspec.output import reduced as doc
 from emaspec.physics import architecture as arch
@@ -164,11 +163,15 @@ def reduced_document(
         peaks = [(name, m, *_thermal_peak(m, series, block, rest, periodic)) for name, m in models]
         spec_peak = peaks[0] if spec.thermal else None
         env = max(peaks, key=lambda p: p[2])
-        if env[2] > worst[0]:
-            worst = (env[2], env[0], env[1], r)
+        # the equivalent step (and fig 22) use the spec's own model, unless it asks for the envelope
+        # or has none
+        used = peaks if spec.thermal is None or eq.thermal_model == "envelope" else peaks[:1]
+        top = max(used, key=lambda p: p[2])
+        if top[2] > worst[0]:
+            worst = (top[2], top[0], top[1], r)
         duration, source = _step_duration(spec, r)
         if duration > 0:
-            for name, m, peak, _, _ in peaks:
+            for name, m, peak, _, _ in used:
                 f_eq = thermal.equivalent_step(m, peak, duration)
                 if governing is None or f_eq > governing[0]:
                     governing = (f_eq, name, m, peak, duration, source)
@@ -282,6 +285,7 @@ def reduced_document(
             "preload": preload,
             "thermal_block": THERMAL_BLOCK,
             "thermal_model": models[0][0] if spec.thermal else None,
+            "step_thermal_model": "spec" if spec.thermal is not None and eq.thermal_model == "spec" else "envelope",
         },
         profiles=profiles,
         mission=mission,
@@ -367,47 +371,6 @@ def _equivalent_step_model(governing, extremes, models, worst) -> doc.Equivalent
         governing_model=name,
         proof=doc.Proof(target=peak, obtained=ok_peak, ratio=ok_peak / peak if peak > 0 else 1.0),
     )
-
-
-def write_test_profiles(document: doc.ReducedDocument, folder: Path) -> list[Path]:
-    """The equivalent profiles as time series for a test bench, in ``folder`` (created if needed).
-
-    ``equivalent_sine.csv``: one cycle (200 samples) of position and load, to repeat
-    ``cycles`` times; ``equivalent_step.csv``: the stall step, load held for its duration
-    then released, at 1 s. ``test_profiles.yaml`` says how to play them. Each file is written
-    whole (temporary file, then renamed).
-    """
-    import yaml
-
-    from emaspec.fileio import write_atomic
-    from emaspec.profile.readers import write_csv
-
-    folder = Path(folder)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
-    written, plan = [], {"emaspec_test_profiles": 1, "source": document.spec["file"], "profiles": []}
-    m = document.mission
-    if m.equivalent_sine is not None:
-        s = m.equivalent_sine
-        t = np.linspace(0.0, 1.0 / s.frequency, 201)
-        x = s.centre + s.amplitude * np.sin(2 * np.pi * s.frequency * t)
-        path = folder / "equivalent_sine.csv"
-        write_csv(path, {"t": t, "position": x, "load": np.full_like(t, s.load)})
-        written.append(path)
-        plan["profiles"].append({"file": path.name, "repeat": s.cycles, "what": "fatigue-equivalent sine, one cycle"})
-    if m.equivalent_step is not None:
-        st = m.equivalent_step
-        t = np.arange(0.0, st.duration + 1.0, 1.0)
-        path = folder / "equivalent_step.csv"
-        write_csv(path, {"t": t, "position": np.zeros_like(t), "load": np.where(t < st.duration, st.load, 0.0)})
-        written.append(path)
-        plan["profiles"].append({"file": path.name, "repeat": 1, "what": "thermally equivalent stall step, from cold"})
-    path = folder / "test_profiles.yaml"
-    write_atomic(path, yaml.safe_dump(doc._round(plan), sort_keys=False))
-    written.append(path)
-    return written
 
 
 def _severe_points(life: Life, van_de_straete):

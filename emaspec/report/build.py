@@ -24,9 +24,11 @@ import re
 
 from emaspec import __version__
 from emaspec.analyses.constraints import parse_path, path_text
+from emaspec.reduction import bench
 from emaspec.report import document_figures as dfig
 from emaspec.report.display import _g, show
 from emaspec.report.model import (
+    Attachment,
     Candidate,
     Control,
     Document,
@@ -40,8 +42,6 @@ from emaspec.report.model import (
 )
 from emaspec.spec import ids
 from emaspec.spec.model import Spec
-
-TEST_PROFILES = ("equivalent_sine.csv", "equivalent_step.csv", "test_profiles.yaml")
 
 
 def one_line(text: str) -> str:
@@ -155,9 +155,9 @@ def document_date(spec: Spec | None = None) -> str:
     return datetime.datetime.now(datetime.UTC).date().isoformat()
 
 
-def test_profile_names(stem: str) -> tuple[str, str, str]:
-    """The file names of the equivalent test profiles render writes beside a spec's document."""
-    return tuple(f"{stem}.{name}" for name in TEST_PROFILES)  # type: ignore[return-value]
+def test_profile_prefix(stem: str) -> str:
+    """What starts the names of the test profiles render writes beside a document of ``stem``."""
+    return f"{stem}."
 
 
 def build_document(
@@ -169,10 +169,13 @@ def build_document(
     reduced=None,
     figures: bool = True,
     stem: str | None = None,
+    reduced_note: str | None = None,
 ) -> Document:
     """The document of one spec. ``drivers``: an emaspec.runner.DriversReport; ``reduced``: a ReducedDocument.
 
     ``stem`` names the files written beside the document (test profiles); default the spec file's stem.
+    ``reduced_note``: why the reduced document is not this spec's own (render --reduced-mismatch-ok),
+    stated in the applicable documents.
     """
     b = _Builder(spec, source, spec_file, stem or spec_file.rsplit("/", 1)[-1].rsplit(".", 1)[0])
     dyn = drivers.dynamics if drivers else None
@@ -194,7 +197,7 @@ def build_document(
     title = one_line(spec.document.title) if spec.document and spec.document.title else None
     sections = [
         _scope(spec),
-        _applicable(spec_file, reduced),
+        _applicable(spec_file, reduced, reduced_note),
         Section(
             "3",
             "Requirements",
@@ -220,8 +223,17 @@ def build_document(
         control=control,
         author=_author(spec),
         subject=_subject(spec, control),
+        attachments=_test_profiles(b, reduced),
     )
     return _number_tables_and_figures(doc)
+
+
+def _test_profiles(b: _Builder, reduced) -> tuple[Attachment, ...]:
+    """The equivalent test profiles the verification matrix cites, as files beside the document."""
+    if reduced is None:
+        return ()
+    files = bench.test_profile_files(reduced, test_profile_prefix(b.stem), b.spec)
+    return tuple(Attachment(name, data) for name, data in files.items())
 
 
 def _renumber(s: Section, number: str) -> Section:
@@ -316,7 +328,7 @@ def _scope(spec: Spec) -> Section:
     return Section("1", "Scope", tuple(text))
 
 
-def _applicable(spec_file: str, reduced) -> Section:
+def _applicable(spec_file: str, reduced, reduced_note: str | None = None) -> Section:
     rows = [
         ("Requirement spec", spec_file),
         (
@@ -334,7 +346,12 @@ def _applicable(spec_file: str, reduced) -> Section:
                     f"{p.provenance.count} occurrences over the life (reduced; not attached)",
                 )
             )
-    return Section("2", "Applicable documents", (), (Table("Documents", ("document", "identification"), tuple(rows)),))
+    paras = ()
+    if reduced_note:
+        paras = (f"The mission profiles below were reduced from another spec than this one: {reduced_note}.",)
+    return Section(
+        "2", "Applicable documents", paras, (Table("Documents", ("document", "identification"), tuple(rows)),)
+    )
 
 
 # ---- 3.x requirements ----------------------------------------------------------------------
@@ -725,13 +742,11 @@ def _display_unit(shown: str) -> str:
     return last.split(" ", 1)[1] if " " in last else ""
 
 
-def cycles_count(cycles: float) -> int:
-    """The whole number of cycles a test plays: the reduced figure rounded to its 6 significant digits."""
-    return round(float(f"{cycles:.6g}"))
-
-
-def _grouped(n: int) -> str:
-    return f"{n:,}".replace(",", "\u2009")
+def _thermal_model_words(name: str) -> str:
+    """A reduced document's model name in words: the spec's own, or the envelope's worst."""
+    if name.startswith("spec "):
+        return f"the spec's own thermal model ({name.removeprefix('spec ')})"
+    return f"the worst model of the envelope over the paper's ranges ({name})"
 
 
 def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
@@ -746,20 +761,21 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
         "flights, which are not supplied. Each is supplied as a time series beside this document."
     )
     path = ("mission", "profiles")
-    sine_file, step_file, _ = test_profile_names(b.stem)
+    prefix = test_profile_prefix(b.stem)
+    sine_file, step_file = prefix + bench.SINE_FILE, prefix + bench.STEP_FILE
     life = [ids.life_id(b.spec, "life_flights")] if b.spec.endurance and b.spec.endurance.life_flights else []
     if m.equivalent_sine is not None:
         s = m.equivalent_sine
-        n = cycles_count(s.cycles)
+        n = bench.cycles_count(s.cycles)
         fat = m.fatigue
         reqs.append(
             b.req(
                 ids.mission_id(b.spec, "sine"),
                 path,
-                f"The actuator shall withstand {_grouped(n)} cycles of a {_g(s.frequency)} Hz sinusoidal "
+                f"The actuator shall withstand {bench.grouped(n)} cycles of a {_g(s.frequency)} Hz sinusoidal "
                 f"motion of amplitude {show(s.amplitude, pu)} about {show(s.centre, pu)} under a constant "
                 f"load of {show(s.load, lu)}.",
-                f"{_grouped(n)} cycles",
+                f"{bench.grouped(n)} cycles",
                 "cycles",
                 "at least",
                 f"Same rolling-fatigue damage (j = {_g(fat.j)}, k = {_g(fat.k)}) over the life as the mission; "
@@ -767,11 +783,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 "test",
                 "paper eq 17-18, 4.4.2",
                 test_profile=sine_file,
-                acceptance=(
-                    f"All {_grouped(n)} cycles completed at the stated motion and load; afterwards the actuator "
-                    "meets the dynamic performance and transient limits of this specification again, and the "
-                    "inspection of its rolling parts shows no spalling."
-                ),
+                acceptance=bench.sine_acceptance(n),
                 quantity="fatigue-equivalent sine cycles",
                 si=float(n),
                 si_unit="-",
@@ -786,19 +798,16 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 ids.mission_id(b.spec, "step"),
                 path,
                 f"The actuator shall hold a stall load of {show(st.load, lu)} for {show(st.duration, 's')} "
-                f"from cold without exceeding its thermal limits (thermal model: {st.governing_model}).",
+                f"from cold without exceeding its thermal limits; the load was computed with "
+                f"{_thermal_model_words(st.governing_model)}.",
                 show(st.load, lu),
                 _display_unit(show(st.load, lu)),
                 "at least",
-                f"Same worst overheat as the mission, computed with the thermal model {st.governing_model}; "
-                f"{show(st.share_of_max, '%')} of the peak load.",
+                f"Same worst overheat as the mission; {show(st.share_of_max, '%')} of the peak load.",
                 "test",
                 "paper eq 20-22, 4.6.2",
                 test_profile=step_file,
-                acceptance=(
-                    "The load is held for the whole step from a cold start; the motor winding and every part "
-                    "stay within their temperature ratings throughout (recorded), with no thermal cut-back."
-                ),
+                acceptance=bench.step_acceptance(),
                 quantity="thermally equivalent stall load",
                 si=st.load,
                 si_unit=lu,
@@ -878,8 +887,8 @@ def _endurance(b: _Builder) -> Section | None:
             b.req(
                 ids.life_id(b.spec, "life_flights"),
                 ("endurance", "life_flights"),
-                f"The actuator shall reach a life of {_grouped(e.life_flights)} flights.",
-                f"{_grouped(e.life_flights)} flights",
+                f"The actuator shall reach a life of {bench.grouped(e.life_flights)} flights.",
+                f"{bench.grouped(e.life_flights)} flights",
                 "flights",
                 "at least",
                 "Stated life.",

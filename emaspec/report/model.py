@@ -95,6 +95,14 @@ class Figure:
 
 
 @dataclass(frozen=True)
+class Attachment:
+    """A file supplied beside the document, cited in it by ``name`` (an equivalent test profile)."""
+
+    name: str
+    data: bytes = field(repr=False)
+
+
+@dataclass(frozen=True)
 class Section:
     number: str
     title: str
@@ -152,6 +160,7 @@ class Document:
     control: Control | None = None
     author: str = ""  # for the PDF metadata: who prepared it, else the organisation
     subject: str = ""  # for the PDF metadata
+    attachments: tuple[Attachment, ...] = ()  # files the document cites, written beside it
 
     def all_sections(self):
         for s in self.sections:

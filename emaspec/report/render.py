@@ -15,7 +15,7 @@ from markupsafe import Markup
 
 from emaspec.errors import UsageError
 from emaspec.report import markup
-from emaspec.report.model import Document, Figure, Strong
+from emaspec.report.model import Attachment, Document, Figure, Strong
 
 FORMATS = {".md": "markdown", ".html": "html", ".pdf": "pdf", ".typ": "typst", ".reqif": "reqif", ".json": "json"}
 
@@ -130,6 +130,8 @@ def document_json(doc: Document) -> str:
             return {"id": x.id, "number": x.number, "title": x.title, "file": x.name}
         if isinstance(x, Strong):
             return {"strong": x.text}
+        if isinstance(x, Attachment):
+            return {"file": x.name}
         if hasattr(x, "__dataclass_fields__"):
             return {k: conv(getattr(x, k)) for k in x.__dataclass_fields__}
         if isinstance(x, (list, tuple)):

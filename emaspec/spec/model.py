@@ -577,6 +577,11 @@ class Equivalents(_Section):
     step_duration: NonNegativeDuration | None = Field(None, description="Or a stated step duration. [s]")
     time_interval: Duration = Field(60.0, description="Length of the time intervals of the damage integrals. [s]")
     stroke_bins: int = Field(100, ge=4, le=2000, description="Bins of the damage distribution over the stroke. [-]")
+    thermal_model: Literal["spec", "envelope"] = Field(
+        "spec",
+        description="Model the equivalent stall step is computed with: the spec's own (thermal), or the "
+        "envelope, the worst over the paper's ranges (fig 22); without a thermal section, the envelope.",
+    )
     sine_id: Identifier | None = Field(None, description="Identifier of the fatigue requirement (the equivalent sine).")
     step_id: Identifier | None = Field(
         None, description="Identifier of the thermal requirement (the equivalent stall step)."

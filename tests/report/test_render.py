@@ -130,10 +130,9 @@ def test_compare_states_the_direction_of_severity(cli, tmp_path):
     )
 
 
-def test_an_unwritable_output_removes_what_the_render_wrote(cli, tmp_path):
-    # the last figure cannot be written (a folder stands in its place): the Markdown and the
-    # figures written before it are removed again, and the message says why
+def test_an_output_that_is_not_a_regular_file_is_refused_and_nothing_written(cli, tmp_path):
+    # a folder stands where a figure goes: refused before anything is written (never replaced)
     (tmp_path / "tvc.fig-steps.png").mkdir()
     run = cli("render", str(SPECS / "tvc.yaml"), "-o", str(tmp_path / "tvc.md"))
-    assert run.code == 2 and "cannot write" in run.err
+    assert run.code == 2 and "not a regular file" in run.err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["tvc.fig-steps.png"]

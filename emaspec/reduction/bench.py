@@ -1,0 +1,155 @@
+"""The equivalent profiles as time series for a test bench, and the plan that says how to play them.
+
+``reduce --test-profiles DIR`` writes them, and ``render`` writes the same bytes beside the
+document that cites them (its file names prefixed by the document's stem). Their numbers are
+the reduced document's, rounded as it is written (emaspec.output.reduced.SIGNIFICANT digits),
+so a render from ``--reduced`` gives the same files as one that reduces on the way, and the
+document's sentences (cycles, load, duration) read the same numbers.
+
+- ``equivalent_sine.csv``: one cycle (201 samples) of position and load, to repeat
+  ``repeat`` times (the whole number of cycles the fatigue requirement states);
+- ``equivalent_step.csv``: the stall step, the load held for its duration then released,
+  at 1 s;
+- ``test_profiles.yaml``: for each file, the requirement it verifies, the repeat count,
+  the units of its columns and its acceptance criterion.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from emaspec.errors import UsageError
+from emaspec.output import reduced as doc
+
+SINE_FILE, STEP_FILE, PLAN_FILE = "equivalent_sine.csv", "equivalent_step.csv", "test_profiles.yaml"
+SINE_SAMPLES = 200  # intervals of the one cycle written; the bench repeats it
+
+
+def _r(x: float) -> float:
+    return doc._round(float(x))
+
+
+def cycles_count(cycles: float) -> int:
+    """The whole number of cycles a test plays: the reduced figure as written (6 significant digits)."""
+    return round(_r(cycles))
+
+
+def grouped(n: int) -> str:
+    """A whole number with its thousands grouped by a thin space, as the document writes it."""
+    return f"{n:,}".replace(",", "\u2009")
+
+
+def sine_acceptance(cycles: int) -> str:
+    return (
+        f"All {grouped(cycles)} cycles completed at the stated motion and load; afterwards the actuator meets "
+        "the dynamic performance and transient limits of its specification again, and the inspection of its "
+        "rolling parts shows no spalling."
+    )
+
+
+def step_acceptance() -> str:
+    return (
+        "The load is held for the whole step from a cold start; the motor winding and every part stay within "
+        "their temperature ratings throughout (recorded), with no thermal cut-back."
+    )
+
+
+def requirement_ids(spec) -> dict[str, str]:
+    """The identifiers of the requirements the sine and the step verify (emaspec.spec.ids)."""
+    from emaspec.spec import ids
+
+    return {"sine": ids.mission_id(spec, "sine"), "step": ids.mission_id(spec, "step")}
+
+
+def _csv(columns: dict[str, np.ndarray]) -> bytes:
+    """A CSV of float columns, each value in its shortest round-trip form (repr): read back, the same floats."""
+    names = list(columns)
+    rows = zip(*(columns[n].tolist() for n in names), strict=True)
+    lines = [",".join(names), *(",".join(repr(float(v)) for v in row) for row in rows)]
+    return ("\n".join(lines) + "\n").encode("ascii")
+
+
+def test_profile_files(document: doc.ReducedDocument, prefix: str = "", spec=None) -> dict:
+    """{file name: bytes} of the test profiles of ``document`` (empty when it has no equivalent profile).
+
+    ``prefix`` starts every file name (``render`` uses the document's stem and a dot); with the
+    ``spec``, the plan names the requirement each profile verifies.
+    """
+    import yaml
+
+    m = document.mission
+    requirements = requirement_ids(spec) if spec is not None else {}
+    if m.equivalent_sine is None and m.equivalent_step is None:
+        return {}
+    position, load = document.position_unit, document.load_unit
+    plan = {
+        "emaspec_test_profiles": 1,
+        "source": document.spec["file"],
+        "spec_sha256": document.spec.get("sha256"),
+        "units": {"t": "s", "position": position, "load": load},
+        "profiles": [],
+    }
+    files: dict[str, bytes] = {}
+    if m.equivalent_sine is not None:
+        s = m.equivalent_sine
+        frequency, centre, amplitude, force = _r(s.frequency), _r(s.centre), _r(s.amplitude), _r(s.load)
+        t = np.linspace(0.0, 1.0 / frequency, SINE_SAMPLES + 1)
+        x = centre + amplitude * np.sin(2 * np.pi * frequency * t)
+        name = f"{prefix}{SINE_FILE}"
+        files[name] = _csv({"t": t, "position": x, "load": np.full_like(t, force)})
+        n = cycles_count(s.cycles)
+        plan["profiles"].append(
+            {
+                "file": name,
+                "requirement": requirements.get("sine"),
+                "what": "fatigue-equivalent sine, one cycle",
+                "repeat": n,
+                "frequency": frequency,
+                "amplitude": amplitude,
+                "centre": centre,
+                "load": force,
+                "acceptance": sine_acceptance(n),
+            }
+        )
+    if m.equivalent_step is not None:
+        st = m.equivalent_step
+        duration, force = _r(st.duration), _r(st.load)
+        t = np.arange(0.0, math.floor(duration) + 2.0, 1.0)
+        name = f"{prefix}{STEP_FILE}"
+        files[name] = _csv({"t": t, "position": np.zeros_like(t), "load": np.where(t < duration, force, 0.0)})
+        plan["profiles"].append(
+            {
+                "file": name,
+                "requirement": requirements.get("step"),
+                "what": f"thermally equivalent stall step, from cold (thermal model: {st.governing_model})",
+                "repeat": 1,
+                "duration": duration,
+                "load": force,
+                "acceptance": step_acceptance(),
+            }
+        )
+    for p in plan["profiles"]:
+        if p["requirement"] is None:
+            del p["requirement"]
+    text = yaml.safe_dump(plan, sort_keys=False, allow_unicode=True, width=100)
+    files[f"{prefix}{PLAN_FILE}"] = text.encode("utf-8")
+    return files
+
+
+def write_test_profiles(document: doc.ReducedDocument, folder: Path, spec=None) -> list[Path]:
+    """Write the test profiles of ``document`` in ``folder`` (created if needed), each whole."""
+    from emaspec.fileio import write_atomic_bytes
+
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
+    written = []
+    for name, data in test_profile_files(document, "", spec).items():
+        write_atomic_bytes(folder / name, data)
+        written.append(folder / name)
+    return written
