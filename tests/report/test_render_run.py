@@ -163,7 +163,9 @@ def test_an_output_over_an_input_is_refused(cli, tmp_path):
 
 def test_a_text_xml_cannot_carry_is_located_before_anything_is_written(cli, tmp_path):
     spec = tmp_path / "bell.yaml"
-    spec.write_text((SPECS / "tvc.yaml").read_text().replace("name: Thrust vector control actuator", 'name: "TVC\\x07"'))
+    spec.write_text(
+        (SPECS / "tvc.yaml").read_text().replace("name: Thrust vector control actuator", 'name: "TVC\\x07"')
+    )
     out = tmp_path / "out"
     run = cli("render", str(spec), "-o", str(out), "-f", "md,reqif")
     assert run.code == 1 and "EMA-SPEC-030" in run.out and "bell.yaml:6:9:" in run.out
