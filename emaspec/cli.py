@@ -517,19 +517,22 @@ def compare(
     fmt: Annotated[CompareFormat, typer.Option("--format", "-f", help="Output format.")] = CompareFormat.text,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write to FILE.")] = None,
     fail_if_more_severe: Annotated[
-        bool, typer.Option("--fail-if-more-severe", help="Exit 1 when any figure of B is more severe than A's.")
+        bool, typer.Option("--fail-if-more-severe", help="Exit 1 when any requirement of B is more severe than A's.")
     ] = False,
     no_reduce: Annotated[bool, typer.Option("--no-reduce", help="Leave the mission profiles out.")] = False,
+    no_config: NoConfig = False,
 ) -> None:
-    """Compare two specs for severity, figure by figure.
+    """Compare two specs as a requirements diff, with the severity of each change.
 
-    Every driver and reduced figure of A and B side by side, their ratio and which is
-    more severe (paper 4.1.2).
+    Requirements matched by identifier: added, removed, changed (A's value -> B's, in the
+    document's units), each more or less severe; then the informative figures (derived
+    model, motor, transmission, thermal, kinematics). Values of different dimension or
+    frame are "not comparable".
 
     \b
     Exit codes:
       0    compared
-      1    B is more severe somewhere (with --fail-if-more-severe), or a spec has errors
+      1    B is more severe somewhere (with --fail-if-more-severe; named on stderr), or a spec has errors
       2    emaspec could not run
       130  interrupted (Ctrl-C)
     """
@@ -538,18 +541,23 @@ def compare(
     from emaspec.runner import Report
 
     try:
-        fa, ra = cmp.figures_of(a, reduce=not no_reduce)
-        fb, rb = cmp.figures_of(b, reduce=not no_reduce)
-        bad = [r for r in (ra, rb) if any(f.level == "error" for f in r.findings)]
+        ca = cmp.compile_spec(a, reduce=not no_reduce, use_config=not no_config)
+        cb = cmp.compile_spec(b, reduce=not no_reduce, use_config=not no_config)
+        bad = [c.report for c in (ca, cb) if c.document is None]
         if bad:
             _emit(render_findings(Report(tuple(bad)), "text"), None)
             raise typer.Exit(1)
-        rows = cmp.compare(fa, fb)
+        changes = cmp.compare(ca, cb)
         writer = {"text": cmp.to_text, "markdown": cmp.to_markdown, "json": cmp.to_json}[fmt.value]
-        _emit(writer(str(a), str(b), rows), output)
+        _emit(writer(str(a), str(b), changes), output)
     except EmaspecError as exc:
         raise _fail(exc) from None
-    raise typer.Exit(1 if fail_if_more_severe and any(r.more_severe == "B" for r in rows) else 0)
+    worse = cmp.more_severe(changes)
+    if fail_if_more_severe and worse:
+        for c in worse:
+            typer.echo(f"emaspec: more severe in {b}: {c.key} {c.what}: {c.a or '—'} -> {c.b or '—'}", err=True)
+        raise typer.Exit(1)
+    raise typer.Exit(0)
 
 
 @app.command(cls=_Command)

@@ -1,156 +1,239 @@
-"""``emaspec compare``: the paper's severity comparison of two specs (abstract, 4.1.2).
+"""``emaspec compare``: two specs as a requirements diff, with the severity of each change (paper 4.1.2).
 
-Every driver and reduced figure of A and B side by side, with their ratio B/A and which
-is more severe. The direction of severity of each figure is stated once, here (and in the
-README): ``+1`` a higher value is more severe (more speed, more damage), ``-1`` a lower
-value is (a shorter allowed response time, a smaller allowed overshoot).
+Both specs are compiled to their documents; their requirements are matched by identifier
+(emaspec.spec.ids; a derived identifier without its actuator prefix, so that two actuators'
+documents still pair up) and reported as added, removed or changed, the old and the new value
+in the document's units, with the direction of each change: a requirement states which way
+is more demanding (``Requirement.severity``: a larger speed, life or load, a shorter response
+time, a tighter gain band). Then the figures that are not requirements, informative: the
+derived model (natural frequency, damping), the motor, the transmission, the thermal model
+and the kinematics, value by value. Two values of different dimension or frame (a linear
+speed and a rotary one) are "not comparable", never a ratio.
 """
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
-# figure -> (direction of severity, unit, what it is)
-SEVERITY: dict[str, tuple[int, str, str]] = {
-    "natural_frequency": (+1, "rad/s", "bandwidth the dynamics need"),
-    "max_speed": (+1, "m/s or rad/s", "speed the dynamics need"),
-    "max_acceleration": (+1, "m/s^2 or rad/s^2", "acceleration the dynamics need"),
-    "shortest_response_time": (-1, "s", "shortest 5 % response time allowed"),
-    "smallest_overshoot": (-1, "-", "smallest overshoot allowed"),
-    "highest_table_frequency": (+1, "Hz", "top of the harmonic table"),
-    "actuator_stroke": (+1, "m or rad", "stroke"),
-    "actuator_max_force": (+1, "N or N*m", "force the hinge requirements need"),
-    "actuator_max_speed": (+1, "m/s or rad/s", "speed the hinge requirements need"),
-    "actuator_max_acceleration": (+1, "m/s^2 or rad/s^2", "acceleration the hinge requirements need"),
-    "peak_power": (+1, "W", "peak power F_max V_max"),
-    "power_rate": (+1, "W/s", "power rate A_max F_max"),
-    "life_fatigue_damage": (+1, "N^3 m", "rolling fatigue over the life (max side)"),
-    "life_wear": (+1, "N m", "wear over the life (max side)"),
-    "mission_max_force": (+1, "N or N*m", "largest load of the missions"),
-    "mission_max_speed": (+1, "m/s or rad/s", "largest speed of the missions"),
-    "filtered_rms_load": (+1, "N or N*m", "worst filtered RMS load (overheat)"),
-    "equivalent_step_load": (+1, "N or N*m", "thermally equivalent stall load"),
-}
+from pydantic import BaseModel
+
+# the spec sections whose values are compared as informative parameters, and the SI unit of each field
+INFORMATIVE_SECTIONS = ("motor", "transmission", "thermal", "kinematics")
 
 
 @dataclass(frozen=True)
-class Row:
-    figure: str
-    a: float | None
-    b: float | None
-    ratio: float | None  # b / a
-    more_severe: str  # "A", "B", "equal", or "" where one side lacks it
+class Change:
+    """One line of the diff."""
+
+    key: str  # the identifier (requirements) or the spec path (informative figures)
+    kind: str  # "added", "removed", "changed", "not comparable"
+    what: str  # the quantity, in words
+    a: str  # A's value as the document shows it ("" if none)
+    b: str
+    severity: str  # "more severe", "less severe", "neither", "" (informative, no direction)
+    normative: bool  # a requirement (True) or an informative figure
 
 
-def figures_of(path: Path, reduce: bool = True) -> tuple[dict[str, float], object]:
-    """The comparable figures of one spec: its drivers, requirement aggregates, reduced figures."""
+@dataclass(frozen=True)
+class Compiled:
+    """A spec as compare sees it: its document (None with errors), the check report, the spec."""
+
+    document: object | None
+    report: object
+    spec: object | None
+
+
+def compile_spec(path: Path, reduce: bool = True, use_config: bool = True) -> Compiled:
+    """Check, derive and (unless ``reduce`` is False) reduce one spec, and build its document without figures."""
+    from emaspec.fileio import sha256_of
     from emaspec.reduction import reduce_spec
+    from emaspec.report.build import build_document
     from emaspec.runner import CheckOptions, compute_drivers
 
-    d = compute_drivers(path, CheckOptions(), verify=False)
-    out: dict[str, float] = {}
-    if d.check.loaded is None or d.check.loaded.spec is None or any(f.level == "error" for f in d.check.findings):
-        return out, d.check
+    d = compute_drivers(path, CheckOptions(use_config=use_config), verify=False)
+    if any(f.level == "error" for f in d.check.findings) or d.check.loaded.spec is None:
+        return Compiled(None, d.check, None)
     spec = d.check.loaded.spec
-    if d.dynamics is not None:
-        for drv in d.dynamics.drivers():
-            if drv.name != "damping":
-                out[drv.name] = drv.value
-    if spec.dynamics and spec.dynamics.steps:
-        out["shortest_response_time"] = min(s.response_time for s in spec.dynamics.steps)
-        overs = [s.overshoot for s in spec.dynamics.steps if s.overshoot is not None]
-        if overs:
-            out["smallest_overshoot"] = min(overs)
-    if spec.dynamics and spec.dynamics.harmonic:
-        out["highest_table_frequency"] = max(b.to for b in spec.dynamics.harmonic.bands)
-    for drv in d.kinematics.drivers if d.kinematics else ():
-        out[drv.name] = drv.value
-    if d.architecture is not None:
-        out["peak_power"] = d.architecture.peak_power
-        if d.architecture.power_rate is not None:
-            out["power_rate"] = d.architecture.power_rate
-    if reduce and spec.mission is not None:
-        reduced = reduce_spec(spec, path, d.dynamics)
-        r = reduced.mission
-        out["life_fatigue_damage"] = max(r.fatigue.q_plus, r.fatigue.q_minus)
-        out["life_wear"] = max(r.wear.q_plus, r.wear.q_minus)
-        out["mission_max_force"] = r.extremes.max_force.value
-        out["mission_max_speed"] = r.extremes.max_speed.value
-        if r.equivalent_step is not None:
-            out["equivalent_step_load"] = r.equivalent_step.load
-        out["filtered_rms_load"] = max(p.thermal.rms_filtered for p in reduced.profiles if p.thermal)
-    return out, d.check
+    reduced = reduce_spec(spec, path, d.dynamics) if reduce and spec.mission is not None else None
+    doc = build_document(spec, d.check.loaded.source, path.name, sha256_of(path), d, reduced, figures=False)
+    return Compiled(doc, d.check, spec)
 
 
-def compare(a: dict[str, float], b: dict[str, float], rtol: float = 1e-9) -> list[Row]:
-    """Rows of every figure either side has, in the order of SEVERITY."""
-    rows = []
-    for name, (direction, _, _) in SEVERITY.items():
-        va, vb = a.get(name), b.get(name)
-        if va is None and vb is None:
+def _key(rid: str, actuator: str) -> str:
+    return rid.removeprefix(f"{actuator}-")
+
+
+def _direction(req_a, req_b) -> tuple[str, str]:
+    """(kind, severity) of a requirement present in both: changed or not, which way, or not comparable."""
+    if req_a.si_unit != req_b.si_unit:
+        return "not comparable", f"{req_a.si_unit or '-'} against {req_b.si_unit or '-'}"
+    if req_a.text == req_b.text and req_a.si == req_b.si:
+        return "", ""
+    a, b = req_a.si, req_b.si
+    if isinstance(a, tuple) and isinstance(b, tuple):  # a range: wider is more demanding
+        if b[0] <= a[0] and b[1] >= a[1]:
+            return "changed", "more severe"
+        if b[0] >= a[0] and b[1] <= a[1]:
+            return "changed", "less severe"
+        return "changed", "neither"
+    if not isinstance(a, (int, float)) or not isinstance(b, (int, float)) or req_a.severity != req_b.severity:
+        return "changed", "neither"
+    if math.isclose(a, b, rel_tol=1e-12, abs_tol=0.0) or req_a.severity == 0:
+        return "changed", "neither"
+    return "changed", "more severe" if (b - a) * req_a.severity > 0 else "less severe"
+
+
+def requirement_changes(doc_a, doc_b) -> list[Change]:
+    """Requirements added, removed, changed: in B's order, then those only A has."""
+    a = {_key(r.id, doc_a.actuator_id): r for r in doc_a.requirements()}
+    b = {_key(r.id, doc_b.actuator_id): r for r in doc_b.requirements()}
+    out = []
+    for key, rb in b.items():
+        ra = a.get(key)
+        what = rb.quantity or rb.id
+        if ra is None:
+            out.append(Change(rb.id, "added", what, "", rb.value or rb.text, "more severe", True))
             continue
-        if va is None or vb is None:
-            rows.append(Row(name, va, vb, None, ""))
-            continue
-        ratio = vb / va if va != 0 else (math.inf if vb != 0 else 1.0)
-        if math.isclose(va, vb, rel_tol=rtol, abs_tol=0.0):
-            worse = "equal"
-        else:
-            worse = "B" if (vb > va) == (direction > 0) else "A"
-        rows.append(Row(name, va, vb, ratio, worse))
-    return rows
+        kind, severity = _direction(ra, rb)
+        if kind == "not comparable":  # e.g. a linear and a rotary speed: no ratio, no direction
+            what, severity = f"{what} ({severity})", ""
+        if kind:
+            out.append(Change(rb.id, kind, what, ra.value or ra.text, rb.value or rb.text, severity, True))
+    for key, ra in a.items():
+        if key not in b:
+            out.append(Change(ra.id, "removed", ra.quantity or ra.id, ra.value or ra.text, "", "less severe", True))
+    return out
 
 
-def _g(x: float | None) -> str:
-    return "—" if x is None else f"{x:.5g}"
+def _fields(model, path: tuple) -> dict[str, tuple[object, str]]:
+    """Every leaf value of a spec section: dotted path -> (SI value, unit from the field's description)."""
+    out = {}
+    for name, info in type(model).model_fields.items():
+        value = getattr(model, name)
+        key = (*path, info.alias or name)
+        if isinstance(value, BaseModel):
+            out.update(_fields(value, key))
+        elif value is not None:
+            desc = info.description or ""
+            unit = desc[desc.rfind("[") + 1 : desc.rfind("]")] if "[" in desc else ""
+            out[".".join(map(str, key))] = (value, unit)
+    return out
 
 
-def to_markdown(a_name: str, b_name: str, rows: list[Row]) -> str:
-    """A table fit for a pull-request comment."""
-    worse = sum(r.more_severe == "B" for r in rows)
-    lines = [
-        f"### Severity: `{b_name}` against `{a_name}`",
-        "",
-        f"{worse} of {len(rows)} figures are more severe in `{b_name}`.",
-        "",
-        "| figure | A | B | B/A | more severe |",
-        "|---|---|---|---|---|",
-    ]
-    for r in rows:
-        mark = {"B": "**B**", "A": "A", "equal": "=", "": ""}[r.more_severe]
-        lines.append(f"| {r.figure} ({SEVERITY[r.figure][1]}) | {_g(r.a)} | {_g(r.b)} | {_g(r.ratio)} | {mark} |")
+def _shown(value, unit: str) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g} {unit}".strip()
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_shown(v, "") for v in value) + f"] {unit}".rstrip()
+    return f"{value} {unit}".strip()
+
+
+def informative_changes(comp_a: Compiled, comp_b: Compiled) -> list[Change]:
+    """The derived model and the spec's motor, transmission, thermal and kinematics values that differ."""
+    out = []
+    dyn = {}
+    for side, comp in (("a", comp_a), ("b", comp_b)):
+        for t in comp.document.tables() if comp.document else ():
+            if t.title == "Derived figures":
+                dyn[side] = {row[0]: row[1] for row in t.rows}
+    for name in dict.fromkeys([*dyn.get("b", {}), *dyn.get("a", {})]):
+        va, vb = dyn.get("a", {}).get(name, ""), dyn.get("b", {}).get(name, "")
+        if va != vb:
+            out.append(
+                Change(f"model.{name.replace(' ', '_')}", _kind(va, vb), f"derived model: {name}", va, vb, "", False)
+            )
+    for section in INFORMATIVE_SECTIONS:
+        fa = _fields(getattr(comp_a.spec, section), (section,)) if getattr(comp_a.spec, section) else {}
+        fb = _fields(getattr(comp_b.spec, section), (section,)) if getattr(comp_b.spec, section) else {}
+        for key in dict.fromkeys([*fb, *fa]):
+            va, vb = fa.get(key), fb.get(key)
+            if va == vb:
+                continue
+            kind = _kind(va, vb)
+            if va is not None and vb is not None and va[1] != vb[1]:
+                kind = "not comparable"
+            out.append(Change(key, kind, key, _shown(*va) if va else "", _shown(*vb) if vb else "", "", False))
+    return out
+
+
+def _kind(a, b) -> str:
+    return "added" if not a else "removed" if not b else "changed"
+
+
+def compare(comp_a: Compiled, comp_b: Compiled) -> list[Change]:
+    """The whole diff: requirements first, then informative figures."""
+    return requirement_changes(comp_a.document, comp_b.document) + informative_changes(comp_a, comp_b)
+
+
+def more_severe(changes: list[Change]) -> list[Change]:
+    """The changes that make B more demanding than A (what --fail-if-more-severe fails on)."""
+    return [c for c in changes if c.normative and c.severity == "more severe"]
+
+
+def _summary(changes: list[Change]) -> str:
+    reqs = [c for c in changes if c.normative]
+    counts = {k: sum(c.kind == k for c in reqs) for k in ("added", "removed", "changed", "not comparable")}
+    worse = len(more_severe(changes))
+    parts = [f"{n} {k}" for k, n in counts.items() if n]
+    return (
+        f"{len(reqs)} requirement{'s' * (len(reqs) != 1)} differ ({', '.join(parts) or 'none'}); "
+        f"{worse} more severe in B; {len(changes) - len(reqs)} informative figures differ."
+    )
+
+
+def _md(text: str) -> str:
+    from emaspec.report.markup import escape_markdown
+
+    return escape_markdown(text) if text else "—"
+
+
+def to_markdown(a_name: str, b_name: str, changes: list[Change]) -> str:
+    """A requirements diff fit for a pull-request comment."""
+    lines = [f"### Requirements: `{b_name}` against `{a_name}`", "", _summary(changes), ""]
+    reqs = [c for c in changes if c.normative]
+    if reqs:
+        lines += ["| requirement | change | quantity | A | B | severity |", "|---|---|---|---|---|---|"]
+        for c in reqs:
+            sev = f"**{c.severity}**" if c.severity == "more severe" else _md(c.severity)
+            lines.append(f"| {_md(c.key)} | {c.kind} | {_md(c.what)} | {_md(c.a)} | {_md(c.b)} | {sev} |")
+        lines.append("")
+    info = [c for c in changes if not c.normative]
+    if info:
+        lines += ["Informative figures (not requirements):", "", "| figure | change | A | B |", "|---|---|---|---|"]
+        lines += [f"| {_md(c.key)} | {c.kind} | {_md(c.a)} | {_md(c.b)} |" for c in info]
+        lines.append("")
     return "\n".join(lines) + "\n"
 
 
-def to_text(a_name: str, b_name: str, rows: list[Row]) -> str:
-    lines = [f"A: {a_name}", f"B: {b_name}", f"{'figure':<28} {'A':>12} {'B':>12} {'B/A':>9}  more severe"]
-    for r in rows:
-        lines.append(f"{r.figure:<28} {_g(r.a):>12} {_g(r.b):>12} {_g(r.ratio):>9}  {r.more_severe}")
+def to_text(a_name: str, b_name: str, changes: list[Change]) -> str:
+    lines = [f"A: {a_name}", f"B: {b_name}", _summary(changes)]
+    for c in changes:
+        arrow = f"{c.a or '—'} -> {c.b or '—'}"
+        tag = "" if c.normative else " (informative)"
+        sev = f"  [{c.severity}]" if c.severity else ""
+        lines.append(f"{c.kind:<15} {c.key}{tag}: {c.what}: {arrow}{sev}")
     return "\n".join(lines) + "\n"
 
 
-def to_json(a_name: str, b_name: str, rows: list[Row]) -> str:
-    import json
-
-    def num(x):
-        return None if x is None or not math.isfinite(x) else x
-
+def to_json(a_name: str, b_name: str, changes: list[Change]) -> str:
     body = {
         "a": a_name,
         "b": b_name,
-        "rows": [
+        "summary": _summary(changes),
+        "changes": [
             {
-                "figure": r.figure,
-                "unit": SEVERITY[r.figure][1],
-                "direction": SEVERITY[r.figure][0],
-                "a": num(r.a),
-                "b": num(r.b),
-                "ratio": num(r.ratio),
-                "more_severe": r.more_severe,
+                "id": c.key,
+                "kind": c.kind,
+                "quantity": c.what,
+                "a": c.a or None,
+                "b": c.b or None,
+                "severity": c.severity or None,
+                "normative": c.normative,
             }
-            for r in rows
+            for c in changes
         ],
     }
-    return json.dumps(body, indent=2) + "\n"
+    return json.dumps(body, indent=2, ensure_ascii=False) + "\n"

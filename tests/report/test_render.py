@@ -113,23 +113,6 @@ def test_template_dir_overrides_by_name(cli, tmp_path):
     assert out.read_text() == "custom TVC-01\n"
 
 
-def test_compare_states_the_direction_of_severity(cli, tmp_path):
-    b = tmp_path / "b.yaml"
-    b.write_text((SPECS / "tvc.yaml").read_text().replace("response_time: 0.12 s", "response_time: 0.10 s"))
-    run = cli("compare", str(SPECS / "tvc.yaml"), str(b), "--no-reduce", "-f", "json")
-    assert run.code == 0
-    import json
-
-    rows = {r["figure"]: r for r in json.loads(run.out)["rows"]}
-    # a shorter allowed response time is more severe (direction -1)
-    assert rows["shortest_response_time"]["more_severe"] == "B" and rows["shortest_response_time"]["direction"] == -1
-    assert cli("compare", str(SPECS / "tvc.yaml"), str(b), "--no-reduce", "--fail-if-more-severe").code == 1
-    assert (
-        cli("compare", str(SPECS / "tvc.yaml"), str(SPECS / "tvc.yaml"), "--no-reduce", "--fail-if-more-severe").code
-        == 0
-    )
-
-
 def test_an_output_that_is_not_a_regular_file_is_refused_and_nothing_written(cli, tmp_path):
     # a folder stands where a figure goes: refused before anything is written (never replaced)
     (tmp_path / "tvc.fig-steps.png").mkdir()
