@@ -8,11 +8,9 @@ with --strict); 2 the tool could not do its job (no such file, bad option, inter
 from __future__ import annotations
 
 import os
-import re
 import sys
 from enum import StrEnum
 from pathlib import Path
-from string import Template
 from typing import Annotated, Optional
 
 import typer
@@ -631,29 +629,18 @@ def init(
     ] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
-    """Write a commented starter spec that passes `emaspec check`."""
-    from importlib.resources import files
-
+    """Write a commented starter spec that passes `emaspec check --strict`."""
     from emaspec.fileio import write_atomic
+    from emaspec.spec.starter import file_name, starter_text
 
-    ident = re.sub(r"[^A-Za-z0-9_.-]+", "-", name).strip("-.") or "actuator"
-    if not re.match(r"[A-Za-z_]", ident):
-        ident = f"A-{ident}"
-    target = output or Path(f"{ident}.yaml")
+    target = output or Path(file_name(name))
     try:
         if target.exists() and not force:
             raise UsageError(f"{target}: exists already; use --force to overwrite")
-        template = Template(files("emaspec.spec").joinpath("starter.yaml").read_text(encoding="utf-8"))
-        write_atomic(target, template.substitute(ident=ident, name=_yaml_string(name)))
+        write_atomic(target, starter_text(name))
     except EmaspecError as exc:
         raise _fail(exc) from None
     typer.echo(f"wrote {target}; next: emaspec check {target}")
-
-
-def _yaml_string(text: str) -> str:
-    import json
-
-    return json.dumps(text, ensure_ascii=False)  # a JSON string is a valid YAML scalar
 
 
 def run() -> int:

@@ -72,7 +72,9 @@ class InertiaShare(Rule):
 
     Why: under ``architecture.inertia_threshold`` (paper: 1 %) inertia is negligible and no
     inertial mission profile is needed (info); above it, the motor must be checked on the
-    mission's acceleration points too (warning).
+    mission's acceleration points too (warning). The warning is for the spec's own motor or
+    reducer ratio; a share of the scaled reference motor at a ratio emaspec chose, with neither
+    given, is an info.
 
     Failing example:
         emaspec: 1
@@ -94,15 +96,14 @@ class InertiaShare(Rule):
             f"peak torque on its own rotor at ratio {a.inertia.ratio:.3g} ({a.inertia.ratio_source})"
         )
         path = parse_path(a.acceleration.source) if a.acceleration else ("transmission",)
-        finding = self.at(
-            ctx,
-            path,
-            text
-            + (
-                ": inertia is negligible" if share < limit else ": check the motor on the mission's acceleration points"
-            ),
-            value=share,
-            limit=limit,
-            unit="-",
-        )
-        yield finding if share >= limit else Finding(**{**finding.__dict__, "level": "info"})
+        # a warning concerns the spec's own architecture (its motor or reducer); with neither, the share is
+        # of a motor and a ratio emaspec chose itself (the scaled reference motor): an indication, info
+        own = ctx.spec.motor is not None or bool(ctx.spec.transmission and ctx.spec.transmission.reducer_ratio)
+        if share < limit:
+            advice = ": inertia is negligible"
+        elif own:
+            advice = ": check the motor on the mission's acceleration points"
+        else:
+            advice = ": not negligible for that motor; give the candidate motor (motor, transmission) to check it"
+        finding = self.at(ctx, path, text + advice, value=share, limit=limit, unit="-")
+        yield finding if share >= limit and own else Finding(**{**finding.__dict__, "level": "info"})

@@ -10,6 +10,18 @@ actuator:
   name: $name
   motion: linear            # the actuator's own output: linear (rod) or rotary (shaft)
 
+document:                   # document control: the title block and revision history of the document
+  number: $number
+  status: draft
+  revisions:                # oldest first; the last entry is this revision and its date
+    - {revision: A, date: $date, description: First draft.}
+  # organisation: your company
+  # classification: Company confidential
+  # distribution: For the actuator supplier's engineering team.
+  # prepared_by: {name: Your name, role: Actuation systems engineer}
+  # checked_by: {name: ..., role: ...}
+  # approved_by: {name: ..., role: ...}
+
 dynamics:
   damping: 0.7              # optional: leave it out and emaspec derives it
   harmonic:
