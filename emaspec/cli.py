@@ -520,7 +520,7 @@ def compare(
     no_reduce: Annotated[bool, typer.Option("--no-reduce", help="Leave the mission profiles out.")] = False,
     no_config: NoConfig = False,
 ) -> None:
-    """Compare two specs as a requirements diff, with the severity of each change.
+    """Diff two specs' requirements, with the severity of each change.
 
     Requirements matched by identifier: added, removed, changed (A's value -> B's, in the
     document's units), each more or less severe; then the informative figures (derived
@@ -629,7 +629,7 @@ def init(
     ] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
-    """Write a commented starter spec that passes `emaspec check --strict`."""
+    """Write a commented starter spec that passes `check --strict`."""
     from emaspec.fileio import write_atomic
     from emaspec.spec.starter import file_name, starter_text
 
