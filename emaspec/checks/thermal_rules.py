@@ -85,14 +85,20 @@ class WindingOverheat(Rule):
             return
         limit = d.temperature_limit
         load = "N*m" if ctx.spec.actuator.motion == "rotary" else "N"
+        ambient = ("thermal", "ambient_temperature")
+
+        def temperature(x: float) -> str:
+            return ctx.show(ambient, x)
+
         yield self.at(
             ctx,
             limit.path,
-            f"the equivalent stall step of the reduced mission ({d.step_load:.5g} {load} for {d.step_duration:.5g} s) "
-            f"loses {d.step_losses:.4g} W in the winding (R_ll I^2) and takes it from the "
-            f"{d.ambient_temperature - 273.15:.4g} degC ambient ({ctx.where(('thermal', 'ambient_temperature'))}) "
-            f"to {d.peak_temperature - 273.15:.1f} degC (+ R_th P_J s(D), R_th {d.thermal_resistance:.4g} K/W), "
-            f"above the {limit.value - 273.15:.1f} degC of {limit.source}; margin {d.temperature_margin:.1f} K",
+            f"the equivalent stall step of the reduced mission ({ctx.show(None, d.step_load, load)} for "
+            f"{ctx.show(None, d.step_duration, 's')}) loses {ctx.show(None, d.step_losses, 'W')} in the winding "
+            f"(R_ll I^2) and takes it from the {temperature(d.ambient_temperature)} ambient ({ctx.where(ambient)}) "
+            f"to {temperature(d.peak_temperature)} (+ R_th P_J s(D), "
+            f"R_th {ctx.show(None, d.thermal_resistance, 'K/W')}), "
+            f"above the {temperature(limit.value)} of {limit.source}; margin {d.temperature_margin:.4g} K",
             value=d.peak_temperature,
             limit=limit.value,
             unit="K",

@@ -16,14 +16,14 @@ from pathlib import Path
 import numpy as np
 
 from emaspec import __version__
-from emaspec.errors import UsageError
 from emaspec.fileio import sha256_of
 from emaspec.output import reduced as doc
 from emaspec.physics import architecture as arch
 from emaspec.physics import fatigue, thermal
-from emaspec.reduction.accumulate import ProfileResult, damage_laws
+from emaspec.physics.rainflow import Rainflow
+from emaspec.reduction.accumulate import DynamicLoadSums, ProfileResult, damage_laws
 from emaspec.reduction.merge import Life
-from emaspec.spec.model import MAX_STEP_DURATION, Spec
+from emaspec.spec.model import Spec
 
 THERMAL_POINTS = 500  # points of the thermal series in the document: enough for fig 22, far from raw
 TIME_BINS = 200  # time intervals kept in the document a profile (capped series)
@@ -175,11 +175,15 @@ def reduced_document(
         peaks = [(name, m, *_thermal_peak(m, series, rest, periodic)) for name, m in models]
         spec_peak = peaks[0] if spec.thermal else None
         env = max(peaks, key=lambda p: p[2])
-        if env[2] > worst[0]:
-            worst = (env[2], env[0], env[1], r)
+        # the equivalent step (and fig 22) use the spec's own model, unless it asks for the envelope
+        # or has none
+        used = peaks if spec.thermal is None or eq.thermal_model == "envelope" else peaks[:1]
+        top = max(used, key=lambda p: p[2])
+        if top[2] > worst[0]:
+            worst = (top[2], top[0], top[1], r)
         duration, source = _step_duration(spec, r)
         if duration > 0:
-            for name, m, peak, _, _ in peaks:
+            for name, m, peak, _, _ in used:
                 f_eq = thermal.equivalent_step(m, peak, duration)
                 if governing is None or f_eq > governing[0]:
                     governing = (f_eq, name, m, peak, duration, source)
@@ -207,6 +211,7 @@ def reduced_document(
                 adaptation=doc.Adaptation(
                     dynamics_filtered=r.stream.filtered,
                     load_recomputed=r.ref.adapt.load_model,
+                    dynamic_filter=_dynamic_filter(r.stream),
                     **r.stream.change.summary(),
                 ),
                 extremes=ext.model(),
@@ -225,6 +230,8 @@ def reduced_document(
                         max_force=p.max_force,
                         max_speed=p.max_speed,
                         max_acceleration=p.max_acceleration,
+                        dynamic_load=_dynamic_load(spec, DynamicLoadSums(p.cube, p.distance)),
+                        cycles=_cycles(p.load_cycles, p.stroke_cycles),
                     )
                     for name, p in sorted(r.phases.items())
                 ],
@@ -238,6 +245,8 @@ def reduced_document(
                     envelope_model=env[0],
                 ),
                 power=power,
+                dynamic_load=_dynamic_load(spec, r.dynamic_load),
+                cycles=_cycles(r.load_cycles, r.stroke_cycles),
             )
         )
     life_ext = life.extremes
@@ -247,7 +256,7 @@ def reduced_document(
         fatigue=(fat_life.q_plus_stroke + fat_life.q_minus_stroke).tolist(),
         wear=(wear_life.q_plus_stroke + wear_life.q_minus_stroke).tolist(),
     )
-    sine = _equivalent_sine(spec, fat_life, life_ext, preload, eq, fatigue_law)
+    sine, two_level = _equivalent_sine(spec, fat_life, life_ext, preload, eq, fatigue_law)
     step = _equivalent_step_model(governing, life_ext, models, worst) if governing else None
     series = None
     if worst[3] is not None:
@@ -275,10 +284,13 @@ def reduced_document(
         distribution=distribution,
         time_distributions=[_time_distribution(r.ref.id, r.fatigue.result()) for r in results],
         equivalent_sine=sine,
+        equivalent_two_level=two_level,
         equivalent_step=step,
         thermal_series=series,
         severe_points=severe,
         van_de_straete=vds,
+        dynamic_load=_dynamic_load(spec, life.dynamic_load),
+        cycles=_cycles(life.load_cycles, life.stroke_cycles),
     )
     rotary = spec.actuator.motion == "rotary"
     return doc.ReducedDocument(
@@ -295,9 +307,25 @@ def reduced_document(
             "preload": preload,
             "thermal_block": max(r.heat.per_block * r.heat.step for r in results),
             "thermal_model": models[0][0] if spec.thermal else None,
+            "step_thermal_model": "spec" if spec.thermal is not None and eq.thermal_model == "spec" else "envelope",
         },
         profiles=profiles,
         mission=mission,
+    )
+
+
+def _dynamic_filter(stream) -> doc.DynamicFilter | None:
+    """The model and limits the stream's filter used (its limits in the record's frame), or None."""
+    if not stream.filtered:
+        return None
+    finite = lambda x: float(x) if math.isfinite(x) else None  # noqa: E731
+    return doc.DynamicFilter(
+        natural_frequency=stream.dynamics.natural_frequency.value,
+        damping=stream.dynamics.damping.value,
+        speed_limit=finite(stream.filter.vm),
+        acceleration_limit=finite(stream.filter.am),
+        source=stream.limits.source,
+        note=stream.limits.note,
     )
 
 
@@ -310,56 +338,107 @@ def _step_duration(spec: Spec, r: ProfileResult) -> tuple[float, str]:
     return r.duration, "whole flight"
 
 
-def _equivalent_sine(spec, fat_life, extremes, preload, eq, law) -> doc.EquivalentSine | None:
-    """The sine with the mission's fatigue damage, its band the mission's (paper 4.4.2), and its proof."""
+def _equivalent_sine(spec, fat_life, extremes, preload, eq, law):
+    """(the equivalent sine, the two-level profile or None), each with its proof (paper 4.4.2).
+
+    The sine's amplitude gives its own band the mission's half-width h (a sine's damage is
+    uniform over its stroke for k = 1: A = h / share), but never more than the stroke the
+    mission used, [low, high]: the sine stays inside it (its centre moved in where needed).
+    Where even the full-stroke sine's band misses the mission's by more than a stroke bin,
+    the sine says so and the two end sines (emaspec.physics.fatigue.end_sine_amplitude)
+    are the profile that matches.
+    """
     per_bin = fat_life.q_plus_stroke + fat_life.q_minus_stroke
     if not np.any(per_bin > 0):
-        return None
-    centre, half = fatigue.damage_band(fat_life.stroke_edges, per_bin, eq.damage_share)
-    # the damage of a sine spreads evenly over its stroke (|V| dt = dx): the band holding
-    # `share` of it is share * amplitude wide on each side, so the amplitude is half / share
-    amplitude = half / eq.damage_share
+        return None, None
+    edges = fat_life.stroke_edges
+    centre, half = fatigue.damage_band(edges, per_bin, eq.damage_share)
     side = "plus" if fat_life.q_plus >= fat_life.q_minus else "minus"
     target = max(fat_life.q_plus, fat_life.q_minus)
-    f_max = extremes.force.value
-    load = eq.sine_load_share * f_max * (1.0 if side == "plus" else -1.0)
-    cycles = fatigue.equivalent_sine_cycles(target, amplitude, eq.sine_frequency, load, preload, *law)
-    proof = _prove_sine(
-        centre, amplitude, eq.sine_frequency, load, preload, cycles, fat_life.stroke_edges, eq, side, law
-    )
-    half_stroke = 0.5 * (extremes.high - extremes.low)
-    return doc.EquivalentSine(
-        centre=centre,
-        amplitude=amplitude,
-        half_stroke_share=amplitude / half_stroke if half_stroke > 0 else 0.0,
-        frequency=eq.sine_frequency,
-        load=load,
-        cycles=cycles,
-        side=side,
-        proof=doc.Proof(
+    load = eq.sine_load_share * extremes.force.value * (1.0 if side == "plus" else -1.0)
+    low, high = extremes.low, extremes.high
+    half_stroke = 0.5 * (high - low)
+    amplitude = min(fatigue.sine_amplitude_for_band(half, eq.damage_share), half_stroke)
+    band_centre = centre
+    centre = min(max(centre, low + amplitude), high - amplitude)  # inside the stroke used
+    bin_width = float(np.max(np.diff(edges)))
+
+    def proven(levels):  # [(centre, amplitude, cycles)] -> doc.Proof
+        obtained, band = _prove_levels(levels, eq.sine_frequency, load, preload, edges, eq, side, law)
+        return doc.Proof(
             target=target,
-            obtained=proof[0],
-            ratio=proof[0] / target,
-            band_target=[centre, half],
-            band_obtained=list(proof[1]),
+            obtained=obtained,
+            ratio=obtained / target,
+            band_target=[band_centre, half],
+            band_obtained=band,
+        )
+
+    cycles = fatigue.equivalent_sine_cycles(target, amplitude, eq.sine_frequency, load, preload, *law)
+    proof = proven([(centre, amplitude, cycles)])
+    matched = proof.band_obtained[1] >= half - bin_width
+    note, two_level = "", None
+    if not matched and not 0.5 <= eq.damage_share < 1.0:
+        note = (
+            f"No sine inside the stroke the mission used matches its damage band, and the two-level profile needs "
+            f"a damage_share from 50 % to under 100 % (it is {100 * eq.damage_share:g} %)."
+        )
+    elif not matched:
+        mid = 0.5 * (low + high)
+        a = max(fatigue.end_sine_amplitude(half_stroke, half, eq.damage_share), 0.5 * bin_width)
+        a = min(a, 0.5 * half_stroke)
+        n = fatigue.equivalent_sine_cycles(target, a, eq.sine_frequency, load, preload, *law)
+        levels = [(mid - (half_stroke - a), a, 0.5 * n), (mid + (half_stroke - a), a, 0.5 * n)]
+        two_level = doc.EquivalentTwoLevel(
+            levels=[doc.SineLevel(centre=c, amplitude=x, cycles=k) for c, x, k in levels],
+            frequency=eq.sine_frequency,
+            load=load,
+            cycles=n,
+            side=side,
+            proof=proven(levels),
+        )
+        unit = "rad" if spec.actuator.motion == "rotary" else "m"
+        note = (
+            f"No sine inside the stroke the mission used matches its damage band: the band holding "
+            f"{100 * eq.damage_share:g} % of the damage is {half:.4g} {unit} either side of its centre, a sine's at "
+            f"most {eq.damage_share:g} times its amplitude ({proof.band_obtained[1]:.4g} {unit} at the full stroke); "
+            f"the two-level profile matches it."
+        )
+    return (
+        doc.EquivalentSine(
+            centre=centre,
+            amplitude=amplitude,
+            half_stroke_share=amplitude / half_stroke if half_stroke > 0 else 0.0,
+            frequency=eq.sine_frequency,
+            load=load,
+            cycles=cycles,
+            side=side,
+            proof=proof,
+            band_matched=matched,
+            note=note,
         ),
+        two_level,
     )
 
 
-def _prove_sine(centre, amplitude, frequency, load, preload, cycles, stroke_edges, eq, side, law):
-    """Run the damage integrals on one sampled cycle of the sine and scale by the cycles."""
+def _prove_levels(levels, frequency, load, preload, stroke_edges, eq, side, law):
+    """Run the damage integrals on one sampled cycle of each sine level, scaled by its cycles.
+
+    Returns (the damage on ``side``, [centre, half-width] of its damage_share band).
+    """
     n = 20000  # samples a cycle: trapezoid error ~ (2 pi / n)^2 / 12 ~ 1e-8
     period = 1.0 / frequency
     t = np.linspace(0.0, period, n + 1)
     w = 2 * math.pi * frequency
-    x = centre + amplitude * np.sin(w * t)
-    v = amplitude * w * np.cos(w * t)
-    acc = fatigue.DamageAccumulator(np.array([0.0, period]), stroke_edges)
-    acc.add(t, x, v, np.full_like(t, load), preload, *law)
-    res = acc.result()
-    obtained = (res.q_plus if side == "plus" else res.q_minus) * cycles
-    band = fatigue.damage_band(stroke_edges, res.q_plus_stroke + res.q_minus_stroke, eq.damage_share)
-    return obtained, band
+    obtained, per_bin = 0.0, 0.0
+    for centre, amplitude, cycles in levels:
+        acc = fatigue.DamageAccumulator(np.array([0.0, period]), stroke_edges)
+        acc.add(
+            t, centre + amplitude * np.sin(w * t), amplitude * w * np.cos(w * t), np.full_like(t, load), preload, *law
+        )
+        res = acc.result()
+        obtained += (res.q_plus if side == "plus" else res.q_minus) * cycles
+        per_bin = per_bin + (res.q_plus_stroke + res.q_minus_stroke) * cycles
+    return obtained, list(fatigue.damage_band(stroke_edges, per_bin, eq.damage_share))
 
 
 def _equivalent_step_model(governing, extremes, models, worst) -> doc.EquivalentStep:
@@ -376,55 +455,6 @@ def _equivalent_step_model(governing, extremes, models, worst) -> doc.Equivalent
         governing_model=name,
         proof=doc.Proof(target=peak, obtained=ok_peak, ratio=ok_peak / peak if peak > 0 else 1.0),
     )
-
-
-TEST_PROFILE_FILES = ("equivalent_sine.csv", "equivalent_step.csv", "test_profiles.yaml")
-
-
-def write_test_profiles(document: doc.ReducedDocument, folder: Path) -> list[Path]:
-    """The equivalent profiles as time series for a test bench, in ``folder`` (created if needed).
-
-    ``equivalent_sine.csv``: one cycle (200 samples) of position and load, to repeat
-    ``cycles`` times; ``equivalent_step.csv``: the stall step, load held for its duration
-    then released, at 1 s. ``test_profiles.yaml`` says how to play them. Each file is written
-    whole (temporary file, then renamed).
-    """
-    import yaml
-
-    from emaspec.fileio import write_atomic
-    from emaspec.profile.readers import write_csv
-
-    folder = Path(folder)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
-    written, plan = [], {"emaspec_test_profiles": 1, "source": document.spec["file"], "profiles": []}
-    m = document.mission
-    if m.equivalent_sine is not None:
-        s = m.equivalent_sine
-        t = np.linspace(0.0, 1.0 / s.frequency, 201)
-        x = s.centre + s.amplitude * np.sin(2 * np.pi * s.frequency * t)
-        path = folder / TEST_PROFILE_FILES[0]
-        write_csv(path, {"t": t, "position": x, "load": np.full_like(t, s.load)})
-        written.append(path)
-        plan["profiles"].append({"file": path.name, "repeat": s.cycles, "what": "fatigue-equivalent sine, one cycle"})
-    if m.equivalent_step is not None:
-        st = m.equivalent_step
-        if not st.duration <= MAX_STEP_DURATION:  # a step from a record's phase is bounded by the record only
-            raise UsageError(
-                f"the equivalent step lasts {st.duration:g} s: at 1 s a sample that is more than the"
-                f" {MAX_STEP_DURATION:g} rows a test profile holds; state mission.equivalents.step_duration"
-            )
-        t = np.arange(0.0, st.duration + 1.0, 1.0)
-        path = folder / TEST_PROFILE_FILES[1]
-        write_csv(path, {"t": t, "position": np.zeros_like(t), "load": np.where(t < st.duration, st.load, 0.0)})
-        written.append(path)
-        plan["profiles"].append({"file": path.name, "repeat": 1, "what": "thermally equivalent stall step, from cold"})
-    path = folder / TEST_PROFILE_FILES[2]
-    write_atomic(path, yaml.safe_dump(doc._round(plan), sort_keys=False))
-    written.append(path)
-    return written
 
 
 def _severe_points(life: Life, van_de_straete):
@@ -444,3 +474,40 @@ def _severe_points(life: Life, van_de_straete):
             least_peak_torque=van_de_straete.best_torque,
         )
     return points, vds
+
+
+def _dynamic_load(spec: Spec, sums: DynamicLoadSums) -> doc.DynamicLoad | None:
+    """F_RMC = (int |F|^3 |V| dt / int |V| dt)^(1/3) [N or N*m], and the rating it implies (doc.DynamicLoad)."""
+    if not sums.distance > 0.0:
+        return None
+    f_rmc = (sums.cube / sums.distance) ** (1.0 / 3.0)
+    lead = spec.transmission.screw_pitch if spec.transmission and spec.transmission.screw_pitch else None
+    lead = lead or spec.architecture.screw_pitch
+    if spec.actuator.motion == "rotary":
+        return doc.DynamicLoad(f_rmc=f_rmc, distance=sums.distance, revolutions=sums.distance / (2.0 * math.pi))
+    if lead is None:  # no screw lead stated: the distance cannot be counted in turns
+        return doc.DynamicLoad(f_rmc=f_rmc, distance=sums.distance)
+    turns = sums.distance / lead
+    return doc.DynamicLoad(
+        f_rmc=f_rmc, distance=sums.distance, revolutions=turns, rating=f_rmc * (turns / 1e6) ** (1.0 / 3.0)
+    )
+
+
+def _cycle_count(count: Rainflow) -> doc.CycleCount:
+    _, spectrum = count.spectrum()
+    i, j = np.nonzero(count.hist)
+    return doc.CycleCount(
+        width=count.width,
+        range_edges=count.range_edges().tolist(),
+        mean_edges=count.mean_edges().tolist(),
+        cells=[[float(a), float(b), float(count.hist[a, b])] for a, b in zip(i, j, strict=True)],
+        cycles=float(count.hist.sum()),
+        spectrum=spectrum.tolist(),
+    )
+
+
+def _cycles(load: Rainflow | None, stroke: Rainflow | None) -> doc.Cycles | None:
+    """Rainflow counts of load and stroke as document entries, or None without any sample."""
+    if load is None or stroke is None:
+        return None
+    return doc.Cycles(load=_cycle_count(load), stroke=_cycle_count(stroke))

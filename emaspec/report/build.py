@@ -24,9 +24,11 @@ import re
 
 from emaspec import __version__
 from emaspec.analyses.constraints import parse_path, path_text
+from emaspec.reduction import bench
 from emaspec.report import document_figures as dfig
 from emaspec.report.display import _g, show
 from emaspec.report.model import (
+    Attachment,
     Candidate,
     Control,
     Document,
@@ -40,8 +42,6 @@ from emaspec.report.model import (
 )
 from emaspec.spec import ids
 from emaspec.spec.model import Spec
-
-TEST_PROFILES = ("equivalent_sine.csv", "equivalent_step.csv", "test_profiles.yaml")
 
 
 def one_line(text: str) -> str:
@@ -155,9 +155,9 @@ def document_date(spec: Spec | None = None) -> str:
     return datetime.datetime.now(datetime.UTC).date().isoformat()
 
 
-def test_profile_names(stem: str) -> tuple[str, str, str]:
-    """The file names of the equivalent test profiles render writes beside a spec's document."""
-    return tuple(f"{stem}.{name}" for name in TEST_PROFILES)  # type: ignore[return-value]
+def test_profile_prefix(stem: str) -> str:
+    """What starts the names of the test profiles render writes beside a document of ``stem``."""
+    return f"{stem}."
 
 
 def build_document(
@@ -169,10 +169,13 @@ def build_document(
     reduced=None,
     figures: bool = True,
     stem: str | None = None,
+    reduced_note: str | None = None,
 ) -> Document:
     """The document of one spec. ``drivers``: an emaspec.runner.DriversReport; ``reduced``: a ReducedDocument.
 
     ``stem`` names the files written beside the document (test profiles); default the spec file's stem.
+    ``reduced_note``: why the reduced document is not this spec's own (render --reduced-mismatch-ok),
+    stated in the applicable documents.
     """
     b = _Builder(spec, source, spec_file, stem or spec_file.rsplit("/", 1)[-1].rsplit(".", 1)[0])
     dyn = drivers.dynamics if drivers else None
@@ -194,7 +197,7 @@ def build_document(
     title = one_line(spec.document.title) if spec.document and spec.document.title else None
     sections = [
         _scope(spec),
-        _applicable(spec_file, reduced),
+        _applicable(spec_file, reduced, reduced_note),
         Section(
             "3",
             "Requirements",
@@ -220,8 +223,17 @@ def build_document(
         control=control,
         author=_author(spec),
         subject=_subject(spec, control),
+        attachments=_test_profiles(b, reduced),
     )
     return _number_tables_and_figures(doc)
+
+
+def _test_profiles(b: _Builder, reduced) -> tuple[Attachment, ...]:
+    """The equivalent test profiles the verification matrix cites, as files beside the document."""
+    if reduced is None:
+        return ()
+    files = bench.test_profile_files(reduced, test_profile_prefix(b.stem), b.spec)
+    return tuple(Attachment(name, data) for name, data in files.items())
 
 
 def _renumber(s: Section, number: str) -> Section:
@@ -316,7 +328,7 @@ def _scope(spec: Spec) -> Section:
     return Section("1", "Scope", tuple(text))
 
 
-def _applicable(spec_file: str, reduced) -> Section:
+def _applicable(spec_file: str, reduced, reduced_note: str | None = None) -> Section:
     rows = [
         ("Requirement spec", spec_file),
         (
@@ -334,7 +346,12 @@ def _applicable(spec_file: str, reduced) -> Section:
                     f"{p.provenance.count} occurrences over the life (reduced; not attached)",
                 )
             )
-    return Section("2", "Applicable documents", (), (Table("Documents", ("document", "identification"), tuple(rows)),))
+    paras = ()
+    if reduced_note:
+        paras = (f"The mission profiles below were reduced from another spec than this one: {reduced_note}.",)
+    return Section(
+        "2", "Applicable documents", paras, (Table("Documents", ("document", "identification"), tuple(rows)),)
+    )
 
 
 # ---- 3.x requirements ----------------------------------------------------------------------
@@ -623,6 +640,7 @@ def _limits(b: _Builder, dyn, kin, reduced) -> Section | None:
             cands = groups.get((frame, key))
             if cands:
                 reqs.append(_limit_requirement(b, frame, key, cands))
+    reqs += _part_limits(b, kin)
     if not reqs:
         return None
     return Section(
@@ -724,13 +742,11 @@ def _display_unit(shown: str) -> str:
     return last.split(" ", 1)[1] if " " in last else ""
 
 
-def cycles_count(cycles: float) -> int:
-    """The whole number of cycles a test plays: the reduced figure rounded to its 6 significant digits."""
-    return round(float(f"{cycles:.6g}"))
-
-
-def _grouped(n: int) -> str:
-    return f"{n:,}".replace(",", "\u2009")
+def _thermal_model_words(name: str) -> str:
+    """A reduced document's model name in words: the spec's own, or the envelope's worst."""
+    if name.startswith("spec "):
+        return f"the spec's own thermal model ({name.removeprefix('spec ')})"
+    return f"the worst model of the envelope over the paper's ranges ({name})"
 
 
 def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
@@ -745,32 +761,70 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
         "flights, which are not supplied. Each is supplied as a time series beside this document."
     )
     path = ("mission", "profiles")
-    sine_file, step_file, _ = test_profile_names(b.stem)
+    prefix = test_profile_prefix(b.stem)
+    sine_file, step_file = prefix + bench.SINE_FILE, prefix + bench.STEP_FILE
     life = [ids.life_id(b.spec, "life_flights")] if b.spec.endurance and b.spec.endurance.life_flights else []
-    if m.equivalent_sine is not None:
-        s = m.equivalent_sine
-        n = cycles_count(s.cycles)
-        fat = m.fatigue
+    law = f"j = {_g(m.fatigue.j)}, k = {_g(m.fatigue.k)}"
+    if m.equivalent_two_level is not None:
+        tl, s = m.equivalent_two_level, m.equivalent_sine
+        paras.append(
+            f"No sinusoidal motion inside the stroke the mission used ({show(m.extremes.stroke_used, pu)}) spreads "
+            f"its rolling fatigue as the mission does (its damage lies nearer the stroke's ends): the equivalent "
+            f"profile is the two-level one, a sine at each end of the stroke (the nearest sine, amplitude "
+            f"{show(s.amplitude, pu)} about {show(s.centre, pu)}, would leave its damage band at "
+            f"{show(s.proof.band_obtained[1], pu)} either side instead of {show(s.proof.band_target[1], pu)})."
+        )
+        levels = " and ".join(
+            f"{bench.grouped(bench.cycles_count(x.cycles))} cycles of amplitude {show(x.amplitude, pu)} about "
+            f"{show(x.centre, pu)}"
+            for x in tl.levels
+        )
+        n = sum(bench.cycles_count(x.cycles) for x in tl.levels)
         reqs.append(
             b.req(
                 ids.mission_id(b.spec, "sine"),
                 path,
-                f"The actuator shall withstand {_grouped(n)} cycles of a {_g(s.frequency)} Hz sinusoidal "
-                f"motion of amplitude {show(s.amplitude, pu)} about {show(s.centre, pu)} under a constant "
-                f"load of {show(s.load, lu)}.",
-                f"{_grouped(n)} cycles",
+                f"The actuator shall withstand a {_g(tl.frequency)} Hz sinusoidal motion under a constant load of "
+                f"{show(tl.load, lu)}: {levels}.",
+                f"{bench.grouped(n)} cycles",
                 "cycles",
                 "at least",
-                f"Same rolling-fatigue damage (j = {_g(fat.j)}, k = {_g(fat.k)}) over the life as the mission; "
+                f"Same rolling-fatigue damage ({law}) over the life as the mission, and the same damage band over "
+                f"the stroke; proof ratio {_g(tl.proof.ratio, 6)}.",
+                "test",
+                "paper eq 17-18, 4.4.2",
+                test_profile=", ".join(prefix + name for name in bench.TWO_LEVEL_FILES),
+                acceptance=(
+                    "Both levels completed at the stated motion and load; afterwards the actuator meets the dynamic "
+                    "performance and transient limits of this specification again, and the inspection of its "
+                    "rolling parts shows no spalling."
+                ),
+                quantity="fatigue-equivalent sine cycles",
+                si=float(n),
+                si_unit="-",
+                severity=+1,
+                derived_from=tuple(life),
+            )
+        )
+    elif m.equivalent_sine is not None:
+        s = m.equivalent_sine
+        n = bench.cycles_count(s.cycles)
+        reqs.append(
+            b.req(
+                ids.mission_id(b.spec, "sine"),
+                path,
+                f"The actuator shall withstand {bench.grouped(n)} cycles of a {_g(s.frequency)} Hz sinusoidal "
+                f"motion of amplitude {show(s.amplitude, pu)} about {show(s.centre, pu)} under a constant "
+                f"load of {show(s.load, lu)}.",
+                f"{bench.grouped(n)} cycles",
+                "cycles",
+                "at least",
+                f"Same rolling-fatigue damage ({law}) over the life as the mission; "
                 f"proof ratio {_g(s.proof.ratio, 6)}.",
                 "test",
                 "paper eq 17-18, 4.4.2",
                 test_profile=sine_file,
-                acceptance=(
-                    f"All {_grouped(n)} cycles completed at the stated motion and load; afterwards the actuator "
-                    "meets the dynamic performance and transient limits of this specification again, and the "
-                    "inspection of its rolling parts shows no spalling."
-                ),
+                acceptance=bench.sine_acceptance(n),
                 quantity="fatigue-equivalent sine cycles",
                 si=float(n),
                 si_unit="-",
@@ -785,19 +839,16 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 ids.mission_id(b.spec, "step"),
                 path,
                 f"The actuator shall hold a stall load of {show(st.load, lu)} for {show(st.duration, 's')} "
-                f"from cold without exceeding its thermal limits (thermal model: {st.governing_model}).",
+                f"from cold without exceeding {_thermal_limit(m.motor)}; the load was computed with "
+                f"{_thermal_model_words(st.governing_model)}.",
                 show(st.load, lu),
                 _display_unit(show(st.load, lu)),
                 "at least",
-                f"Same worst overheat as the mission, computed with the thermal model {st.governing_model}; "
-                f"{show(st.share_of_max, '%')} of the peak load.",
+                f"Same worst overheat as the mission; {show(st.share_of_max, '%')} of the peak load.",
                 "test",
                 "paper eq 20-22, 4.6.2",
                 test_profile=step_file,
-                acceptance=(
-                    "The load is held for the whole step from a cold start; the motor winding and every part "
-                    "stay within their temperature ratings throughout (recorded), with no thermal cut-back."
-                ),
+                acceptance=bench.step_acceptance(),
                 quantity="thermally equivalent stall load",
                 si=st.load,
                 si_unit=lu,
@@ -867,6 +918,75 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     return Section("", "Mission profiles", tuple(paras), tuple(tables), tuple(figs), tuple(reqs))
 
 
+def _thermal_limit(duty) -> str:
+    """What the stall step must not exceed: the stated winding limit at the stated ambient, else the motor's own."""
+    if duty is None or duty.temperature_limit is None or duty.ambient_temperature is None:
+        return "its thermal limits"
+    c = 273.15
+    return (
+        f"a winding temperature of {_g(duty.temperature_limit - c)} °C "
+        f"({duty.temperature_limit_source.replace('degC', '°C')}) at an "
+        f"ambient temperature of {_g(duty.ambient_temperature - c)} °C"
+    )
+
+
+def _part_limits(b: _Builder, kin) -> list[Requirement]:
+    """The transmission's part limits against the transient load (paper section 2; emaspec.analyses.strength)."""
+    from emaspec.analyses.strength import analyse_strength
+
+    result = analyse_strength(b.spec, kin)
+    if result is None:
+        return []
+    load = f"{show(result.load.value, 'N')} ({path_text(result.load.source)})"
+    text = {
+        "static_load": (
+            "The rolling parts of the transmission shall have a static load rating of at least {limit}, above "
+            "the transient maximum load of {load}.",
+            "Rolling mechanisms must not deform plastically under the transient maximum load (paper section 2).",
+            "static load rating",
+        ),
+        "buckling": (
+            "The rod shall carry at least {limit} without buckling at full extension, above the transient "
+            "maximum load of {load}.",
+            "The static structure must not buckle under the transient maximum load (paper section 2).",
+            "buckling load",
+        ),
+        "rod_end_pressure": (
+            "The rod end shall withstand a contact pressure of at least {limit} on its projected bearing area of "
+            f"{_g(b.spec.transmission.rod_end_area * 1e6 if b.spec.transmission.rod_end_area else 0.0)} mm², "
+            "above the {value} the transient maximum load of {load} gives.",
+            "Sliding mechanisms have a maximum contact pressure against plastic deformation (paper section 2).",
+            "rod-end contact pressure",
+        ),
+    }
+    reqs = []
+    for part in result.parts:
+        sentence, why, quantity = text[part.name]
+        unit = "MPa" if part.unit == "Pa" else part.unit
+        scale = 1e-6 if part.unit == "Pa" else 1.0
+        limit = f"{_g(part.limit * scale)} MPa" if unit == "MPa" else show(part.limit, unit)
+        value = f"{_g(part.value * scale)} MPa" if unit == "MPa" else show(part.value, unit)
+        reqs.append(
+            b.req(
+                ids.part_id(b.spec, part.name),
+                part.limit_path,
+                sentence.format(limit=limit, load=load, value=value),
+                limit,
+                _display_unit(limit),
+                "at least",
+                f"{why} Margin {show(part.margin, '%')}.",
+                "analysis",
+                part.equation,
+                quantity=quantity,
+                si=part.limit,
+                si_unit=part.unit,
+                severity=+1,
+                derived_from=tuple(b.cite(path_text(result.load.source))),
+            )
+        )
+    return reqs
+
+
 def _endurance(b: _Builder) -> Section | None:
     e = b.spec.endurance
     if e is None:
@@ -877,8 +997,9 @@ def _endurance(b: _Builder) -> Section | None:
             b.req(
                 ids.life_id(b.spec, "life_flights"),
                 ("endurance", "life_flights"),
-                f"The actuator shall reach a life of {_grouped(e.life_flights)} flights.",
-                f"{_grouped(e.life_flights)} flights",
+                f"The actuator shall reach a life of {bench.grouped(e.life_flights)} flights"
+                + (f" of {_g(e.flight_duration / 3600)} h (a typical flight)." if e.flight_duration else "."),
+                f"{bench.grouped(e.life_flights)} flights",
                 "flights",
                 "at least",
                 "Stated life.",
@@ -928,6 +1049,37 @@ def _candidate_source(b: _Builder, c: Candidate) -> str:
 
 
 # ---- 4, 5, 6 ---------------------------------------------------------------------------------
+
+
+def _filtered(reduced) -> str:
+    """How the recorded profiles were adapted: through the model, with which limits, or as recorded."""
+    filtered = [p for p in reduced.profiles if p.adaptation.dynamics_filtered]
+    if not filtered:
+        return (
+            "Recorded profiles were used as recorded, not filtered through the dynamic model, for their "
+            "damage and overheat."
+        )
+    f = filtered[0].adaptation.dynamic_filter
+    limits = ""
+    if f is not None:
+        unit = "rad" if filtered[0].provenance.at == "hinge" or reduced.position_unit == "rad" else "m"
+        where = "at the hinge" if filtered[0].provenance.at == "hinge" else "at the actuator"
+        if f.speed_limit is None:
+            limits = f", with no speed or acceleration limit ({f.note})"
+        else:
+            limits = (
+                f", with the limits {show(f.speed_limit, f'{unit}/s')} and {show(f.acceleration_limit, f'{unit}/s^2')} "
+                f"{where} ({f.note})"
+            )
+    some = (
+        "Recorded profiles were"
+        if len(filtered) == len(reduced.profiles)
+        else "Recorded profiles with adapt.dynamics were"
+    )
+    return (
+        f"{some} filtered through that model{limits} and carried to the actuator by the kinematics "
+        "before their damage and overheat were computed."
+    )
 
 
 def _verified_limits(v, unit: str) -> str:
@@ -995,10 +1147,7 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
             "saturations (paper figs 6, 7)."
         )
     if reduced is not None:
-        assumptions.append(
-            "Recorded profiles were filtered through that model and carried to the actuator by the "
-            "kinematics before their damage and overheat were computed."
-        )
+        assumptions.append(_filtered(reduced))
     if assumptions:
         subs.append(Section("6.1", "Assumptions", tuple(assumptions)))
     if arch is not None:

@@ -604,7 +604,13 @@ class ProfileRef(_Section):
 class Equivalents(_Section):
     """The equivalent simplified profiles the reduction gives (paper 4.4.2, 4.6.2)."""
 
-    damage_share: Share = Field(0.9, description="Share of the damage the sine's stroke band holds; paper 90 %. [-]")
+    damage_share: Share = Field(
+        0.9,
+        description="Share of the mission's damage held by the band over the stroke the equivalent sine is fitted "
+        "to (the narrowest holding it). emaspec's default, not the paper's (4.4.2 gives none): a sine's damage is "
+        "uniform over its stroke (k = 1), so its band of any share s is s A either side and A does not depend on s "
+        "for a sine-like mission; 90 % leaves out the sparse tails of a record that would widen a 100 % band. [-]",
+    )
     sine_frequency: quantity(u.FREQUENCY, gt=0) = Field(
         0.45, description="Frequency of the equivalent sine; paper 0.45 Hz. [Hz]"
     )
@@ -617,6 +623,11 @@ class Equivalents(_Section):
     ) = Field(None, description="Or a stated step duration, at most 10 days. [s]")
     time_interval: Duration = Field(60.0, description="Length of the time intervals of the damage integrals. [s]")
     stroke_bins: int = Field(100, ge=4, le=2000, description="Bins of the damage distribution over the stroke. [-]")
+    thermal_model: Literal["spec", "envelope"] = Field(
+        "spec",
+        description="Model the equivalent stall step is computed with: the spec's own (thermal), or the "
+        "envelope, the worst over the paper's ranges (fig 22); without a thermal section, the envelope.",
+    )
     sine_id: Identifier | None = Field(None, description="Identifier of the fatigue requirement (the equivalent sine).")
     step_id: Identifier | None = Field(
         None, description="Identifier of the thermal requirement (the equivalent stall step)."
