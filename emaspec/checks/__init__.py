@@ -7,6 +7,7 @@ from emaspec.checks import (  # noqa: F401  (registers the rules)
     life_rules,
     mission_rules,
     motor_rules,
+    reduction_rules,
     spec_rules,
     thermal_rules,
     transmission_rules,

@@ -73,6 +73,10 @@ class FlightDuration(Rule):
     Failing example:
         emaspec: 1
         actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {travel: [-35 mm, 35 mm]}
+        kinematics:
+          three_bar: {hinge_range: [-25 deg, 20 deg], arm: 80 mm, arm_angle: 90 deg, actuator_pivot: [-350 mm, 40 mm]}
         endurance: {life_flights: 20000, flight_duration: 2 h}
         mission:
           profiles:

@@ -25,6 +25,8 @@ class UnreadableProfile(Rule):
     Failing example:
         emaspec: 1
         actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {travel: [-1 m, 1 m]}
         mission:
           profiles:
             - {id: flight, file: example.yaml, count: 1, at: actuator}
@@ -47,7 +49,7 @@ class ProfileBeyondLimits(Rule):
         emaspec: 1
         actuator: {id: A, name: Aileron, motion: linear}
         limits:
-          actuator: {max_load: 1 N}
+          actuator: {max_load: 1 N, travel: [-1 m, 1 m]}
         mission:
           profiles:
             - id: flight
