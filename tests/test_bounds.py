@@ -136,3 +136,44 @@ def test_damage_integrals_that_leave_the_float_range_are_located(cli, tmp_path):
     assert run.code == 2
     assert "flight.csv: column 'load', row 1235: the load 1e+14 at the actuator" in run.err
     assert "|F|^30|V|^1" in run.err and not (tmp_path / "r.yaml").exists()
+
+
+def test_minimal_conflict_is_the_deletion_filters_conflict():
+    # QuickXplain on the reversed list finds the conflict the old deletion filter found (same
+    # governing requirement in every message), with O(k log n) checks instead of n of n: seeded
+    # random monotone predicates, "infeasible" when the subset holds all of some group
+    import random
+
+    from emaspec.analyses.constraints import minimal_conflict
+
+    def deletion(items, infeasible):
+        kept = list(items)
+        for c in list(items):
+            trial = [k for k in kept if k is not c]
+            if infeasible(trial):
+                kept = trial
+        return kept
+
+    rng = random.Random(13)
+    for _ in range(2000):
+        items = list(range(rng.randint(1, 16)))
+        groups = [set(rng.sample(items, rng.randint(1, min(4, len(items))))) for _ in range(rng.randint(1, 4))]
+
+        def infeasible(subset, groups=groups):
+            return any(g <= set(subset) for g in groups)
+
+        if infeasible(items):
+            assert minimal_conflict(items, infeasible) == deletion(items, infeasible)
+
+
+def test_a_bode_table_is_bounded(cli, tmp_path):
+    # 1 600 bands took 17 s in the fast check, one infeasible at every damping 120 s at 200
+    bands = "".join(f"      - {{from: {i}.0 Hz, to: {i}.5 Hz, phase: {{min: -75 deg}}}}\n" for i in range(201))
+    spec = tmp_path / "bands.yaml"
+    spec.write_text(
+        "emaspec: 1\nactuator: {id: A, name: Aileron, motion: linear}\ndynamics:\n"
+        f"  harmonic:\n    amplitude: 0.1 mm\n    bands:\n{bands}"
+    )
+    run = cli("check", str(spec))
+    assert run.code == 1
+    assert ":7:7: [error] EMA-SPEC-009 dynamics.harmonic.bands holds 201 items, at most 200" in run.out

@@ -142,11 +142,21 @@ class Overshoot(Constraint):
         return dyn.damping_for_overshoot(self.limit)
 
 
-def feasible_set(constraints: list[Constraint], xi: float) -> Intervals:
-    """The natural frequencies [rad/s] meeting every constraint at damping xi."""
+def feasible_set(constraints: list[Constraint], xi: float, memo: dict | None = None) -> Intervals:
+    """The natural frequencies [rad/s] meeting every constraint at damping xi.
+
+    ``memo``: a dict that keeps each constraint's allowed set at each xi across calls (a
+    conflict search asks the same ones many times); keyed by the constraint's identity.
+    """
     region = ALL
     for c in constraints:
-        region = intersect(region, c.allowed(xi))
+        if memo is None:
+            allowed = c.allowed(xi)
+        else:
+            allowed = memo.get((id(c), xi))
+            if allowed is None:
+                allowed = memo[(id(c), xi)] = c.allowed(xi)
+        region = intersect(region, allowed)
         if not region:
             return NONE
     return region
@@ -155,12 +165,30 @@ def feasible_set(constraints: list[Constraint], xi: float) -> Intervals:
 def minimal_conflict(constraints: list[Constraint], infeasible) -> list[Constraint]:
     """A smallest-by-deletion subset that is still infeasible (every member takes part).
 
-    ``infeasible(subset) -> bool``. Deletion filter: drop each constraint whose removal
-    leaves the rest infeasible; what remains is a conflict in which every member matters.
+    ``infeasible(subset) -> bool``, monotone (a superset of an infeasible set is infeasible).
+    The conflict is the one a deletion filter in list order finds (drop each constraint whose
+    removal leaves the rest infeasible): the conflict that keeps the latest constraints. It
+    is found by QuickXplain (Junker, AAAI 2004) on the reversed list, which gives that same
+    conflict in O(k log(n/k)) checks for a conflict of k among n constraints, where the
+    deletion filter takes n checks of up to n constraints each (1 600 harmonic bands took
+    17 s in the fast check). Recursion depth: log2(n).
     """
-    kept = list(constraints)
-    for c in list(constraints):
-        trial = [k for k in kept if k is not c]
-        if infeasible(trial):
-            kept = trial
-    return kept
+    ordered = list(reversed(constraints))  # QuickXplain keeps the earliest: the deletion filter's latest
+    if not infeasible(ordered):
+        return list(constraints)
+    found = _quickxplain([], False, ordered, infeasible)
+    chosen = {id(c) for c in found}
+    return [c for c in constraints if id(c) in chosen]
+
+
+def _quickxplain(background: list, changed: bool, candidates: list, infeasible) -> list:
+    """The preferred conflict of ``candidates`` given an infeasible-with-them ``background``."""
+    if changed and infeasible(background):
+        return []
+    if len(candidates) == 1:
+        return list(candidates)
+    half = len(candidates) // 2
+    first, second = candidates[:half], candidates[half:]
+    tail = _quickxplain(background + first, bool(first), second, infeasible)
+    head = _quickxplain(background + tail, bool(tail), first, infeasible)
+    return head + tail

@@ -173,12 +173,22 @@ def _db(g: float) -> str:
     return f"{20 * math.log10(g):.3g} dB"
 
 
-def _infeasible_at(xi: float):
-    return lambda subset: not feasible_set(subset, xi)
+def _infeasible_at(xi: float, memo: dict | None = None):
+    memo = {} if memo is None else memo
+    return lambda subset: not feasible_set(subset, xi, memo)
 
 
-def _infeasible_anywhere(subset: list[Constraint]) -> bool:
-    return not any(feasible_set(subset, xi) for xi in DAMPING_GRID)
+def _infeasible_anywhere(memo: dict):
+    def infeasible(subset: list[Constraint]) -> bool:
+        decisive = _decisive_first(subset)
+        return not any(feasible_set(decisive, xi, memo) for xi in DAMPING_GRID)
+
+    return infeasible
+
+
+def _decisive_first(constraints: list[Constraint]) -> list[Constraint]:
+    """The damping-only bounds (overshoot) first: at most grid points they settle feasibility at once."""
+    return sorted(constraints, key=lambda c: c.damping_bound() is None)
 
 
 def _lower_bound(region: Intervals) -> float:
@@ -195,10 +205,14 @@ def choose_damping(constraints: list[Constraint]) -> tuple[float, str, tuple[Con
     """
     if feasible_set(constraints, DEFAULT_DAMPING):
         return DEFAULT_DAMPING, "assumption", ()
-    feasible = [xi for xi in DAMPING_GRID if feasible_set(constraints, xi)]
-    if not feasible:
-        return math.nan, "", tuple(minimal_conflict(constraints, _infeasible_anywhere))
-    nearest = min(feasible, key=lambda xi: (abs(xi - DEFAULT_DAMPING), xi))
+    memo: dict = {}
+    # the grid nearest to 0.7 first: the scan stops at the first feasible xi (the nearest);
+    # the damping-only bounds (overshoot) first: they settle most grid points at once
+    by_distance = sorted(DAMPING_GRID, key=lambda xi: (abs(xi - DEFAULT_DAMPING), xi))
+    decisive = _decisive_first(constraints)
+    nearest = next((xi for xi in by_distance if feasible_set(decisive, xi, memo)), None)
+    if nearest is None:
+        return math.nan, "", tuple(minimal_conflict(constraints, _infeasible_anywhere(memo)))
     good, bad = nearest, nearest + (0.005 if nearest < DEFAULT_DAMPING else -0.005)
     for _ in range(13):
         mid = 0.5 * (good + bad)
@@ -206,7 +220,7 @@ def choose_damping(constraints: list[Constraint]) -> tuple[float, str, tuple[Con
             good = mid
         else:
             bad = mid
-    blocking = minimal_conflict(constraints, _infeasible_at(bad))
+    blocking = minimal_conflict(constraints, _infeasible_at(bad, memo))
     alone = [c for c in blocking if c.damping_bound() is not None]
     if alone and feasible_set(constraints, alone[0].damping_bound()):
         good = alone[0].damping_bound()  # exact where one overshoot limit decides

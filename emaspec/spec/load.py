@@ -18,7 +18,7 @@ from pathlib import Path
 from pydantic import BaseModel, ValidationError
 
 from emaspec.errors import SourceError, UsageError
-from emaspec.spec.model import FORMAT_VERSION, Spec
+from emaspec.spec.model import FORMAT_VERSION, LIST_BOUNDS, Spec
 from emaspec.spec.yamlsource import InlineIgnore, Mark, SourceMap, inline_ignores, load_yaml, path_text
 
 # pydantic error type -> finding code
@@ -34,6 +34,7 @@ _CODES = {
     "greater_than_equal": "EMA-SPEC-009",
     "less_than": "EMA-SPEC-009",
     "less_than_equal": "EMA-SPEC-009",
+    "too_long": "EMA-SPEC-009",
 }
 _INVALID = "EMA-SPEC-007"
 
@@ -175,6 +176,11 @@ def _problem(source: SourceMap, err: dict) -> SourceError:
     message = err["msg"].replace("Value error, ", "")
     if kind in ("incomplete",):
         return SourceError(code, f"{name}: {message}", source.key(loc))
+    if kind == "too_long" and isinstance(err.get("ctx"), dict):
+        bound = err["ctx"].get("max_length")
+        count = err["ctx"].get("actual_length")
+        why = f"; {LIST_BOUNDS[loc[-1]]}" if loc and loc[-1] in LIST_BOUNDS else ""
+        return SourceError(code, f"{name} holds {count} items, at most {bound}{why}", source.value(loc))
     if message.startswith("Input should be"):
         message = message.replace("Input should be", "must be", 1) + f", got {_shown(err.get('input'))}"
     return SourceError(code, f"{name} {message}", source.value(loc))

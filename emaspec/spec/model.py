@@ -97,6 +97,16 @@ def identifiable(field_type):
 # days is 864 000 samples, and 50 times the 5-time-constant settling of any motor (10-20 min)
 MAX_STEP_DURATION = 864_000.0  # [s]
 
+# The longest requirement lists, with their reason (the loader says it with the bound). A
+# Bode table has tens of bands (the paper's 4) and a step table a handful; the fast check's
+# conflict search scans them at each of the 597 damping values of its grid, so these keep it
+# near a second.
+MAX_BANDS = MAX_STEPS = 200
+LIST_BOUNDS = {
+    "bands": "a Bode table has tens of bands at most (the paper's has 4); each one more slows the fast check",
+    "steps": "a step table has a handful of steps (the paper's has 4); each one more slows the fast check",
+}
+
 # fields whose kind does not depend on a frame
 Duration = quantity(u.TIME, gt=0)
 NonNegativeDuration = quantity(u.TIME, ge=0)
@@ -184,7 +194,9 @@ class Harmonic(_Section):
     """Harmonic performance: the response to a sine demand of the given amplitude (paper table 1)."""
 
     amplitude: DynamicsAmplitude = Field(description="Demand amplitude x0* of the sine (paper eq 1). [m] or [rad]")
-    bands: list[Band] = Field(min_length=1, description="Frequency bands, in increasing order, not overlapping.")
+    bands: list[Band] = Field(
+        min_length=1, max_length=MAX_BANDS, description="Frequency bands, in increasing order, not overlapping."
+    )
 
 
 class Step(_Section):
@@ -221,7 +233,7 @@ class Dynamics(_Section):
         None, description="Damping ratio xi of the second-order model, when the spec fixes it; else derived. [-]"
     )
     harmonic: Harmonic | None = Field(None, description="Harmonic (Bode) requirements.")
-    steps: list[Step] = Field(default_factory=list, description="Step-response requirements.")
+    steps: list[Step] = Field(default_factory=list, max_length=MAX_STEPS, description="Step-response requirements.")
     verification: Verification = Field(
         default_factory=Verification, description="Settings of the time-domain verification."
     )
