@@ -135,7 +135,11 @@ def test_the_two_levels_are_test_profiles(at_the_ends, tmp_path):
 
     plan = yaml.safe_load((tmp_path / "test_profiles.yaml").read_text())
     repeats = [p["repeat"] for p in plan["profiles"] if p["file"].startswith("equivalent_two_level")]
-    assert repeats == pytest.approx([x.cycles for x in at_the_ends.mission.equivalent_two_level.levels], rel=1e-5)
+    # a bench plays whole cycles: each level's count as the document writes it (emaspec.reduction.bench)
+    from emaspec.reduction.bench import cycles_count
+
+    assert repeats == [cycles_count(x.cycles) for x in at_the_ends.mission.equivalent_two_level.levels]
+    assert "equivalent_sine.csv" not in written  # the requirement cites the two levels, not the sine
 
 
 def test_a_reduced_document_without_the_new_fields_still_reads(at_the_ends):
@@ -151,13 +155,12 @@ def test_a_reduced_document_without_the_new_fields_still_reads(at_the_ends):
 
 
 def test_the_document_gives_the_two_level_profile(at_the_ends):
-    from emaspec.report.build import _mission
+    from emaspec.checks.loading import load_spec_text
+    from emaspec.report.build import _Builder, _mission
 
-    class _B:  # the builder's requirement maker, without a spec source
-        def req(self, kind, content, path, text, *rest, **kw):
-            return (kind, text)
-
-    section = _mission(_B(), at_the_ends, figures=False)
-    fatigue_reqs = [text for kind, text in section.requirements if kind == "MIS-FATIGUE"]
-    assert len(fatigue_reqs) == 1 and "cycles of amplitude 0.35 mm about -19.65 mm" in fatigue_reqs[0]
+    spec = load_spec_text("emaspec: 1\nactuator: {id: E, name: Ends, motion: linear}\n").spec
+    section = _mission(_Builder(spec, None, "e.yaml", "e"), at_the_ends, figures=False)
+    fatigue = [r for r in section.requirements if r.id == "E-MIS-FATIGUE"]
+    assert len(fatigue) == 1 and "cycles of amplitude 0.35 mm about -19.65 mm" in fatigue[0].text
+    assert fatigue[0].test_profile == "e.equivalent_two_level_1.csv, e.equivalent_two_level_2.csv"
     assert any("No sinusoidal motion inside the stroke the mission used" in p for p in section.paragraphs)
