@@ -20,6 +20,7 @@ computation per variant through the check's context.
 from __future__ import annotations
 
 import copy
+import datetime
 import functools
 import json
 import re
@@ -73,6 +74,14 @@ ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
     ("mission", "load_tolerance"): ("1 %", ()),
     ("architecture", "screw_pitch"): ("4 mm", ()),
     ("architecture", "inertia_threshold"): ("0.5 %", ()),
+    ("document", "title"): ("Outboard aileron actuator", ()),
+    # stated with a history it must be the history's last entry: stated alone, without the history
+    ("document", "revision"): ("B", (("document", "revisions"),)),
+    ("document", "date"): ("2026-07-01", ()),
+    ("document", "revisions", "*", "author"): ("J. Doe", ()),
+    ("mission", "equivalents", "thermal_model"): ("envelope", ()),
+    ("mission", "equivalents", "sine_id"): ("AIL-01-FATIGUE-TEST", ()),
+    ("mission", "equivalents", "step_id"): ("AIL-01-THERMAL-TEST", ()),
 }
 
 # Where a generic change is not a meaningful one, the variant is built by hand.
@@ -243,10 +252,18 @@ def _leaves(annotation, path) -> dict[tuple, object]:
 
 
 def generic(path: tuple) -> tuple:
-    """A data path with its list indices as "*" (fixed tuple positions, as travel's, stay)."""
+    """A data path with its list indices as "*" (fixed tuple positions, as travel's, stay).
+
+    A list written as its one item (``prepared_by: {name, role}``) has no index in the data
+    path: its "*" is added all the same.
+    """
     out, annotation = [], Spec
     for p in path:
         kind, inner = _unwrap(annotation)
+        if kind == "list" and isinstance(p, str):
+            out.append("*")
+            annotation = inner
+            kind, inner = _unwrap(annotation)
         if kind == "model":
             annotation = next(f.annotation for n, f in inner.model_fields.items() if (f.alias or n) == p)
             out.append(p)
@@ -269,6 +286,8 @@ def data_leaves(data, path=(), annotation=Spec) -> list[tuple]:
         return [p for k, v in data.items() for p in data_leaves(v, (*path, k), fields[k])]
     if kind == "list" and isinstance(data, list) and _unwrap(inner)[0] != "leaf":
         return [p for i, v in enumerate(data) for p in data_leaves(v, (*path, i), inner)]
+    if kind == "list" and isinstance(data, dict) and _unwrap(inner)[0] == "model":
+        return data_leaves(data, path, inner)  # a list written as its one item
     if kind == "tuple" and isinstance(data, list):
         return [p for i, v in enumerate(data) for p in data_leaves(v, (*path, i), inner[i])]
     return [path]
@@ -284,6 +303,10 @@ def candidates(value, annotation) -> list:
     """Changed values to try, in order, until one validates."""
     if isinstance(value, bool):
         return [not value]
+    if isinstance(value, datetime.date):
+        return [value + datetime.timedelta(days=1)]
+    if isinstance(value, dict) and "value" in value:  # a value with its requirement's id
+        return [{**value, "value": c} for c in candidates(value["value"], annotation)]
     choices = _literal(annotation)
     if choices:
         return [c for c in choices if c != value]
