@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from emaspec.errors import UsageError
-from emaspec.fileio import sha256_of
+from emaspec.fileio import PathProblem, real_path, refuse_overwriting, sha256_of
 
 # format name -> its file extension; every name and alias the command line accepts
 EXTENSIONS = {"markdown": ".md", "html": ".html", "pdf": ".pdf", "typst": ".typ", "reqif": ".reqif", "json": ".json"}
@@ -221,11 +221,14 @@ def render_run(
             run.failed.append(report)
             continue
         for t in targets:
-            for name, data in outputs_for(doc, t.stem or path.stem, t.fmt, template_dir).items():
+            made = outputs_for(doc, t.stem or path.stem, t.fmt, template_dir)
+            refuse_overwriting([t.folder / name for name in made], inputs)
+            for name, data in made.items():
                 target = t.folder / name
-                key = target.resolve()
-                if key in inputs:
-                    raise UsageError(f"{target}: is an input of this render ({inputs[key]}); refusing to replace it")
+                try:
+                    key = real_path(target)
+                except PathProblem as exc:
+                    raise UsageError(f"{target}: cannot write: {exc}") from None
                 if key in files and (files[key][1] != path or files[key][0] != data):
                     other = files[key][1]
                     raise UsageError(
@@ -247,24 +250,26 @@ def render_run(
     return run
 
 
-def _inputs(spec_paths: list[Path], reduced_path: Path | None, template_dir: Path | None) -> dict[Path, Path]:
-    """Every file the run reads, resolved: the specs, their profiles, the reduced document, the templates."""
+def _inputs(spec_paths: list[Path], reduced_path: Path | None, template_dir: Path | None) -> list[Path]:
+    """Every file the run reads: the specs, their profiles, the reduced document, the templates.
+
+    Compared with the outputs by emaspec.fileio.refuse_overwriting (symlinks, ``..`` and hard
+    links resolved; a path no system opens is left to the check that reports it).
+    """
     from emaspec.spec.load import parse_spec
 
-    found: dict[Path, Path] = {}
+    found: list[Path] = []
     for path in spec_paths:
-        found[path.resolve()] = path
+        found.append(path)
         try:
             spec = parse_spec(path).spec
         except UsageError:
             spec = None
-        for p in spec.mission.profiles if spec is not None and spec.mission else ():
-            found[(path.parent / p.file).resolve()] = path.parent / p.file
+        found += [path.parent / p.file for p in (spec.mission.profiles if spec is not None and spec.mission else ())]
     if reduced_path is not None:
-        found[reduced_path.resolve()] = reduced_path
+        found.append(reduced_path)
     if template_dir is not None and template_dir.is_dir():
-        for t in template_dir.iterdir():
-            found[t.resolve()] = t
+        found += list(template_dir.iterdir())
     return found
 
 

@@ -27,9 +27,11 @@ import numpy as np
 
 from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
+from emaspec.spec.model import MAX_STEP_DURATION
 
 SINE_FILE, STEP_FILE, PLAN_FILE = "equivalent_sine.csv", "equivalent_step.csv", "test_profiles.yaml"
 TWO_LEVEL_FILES = ("equivalent_two_level_1.csv", "equivalent_two_level_2.csv")
+BENCH_FILES = (SINE_FILE, *TWO_LEVEL_FILES, STEP_FILE, PLAN_FILE)  # every name a bench folder may get
 SINE_SAMPLES = 200  # intervals of the one cycle written; the bench repeats it
 
 
@@ -113,6 +115,11 @@ def test_profile_files(document: doc.ReducedDocument, prefix: str = "", spec=Non
     if m.equivalent_step is not None:
         st = m.equivalent_step
         duration, force = _r(st.duration), _r(st.load)
+        if not duration <= MAX_STEP_DURATION:  # stated, it is bounded by the format; from a phase, by the record
+            raise UsageError(
+                f"the equivalent step lasts {duration:g} s: at 1 s a sample that is more than the"
+                f" {MAX_STEP_DURATION:g} rows a test profile holds; state mission.equivalents.step_duration"
+            )
         t = np.arange(0.0, math.floor(duration) + 2.0, 1.0)
         name = f"{prefix}{STEP_FILE}"
         files[name] = _csv({"t": t, "position": np.zeros_like(t), "load": np.where(t < duration, force, 0.0)})
