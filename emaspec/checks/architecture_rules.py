@@ -94,7 +94,7 @@ class InertiaShare(Rule):
         threshold = ("architecture", "inertia_threshold")
         text = (
             f"the {a.inertia.motor_source} spends {ctx.show(threshold, share)} of its "
-            f"{ctx.show(None, a.inertia.motor_torque, 'N*m')} peak torque on its own rotor at ratio "
+            f"{ctx.show(('motor', 'peak_torque'), a.inertia.motor_torque)} peak torque on its own rotor at ratio "
             f"{a.inertia.ratio:.4g} ({a.inertia.ratio_source})"
         )
         path = parse_path(a.acceleration.source) if a.acceleration else ("transmission",)

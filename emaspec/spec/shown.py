@@ -6,8 +6,9 @@ spec, the text the user wrote there (from the SourceMap) and the kind of its fie
 the model), and formats any SI number:
 
 - at a path where the spec wrote a unit, in that unit (``ctx.show(path, x)``);
-- elsewhere (a bare SI number, a derived figure), in the unit the spec first used for that
-  kind of value anywhere ("mm" for every length if the travel was in mm), a speed or an
+- elsewhere (a default, a derived figure), in the unit the spec wrote for that kind of
+  value nearest the path (in its section, else the enclosing ones, else the first in the
+  file: "mm" for every length if the travel was in mm), a speed or an
   acceleration in the unit of the positions over s or s^2 ("deg/s"), a share in %, a
   temperature in degC, else in SI.
 
@@ -95,7 +96,7 @@ class Shown:
 
     source: SourceMap
     motions: dict[str, str]  # frame -> "linear" / "rotary"
-    _first: dict[Kind, str] | None = field(default=None, repr=False)
+    _written: list[tuple[Path, Kind, str]] | None = field(default=None, repr=False)
 
     @classmethod
     def of(cls, spec, source: SourceMap) -> Shown:
@@ -115,7 +116,7 @@ class Shown:
         written = unit_of(self.source.written.get(tuple(path))) if path is not None else None
         if written is not None and self._fits(written, kind):
             return in_unit(si, kind, written)
-        return in_unit(si, kind, self.preferred(kind))
+        return in_unit(si, kind, self.preferred(kind, path or ()))
 
     def range(self, path: Path, low: float, high: float) -> str:
         """``[-5 mm, 5 mm]``: a pair at ``path`` (its items at path + (0,) and (1,))."""
@@ -131,25 +132,35 @@ class Shown:
             return found.rotary if motion == "rotary" else found.linear
         return found
 
-    def preferred(self, kind: Kind) -> str | None:
-        """The unit the spec first wrote for a value of ``kind`` (a speed: its positions' unit over s)."""
-        first = self._first_units()
-        if kind in first:
-            return first[kind]
+    def preferred(self, kind: Kind, near: Path = ()) -> str | None:
+        """The unit the spec wrote for a value of ``kind`` nearest ``near`` (in its section, else
+        the enclosing ones, else the first in the file); a speed: its positions' unit over s."""
+        found = self._nearest(kind, tuple(near))
+        if found is not None:
+            return found
         base, suffix = _DERIVED.get(kind, (None, ""))
-        if base in first:
-            return first[base] + suffix
-        return _DISPLAY.get(kind)
+        found = self._nearest(base, tuple(near)) if base is not None else None
+        return found + suffix if found is not None else _DISPLAY.get(kind)
 
-    def _first_units(self) -> dict[Kind, str]:
-        if self._first is None:
-            self._first = {}
-            for path, text in self.source.written.items():  # document order
+    def _nearest(self, kind: Kind, near: Path) -> str | None:
+        written = self._written_units()
+        for depth in range(len(near), -1, -1):
+            prefix = near[:depth]
+            unit = next((u for p, k, u in written if k == kind and p[:depth] == prefix), None)
+            if unit is not None:
+                return unit
+        return None
+
+    def _written_units(self) -> list[tuple[Path, Kind, str]]:
+        """(path, kind, unit) of every value written with a unit, in document order."""
+        if self._written is None:
+            self._written = []
+            for path, text in self.source.written.items():
                 unit = unit_of(text)
                 kind = self.kind(path) if unit else None
-                if kind is not None and kind not in self._first and self._fits(unit, kind):
-                    self._first[kind] = unit
-        return self._first
+                if kind is not None and self._fits(unit, kind):
+                    self._written.append((path, kind, unit))
+        return self._written
 
     @staticmethod
     def _fits(unit: str, kind: Kind) -> bool:

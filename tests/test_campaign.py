@@ -1,0 +1,98 @@
+"""The adversarial campaign, bounded: spec mutations, damaged data files and hostile texts.
+
+Seeded and derandomized (the same inputs every run), a few dozen examples a property so
+the suite stays fast; benchmarks/campaign.py runs the same generators by the ten thousand.
+Every run must keep the contract (tests/mutations.py: exit 0, 1 or 2, no traceback, a
+file:line:col on every finding) and a run that fails leaves old outputs byte-identical.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import tempfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from typer.testing import CliRunner
+
+from emaspec.cli import app
+from tests import mutations
+from tests.conftest import SPECS
+
+def campaign(examples: int) -> settings:
+    """Seeded (derandomize), no example database, a bounded number of examples."""
+    return settings(
+        max_examples=examples,
+        derandomize=True,
+        deadline=None,
+        database=None,
+        suppress_health_check=[HealthCheck.too_slow],
+        print_blob=True,
+    )
+OLD = b"the previous, complete output\n"
+
+
+def _run(*args: str) -> tuple[int, str, str]:
+    result = CliRunner().invoke(app, list(args), env={"GITHUB_ACTIONS": ""}, catch_exceptions=True)
+    if result.exception is not None and not isinstance(result.exception, SystemExit):
+        raise AssertionError(f"{type(result.exception).__name__}: {result.exception}") from result.exception
+    return result.exit_code, result.stdout, result.stderr
+
+
+def _folder() -> tempfile.TemporaryDirectory:
+    folder = tempfile.TemporaryDirectory(prefix="emaspec-campaign-")
+    shutil.copytree(SPECS / "profiles", Path(folder.name) / "profiles")
+    return folder
+
+
+def _check_json(spec: Path, *options: str) -> None:
+    """check -f json -o over an old report: the contract, and the old report kept if the run fails."""
+    out = spec.parent / "report.json"
+    out.write_bytes(OLD)
+    code, stdout, stderr = _run("check", "--no-config", "-f", "json", "-o", str(out), *options, str(spec))
+    report = json.loads(out.read_bytes()) if code in (0, 1) else None
+    assert mutations.contract_breaches(code, stdout, stderr, report) == [], (code, stdout, stderr)
+    if code == 2:
+        assert out.read_bytes() == OLD
+
+
+@campaign(40)
+@given(rng=st.randoms(use_true_random=False))
+def test_spec_mutations_keep_the_contract(rng):
+    with _folder() as folder:
+        spec = Path(folder) / "mutant.yaml"
+        spec.write_bytes(mutations.mutate_spec(rng).encode("utf-8", "surrogatepass"))
+        _check_json(spec)
+
+
+@campaign(25)
+@given(rng=st.randoms(use_true_random=False))
+def test_hostile_texts_forge_nothing(rng):
+    with _folder() as folder:
+        spec = Path(folder) / "hostile.yaml"
+        spec.write_text(mutations.hostile_spec(rng), encoding="utf-8")
+        code, text, err = _run("check", "--no-config", "-f", "text", str(spec))
+        assert mutations.contract_breaches(code, text, err) == []
+        *findings, summary = text.splitlines()
+        assert all(mutations.LOCATED.match(line) for line in findings), findings
+        assert summary.endswith("in 1 file")
+        code, junit, err = _run("check", "--no-config", "-f", "junit", str(spec))
+        ET.fromstring(junit.encode("utf-8"))
+        assert junit.count("<testcase ") == 1
+
+
+@campaign(30)
+@given(rng=st.randoms(use_true_random=False))
+def test_damaged_profiles_keep_the_contract(rng):
+    with tempfile.TemporaryDirectory(prefix="emaspec-campaign-") as folder:
+        spec = mutations.damaged_profile(rng, Path(folder))
+        _check_json(spec, "--deep")
+        out = Path(folder) / "reduced.yaml"
+        out.write_bytes(OLD)
+        code, stdout, stderr = _run("reduce", "--no-config", "-o", str(out), str(spec))
+        assert mutations.contract_breaches(code, stdout, stderr) == [], (code, stdout, stderr)
+        if code != 0:
+            assert out.read_bytes() == OLD
