@@ -66,6 +66,7 @@ motor:                          # candidate high-speed motor (paper 4.5.2: high 
   max_speed: 12000 rpm          # 70 mm/s / 5 mm * 12 * 60 = 10 080 rpm, plus margin
   winding_resistance: 0.5 ohm
   mass: 2.2 kg
+  insulation_class: F           # IEC 60085, 155 degC: the winding mean is held to 145 degC (IEC 60034-1)
 
 transmission:
   screw_pitch: 5 mm             # the paper's default lead (4.5.1)
@@ -83,10 +84,12 @@ thermal:
   k_R: 0.5                      # paper 4.6.2 studies k_R in [1/4, 1]
   k_C: 0.25                     # and k_C in [1/4, 1/2]
   rest_share: 50 %              # on-ground preparation, paper 4.6.2
+  ambient_temperature: 70 degC  # hot-day operating temperature outside the pressurised zone
+  resistance: 2.5 K/W           # winding to ambient: 0.9 N*m nominal = 9 A, 40.5 W, 101 K rise (class F)
 
 endurance:
   life_flights: 20000
-  flight_duration: 2 h
+  flight_duration: 75 min        # the mission's typical flight (the synthetic one lasts 4485 s)
   fatigue: {j: 3, k: 1}         # rolling fatigue, paper eq 17
   wear: {j: 1, k: 1}            # wear, paper eq 17
 
@@ -100,6 +103,8 @@ kinematics:
 load:                           # T = q (k_c + k_alpha alpha + k_beta beta), paper eq 12
   phases:
     # k_beta sized so that cruise at q = 10 kPa, 20 deg deflection gives about 1.9 kN*m, under max_load
+    # taxi and take-off: slats and flaps out (paper 4.2.2); on the ground q is tiny, the moment too
+    - {name: taxi, k_c: 0.03 N*m/Pa, k_alpha: -0.15 N*m/Pa/rad, k_beta: -0.75 N*m/Pa/rad}
     - {name: take-off, k_c: 0.03 N*m/Pa, k_alpha: -0.15 N*m/Pa/rad, k_beta: -0.75 N*m/Pa/rad}
     - {name: climb, k_c: 0.02 N*m/Pa, k_alpha: -0.10 N*m/Pa/rad, k_beta: -0.62 N*m/Pa/rad}
     # cruise: k_beta = f(q) (paper fig 12), its magnitude falling with q (the surface twists)
@@ -108,6 +113,8 @@ load:                           # T = q (k_c + k_alpha alpha + k_beta beta), pap
       k_alpha: -0.10 N*m/Pa/rad
       k_beta_table: [[5 kPa, -0.64 N*m/Pa/rad], [10 kPa, -0.60 N*m/Pa/rad], [15 kPa, -0.55 N*m/Pa/rad]]
     - {name: descent, k_c: 0.02 N*m/Pa, k_alpha: -0.10 N*m/Pa/rad, k_beta: -0.62 N*m/Pa/rad}
+    # approach: flaps partly out, between the clean descent and the landing configuration
+    - {name: approach, k_c: 0.025 N*m/Pa, k_alpha: -0.12 N*m/Pa/rad, k_beta: -0.70 N*m/Pa/rad}
     - {name: landing, k_c: 0.03 N*m/Pa, k_alpha: -0.15 N*m/Pa/rad, k_beta: -0.78 N*m/Pa/rad}
 
 mission:
@@ -122,7 +129,7 @@ mission:
       units: {time: s, position: deg, load: N*m, q: Pa, alpha: deg}
       adapt: {dynamics: true, load_model: false}
   equivalents:
-    damage_share: 90 %          # paper 4.4.2
+    damage_share: 90 %          # emaspec's default (the paper gives no share): the band the sine is fitted to
     sine_frequency: 0.45 Hz     # paper 4.4.2
     sine_load_share: 50 %       # 1/2 F_max, paper 4.4.2
     step_phase: cruise          # paper 4.6.2: a stall step of cruise duration

@@ -234,15 +234,18 @@ class ModelLimitFactor(Rule):
         v = ctx.verification()
         if not v or v.unresolved or v.failing_unsaturated:
             return
-        unit = ctx.dynamics().position_unit
+        result = ctx.dynamics()
+        unit = result.position_unit
         for lin in v.linear_only:
             finding = self.at(
                 ctx,
                 parse_path(lin.path),
                 f"no pair of speed and acceleration limits meets {lin.path}: the saturated model meets it only "
-                f"where it never saturates on that step (V >= {ctx.show(None, lin.speed, f'{unit}/s')}, "
+                f"where it never saturates on that step (V >= {ctx.show(None, lin.speed, f'{unit}/s')} against "
+                f"the paper's {ctx.show(None, result.max_speed.value, f'{unit}/s')}, "
                 f"A >= {ctx.show(None, lin.acceleration, f'{unit}/s^2')})",
                 value=lin.speed,
+                limit=result.max_speed.value,
                 unit=f"{unit}/s",
             )
             yield Finding(**{**finding.__dict__, "level": "warning"})
@@ -356,4 +359,5 @@ class StatedLimitsMiss(Rule):
             f"the mission filter uses {instead} instead",
             value=missed.simulated,
             limit=missed.limit,
+            unit={"response_time": "s", "phase": "rad"}.get(missed.quantity, "-"),
         )

@@ -12,6 +12,7 @@ from pydantic import BaseModel
 from emaspec.analyses.constraints import path_text
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import CheckContext, Rule, known_pattern
+from emaspec.fileio import PathProblem, is_within, real_path
 from emaspec.spec.ids import RequirementId, requirement_ids
 
 # ---- emitted by the loader (emaspec.spec.load) --------------------------------------------
@@ -76,6 +77,31 @@ class Quantity(Rule):
     """
 
     code, name, level = "EMA-SPEC-004", "spec.quantity", "error"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        """The profiles' column units, which the loader keeps as text: each a unit of its column's kind."""
+        from emaspec import units
+        from emaspec.profile.columns import column_kinds
+
+        for i, ref in enumerate(ctx.spec.mission.profiles if ctx.spec.mission else ()):
+            for role, kind in column_kinds(ctx.spec, ref).items():
+                unit = getattr(ref.units, role)
+                if unit is None:
+                    continue
+                try:
+                    units.to_si(f"1 {unit}", kind)
+                except units.QuantityError:
+                    unit_of = kind.example.split(" ", 1)[-1]
+                    frame = (
+                        f": the {role} of a record at the {ref.at} of a {ctx.spec.actuator.motion} actuator"
+                        if role in ("position", "load")
+                        else ""
+                    )
+                    yield self.at(
+                        ctx,
+                        ("mission", "profiles", i, "units", role),
+                        f'units.{role}: "{unit}" is not a unit of {kind.name} (e.g. "{unit_of}"){frame}',
+                    )
 
 
 class UnknownKey(Rule):
@@ -252,21 +278,22 @@ class MissingFile(Rule):
     code, name, level = "EMA-SPEC-011", "spec.missing-file", "error"
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        root = _root(ctx)
         for i, path, resolved in _referenced_files(ctx):
-            inside = ctx.allow_outside or resolved.is_relative_to(ctx.folder.resolve())
-            if inside and not resolved.is_file():
-                yield self.at(
-                    ctx,
-                    path,
-                    f'referenced file "{ctx.spec.mission.profiles[i].file}" does not exist (looked for {resolved})',
-                )
+            written = ctx.spec.mission.profiles[i].file
+            if isinstance(resolved, PathProblem):
+                yield self.at(ctx, path, f'referenced file "{written}" cannot be opened: {resolved}')
+            elif (ctx.allow_outside or is_within(resolved, root)) and not resolved.is_file():
+                yield self.at(ctx, path, f'referenced file "{written}" does not exist (looked for {resolved})')
 
 
 class PathOutside(Rule):
     """A referenced file lies outside the spec's folder tree.
 
-    Why: a spec from elsewhere must not make emaspec read arbitrary files (``../../``
-    or absolute paths). Allow it explicitly with ``emaspec check --allow-outside``.
+    Why: a spec from elsewhere must not make emaspec read arbitrary files (``../../``,
+    absolute paths, or a symlink in the folder that points out of it; the readers also
+    refuse what an HDF5 file links to outside the folder). Allow it explicitly with
+    ``emaspec check --allow-outside``.
 
     Failing example:
         emaspec: 1
@@ -281,8 +308,9 @@ class PathOutside(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         if ctx.allow_outside:
             return
+        root = _root(ctx)
         for i, path, resolved in _referenced_files(ctx):
-            if not resolved.is_relative_to(ctx.folder.resolve()):
+            if not isinstance(resolved, PathProblem) and not is_within(resolved, root):
                 yield self.at(
                     ctx,
                     path,
@@ -291,10 +319,19 @@ class PathOutside(Rule):
                 )
 
 
-def _referenced_files(ctx: CheckContext) -> Iterator[tuple[int, tuple, Path]]:
+def _root(ctx: CheckContext) -> Path:
+    return real_path(ctx.folder)
+
+
+def _referenced_files(ctx: CheckContext) -> Iterator[tuple[int, tuple, Path | PathProblem]]:
+    """Each profile's file, resolved (symlinks and ``..``), or the PathProblem that stops it."""
     mission = ctx.spec.mission
     for i, profile in enumerate(mission.profiles if mission else ()):
-        yield i, ("mission", "profiles", i, "file"), (ctx.folder / profile.file).resolve()
+        try:
+            resolved = real_path(ctx.folder / profile.file)
+        except PathProblem as exc:
+            resolved = exc
+        yield i, ("mission", "profiles", i, "file"), resolved
 
 
 class BoundsOrder(Rule):

@@ -52,6 +52,48 @@ class Damage(_Doc):
     q_minus: float = Field(description="Side carrying negative loads.")
 
 
+class DynamicLoad(_Doc):
+    """The equivalent dynamic load of a rolling screw (or bearing) over the travelled distance.
+
+    F_RMC = (integral |F|^3 |V| dt / integral |V| dt)^(1/3), the root mean cube of the load
+    weighted by distance (the Lundberg-Palmgren cube law of screw and ball-bearing
+    catalogues, paper section 2); with the distance in revolutions L, the basic dynamic load
+    rating it implies at 10^6 revolutions is C = F_RMC (L / 10^6)^(1/3): the catalogue value
+    the screw's rating must exceed.
+    """
+
+    f_rmc: float = Field(description="Root mean cube load over the distance. [N or N*m]")
+    distance: float = Field(description="Distance travelled, integral of |V| dt. [m or rad]")
+    revolutions: float | None = Field(
+        None, description="The distance in screw turns (distance / lead) or output revolutions (rotary). [-]"
+    )
+    rating: float | None = Field(
+        None, description="F_RMC (revolutions / 10^6)^(1/3): the dynamic load rating needed. [N or N*m]"
+    )
+
+
+class CycleCount(_Doc):
+    """A rainflow count (ASTM E1049-85; half cycles count 0.5), binned: 32 ranges by 32 means of one width."""
+
+    width: float | None = Field(description="Bin width, a power of two in SI units; null without cycles.")
+    range_edges: list[float] = Field(description="Range bin edges, k width for k = 0..32. [N, N*m, m or rad]")
+    mean_edges: list[float] = Field(description="Mean bin edges, (k - 16) width for k = 0..32. [N, N*m, m or rad]")
+    cells: list[list[float]] = Field(
+        description="The non-zero cells of the matrix: [range bin, mean bin, cycles], bins from 0."
+    )
+    cycles: float = Field(description="Cycles in all. [-]")
+    spectrum: list[float] = Field(
+        description="Load spectrum: cycles whose range is at least range_edges[k], k = 0..31. [-]"
+    )
+
+
+class Cycles(_Doc):
+    """Rainflow counts of the actuator load and of the actuator position (stroke)."""
+
+    load: CycleCount
+    stroke: CycleCount
+
+
 class PhaseFigures(_Doc):
     """One flight phase of one profile."""
 
@@ -62,6 +104,27 @@ class PhaseFigures(_Doc):
     max_force: float = Field(description="[N or N*m]")
     max_speed: float = Field(description="[m/s or rad/s]")
     max_acceleration: float = Field(description="[m/s^2 or rad/s^2]")
+    dynamic_load: DynamicLoad | None = None
+    cycles: Cycles | None = Field(None, description="The phase's samples counted as one series, in time order.")
+
+
+class DynamicFilter(_Doc):
+    """The saturated second-order model a profile's position went through (paper 4.1.2, 4.2.1, fig 7)."""
+
+    natural_frequency: float = Field(description="wn of the spec's dynamic model. [rad/s]")
+    damping: float = Field(description="xi. [-]")
+    speed_limit: float | None = Field(
+        None, description="Speed limit V in the record's frame; null where none (the linear loop). [m/s or rad/s]"
+    )
+    acceleration_limit: float | None = Field(
+        None, description="Acceleration limit A in the record's frame; null where none. [m/s^2 or rad/s^2]"
+    )
+    source: str = Field(
+        description="Where V and A come from: stated (the spec's max_speed and max_acceleration, with which the "
+        "model meets every dynamic requirement), verified (the least pair of the model's pass region), linear "
+        "(no limit: only the unsaturated loop meets a step), paper (the paper's bounds, unverified)."
+    )
+    note: str = Field("", description="The same in one sentence.")
 
 
 class Adaptation(_Doc):
@@ -69,6 +132,9 @@ class Adaptation(_Doc):
 
     dynamics_filtered: bool
     load_recomputed: bool
+    dynamic_filter: DynamicFilter | None = Field(
+        None, description="The model the position was filtered through, where it was (dynamics_filtered)."
+    )
     position_rms: float = Field(description="RMS of the position change. [m or rad]")
     position_max: float = Field(description="Largest position change. [m or rad]")
     position_relative_rms: float = Field(description="RMS change over RMS position. [-]")
@@ -147,6 +213,8 @@ class ProfileReduction(_Doc):
     phases: list[PhaseFigures] = Field(default_factory=list)
     thermal: ThermalFigures | None = None
     power: Power | None = None
+    dynamic_load: DynamicLoad | None = None
+    cycles: Cycles | None = None
 
 
 class Distribution(_Doc):
@@ -180,7 +248,13 @@ class Proof(_Doc):
 
 
 class EquivalentSine(_Doc):
-    """The sinusoidal profile with the mission's fatigue damage over the life (paper 4.4.2)."""
+    """The sinusoidal profile with the mission's fatigue damage over the life (paper 4.4.2).
+
+    Its amplitude gives its own damage band the mission's width (damage_share), never more
+    than the stroke the mission used: the sine stays inside it. Where that leaves its band
+    narrower than the mission's by more than a stroke bin, ``band_matched`` is false, ``note``
+    says so, and ``equivalent_two_level`` is the profile that matches.
+    """
 
     centre: float = Field(description="Centre of the motion. [m or rad]")
     amplitude: float = Field(description="Amplitude. [m or rad]")
@@ -188,6 +262,38 @@ class EquivalentSine(_Doc):
     frequency: float = Field(description="[Hz]")
     load: float = Field(description="Constant load. [N or N*m]")
     cycles: float = Field(description="Cycles over the life. [-]")
+    side: str = Field(description="The contact side matched: plus or minus.")
+    proof: Proof
+    band_matched: bool = Field(
+        True, description="Its damage band is the mission's to a stroke bin (false: see equivalent_two_level)."
+    )
+    note: str = Field("", description="Where the band is not matched: why, in one sentence.")
+
+
+class SineLevel(_Doc):
+    """One level of a two-level profile: a sine about ``centre``, repeated ``cycles`` times."""
+
+    centre: float = Field(description="Centre of the motion. [m or rad]")
+    amplitude: float = Field(description="Amplitude. [m or rad]")
+    cycles: float = Field(description="Cycles over the life. [-]")
+
+
+class EquivalentTwoLevel(_Doc):
+    """Two sine levels at the two ends of the stroke used, with the mission's damage and damage band.
+
+    Where no single sine inside the stroke used has the mission's damage band (its damage
+    is nearer the stroke's ends than a sine's), two sines of amplitude a, centred at
+    c -+ (R - a) (c, R the centre and half of the stroke used), the same frequency and load as
+    the equivalent sine, half the cycles each. Damage (paper eq 17-18, constant load, k = 1):
+    each cycle F_side^j 4 a on the side the load presses; its band holding damage_share s of
+    the damage is R - 2 a (1 - s) either side of c, so a = (R - h) / (2 (1 - s)) for the
+    mission's half-width h (emaspec.physics.fatigue.end_sine_amplitude).
+    """
+
+    levels: list[SineLevel]
+    frequency: float = Field(description="[Hz]")
+    load: float = Field(description="Constant load. [N or N*m]")
+    cycles: float = Field(description="Cycles over the life, both levels. [-]")
     side: str = Field(description="The contact side matched: plus or minus.")
     proof: Proof
 
@@ -247,11 +353,14 @@ class MissionReduction(_Doc):
     distribution: Distribution
     time_distributions: list[TimeDistribution] = Field(default_factory=list)
     equivalent_sine: EquivalentSine | None = None
+    equivalent_two_level: EquivalentTwoLevel | None = None
     equivalent_step: EquivalentStep | None = None
     thermal_series: ThermalSeries | None = None
     severe_points: SeverePoints | None = None
     van_de_straete: MissionVanDeStraete | None = None
     motor: MotorDuty | None = None
+    dynamic_load: DynamicLoad | None = None
+    cycles: Cycles | None = Field(None, description="Every profile's counts times its count.")
 
 
 class ReducedDocument(_Doc):

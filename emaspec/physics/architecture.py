@@ -53,7 +53,8 @@ class ReferenceMotor:
 
     def inertia_at(self, torque):
         """J = J_ref (T/T_ref)^(5/3.5) [kg*m^2] (scaling law of paper ref [16])."""
-        return self.inertia * (np.asarray(torque, dtype=float) / self.torque) ** (5 / 3.5)
+        with np.errstate(over="ignore"):  # beyond the float range: inf, no warning
+            return self.inertia * (np.asarray(torque, dtype=float) / self.torque) ** (5 / 3.5)
 
     def speed_at(self, torque):
         """Omega_max = Omega_ref (T/T_ref)^(-1/3.5) [rad/s]."""
@@ -61,11 +62,25 @@ class ReferenceMotor:
 
     def mass_at(self, torque):
         """M = M_ref (T/T_ref)^(3/3.5) [kg]."""
-        return self.mass * (np.asarray(torque, dtype=float) / self.torque) ** (3 / 3.5)
+        with np.errstate(over="ignore"):
+            return self.mass * (np.asarray(torque, dtype=float) / self.torque) ** (3 / 3.5)
 
     def torque_for_speed(self, speed: float) -> float:
         """The largest torque [N*m] whose scaled motor still reaches ``speed`` [rad/s]."""
         return self.torque * (self.max_speed / speed) ** 3.5
+
+
+def _rotor_law(ref: ReferenceMotor, motor_accel: float) -> tuple[float, float, float]:
+    """(c, e, T_peak) of J(T) a = c T^e and of the torque where g(T) = T - c T^e - T_load peaks.
+
+    g'(T) = 1 - c e T^(e-1) = 0 at T_peak = (c e)^(-1/(e-1)), where c T^e = T/e, so
+    g(T_peak) = T_peak (1 - 1/e) - T_load with no power to overflow. T_peak is inf where
+    it passes the float range (a negligible rotor).
+    """
+    e = 5 / 3.5
+    c = ref.inertia * motor_accel / ref.torque**e
+    log_peak = -math.log(c * e) / (e - 1.0) if c > 0 else math.inf
+    return c, e, math.exp(log_peak) if log_peak < 700.0 else math.inf
 
 
 def motor_torque_needed(ref: ReferenceMotor, load_torque: float, motor_accel: float) -> float:
@@ -73,18 +88,24 @@ def motor_torque_needed(ref: ReferenceMotor, load_torque: float, motor_accel: fl
 
     load_torque [N*m] the load reflected to the motor, motor_accel [rad/s^2]. J(T) grows
     as T^1.43, so g(T) = T - J(T) a - T_load is concave: its smallest root, if any, is found
-    by bisection below the maximum of g; inf when no motor of this family is strong
-    enough to accelerate even its own rotor.
+    by bisection below the maximum of g (from a bracket doubled up from T_load); inf when
+    no motor of this family is strong enough to accelerate even its own rotor.
     """
     if motor_accel <= 0:
         return load_torque
-    e = 5 / 3.5
-    c = ref.inertia * motor_accel / ref.torque**e  # J(T) a = c T^e
-    t_peak = (1.0 / (c * e)) ** (1.0 / (e - 1.0))  # where g'(T) = 0
-    g = lambda t: t - c * t**e - load_torque  # noqa: E731
-    if g(t_peak) < 0:
+    c, e, t_peak = _rotor_law(ref, motor_accel)
+    if t_peak * (1.0 - 1.0 / e) < load_torque:
         return math.inf
-    lo, hi = 0.0, t_peak
+    log_c = math.log(c)
+
+    def g(t: float) -> float:  # in logs: c t^e passes the float range long before g's root does
+        power = log_c + e * math.log(t) if t > 0 else -math.inf
+        return t - (math.exp(power) if power < 700.0 else math.inf) - load_torque
+
+    hi = max(float(load_torque), 1e-300)
+    while hi < t_peak and g(hi) < 0:
+        hi = min(2.0 * hi, t_peak)
+    lo = 0.0
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         if g(mid) >= 0:
@@ -94,6 +115,59 @@ def motor_torque_needed(ref: ReferenceMotor, load_torque: float, motor_accel: fl
         if hi - lo <= 1e-15 * hi:
             break
     return hi
+
+
+def ratio_margin(ref: ReferenceMotor, load_torque: float, motor_accel: float, motor_speed: float) -> float:
+    """How far the scaled motor for one ratio is from infeasible [-]: >= 0 feasible, < 0 not.
+
+    load_torque [N*m] and motor_accel [rad/s^2] as motor_torque_needed, motor_speed [rad/s]
+    the speed the output asks at the motor. Where a motor exists (g(T) = T - J(T) a - T_load
+    reaches 0, see motor_torque_needed) the margin is its speed's: Omega(T)/motor_speed - 1;
+    where none does, g's largest value over its own torque (negative). Continuous in the
+    ratio except where both are negative, so a root finder brackets each end of the
+    feasible ratios.
+    """
+    if motor_accel > 0:
+        _, e, t_peak = _rotor_law(ref, motor_accel)
+        if t_peak * (1.0 - 1.0 / e) < load_torque:
+            return (1.0 - 1.0 / e) - load_torque / t_peak
+    torque = motor_torque_needed(ref, load_torque, motor_accel)
+    if motor_speed <= 0:
+        return math.inf
+    return float(ref.speed_at(torque)) / motor_speed - 1.0
+
+
+def golden_minimum(f, lo: float, hi: float, xtol: float) -> float:
+    """The x in [lo, hi] where a unimodal f is least, by golden-section search to xtol (ends compared too)."""
+    g = (math.sqrt(5) - 1) / 2
+    x0, x1 = lo, hi
+    c, d = x1 - g * (x1 - x0), x0 + g * (x1 - x0)
+    fc, fd = f(c), f(d)
+    for _ in range(300):
+        if x1 - x0 <= xtol:
+            break
+        if fc <= fd:
+            x1, d, fd = d, c, fc
+            c = x1 - g * (x1 - x0)
+            fc = f(c)
+        else:
+            x0, c, fc = c, d, fd
+            d = x0 + g * (x1 - x0)
+            fd = f(d)
+    return min((0.5 * (x0 + x1), lo, hi), key=f)
+
+
+def bisect_edge(ok, inside: float, outside: float, xtol: float) -> float:
+    """The edge between ``inside`` (ok(x) true) and ``outside`` (false), to xtol, on the inside."""
+    for _ in range(300):
+        if abs(outside - inside) <= xtol:
+            break
+        mid = 0.5 * (inside + outside)
+        if ok(mid):
+            inside = mid
+        else:
+            outside = mid
+    return inside
 
 
 # ---- Van de Straete (paper eq 19) ------------------------------------------------------------
@@ -175,22 +249,7 @@ def min_peak_torque_ratio(a, f, inertia: float, lo: float, hi: float) -> tuple[f
     def peak(n: float) -> float:
         return float(np.max(np.abs(inertia * n * a + f / n)))
 
-    x0, x1 = math.log(lo), math.log(hi)
-    g = (math.sqrt(5) - 1) / 2
-    c, d = x1 - g * (x1 - x0), x0 + g * (x1 - x0)
-    fc, fd = peak(math.exp(c)), peak(math.exp(d))
-    for _ in range(200):
-        if x1 - x0 < 1e-12:
-            break
-        if fc <= fd:
-            x1, d, fd = d, c, fc
-            c = x1 - g * (x1 - x0)
-            fc = peak(math.exp(c))
-        else:
-            x0, c, fc = c, d, fd
-            d = x0 + g * (x1 - x0)
-            fd = peak(math.exp(d))
-    best = min((math.exp(0.5 * (x0 + x1)), lo, hi), key=peak)
+    best = math.exp(golden_minimum(lambda x: peak(math.exp(x)), math.log(lo), math.log(hi), 1e-12))
     return best, peak(best)
 
 
