@@ -110,9 +110,11 @@ def inputs(rng: random.Random, folder: Path) -> tuple[str, list[list[str]], list
     family = rng.choices(["spec", "profile", "hostile"], weights=[70, 20, 10])[0]
     if family == "profile":
         spec = mutations.damaged_profile(rng, folder)
-        return family, [["check", "--no-config", "--deep", "-f", "json", "-o", "report.json", spec.name],
-                        ["reduce", "--no-config", "-o", "reduced.yaml", spec.name]], [Path("report.json"),
-                                                                                       Path("reduced.yaml")]  # fmt: skip
+        commands = [
+            ["check", "--no-config", "--deep", "-f", "json", "-o", "report.json", spec.name],
+            ["reduce", "--no-config", "-o", "reduced.yaml", spec.name],
+        ]
+        return family, commands, [Path("report.json"), Path("reduced.yaml")]
     spec = folder / "spec.yaml"
     shutil.copytree(mutations.SPECS / "profiles", folder / "profiles", dirs_exist_ok=True)
     if family == "hostile":
@@ -132,12 +134,12 @@ def judge(argv: list[str], result: dict, folder: Path, output: Path, memory_limi
             report = json.loads(target.read_bytes())
         except (OSError, ValueError) as exc:
             return [f"check -f json wrote no JSON report: {exc}"]
+    if result["hung"]:  # killed: its exit status says nothing more
+        return ["hang"] + ([f"memory peak over {memory_limit:.0f} MB"] if result["rss_mb"] > memory_limit else [])
     breaches = mutations.contract_breaches(result["code"], result["stdout"], result["stderr"], report)
     failed = result["code"] == 2 or (argv[0] == "reduce" and result["code"] != 0)
-    if failed and not result["hung"] and target.read_bytes() != OLD:
+    if failed and target.read_bytes() != OLD:
         breaches.append("a failed run changed the old output")
-    if result["hung"]:
-        breaches.append("hang")
     if result["rss_mb"] > memory_limit:
         breaches.append(f"memory peak over {memory_limit:.0f} MB")
     return breaches
@@ -166,16 +168,21 @@ def main() -> int:
     from emaspec.cli import run
 
     with tempfile.TemporaryDirectory() as warm:  # and numba's kernels compiled (cached on disk)
-        spec = mutations.damaged_profile(random.Random(0), Path(warm))
-        for argv in (["check", "--no-config", "--deep", str(mutations.SPECS / "tvc.yaml")], ["reduce", str(spec)]):
+        spec = Path(warm) / "profile-spec.yaml"
+        spec.write_text(
+            mutations.PROFILE_SPEC.replace("FILE", str(mutations.SPECS / "profiles" / "aileron-flight.csv.gz"))
+        )
+        for argv in (
+            ["check", "--no-config", "--deep", str(mutations.SPECS / "tvc.yaml")],
+            ["reduce", "--no-config", "--allow-outside", "-o", str(Path(warm) / "r.yaml"), str(spec)],
+        ):
+            saved = sys.argv, sys.stdout
             with open(os.devnull, "w") as sink:
-                saved, sys.stdout = sys.stdout, sink
+                sys.argv, sys.stdout = ["emaspec", *argv], sink
                 try:
-                    run_argv = sys.argv
-                    sys.argv = ["emaspec", *argv]
                     run()
                 finally:
-                    sys.stdout, sys.argv = saved, run_argv
+                    sys.argv, sys.stdout = saved
 
     rng = random.Random(args.seed)
     counts: Counter = Counter()

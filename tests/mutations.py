@@ -83,7 +83,7 @@ def _lines_op(rng: random.Random, text: str) -> str:
         lines[i] = lines[i][2:] if lines[i].startswith("  ") else lines[i]
     elif op == "insert-key":
         indent = re.match(r"\s*", lines[i]).group(0)
-        lines.insert(i, f"{indent}{rng.choice(KEYS + ['colour', 'max_sped', 'motoin'])}: {rng.choice(NUMBERS)}")
+        lines.insert(i, f"{indent}{rng.choice([*KEYS, 'colour', 'max_sped', 'motoin'])}: {rng.choice(NUMBERS)}")
     else:
         lines.insert(j, lines.pop(i))
     return "\n".join(lines)
@@ -110,7 +110,7 @@ def mutate_spec(rng: random.Random, text: str | None = None) -> str:
              "truncate", "alias", "bytes"]
         )  # fmt: skip
         if op == "number":
-            text = _replace_match(rng, text, _NUMBER_RE, lambda _: rng.choice(NUMBERS + [repr(rng.uniform(-1e3, 1e3))]))
+            text = _replace_match(rng, text, _NUMBER_RE, lambda _: rng.choice([*NUMBERS, repr(rng.uniform(-1e3, 1e3))]))
         elif op == "unit":
             text = _replace_match(rng, text, _UNIT_RE, lambda _: rng.choice(UNITS))
         elif op == "lines":

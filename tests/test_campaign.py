@@ -22,6 +22,7 @@ from emaspec.cli import app
 from tests import mutations
 from tests.conftest import SPECS
 
+
 def campaign(examples: int) -> settings:
     """Seeded (derandomize), no example database, a bounded number of examples."""
     return settings(
@@ -32,6 +33,8 @@ def campaign(examples: int) -> settings:
         suppress_health_check=[HealthCheck.too_slow],
         print_blob=True,
     )
+
+
 OLD = b"the previous, complete output\n"
 
 

@@ -14,10 +14,6 @@ from emaspec.checks.registry import CheckContext, Rule
 LIFE_TOLERANCE = 0.10
 
 
-def _hours(seconds: float) -> str:
-    return f"{seconds / 3600:.6g} h"
-
-
 class LifeCount(Rule):
     """The mission's profile counts do not add up to ``endurance.life_flights``.
 
@@ -99,15 +95,17 @@ class FlightDuration(Rule):
         off = mean / e.flight_duration - 1.0
         if abs(off) <= LIFE_TOLERANCE:
             return
+        duration = ("endurance", "flight_duration")
         each = ", ".join(
-            f"{mission.profiles[s.index].id} {s.duration:.6g} s ({ctx.where(('mission', 'profiles', s.index, 'file'))})"
+            f"{mission.profiles[s.index].id} {ctx.show(duration, s.duration)} "
+            f"({ctx.where(('mission', 'profiles', s.index, 'file'))})"
             for s in summaries
         )
         yield self.at(
             ctx,
-            ("endurance", "flight_duration"),
-            f"the mission's flights last {mean:.6g} s ({_hours(mean)}) on average ({each}), {100 * off:+.1f} % "
-            f"from this {_hours(e.flight_duration)} flight (tolerance {100 * LIFE_TOLERANCE:g} %)",
+            duration,
+            f"the mission's flights last {ctx.show(duration, mean)} on average ({each}), {100 * off:+.1f} % "
+            f"from this {ctx.show(duration, e.flight_duration)} flight (tolerance {100 * LIFE_TOLERANCE:g} %)",
             value=mean,
             limit=e.flight_duration,
             unit="s",
@@ -136,12 +134,14 @@ class LifeHours(Rule):
         off = e.life_hours / product - 1.0
         if abs(off) <= LIFE_TOLERANCE:
             return
+        hours, duration = ("endurance", "life_hours"), ("endurance", "flight_duration")
         yield self.at(
             ctx,
-            ("endurance", "life_hours"),
-            f"{_hours(e.life_hours)} is {100 * off:+.1f} % from life_flights x flight_duration = {e.life_flights} x "
-            f"{_hours(e.flight_duration)} = {_hours(product)} ({ctx.where(('endurance', 'life_flights'))}, "
-            f"{ctx.where(('endurance', 'flight_duration'))}; tolerance {100 * LIFE_TOLERANCE:g} %)",
+            hours,
+            f"{ctx.show(hours, e.life_hours)} is {100 * off:+.1f} % from life_flights x flight_duration = "
+            f"{e.life_flights} x {ctx.show(duration, e.flight_duration)} = {ctx.show(hours, product)} "
+            f"({ctx.where(('endurance', 'life_flights'))}, {ctx.where(duration)}; "
+            f"tolerance {100 * LIFE_TOLERANCE:g} %)",
             value=e.life_hours,
             limit=product,
             unit="s",
