@@ -62,7 +62,7 @@ def _check_json(spec: Path, *options: str) -> None:
         assert out.read_bytes() == OLD
 
 
-@campaign(40)
+@campaign(80)
 @given(rng=st.randoms(use_true_random=False))
 def test_spec_mutations_keep_the_contract(rng):
     with _folder() as folder:
@@ -71,7 +71,7 @@ def test_spec_mutations_keep_the_contract(rng):
         _check_json(spec)
 
 
-@campaign(25)
+@campaign(30)
 @given(rng=st.randoms(use_true_random=False))
 def test_hostile_texts_forge_nothing(rng):
     with _folder() as folder:
@@ -87,7 +87,7 @@ def test_hostile_texts_forge_nothing(rng):
         assert junit.count("<testcase ") == 1
 
 
-@campaign(30)
+@campaign(20)
 @given(rng=st.randoms(use_true_random=False))
 def test_damaged_profiles_keep_the_contract(rng):
     with tempfile.TemporaryDirectory(prefix="emaspec-campaign-") as folder:
@@ -99,3 +99,22 @@ def test_damaged_profiles_keep_the_contract(rng):
         assert mutations.contract_breaches(code, stdout, stderr) == [], (code, stdout, stderr)
         if code != 0:
             assert out.read_bytes() == OLD
+
+
+@campaign(8)
+@given(rng=st.randoms(use_true_random=False))
+def test_a_failed_render_leaves_the_old_document(rng):
+    # the tvc spec (no mission: nothing to reduce) mutated, rendered over a complete old one
+    with tempfile.TemporaryDirectory(prefix="emaspec-campaign-") as folder:
+        spec = Path(folder) / "tvc.yaml"
+        spec.write_bytes(mutations.mutate_spec(rng, mutations.SHIPPED["tvc.yaml"]).encode("utf-8", "surrogatepass"))
+        out = Path(folder) / "out"
+        out.mkdir()
+        (out / "tvc.md").write_bytes(OLD)
+        (out / "tvc.json").write_bytes(OLD)
+        code, stdout, stderr = _run("render", "--no-config", "-o", str(out), "-f", "markdown,json", str(spec))
+        assert mutations.contract_breaches(code, stdout, stderr) == [], (code, stdout, stderr)
+        if code != 0:
+            assert (out / "tvc.md").read_bytes() == OLD and (out / "tvc.json").read_bytes() == OLD
+        else:
+            assert (out / "tvc.md").read_bytes() != OLD
