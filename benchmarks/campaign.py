@@ -193,7 +193,12 @@ def main() -> int:
     for n in range(args.inputs):
         with tempfile.TemporaryDirectory(prefix="campaign-") as tmp:
             folder = Path(tmp)
-            family, commands, outputs = inputs(rng, folder)
+            try:
+                family, commands, outputs = inputs(rng, folder)
+            except Exception as exc:  # a defect of the generator, not of emaspec: counted, and go on
+                counts["generator errors"] += 1
+                print(f"generator error: {type(exc).__name__}: {exc}", file=sys.stderr)
+                continue
             families[family] += 1
             bad = []
             for argv, output in zip(commands, outputs, strict=True):
@@ -208,7 +213,7 @@ def main() -> int:
                 key = signature(breach, result)
                 counts[breach.split(":")[0]] += 1
                 if len(groups[key]) < 3:
-                    where = args.keep / f"{len(groups)}-{len(groups[key])}"
+                    where = args.keep / f"{list(groups).index(key) + 1}-{len(groups[key])}"
                     shutil.copytree(folder, where, dirs_exist_ok=True)
                     groups[key].append(f"cd {where} && emaspec {' '.join(argv)}")
             counts["inputs with a failure"] += bool(bad)
@@ -222,6 +227,7 @@ def main() -> int:
         "families": dict(families),
         "seed": args.seed,
         "seconds": round(time.monotonic() - started, 1),
+        "generator_errors": counts["generator errors"],
         "inputs_failing": counts["inputs with a failure"],
         "tracebacks": counts["traceback on stdout"] + counts["traceback on stderr"],
         "internal_errors": counts["internal error on stdout"] + counts["internal error on stderr"],

@@ -186,13 +186,13 @@ BAD_CELLS = ["", "abc", "nan", "NaN", "inf", "-inf", "1e308", "-1e308", "1e999",
 
 def _damage_columns(rng: random.Random, data: dict[str, list]) -> dict[str, list]:
     data = {k: list(v) for k, v in data.items()}
-    n = len(data["t"])
     for _ in range(rng.randint(1, 3)):
         op = rng.choice(["cell", "nan", "huge", "time", "drop-column", "rename", "short", "label", "empty", "type"])
-        i = rng.randrange(n) if n else 0
         column = rng.choice(["t", "beta", "moment"])
+        n = min(len(v) for v in data.values())  # an earlier op may have shortened a column
         if n == 0:
             break
+        i = rng.randrange(n)
         if op == "cell":
             data[column][i] = rng.choice(BAD_CELLS)
         elif op == "nan":
@@ -311,7 +311,9 @@ def _write_binary(data: dict[str, list], target: Path, suffix: str) -> None:
             for name, values in data.items():
                 array = _column(values) if name != "phase" else np.asarray(values, dtype=object)
                 if array.dtype == object:
-                    handle.create_dataset(name, data=[str(v).encode("utf-8", "replace") for v in array])
+                    # HDF5 variable-length strings cannot hold a NUL: the label loses it
+                    text = [str(v).replace("\x00", "").encode("utf-8", "replace") for v in array]
+                    handle.create_dataset(name, data=text)
                 else:
                     handle.create_dataset(name, data=array)
 
