@@ -21,7 +21,7 @@ import math
 import numpy as np
 import pytest
 
-from emaspec.checks.loading import load_spec
+from emaspec.checks.loading import load_spec, load_spec_text
 from emaspec.output import reduced as out
 from emaspec.physics import fatigue
 from emaspec.reduction import reduce_spec, write_test_profiles
@@ -150,14 +150,18 @@ def test_a_reduced_document_without_the_new_fields_still_reads(at_the_ends):
     assert doc.mission.equivalent_sine.band_matched and doc.mission.equivalent_two_level is None
 
 
-def test_the_document_gives_the_two_level_profile(at_the_ends):
+def test_the_document_gives_the_two_level_profile(at_the_ends, tmp_path):
     from emaspec.report.build import _mission
 
     class _B:  # the builder's requirement maker, without a spec source
-        def req(self, kind, content, path, text, *rest, **kw):
-            return (kind, text)
+        stem = "spec"
+        spec = load_spec_text(SPEC).spec
+
+        def req(self, rid, path, text, *rest, **kw):
+            return (rid, text, kw["test_profile"])
 
     section = _mission(_B(), at_the_ends, figures=False)
-    fatigue_reqs = [text for kind, text in section.requirements if kind == "MIS-FATIGUE"]
-    assert len(fatigue_reqs) == 1 and "cycles of amplitude 0.35 mm about -19.65 mm" in fatigue_reqs[0]
+    fatigue_reqs = [r for r in section.requirements if r[0] == "A-MIS-FATIGUE"]
+    assert len(fatigue_reqs) == 1 and "cycles of amplitude 0.35 mm about -19.65 mm" in fatigue_reqs[0][1]
+    assert fatigue_reqs[0][2] == "spec.equivalent_two_level_1.csv, spec.equivalent_two_level_2.csv"
     assert any("No sinusoidal motion inside the stroke the mission used" in p for p in section.paragraphs)
