@@ -90,8 +90,13 @@ class CheckContext:
         def compute():
             if self.spec.mission is None:
                 return None
+            dynamics, limits = self.dynamics(), None
+            if dynamics is not None and dynamics.feasible and dynamics.natural_frequency is not None:
+                from emaspec.analyses.verification import filter_limits
+
+                limits = filter_limits(self.spec, dynamics, self.verification())  # the verification, once
             try:
-                return reduce_spec(self.spec, self.folder / Path(self.file).name, self.dynamics())
+                return reduce_spec(self.spec, self.folder / Path(self.file).name, dynamics, limits=limits)
             except EmaspecError:
                 return None
 
