@@ -27,11 +27,51 @@ import numpy as np
 from numba import njit
 
 
+@njit(cache=True, inline="always")
+def _rk4(x, v, d0, dm, d4, h, kp, kv, vm, am):  # pragma: no cover - compiled
+    """One classical RK4 step of length h [s] from (x, v), the demand d0, dm, d4 at its start, middle, end.
+
+    The loop of emaspec.physics.saturated: v_ref = kp (x* - x) limited to +-vm, a = kv (v_ref - v)
+    limited to +-am. Returns (x, v, the largest |v_ref| and the largest |a| asked at a stage before
+    the limits: a limit was reached where one is above its limit). The saturations are written
+    out inline (no call, no branch on a flag): this is the hot loop of the filter and of the
+    verification, and the filter, which ignores the two peaks, compiles them away.
+    """
+    h2 = h / 2.0
+    h6 = h / 6.0
+    r = kp * (d0 - x)
+    ask_v = abs(r)
+    r = vm if r > vm else (-vm if r < -vm else r)
+    a1 = kv * (r - v)
+    ask_a = abs(a1)
+    a1 = am if a1 > am else (-am if a1 < -am else a1)
+    v2 = v + h2 * a1
+    r = kp * (dm - x - h2 * v)
+    ask_v = max(ask_v, abs(r))
+    r = vm if r > vm else (-vm if r < -vm else r)
+    a2 = kv * (r - v2)
+    ask_a = max(ask_a, abs(a2))
+    a2 = am if a2 > am else (-am if a2 < -am else a2)
+    v3 = v + h2 * a2
+    r = kp * (dm - x - h2 * v2)
+    ask_v = max(ask_v, abs(r))
+    r = vm if r > vm else (-vm if r < -vm else r)
+    a3 = kv * (r - v3)
+    ask_a = max(ask_a, abs(a3))
+    a3 = am if a3 > am else (-am if a3 < -am else a3)
+    v4 = v + h * a3
+    r = kp * (d4 - x - h * v3)
+    ask_v = max(ask_v, abs(r))
+    r = vm if r > vm else (-vm if r < -vm else r)
+    a4 = kv * (r - v4)
+    ask_a = max(ask_a, abs(a4))
+    a4 = am if a4 > am else (-am if a4 < -am else a4)
+    return x + h6 * (v + 2.0 * v2 + 2.0 * v3 + v4), v + h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4), ask_v, ask_a
+
+
 @njit(cache=True, fastmath=False)
 def _run(demand, prev, x, v, dt, sub, kp, kv, vm, am, out_x, out_v, out_a):  # pragma: no cover - compiled
     h = dt / sub
-    h2 = h / 2.0
-    h6 = h / 6.0
     d_prev = prev
     for i in range(demand.shape[0]):
         d_next = demand[i]
@@ -40,27 +80,7 @@ def _run(demand, prev, x, v, dt, sub, kp, kv, vm, am, out_x, out_v, out_a):  # p
             d0 = d_prev + (d_next - d_prev) * (s / sub)
             dm = d_prev + (d_next - d_prev) * ((s + 0.5) / sub)
             d4 = d_prev + (d_next - d_prev) * ((s + 1.0) / sub)
-            r = kp * (d0 - x)
-            r = vm if r > vm else (-vm if r < -vm else r)
-            a1 = kv * (r - v)
-            a1 = am if a1 > am else (-am if a1 < -am else a1)
-            v2 = v + h2 * a1
-            r = kp * (dm - x - h2 * v)
-            r = vm if r > vm else (-vm if r < -vm else r)
-            a2 = kv * (r - v2)
-            a2 = am if a2 > am else (-am if a2 < -am else a2)
-            v3 = v + h2 * a2
-            r = kp * (dm - x - h2 * v2)
-            r = vm if r > vm else (-vm if r < -vm else r)
-            a3 = kv * (r - v3)
-            a3 = am if a3 > am else (-am if a3 < -am else a3)
-            v4 = v + h * a3
-            r = kp * (d4 - x - h * v3)
-            r = vm if r > vm else (-vm if r < -vm else r)
-            a4 = kv * (r - v4)
-            a4 = am if a4 > am else (-am if a4 < -am else a4)
-            x += h6 * (v + 2.0 * v2 + 2.0 * v3 + v4)
-            v += h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+            x, v, _, _ = _rk4(x, v, d0, dm, d4, h, kp, kv, vm, am)
         # the acceleration the loop asks at the new state, for the analyses
         r = kp * (d_next - x)
         r = vm if r > vm else (-vm if r < -vm else r)
@@ -158,8 +178,6 @@ def _step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit,
     """
     size = x_to - x_from
     band = 0.05 * abs(size)
-    h2 = dt / 2.0
-    h6 = dt / 6.0
     x = x_from
     v = 0.0
     last_out = 0 if abs(x - x_to) > band else -1
@@ -168,43 +186,9 @@ def _step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit,
     peak = 0.0
     saturated = 0
     for i in range(1, n_max + 1):
-        r = kp * (x_to - x)
-        if r > vm or r < -vm:
+        x, v, ask_v, ask_a = _rk4(x, v, x_to, x_to, x_to, dt, kp, kv, vm, am)
+        if ask_v > vm or ask_a > am:
             saturated = 1
-        r = vm if r > vm else (-vm if r < -vm else r)
-        a1 = kv * (r - v)
-        if a1 > am or a1 < -am:
-            saturated = 1
-        a1 = am if a1 > am else (-am if a1 < -am else a1)
-        v2 = v + h2 * a1
-        r = kp * (x_to - x - h2 * v)
-        if r > vm or r < -vm:
-            saturated = 1
-        r = vm if r > vm else (-vm if r < -vm else r)
-        a2 = kv * (r - v2)
-        if a2 > am or a2 < -am:
-            saturated = 1
-        a2 = am if a2 > am else (-am if a2 < -am else a2)
-        v3 = v + h2 * a2
-        r = kp * (x_to - x - h2 * v2)
-        if r > vm or r < -vm:
-            saturated = 1
-        r = vm if r > vm else (-vm if r < -vm else r)
-        a3 = kv * (r - v3)
-        if a3 > am or a3 < -am:
-            saturated = 1
-        a3 = am if a3 > am else (-am if a3 < -am else a3)
-        v4 = v + dt * a3
-        r = kp * (x_to - x - dt * v3)
-        if r > vm or r < -vm:
-            saturated = 1
-        r = vm if r > vm else (-vm if r < -vm else r)
-        a4 = kv * (r - v4)
-        if a4 > am or a4 < -am:
-            saturated = 1
-        a4 = am if a4 > am else (-am if a4 < -am else a4)
-        x += h6 * (v + 2.0 * v2 + 2.0 * v3 + v4)
-        v += h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
         err = x - x_to
         dist = abs(err) - band
         if last_out == i - 1:
@@ -264,8 +248,6 @@ def step_response(
 @njit(cache=True, fastmath=False)
 def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am):  # pragma: no cover - compiled
     """RK4 under amplitude*sin(omega t) from (x, v) over n steps; first-harmonic sums over the last n_avg."""
-    h2 = dt / 2.0
-    h6 = dt / 6.0
     start = n - n_avg
     s = 0.0
     c = 0.0
@@ -280,45 +262,11 @@ def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am):  # pragma: no c
             break
         t = i * dt
         d1 = amplitude * math.sin(omega * t)
-        dm = amplitude * math.sin(omega * (t + h2))
+        dm = amplitude * math.sin(omega * (t + dt / 2.0))
         d4 = amplitude * math.sin(omega * (t + dt))
-        r = kp * (d1 - x)
-        if r > vm or r < -vm:
+        x, v, ask_v, ask_a = _rk4(x, v, d1, dm, d4, dt, kp, kv, vm, am)
+        if ask_v > vm or ask_a > am:
             saturated = 1
-        r = vm if r > vm else (-vm if r < -vm else r)
-        a1 = kv * (r - v)
-        if a1 > am or a1 < -am:
-            saturated = 1
-        a1 = am if a1 > am else (-am if a1 < -am else a1)
-        v2 = v + h2 * a1
-        r = kp * (dm - x - h2 * v)
-        if r > vm or r < -vm:
-            saturated = 1
-        r = vm if r > vm else (-vm if r < -vm else r)
-        a2 = kv * (r - v2)
-        if a2 > am or a2 < -am:
-            saturated = 1
-        a2 = am if a2 > am else (-am if a2 < -am else a2)
-        v3 = v + h2 * a2
-        r = kp * (dm - x - h2 * v2)
-        if r > vm or r < -vm:
-            saturated = 1
-        r = vm if r > vm else (-vm if r < -vm else r)
-        a3 = kv * (r - v3)
-        if a3 > am or a3 < -am:
-            saturated = 1
-        a3 = am if a3 > am else (-am if a3 < -am else a3)
-        v4 = v + dt * a3
-        r = kp * (d4 - x - dt * v3)
-        if r > vm or r < -vm:
-            saturated = 1
-        r = vm if r > vm else (-vm if r < -vm else r)
-        a4 = kv * (r - v4)
-        if a4 > am or a4 < -am:
-            saturated = 1
-        a4 = am if a4 > am else (-am if a4 < -am else a4)
-        x += h6 * (v + 2.0 * v2 + 2.0 * v3 + v4)
-        v += h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
     return s, c, saturated
 
 
