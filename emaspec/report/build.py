@@ -749,6 +749,49 @@ def _thermal_model_words(name: str) -> str:
     return f"the worst model of the envelope over the paper's ranges ({name})"
 
 
+def _two_level(b: _Builder, m, pu: str, lu: str, paras: list, life: list) -> Requirement:
+    """The fatigue requirement as the two-level profile, where no sine inside the stroke used matches the
+    mission's damage band (the reduced document's equivalent_two_level), and a paragraph saying why."""
+    tl, s, fat = m.equivalent_two_level, m.equivalent_sine, m.fatigue
+    paras.append(
+        f"No sinusoidal motion inside the stroke the mission used ({show(m.extremes.stroke_used, pu)}) spreads its "
+        f"rolling fatigue as the mission does (its damage lies nearer the stroke's ends): the equivalent profile "
+        f"is the two-level one, a sine at each end of the stroke (the nearest sine, amplitude "
+        f"{show(s.amplitude, pu)} about {show(s.centre, pu)}, would leave its damage band at "
+        f"{show(s.proof.band_obtained[1], pu)} either side instead of {show(s.proof.band_target[1], pu)})."
+    )
+    counts = [bench.cycles_count(x.cycles) for x in tl.levels]
+    levels = " and ".join(
+        f"{bench.grouped(n)} cycles of amplitude {show(x.amplitude, pu)} about {show(x.centre, pu)}"
+        for n, x in zip(counts, tl.levels, strict=True)
+    )
+    files = ", ".join(test_profile_prefix(b.stem) + name for name in bench.TWO_LEVEL_FILES)
+    return b.req(
+        ids.mission_id(b.spec, "sine"),
+        ("mission", "profiles"),
+        f"The actuator shall withstand a {_g(tl.frequency)} Hz sinusoidal motion under a constant load of "
+        f"{show(tl.load, lu)}: {levels}.",
+        f"{bench.grouped(sum(counts))} cycles",
+        "cycles",
+        "at least",
+        f"Same rolling-fatigue damage (j = {_g(fat.j)}, k = {_g(fat.k)}) over the life as the mission, and the "
+        f"same damage band over the stroke; proof ratio {_g(tl.proof.ratio, 6)}.",
+        "test",
+        "paper eq 17-18, 4.4.2",
+        test_profile=files,
+        acceptance=(
+            "All cycles of both levels completed at the stated motions and load; afterwards the actuator meets the "
+            "dynamic performance and transient limits of this specification again, and the inspection of its "
+            "rolling parts shows no spalling."
+        ),
+        quantity="fatigue-equivalent two-level cycles",
+        si=float(sum(counts)),
+        si_unit="-",
+        severity=+1,
+        derived_from=tuple(life),
+    )
+
+
 def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     if reduced is None:
         return None
@@ -766,46 +809,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     life = [ids.life_id(b.spec, "life_flights")] if b.spec.endurance and b.spec.endurance.life_flights else []
     law = f"j = {_g(m.fatigue.j)}, k = {_g(m.fatigue.k)}"
     if m.equivalent_two_level is not None:
-        tl, s = m.equivalent_two_level, m.equivalent_sine
-        paras.append(
-            f"No sinusoidal motion inside the stroke the mission used ({show(m.extremes.stroke_used, pu)}) spreads "
-            f"its rolling fatigue as the mission does (its damage lies nearer the stroke's ends): the equivalent "
-            f"profile is the two-level one, a sine at each end of the stroke (the nearest sine, amplitude "
-            f"{show(s.amplitude, pu)} about {show(s.centre, pu)}, would leave its damage band at "
-            f"{show(s.proof.band_obtained[1], pu)} either side instead of {show(s.proof.band_target[1], pu)})."
-        )
-        levels = " and ".join(
-            f"{bench.grouped(bench.cycles_count(x.cycles))} cycles of amplitude {show(x.amplitude, pu)} about "
-            f"{show(x.centre, pu)}"
-            for x in tl.levels
-        )
-        n = sum(bench.cycles_count(x.cycles) for x in tl.levels)
-        reqs.append(
-            b.req(
-                ids.mission_id(b.spec, "sine"),
-                path,
-                f"The actuator shall withstand a {_g(tl.frequency)} Hz sinusoidal motion under a constant load of "
-                f"{show(tl.load, lu)}: {levels}.",
-                f"{bench.grouped(n)} cycles",
-                "cycles",
-                "at least",
-                f"Same rolling-fatigue damage ({law}) over the life as the mission, and the same damage band over "
-                f"the stroke; proof ratio {_g(tl.proof.ratio, 6)}.",
-                "test",
-                "paper eq 17-18, 4.4.2",
-                test_profile=", ".join(prefix + name for name in bench.TWO_LEVEL_FILES),
-                acceptance=(
-                    "Both levels completed at the stated motion and load; afterwards the actuator meets the dynamic "
-                    "performance and transient limits of this specification again, and the inspection of its "
-                    "rolling parts shows no spalling."
-                ),
-                quantity="fatigue-equivalent sine cycles",
-                si=float(n),
-                si_unit="-",
-                severity=+1,
-                derived_from=tuple(life),
-            )
-        )
+        reqs.append(_two_level(b, m, pu, lu, paras, life))
     elif m.equivalent_sine is not None:
         s = m.equivalent_sine
         n = bench.cycles_count(s.cycles)
