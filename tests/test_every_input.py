@@ -20,6 +20,7 @@ computation per variant through the check's context.
 from __future__ import annotations
 
 import copy
+import datetime
 import functools
 import json
 import re
@@ -71,6 +72,11 @@ ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
     ("mission", "equivalents", "time_interval"): ("120 s", ()),
     ("mission", "equivalents", "stroke_bins"): (50, ()),
     ("mission", "load_tolerance"): ("1 %", ()),
+    ("mission", "equivalents", "thermal_model"): ("envelope", ()),
+    ("mission", "equivalents", "sine_id"): ("AIL-01-FATIGUE", ()),
+    ("mission", "equivalents", "step_id"): ("AIL-01-STALL", ()),
+    ("document", "title"): ("Aileron EMA requirements", ()),
+    ("document", "revisions", "*", "author"): ("A. Martin", ()),
     ("architecture", "screw_pitch"): ("4 mm", ()),
     ("architecture", "inertia_threshold"): ("0.5 %", ()),
 }
@@ -160,6 +166,14 @@ ALTERNATIVES = {
             }
         ),
     ),
+    "aileron-revision": (
+        ("document", ("revision", "date")),
+        # a revision and date stated without a history (with one, they default to its last entry)
+        lambda d: (
+            d["document"].pop("revisions")
+            and d["document"].update({"revision": "B", "date": datetime.date(2026, 6, 15)})
+        ),
+    ),
     "aileron-paper": (
         ("kinematics", ("three_bar",)),
         # the aileron's 3-bar by the paper's L_i and beta_i (mirrored: the paper's beta turns the other way)
@@ -243,10 +257,18 @@ def _leaves(annotation, path) -> dict[tuple, object]:
 
 
 def generic(path: tuple) -> tuple:
-    """A data path with its list indices as "*" (fixed tuple positions, as travel's, stay)."""
+    """A data path with its list indices as "*" (fixed tuple positions, as travel's, stay).
+
+    A list given its one item alone (``prepared_by: {name: ...}``) reads as item "*"; an
+    identifiable value written ``{value: ..., id: ...}`` keeps its "value" or "id" last.
+    """
     out, annotation = [], Spec
     for p in path:
         kind, inner = _unwrap(annotation)
+        if kind == "list" and isinstance(p, str):  # the one item, given alone
+            out.append("*")
+            annotation = inner
+            kind, inner = _unwrap(annotation)
         if kind == "model":
             annotation = next(f.annotation for n, f in inner.model_fields.items() if (f.alias or n) == p)
             out.append(p)
@@ -261,6 +283,11 @@ def generic(path: tuple) -> tuple:
     return tuple(out)
 
 
+def field_of(gpath: tuple) -> tuple:
+    """The model's field of a generic data path (an identifiable value's "value" and "id" are its field's)."""
+    return gpath[:-1] if gpath and gpath[-1] in ("value", "id") and gpath[:-1] in model_leaves() else gpath
+
+
 def data_leaves(data, path=(), annotation=Spec) -> list[tuple]:
     """Every leaf of a spec's data, guided by the model (a travel's two ends are two leaves, ignore one)."""
     kind, inner = _unwrap(annotation)
@@ -269,6 +296,10 @@ def data_leaves(data, path=(), annotation=Spec) -> list[tuple]:
         return [p for k, v in data.items() for p in data_leaves(v, (*path, k), fields[k])]
     if kind == "list" and isinstance(data, list) and _unwrap(inner)[0] != "leaf":
         return [p for i, v in enumerate(data) for p in data_leaves(v, (*path, i), inner)]
+    if kind == "list" and isinstance(data, dict):  # a list given its one item alone
+        return data_leaves(data, path, inner)
+    if kind == "leaf" and isinstance(data, dict) and "value" in data:  # {value: ..., id: ...}
+        return [(*path, key) for key in data]
     if kind == "tuple" and isinstance(data, list):
         return [p for i, v in enumerate(data) for p in data_leaves(v, (*path, i), inner[i])]
     return [path]
@@ -284,6 +315,8 @@ def candidates(value, annotation) -> list:
     """Changed values to try, in order, until one validates."""
     if isinstance(value, bool):
         return [not value]
+    if isinstance(value, datetime.date):
+        return [value + datetime.timedelta(days=1)]
     choices = _literal(annotation)
     if choices:
         return [c for c in choices if c != value]
@@ -550,7 +583,7 @@ def walk_items() -> list[tuple[str, tuple]]:
     items = []
     seen = set()
     for path in data_leaves(base.data):
-        gpath = generic(path)
+        gpath = field_of(generic(path))
         if gpath in SINGLE_VALUED or gpath in INFORMATIVE:
             seen.add(gpath)
             continue
@@ -565,7 +598,7 @@ def walk_items() -> list[tuple[str, tuple]]:
         for path in data_leaves(base_named(name).data):
             if path[0] == section and path[1] in keys:
                 items.append((name, path))
-                seen.add(generic(path))
+                seen.add(field_of(generic(path)))
     missing = [p for p in fields if p not in seen and p not in INFORMATIVE]
     return items, missing
 
@@ -596,7 +629,7 @@ def test_every_field_of_the_model_is_walked():
 
 
 def _annotation(gpath):
-    return model_leaves().get(gpath)
+    return model_leaves().get(field_of(gpath))
 
 
 @pytest.mark.parametrize(

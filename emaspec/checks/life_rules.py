@@ -14,10 +14,6 @@ from emaspec.checks.registry import CheckContext, Rule
 LIFE_TOLERANCE = 0.10
 
 
-def _hours(seconds: float) -> str:
-    return f"{seconds / 3600:.6g} h"
-
-
 class LifeCount(Rule):
     """The mission's profile counts do not add up to ``endurance.life_flights``.
 
@@ -99,15 +95,17 @@ class FlightDuration(Rule):
         off = mean / e.flight_duration - 1.0
         if abs(off) <= LIFE_TOLERANCE:
             return
+        here = ("endurance", "flight_duration")
         each = ", ".join(
-            f"{mission.profiles[s.index].id} {s.duration:.6g} s ({ctx.where(('mission', 'profiles', s.index, 'file'))})"
+            f"{mission.profiles[s.index].id} {ctx.show(here, s.duration)} "
+            f"({ctx.where(('mission', 'profiles', s.index, 'file'))})"
             for s in summaries
         )
         yield self.at(
             ctx,
-            ("endurance", "flight_duration"),
-            f"the mission's flights last {mean:.6g} s ({_hours(mean)}) on average ({each}), {100 * off:+.1f} % "
-            f"from this {_hours(e.flight_duration)} flight (tolerance {100 * LIFE_TOLERANCE:g} %)",
+            here,
+            f"the mission's flights last {ctx.show(here, mean)} on average ({each}), {100 * off:+.1f} % "
+            f"from this {ctx.stated(here)} flight (tolerance {100 * LIFE_TOLERANCE:g} %)",
             value=mean,
             limit=e.flight_duration,
             unit="s",
@@ -139,8 +137,9 @@ class LifeHours(Rule):
         yield self.at(
             ctx,
             ("endurance", "life_hours"),
-            f"{_hours(e.life_hours)} is {100 * off:+.1f} % from life_flights x flight_duration = {e.life_flights} x "
-            f"{_hours(e.flight_duration)} = {_hours(product)} ({ctx.where(('endurance', 'life_flights'))}, "
+            f"{ctx.stated(('endurance', 'life_hours'))} is {100 * off:+.1f} % from life_flights x flight_duration = "
+            f"{e.life_flights} x {ctx.stated(('endurance', 'flight_duration'))} = "
+            f"{ctx.show(('endurance', 'life_hours'), product)} ({ctx.where(('endurance', 'life_flights'))}, "
             f"{ctx.where(('endurance', 'flight_duration'))}; tolerance {100 * LIFE_TOLERANCE:g} %)",
             value=e.life_hours,
             limit=product,
