@@ -66,7 +66,7 @@ class WindingOverheat(Rule):
           three_bar: {hinge_range: [-25 deg, 20 deg], arm: 80 mm, arm_angle: 90 deg, actuator_pivot: [-350 mm, 40 mm]}
         motor: {torque_constant: 0.1 N*m/A, winding_resistance: 0.5 ohm, insulation_class: B}
         transmission: {screw_pitch: 5 mm, reducer_ratio: 12, efficiency: 90 %}
-        thermal: {model: one_body, time_constant: 15 min, ambient_temperature: 70 degC, resistance: 6 K/W}
+        thermal: {model: one_body, time_constant: 15 min, ambient_temperature: 75 degC, resistance: 6 K/W}
         mission:
           profiles:
             - id: flight

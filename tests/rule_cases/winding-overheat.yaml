@@ -1,7 +1,7 @@
 # rule: EMA-THM-002
 # expect: EMA-THM-002 12:84
 # deep
-# The stall step (5.8 kN, 2400 s) loses 9.2 W: 70 degC + 6 K/W x 9.2 W x 0.93 = 121 degC, above class B's 120.
+# Stall step 5.5 kN, 2400 s (the spec's one-body model): 8.2 W; 75 degC + 6 K/W x 8.2 W x 0.93 = 121 degC > class B's 120.
 emaspec: 1
 actuator: {id: A, name: Aileron, motion: linear}
 limits:
@@ -10,7 +10,7 @@ kinematics:
   three_bar: {hinge_range: [-25 deg, 20 deg], arm: 80 mm, arm_angle: 90 deg, actuator_pivot: [-350 mm, 40 mm]}
 transmission: {screw_pitch: 5 mm, reducer_ratio: 12, efficiency: 90 %}
 motor: {torque_constant: 0.1 N*m/A, winding_resistance: 0.5 ohm, insulation_class: B}
-thermal: {model: one_body, time_constant: 15 min, ambient_temperature: 70 degC, resistance: 6 K/W}
+thermal: {model: one_body, time_constant: 15 min, ambient_temperature: 75 degC, resistance: 6 K/W}
 mission:
   profiles:
     - id: flight
