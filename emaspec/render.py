@@ -20,6 +20,7 @@ from emaspec.fileio import sha256_of
 EXTENSIONS = {"markdown": ".md", "html": ".html", "pdf": ".pdf", "typst": ".typ", "reqif": ".reqif", "json": ".json"}
 ALIASES = {"md": "markdown", "htm": "html", "typ": "typst", "xml": "reqif"}
 SUFFIXES = {**{ext: fmt for fmt, ext in EXTENSIONS.items()}, ".markdown": "markdown", ".htm": "html"}
+FIGURED = ("markdown", "html", "typst", "pdf")  # the formats that show the figures
 
 
 def format_name(name: str) -> str:
@@ -114,8 +115,11 @@ def build(
     use_config: bool = True,
     allow_outside: bool = False,
     reduced_note: str | None = None,
+    figures: bool = True,
 ):
-    """(FileReport, Document or None): the document of one spec, None when it has errors."""
+    """(FileReport, Document or None): the document of one spec, None when it has errors.
+
+    ``figures`` False leaves the figures out (ReqIF and JSON carry none): much faster."""
     from emaspec.reduction import reduce_spec
     from emaspec.report.build import build_document
     from emaspec.runner import CheckOptions, compute_drivers
@@ -210,7 +214,13 @@ def render_run(
                     raise UsageError(f"{mismatch}; give --reduced-mismatch-ok to render it anyway")
                 note = mismatch
         report, doc = build(
-            path, shared, reduce=reduce, use_config=use_config, allow_outside=allow_outside, reduced_note=note
+            path,
+            shared,
+            reduce=reduce,
+            use_config=use_config,
+            allow_outside=allow_outside,
+            reduced_note=note,
+            figures=any(t.fmt in FIGURED for t in targets),
         )
         if doc is None:
             run.failed.append(report)
