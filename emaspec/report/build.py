@@ -447,7 +447,8 @@ def _dynamics(b: _Builder, dyn, verification, figures: bool) -> Section | None:
                             "Closed-loop harmonic performance stated by the aircraft maker (Bode table).",
                             "test",
                             "stated",
-                            quantity=f"{part} of the {where}, {_g(band.from_)}–{_g(band.to)} Hz",
+                            quantity=f"{'least' if bound == 'min' else 'largest'} {part} of the {where}, "
+                            f"{_g(band.from_)}–{_g(band.to)} Hz",
                             si=v,
                             si_unit="-" if part == "gain" else "rad",
                             # a higher least gain or phase, a lower highest one, is harder to meet

@@ -119,3 +119,76 @@ def test_an_output_that_is_not_a_regular_file_is_refused_and_nothing_written(cli
     run = cli("render", str(SPECS / "tvc.yaml"), "-o", str(tmp_path / "tvc.md"))
     assert run.code == 2 and "not a regular file" in run.err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["tvc.fig-steps.png"]
+
+
+@pytest.fixture(scope="module")
+def aileron_doc():
+    report, doc = build(SPECS / "aileron.yaml")
+    assert doc is not None, report.findings
+    return doc
+
+
+def test_one_normative_requirement_per_quantity(tvc_doc, aileron_doc):
+    for doc in (tvc_doc, aileron_doc):
+        quantities = [r.quantity for r in doc.requirements()]
+        assert len(quantities) == len(set(quantities)), [q for q in quantities if quantities.count(q) > 1]
+        # informative sections never say "shall"
+        for s in doc.all_sections():
+            if "informative" in s.title:
+                assert not any(" shall " in str(p) for p in s.paragraphs), s.title
+    # the aileron's actuator speed: 70 mm/s stated governs 30 mm/s (dynamics), 62.83 mm/s (hinge via the
+    # kinematics) and the mission's 30.2 mm/s, each listed in the annex as covered by it
+    speed = [c for c in aileron_doc.candidates() if c.requirement == "AIL-01-SPEED"]
+    assert [c.governs for c in speed] == [True, False, False, False]
+    assert {c.value for c in speed} >= {"70 mm/s", "30 mm/s", "62.83 mm/s"}
+
+
+def test_pdf_metadata_come_from_the_spec(tvc_doc):
+    from io import BytesIO
+
+    pypdf = pytest.importorskip("pypdf")  # StrictDoc's dependency, in the test extra
+    info = pypdf.PdfReader(BytesIO(outputs_for(tvc_doc, "tvc", "pdf", None)["tvc.pdf"])).metadata
+    assert info.title == tvc_doc.title
+    assert info.author == "A. Martin"  # document.prepared_by
+    assert info.subject == tvc_doc.subject and "TVC-01-RS-001 revision A" in info.subject
+    assert info.creation_date.date().isoformat() == tvc_doc.date == "2026-05-04"  # the last revision's
+
+
+def test_the_date_is_the_documents_else_source_date_epoch_else_today(monkeypatch):
+    import datetime
+
+    from emaspec import load_spec_text
+    from emaspec.report.build import document_date
+
+    spec = load_spec_text((SPECS / "tvc.yaml").read_text()).spec
+    assert document_date(spec) == "2026-05-04"
+    bare = load_spec_text("emaspec: 1\nactuator: {id: A, name: B, motion: linear}\n").spec
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1765000000")
+    assert document_date(bare) == "2025-12-06"
+    monkeypatch.delenv("SOURCE_DATE_EPOCH")
+    assert document_date(bare) == datetime.datetime.now(datetime.UTC).date().isoformat()  # never 1970
+
+
+def test_test_profiles_agree_with_the_document_and_with_a_reduced_file(aileron_doc, tmp_path):
+    import yaml
+
+    from emaspec.output.reduced import to_yaml
+    from emaspec.reduction import reduce_spec, test_profile_files
+    from emaspec.render import load_reduced
+    from emaspec.runner import compute_drivers
+
+    files = {a.name: a.data for a in aileron_doc.attachments}
+    plan = yaml.safe_load(files["aileron.test_profiles.yaml"])
+    sine, step = plan["profiles"]
+    fatigue = next(r for r in aileron_doc.requirements() if r.id == "AIL-01-MIS-FATIGUE")
+    # the cycles of the sentence are the plan's, to the digit
+    assert f"withstand {sine['repeat']:,} cycles".replace(",", "\u2009") in fatigue.text
+    assert sine["requirement"] == "AIL-01-MIS-FATIGUE" and sine["acceptance"] == fatigue.acceptance
+    assert step["requirement"] == "AIL-01-MIS-THERMAL" and "spec two-body" in step["what"]
+    # reduced in memory, or written by `emaspec reduce` and read back: the same bytes
+    d = compute_drivers(SPECS / "aileron.yaml")
+    reduced = reduce_spec(d.check.loaded.spec, SPECS / "aileron.yaml", d.dynamics)
+    (tmp_path / "r.yaml").write_text(to_yaml(reduced))
+    spec = d.check.loaded.spec
+    assert test_profile_files(load_reduced(tmp_path / "r.yaml"), "aileron.", spec) == files
+    assert test_profile_files(reduced, "aileron.", spec) == files
