@@ -137,10 +137,6 @@ class _Builder:
         return source
 
 
-def _canon_date(value) -> str:
-    return value.isoformat() if value is not None else ""
-
-
 def document_date(spec: Spec | None = None) -> str:
     """The document's date: the document section's, else SOURCE_DATE_EPOCH's (reproducible builds), else today."""
     given = spec.document.current_date if spec is not None and spec.document is not None else None
