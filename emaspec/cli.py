@@ -358,7 +358,9 @@ def reduce(
         from emaspec.reduction import reduce_spec, write_test_profiles
 
         with _progress("reducing") as advance:
-            document = reduce_spec(checked.check.loaded.spec, spec, checked.dynamics, chunk_rows, advance)
+            document = reduce_spec(
+                checked.check.loaded.spec, spec, checked.dynamics, chunk_rows, advance, allow_outside=allow_outside
+            )
         chosen = fmt.value if fmt else ("json" if output and output.suffix == ".json" else "yaml")
         text = out.to_json(document) if chosen == "json" else out.to_yaml(document)
         if test_profiles is not None:
@@ -406,12 +408,21 @@ def synth(
             _emit(render(Report((report,)), "text"), None)
             raise typer.Exit(1)
         from emaspec.analyses.load import load_model
-        from emaspec.profile.synth import write_flight
+        from emaspec.profile.synth import missing_phases, write_flight
 
         spec_ = report.loaded.spec
-        n = write_flight(spec_, output, load_model(spec_), rate=rate, seed=seed, scale=scale)
+        model = load_model(spec_)
+        n = write_flight(spec_, output, model, rate=rate, seed=seed, scale=scale)
     except EmaspecError as exc:
         raise _fail(exc) from None
+    missing = missing_phases(model)
+    if missing:
+        where = report.loaded.source.value(("load", "phases") if model else ())
+        typer.echo(
+            f"{report.loaded.file}:{where.line}:{where.column}: warning: the load model has no phase "
+            f"{', '.join(missing)}: the hinge moment is written as zero there",
+            err=True,
+        )
     typer.echo(f"wrote {output}: {n} samples at {rate:g} Hz (seed {seed})")
 
 

@@ -85,7 +85,10 @@ def test_no_raw_samples_in_the_document(document):
             numbers.append(x)
 
     walk(out.as_data(document))
-    assert len(numbers) < samples / 10
+    # a fixed budget, whatever the record's length: the rainflow matrices of load and stroke for
+    # the record and each of its 7 phases are the bulk (at most 32 x 32 cells and 98 edges and
+    # spectrum points each); this 75 min flight at 10 Hz is a short record, hence samples / 5
+    assert len(numbers) < samples / 5
 
 
 def test_extremes_and_provenance(document):
@@ -192,3 +195,37 @@ def test_a_constant_load_is_filtered_as_the_circuit_answers(tmp_path, thermal_se
     step = doc.mission.equivalent_step
     assert step.duration == pytest.approx(600.0) and step.load == pytest.approx(1000.0, rel=1e-6)
     assert step.proof.ratio == pytest.approx(1.0, rel=1e-9)
+
+
+def test_the_filter_takes_the_verified_limits_and_says_so(aileron, document):
+    # issue 10: the mission filter (paper 4.2.1) uses the verified model limits, never limits
+    # the verification shows to miss (the aileron's stated 70 mm/s and 0.08 m/s^2 miss the
+    # large step), carried to the hinge by the ratio at zero deflection (the record's frame)
+    from emaspec.analyses.kinematics import linkage
+    from emaspec.analyses.verification import verify_dynamics
+
+    spec, dynamics = aileron
+    pair = verify_dynamics(spec, dynamics).limits
+    f = document.profiles[0].adaptation.dynamic_filter
+    lam0 = abs(float(linkage(spec).ratio(0.0)))
+    assert f.source == "verified" and "stated limits.actuator limits miss dynamics.steps[1]" in f.note
+    assert f.speed_limit == pytest.approx(pair.speed / lam0, rel=1e-12)
+    assert f.acceleration_limit == pytest.approx(pair.acceleration / lam0, rel=1e-12)
+    assert (f.natural_frequency, f.damping) == (dynamics.natural_frequency.value, dynamics.damping.value)
+
+
+def test_the_document_says_how_the_profiles_were_adapted(document):
+    # the "filtered through that model" sentence only where a profile was filtered, with its limits
+    from emaspec.report.build import _filtered
+
+    said = _filtered(document)
+    assert said.startswith("Recorded profiles were filtered through that model, with the limits 13.")
+    assert "deg/s" in said and "at the hinge (the verified model limits" in said
+    profile = document.profiles[0]
+    raw = profile.model_copy(
+        update={
+            "adaptation": profile.adaptation.model_copy(update={"dynamics_filtered": False, "dynamic_filter": None})
+        }
+    )
+    unfiltered = document.model_copy(update={"profiles": [raw]})
+    assert "filtered through that model" not in _filtered(unfiltered) and "not filtered" in _filtered(unfiltered)

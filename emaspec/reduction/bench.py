@@ -8,6 +8,10 @@ document's sentences (cycles, load, duration) read the same numbers.
 
 - ``equivalent_sine.csv``: one cycle (201 samples) of position and load, to repeat
   ``repeat`` times (the whole number of cycles the fatigue requirement states);
+- ``equivalent_two_level_1.csv``, ``equivalent_two_level_2.csv``: where no sine inside the
+  stroke matches the mission's damage band, one cycle of each level of the two-level
+  profile, each to repeat its own count (the sine file is then not written: the fatigue
+  requirement cites these);
 - ``equivalent_step.csv``: the stall step, the load held for its duration then released,
   at 1 s;
 - ``test_profiles.yaml``: for each file, the requirement it verifies, the repeat count,
@@ -25,6 +29,7 @@ from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
 
 SINE_FILE, STEP_FILE, PLAN_FILE = "equivalent_sine.csv", "equivalent_step.csv", "test_profiles.yaml"
+TWO_LEVEL_FILES = ("equivalent_two_level_1.csv", "equivalent_two_level_2.csv")
 SINE_SAMPLES = 200  # intervals of the one cycle written; the bench repeats it
 
 
@@ -82,7 +87,7 @@ def test_profile_files(document: doc.ReducedDocument, prefix: str = "", spec=Non
 
     m = document.mission
     requirements = requirement_ids(spec) if spec is not None else {}
-    if m.equivalent_sine is None and m.equivalent_step is None:
+    if m.equivalent_sine is None and m.equivalent_step is None and m.equivalent_two_level is None:
         return {}
     position, load = document.position_unit, document.load_unit
     plan = {
@@ -93,26 +98,17 @@ def test_profile_files(document: doc.ReducedDocument, prefix: str = "", spec=Non
         "profiles": [],
     }
     files: dict[str, bytes] = {}
-    if m.equivalent_sine is not None:
+    if m.equivalent_two_level is not None:
+        tl = m.equivalent_two_level
+        what = "fatigue-equivalent two-level profile, one cycle"
+        for file, level in zip(TWO_LEVEL_FILES, tl.levels, strict=True):
+            sine = (tl.frequency, level.centre, level.amplitude, tl.load, level.cycles)
+            _sine_file(files, plan, f"{prefix}{file}", *sine, requirements.get("sine"), what)
+    elif m.equivalent_sine is not None:
         s = m.equivalent_sine
-        frequency, centre, amplitude, force = _r(s.frequency), _r(s.centre), _r(s.amplitude), _r(s.load)
-        t = np.linspace(0.0, 1.0 / frequency, SINE_SAMPLES + 1)
-        x = centre + amplitude * np.sin(2 * np.pi * frequency * t)
-        name = f"{prefix}{SINE_FILE}"
-        files[name] = _csv({"t": t, "position": x, "load": np.full_like(t, force)})
-        n = cycles_count(s.cycles)
-        plan["profiles"].append(
-            {
-                "file": name,
-                "requirement": requirements.get("sine"),
-                "what": "fatigue-equivalent sine, one cycle",
-                "repeat": n,
-                "frequency": frequency,
-                "amplitude": amplitude,
-                "centre": centre,
-                "load": force,
-                "acceptance": sine_acceptance(n),
-            }
+        sine = (s.frequency, s.centre, s.amplitude, s.load, s.cycles)
+        _sine_file(
+            files, plan, f"{prefix}{SINE_FILE}", *sine, requirements.get("sine"), "fatigue-equivalent sine, one cycle"
         )
     if m.equivalent_step is not None:
         st = m.equivalent_step
@@ -137,6 +133,28 @@ def test_profile_files(document: doc.ReducedDocument, prefix: str = "", spec=Non
     text = yaml.safe_dump(plan, sort_keys=False, allow_unicode=True, width=100)
     files[f"{prefix}{PLAN_FILE}"] = text.encode("utf-8")
     return files
+
+
+def _sine_file(files, plan, name, frequency, centre, amplitude, load, cycles, requirement, what) -> None:
+    """One cycle of a sine under a constant load into ``files``, and its entry in ``plan``."""
+    frequency, centre, amplitude, force = _r(frequency), _r(centre), _r(amplitude), _r(load)
+    t = np.linspace(0.0, 1.0 / frequency, SINE_SAMPLES + 1)
+    x = centre + amplitude * np.sin(2 * np.pi * frequency * t)
+    files[name] = _csv({"t": t, "position": x, "load": np.full_like(t, force)})
+    n = cycles_count(cycles)
+    plan["profiles"].append(
+        {
+            "file": name,
+            "requirement": requirement,
+            "what": what,
+            "repeat": n,
+            "frequency": frequency,
+            "amplitude": amplitude,
+            "centre": centre,
+            "load": force,
+            "acceptance": sine_acceptance(n),
+        }
+    )
 
 
 def write_test_profiles(document: doc.ReducedDocument, folder: Path, spec=None) -> list[Path]:

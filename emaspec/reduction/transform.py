@@ -88,7 +88,9 @@ class ProfileStream:
     """Iterates a profile's actuator-frame chunks; ``change`` and the counters fill in as it goes.
 
     ``link`` is the mechanism (needed for a record at the hinge), ``model`` the load model
-    (needed with ``adapt.load_model``), ``dynamics`` the DynamicsResult of the filter.
+    (needed with ``adapt.load_model``), ``dynamics`` the DynamicsResult of the filter and
+    ``limits`` its speed and acceleration limits (emaspec.analyses.verification.FilterLimits);
+    ``allow_outside`` lets the data come from outside ``folder`` (emaspec.reduction.read).
     """
 
     spec: Spec
@@ -98,8 +100,11 @@ class ProfileStream:
     dynamics: object | None = None
     link: object | None = None
     model: object | None = None
+    limits: object | None = None
+    allow_outside: bool = False
     change: Change = field(default_factory=Change)
     filtered: bool = False
+    filter: object | None = None  # the ProfileFilter used (its limits in the record's frame)
     samples: int = 0
     step: float = math.nan
     sha256: str = ""
@@ -117,18 +122,18 @@ class ProfileStream:
         ratio_at_zero = float(link.ratio(0.0)) if link is not None else None
         filt = None
         diff = Differences()
-        for cols in raw_chunks(spec, ref, self.folder, self.chunk_rows):
+        for cols, after in _with_next(raw_chunks(spec, ref, self.folder, self.chunk_rows, self.allow_outside)):
             t, pos, load = cols["time"], cols["position"], cols["load"]
             if self.samples == 0:
                 self.step = float(t[1] - t[0]) if t.size > 1 else 1.0
-                filt = dynamic_filter(spec, ref, self.dynamics, ratio_at_zero, self.step)
-                self.filtered = filt is not None
+                filt = dynamic_filter(spec, ref, self.dynamics, self.limits, ratio_at_zero, self.step)
+                self.filtered, self.filter = filt is not None, filt
             self.samples += t.size
             if filt is not None:
                 new_pos, rate, acc = filt(pos)
             else:
                 new_pos = pos
-                rate, acc = diff(pos, self.step)
+                rate, acc = diff(pos, self.step, after)
             new_load = _recomputed_load(self.model, cols, new_pos) if ref.adapt.load_model else load
             self.change.add(pos, new_pos, load, new_load)
             phase = cols.get("phase")
@@ -137,6 +142,17 @@ class ProfileStream:
                 yield Chunk(t, x, v, a, f, new_pos, phase)
             else:
                 yield Chunk(t, new_pos, rate, acc, new_load, None, phase)
+
+
+def _with_next(chunks) -> Iterator[tuple[dict, np.ndarray | None]]:
+    """Each chunk with the first three positions of the next one (None for the last): one chunk of look-ahead."""
+    current = None
+    for cols in chunks:
+        if current is not None:
+            yield current, cols["position"][:3]
+        current = cols
+    if current is not None:
+        yield current, None
 
 
 def _to_actuator(link, zero: float, beta, rate, acc, moment):

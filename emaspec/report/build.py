@@ -637,6 +637,7 @@ def _limits(b: _Builder, dyn, kin, reduced) -> Section | None:
             cands = groups.get((frame, key))
             if cands:
                 reqs.append(_limit_requirement(b, frame, key, cands))
+    reqs += _part_limits(b, kin)
     if not reqs:
         return None
     return Section(
@@ -760,10 +761,51 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     prefix = test_profile_prefix(b.stem)
     sine_file, step_file = prefix + bench.SINE_FILE, prefix + bench.STEP_FILE
     life = [ids.life_id(b.spec, "life_flights")] if b.spec.endurance and b.spec.endurance.life_flights else []
-    if m.equivalent_sine is not None:
+    law = f"j = {_g(m.fatigue.j)}, k = {_g(m.fatigue.k)}"
+    if m.equivalent_two_level is not None:
+        tl, s = m.equivalent_two_level, m.equivalent_sine
+        paras.append(
+            f"No sinusoidal motion inside the stroke the mission used ({show(m.extremes.stroke_used, pu)}) spreads "
+            f"its rolling fatigue as the mission does (its damage lies nearer the stroke's ends): the equivalent "
+            f"profile is the two-level one, a sine at each end of the stroke (the nearest sine, amplitude "
+            f"{show(s.amplitude, pu)} about {show(s.centre, pu)}, would leave its damage band at "
+            f"{show(s.proof.band_obtained[1], pu)} either side instead of {show(s.proof.band_target[1], pu)})."
+        )
+        levels = " and ".join(
+            f"{bench.grouped(bench.cycles_count(x.cycles))} cycles of amplitude {show(x.amplitude, pu)} about "
+            f"{show(x.centre, pu)}"
+            for x in tl.levels
+        )
+        n = sum(bench.cycles_count(x.cycles) for x in tl.levels)
+        reqs.append(
+            b.req(
+                ids.mission_id(b.spec, "sine"),
+                path,
+                f"The actuator shall withstand a {_g(tl.frequency)} Hz sinusoidal motion under a constant load of "
+                f"{show(tl.load, lu)}: {levels}.",
+                f"{bench.grouped(n)} cycles",
+                "cycles",
+                "at least",
+                f"Same rolling-fatigue damage ({law}) over the life as the mission, and the same damage band over "
+                f"the stroke; proof ratio {_g(tl.proof.ratio, 6)}.",
+                "test",
+                "paper eq 17-18, 4.4.2",
+                test_profile=", ".join(prefix + name for name in bench.TWO_LEVEL_FILES),
+                acceptance=(
+                    "Both levels completed at the stated motion and load; afterwards the actuator meets the dynamic "
+                    "performance and transient limits of this specification again, and the inspection of its "
+                    "rolling parts shows no spalling."
+                ),
+                quantity="fatigue-equivalent sine cycles",
+                si=float(n),
+                si_unit="-",
+                severity=+1,
+                derived_from=tuple(life),
+            )
+        )
+    elif m.equivalent_sine is not None:
         s = m.equivalent_sine
         n = bench.cycles_count(s.cycles)
-        fat = m.fatigue
         reqs.append(
             b.req(
                 ids.mission_id(b.spec, "sine"),
@@ -774,7 +816,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 f"{bench.grouped(n)} cycles",
                 "cycles",
                 "at least",
-                f"Same rolling-fatigue damage (j = {_g(fat.j)}, k = {_g(fat.k)}) over the life as the mission; "
+                f"Same rolling-fatigue damage ({law}) over the life as the mission; "
                 f"proof ratio {_g(s.proof.ratio, 6)}.",
                 "test",
                 "paper eq 17-18, 4.4.2",
@@ -794,7 +836,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 ids.mission_id(b.spec, "step"),
                 path,
                 f"The actuator shall hold a stall load of {show(st.load, lu)} for {show(st.duration, 's')} "
-                f"from cold without exceeding its thermal limits; the load was computed with "
+                f"from cold without exceeding {_thermal_limit(m.motor)}; the load was computed with "
                 f"{_thermal_model_words(st.governing_model)}.",
                 show(st.load, lu),
                 _display_unit(show(st.load, lu)),
@@ -873,6 +915,75 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     return Section("", "Mission profiles", tuple(paras), tuple(tables), tuple(figs), tuple(reqs))
 
 
+def _thermal_limit(duty) -> str:
+    """What the stall step must not exceed: the stated winding limit at the stated ambient, else the motor's own."""
+    if duty is None or duty.temperature_limit is None or duty.ambient_temperature is None:
+        return "its thermal limits"
+    c = 273.15
+    return (
+        f"a winding temperature of {_g(duty.temperature_limit - c)} °C "
+        f"({duty.temperature_limit_source.replace('degC', '°C')}) at an "
+        f"ambient temperature of {_g(duty.ambient_temperature - c)} °C"
+    )
+
+
+def _part_limits(b: _Builder, kin) -> list[Requirement]:
+    """The transmission's part limits against the transient load (paper section 2; emaspec.analyses.strength)."""
+    from emaspec.analyses.strength import analyse_strength
+
+    result = analyse_strength(b.spec, kin)
+    if result is None:
+        return []
+    load = f"{show(result.load.value, 'N')} ({path_text(result.load.source)})"
+    text = {
+        "static_load": (
+            "The rolling parts of the transmission shall have a static load rating of at least {limit}, above "
+            "the transient maximum load of {load}.",
+            "Rolling mechanisms must not deform plastically under the transient maximum load (paper section 2).",
+            "static load rating",
+        ),
+        "buckling": (
+            "The rod shall carry at least {limit} without buckling at full extension, above the transient "
+            "maximum load of {load}.",
+            "The static structure must not buckle under the transient maximum load (paper section 2).",
+            "buckling load",
+        ),
+        "rod_end_pressure": (
+            "The rod end shall withstand a contact pressure of at least {limit} on its projected bearing area of "
+            f"{_g(b.spec.transmission.rod_end_area * 1e6 if b.spec.transmission.rod_end_area else 0.0)} mm², "
+            "above the {value} the transient maximum load of {load} gives.",
+            "Sliding mechanisms have a maximum contact pressure against plastic deformation (paper section 2).",
+            "rod-end contact pressure",
+        ),
+    }
+    reqs = []
+    for part in result.parts:
+        sentence, why, quantity = text[part.name]
+        unit = "MPa" if part.unit == "Pa" else part.unit
+        scale = 1e-6 if part.unit == "Pa" else 1.0
+        limit = f"{_g(part.limit * scale)} MPa" if unit == "MPa" else show(part.limit, unit)
+        value = f"{_g(part.value * scale)} MPa" if unit == "MPa" else show(part.value, unit)
+        reqs.append(
+            b.req(
+                ids.part_id(b.spec, part.name),
+                part.limit_path,
+                sentence.format(limit=limit, load=load, value=value),
+                limit,
+                _display_unit(limit),
+                "at least",
+                f"{why} Margin {show(part.margin, '%')}.",
+                "analysis",
+                part.equation,
+                quantity=quantity,
+                si=part.limit,
+                si_unit=part.unit,
+                severity=+1,
+                derived_from=tuple(b.cite(path_text(result.load.source))),
+            )
+        )
+    return reqs
+
+
 def _endurance(b: _Builder) -> Section | None:
     e = b.spec.endurance
     if e is None:
@@ -883,7 +994,8 @@ def _endurance(b: _Builder) -> Section | None:
             b.req(
                 ids.life_id(b.spec, "life_flights"),
                 ("endurance", "life_flights"),
-                f"The actuator shall reach a life of {bench.grouped(e.life_flights)} flights.",
+                f"The actuator shall reach a life of {bench.grouped(e.life_flights)} flights"
+                + (f" of {_g(e.flight_duration / 3600)} h (a typical flight)." if e.flight_duration else "."),
                 f"{bench.grouped(e.life_flights)} flights",
                 "flights",
                 "at least",
@@ -934,6 +1046,37 @@ def _candidate_source(b: _Builder, c: Candidate) -> str:
 
 
 # ---- 4, 5, 6 ---------------------------------------------------------------------------------
+
+
+def _filtered(reduced) -> str:
+    """How the recorded profiles were adapted: through the model, with which limits, or as recorded."""
+    filtered = [p for p in reduced.profiles if p.adaptation.dynamics_filtered]
+    if not filtered:
+        return (
+            "Recorded profiles were used as recorded, not filtered through the dynamic model, for their "
+            "damage and overheat."
+        )
+    f = filtered[0].adaptation.dynamic_filter
+    limits = ""
+    if f is not None:
+        unit = "rad" if filtered[0].provenance.at == "hinge" or reduced.position_unit == "rad" else "m"
+        where = "at the hinge" if filtered[0].provenance.at == "hinge" else "at the actuator"
+        if f.speed_limit is None:
+            limits = f", with no speed or acceleration limit ({f.note})"
+        else:
+            limits = (
+                f", with the limits {show(f.speed_limit, f'{unit}/s')} and {show(f.acceleration_limit, f'{unit}/s^2')} "
+                f"{where} ({f.note})"
+            )
+    some = (
+        "Recorded profiles were"
+        if len(filtered) == len(reduced.profiles)
+        else "Recorded profiles with adapt.dynamics were"
+    )
+    return (
+        f"{some} filtered through that model{limits} and carried to the actuator by the kinematics "
+        "before their damage and overheat were computed."
+    )
 
 
 def _verified_limits(v, unit: str) -> str:
@@ -1001,10 +1144,7 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
             "saturations (paper figs 6, 7)."
         )
     if reduced is not None:
-        assumptions.append(
-            "Recorded profiles were filtered through that model and carried to the actuator by the "
-            "kinematics before their damage and overheat were computed."
-        )
+        assumptions.append(_filtered(reduced))
     if assumptions:
         subs.append(Section("6.1", "Assumptions", tuple(assumptions)))
     if arch is not None:

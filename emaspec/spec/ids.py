@@ -11,6 +11,8 @@ add). Derived identifiers are the actuator id and a readable form of the spec pa
   ``AIL-01-LIM-HINGE-TRAVEL``; or the value's own id (``{value: 70 mm/s, id: LIM-SPEED}``).
   The one requirement of a quantity in a frame takes this identifier whichever candidate
   governs it (stated, derived from the dynamics, carried through the kinematics);
+- ``transmission.rolling_static_load`` -> ``AIL-01-TRN-STATIC-LOAD`` (``-TRN-BUCKLING``,
+  ``-TRN-ROD-END``): the part limits against the transient load;
 - ``endurance.life_flights`` -> ``AIL-01-LIFE-FLIGHTS``; the mission's equivalent profiles ->
   ``AIL-01-MIS-FATIGUE`` and ``AIL-01-MIS-THERMAL`` (or ``mission.equivalents.sine_id``/``step_id``).
 
@@ -77,6 +79,19 @@ def mission_id(spec: Spec, what: str) -> str:
     return given or f"{spec.actuator.id}-MIS-{'FATIGUE' if what == 'sine' else 'THERMAL'}"
 
 
+PART_KEYS = {
+    "static_load": "rolling_static_load",
+    "buckling": "buckling_load",
+    "rod_end_pressure": "rod_end_max_pressure",
+}
+PART_TAG = {"static_load": "STATIC-LOAD", "buckling": "BUCKLING", "rod_end_pressure": "ROD-END"}
+
+
+def part_id(spec: Spec, name: str) -> str:
+    """The transmission's part limit ``name`` (static_load, buckling, rod_end_pressure) as a requirement."""
+    return f"{spec.actuator.id}-TRN-{PART_TAG[name]}"
+
+
 def requirement_ids(spec: Spec) -> Iterator[RequirementId]:
     """Every identifier the document of ``spec`` can carry, in spec order (derived ones included)."""
     d = spec.dynamics
@@ -106,6 +121,10 @@ def requirement_ids(spec: Spec) -> Iterator[RequirementId]:
             path = ("endurance", key)
             given = spec.endurance.id_of(key) is not None
             yield RequirementId(path, life_id(spec, key), given, (*path, "id") if given else path)
+    if spec.transmission is not None:
+        for name, key in PART_KEYS.items():
+            path = ("transmission", key)
+            yield RequirementId(path, part_id(spec, name), False, path)
     if spec.mission is not None:
         for what in ("sine", "step"):
             path = ("mission", "equivalents", f"{what}_id")
