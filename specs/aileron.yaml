@@ -20,9 +20,9 @@ document:                       # document control: the title block and the revi
   organisation: Example Aircraft Company, actuation systems
   classification: Company confidential
   distribution: For the actuator supplier's engineering team; not to be passed on without written consent.
-  prepared_by: {name: A. Martin, role: Actuation systems engineer}
-  checked_by: {name: B. Leroy, role: Flight controls lead}
-  approved_by: {name: C. Duval, role: "Chief engineer, flight controls"}
+  prepared_by: [{name: A. Martin, role: Actuation systems engineer}]   # a list, or one {name, role}
+  checked_by: [{name: B. Leroy, role: Flight controls lead}]
+  approved_by: [{name: C. Duval, role: "Chief engineer, flight controls"}]
   revisions:                    # oldest first; the last one is this document's revision and date
     - {revision: A, date: 2026-03-02, description: First issue for the supplier consultation.}
     - {revision: B, date: 2026-06-15, description: Stall load and acceleration limits added; life 20 000 flights.}

@@ -42,7 +42,7 @@ def test_life_limits_and_motor_changes_are_reported_in_the_specs_units(cli, tmp_
     shutil.copytree(SPECS, tmp_path / "specs")
     a = tmp_path / "specs" / "aileron.yaml"
     text = a.read_text()
-    text = text.replace("life_flights: 20000", "life_flights: 25000")
+    text = text.replace("life_flights: 20000", "life_flights: 25000").replace("count: 20000", "count: 25000")
     text = text.replace(
         "max_speed: {value: 70 mm/s, id: AIL-01-SPEED}", "max_speed: {value: 65 mm/s, id: AIL-01-SPEED}"
     )

@@ -20,6 +20,7 @@ computation per variant through the check's context.
 from __future__ import annotations
 
 import copy
+import datetime
 import functools
 import json
 import re
@@ -73,6 +74,14 @@ ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
     ("mission", "load_tolerance"): ("1 %", ()),
     ("architecture", "screw_pitch"): ("4 mm", ()),
     ("architecture", "inertia_threshold"): ("0.5 %", ()),
+    ("document", "title"): ("Aileron EMA specification", ()),
+    # a revision of its own is the last history entry's, so it is walked without the history
+    ("document", "revision"): ("C", (("document", "revisions"),)),
+    ("document", "date"): ("2026-07-01", ()),
+    ("document", "revisions", "*", "author"): ("A. Martin", ()),
+    ("mission", "equivalents", "thermal_model"): ("envelope", ()),
+    ("mission", "equivalents", "sine_id"): ("AIL-01-FATIGUE", ()),
+    ("mission", "equivalents", "step_id"): ("AIL-01-THERMAL", ()),
 }
 
 # Where a generic change is not a meaningful one, the variant is built by hand.
@@ -301,6 +310,10 @@ def candidates(value, annotation) -> list:
         return [value + "x"]
     if isinstance(value, list):
         return [[*value, value[-1]]]
+    if isinstance(value, dict) and "value" in value:  # a value with its requirement's id: {value: ..., id: ...}
+        return [{**value, "value": c} for c in candidates(value["value"], annotation)]
+    if isinstance(value, datetime.date):
+        return [value + datetime.timedelta(days=1), value - datetime.timedelta(days=1)]
     raise AssertionError(f"no change for {value!r}")
 
 
@@ -368,7 +381,7 @@ def shared_dear_analyses():
 
     def cached_reduce(spec, spec_file, dynamics=None, *args, **kwargs):
         load_used = spec.mission and any(p.adapt.load_model for p in spec.mission.profiles)
-        exclude = {"actuator": {"name", "description"}} | ({} if load_used else {"load": True})
+        exclude = {"actuator": {"name", "description"}, "document": True} | ({} if load_used else {"load": True})
         key = (spec.model_dump_json(exclude=exclude), args, tuple(sorted(kwargs.items())))
         if key not in reduced:
             reduced[key] = reduce(spec, spec_file, dynamics, *args, **kwargs)

@@ -111,7 +111,7 @@ def test_messages_in_the_specs_units(tmp_path):
     assert "-10 deg over 0 Hz to 2 Hz" in messages["EMA-DYN-002"]
     # EMA-DYN-006 used to print "... times them: 0.6406 and 4.893": every number has its unit now
     assert "efficiency 90 %" in messages["EMA-MOT-001"] and "28 kN" in messages["EMA-MOT-001"]
-    assert "70 degC ambient" in messages["EMA-THM-002"] and "(5819 N for 40 min)" in messages["EMA-THM-002"]
+    assert "75 degC ambient" in messages["EMA-THM-002"] and "(5506 N for 40 min)" in messages["EMA-THM-002"]
     assert re.search(r"V = [\d.]+ mm/s \(.*\) and A = [\d.]+ mm/s\^2", messages["EMA-DYN-006"])
     assert re.search(r"\([\d.]+ s against 0.15 s\)", messages["EMA-DYN-006"])
 

@@ -5,10 +5,9 @@ the spec lacks is left out, never filled with a placeholder. Every requirement i
 "shall" sentence with its value, bound, rationale, verification method, the spec line it
 comes from and the derivation behind it.
 
-One normative requirement per quantity and frame: the transient limits gather every
-candidate of a quantity (the stated limit, what the dynamics need, what the hinge
-requirements need through the kinematics, the mission's extremes); the most severe one is
-the requirement, every other is listed in the derivation annex as "covered by" it.
+One normative requirement per quantity and frame: the transient limits (emaspec.report.limits)
+gather every candidate of a quantity and keep the most severe; the others are listed in the
+derivation annex as "covered by" it.
 Identifiers come from emaspec.spec.ids: the spec's own ``id:``, else the requirement's path.
 Figures that are not requirements (the derived model, architecture indications) are
 marked informative and never phrased with "shall".
@@ -26,7 +25,8 @@ from emaspec import __version__
 from emaspec.analyses.constraints import parse_path, path_text
 from emaspec.reduction import bench
 from emaspec.report import document_figures as dfig
-from emaspec.report.display import _g, show
+from emaspec.report.display import _g, show, shown_unit
+from emaspec.report.limits import limits_section
 from emaspec.report.model import (
     Attachment,
     Candidate,
@@ -182,7 +182,7 @@ def build_document(
         for s in (
             _interfaces(b, kin, figures),
             _dynamics(b, dyn, drivers.verification if drivers else None, figures),
-            _limits(b, dyn, kin, reduced),
+            limits_section(b, dyn, kin, reduced),
             _mission(b, reduced, figures),
             _endurance(b),
         )
@@ -566,179 +566,6 @@ def _derived(b: _Builder, dyn, verification, unit, figures: bool = True) -> Sect
     )
 
 
-# what each limit asks, and the quantity it bounds
-_LIMIT_TEXT = {
-    "max_load": ("move a load of at least", "load"),
-    "max_speed": ("reach a speed of at least", "speed"),
-    "max_acceleration": ("reach an acceleration of at least", "acceleration"),
-    "stall_load": ("hold a load of at least", "stall load"),
-}
-_KIN_TO_LIMIT = {
-    "actuator_max_force": "max_load",
-    "actuator_max_speed": "max_speed",
-    "actuator_max_acceleration": "max_acceleration",
-}
-
-
-@dataclasses.dataclass(frozen=True)
-class _Cand:
-    value: float
-    source: str  # a spec path, or words
-    derivation: str
-    stated: bool
-    derived_from: tuple[str, ...] = ()
-
-
-def _limits(b: _Builder, dyn, kin, reduced) -> Section | None:
-    """One requirement per quantity and frame: the most severe of its candidates."""
-    spec = b.spec
-    groups: dict[tuple[str, str], list[_Cand]] = {}
-
-    def add(frame, key, cand):
-        groups.setdefault((frame, key), []).append(cand)
-
-    for frame in ("hinge", "actuator"):
-        section = getattr(spec.limits, frame) if spec.limits else None
-        for key in ids.LIMIT_KEYS:
-            v = getattr(section, key) if section is not None else None
-            if v is not None:
-                add(frame, key, _Cand(v, f"limits.{frame}.{key}", "stated", True))
-    if dyn is not None and dyn.feasible:
-        frame = "hinge" if spec.dynamics.at == "hinge" else "actuator"
-        for drv in (dyn.max_speed, dyn.max_acceleration):
-            if drv is not None:
-                add(
-                    frame,
-                    drv.name,
-                    _Cand(drv.value, drv.governed_by, drv.equation, False, tuple(b.cite(drv.governed_by))),
-                )
-    for d in kin.drivers if kin else ():
-        key = _KIN_TO_LIMIT.get(d.name, "travel" if d.name == "actuator_stroke" else None)
-        if key is None:
-            continue
-        how = (
-            f"{d.equation}, at a deflection of {show(d.at_deflection, 'rad')}"
-            if d.at_deflection is not None
-            else d.equation
-        )
-        add("actuator", key, _Cand(d.value, d.governed_by, how, False, tuple(b.cite(d.governed_by))))
-    if reduced is not None:
-        ext = reduced.mission.extremes
-        for key, loc in (
-            ("max_load", ext.max_force),
-            ("max_speed", ext.max_speed),
-            ("max_acceleration", ext.max_acceleration),
-        ):
-            at = f" ({loc.phase})" if loc.phase else ""
-            add("actuator", key, _Cand(loc.value, "mission.profiles", f"largest over the reduced mission{at}", False))
-    reqs = []
-    for frame in ("hinge", "actuator"):
-        for key in ids.LIMIT_KEYS:
-            cands = groups.get((frame, key))
-            if cands:
-                reqs.append(_limit_requirement(b, frame, key, cands))
-    reqs += _part_limits(b, kin)
-    if not reqs:
-        return None
-    return Section(
-        "",
-        "Transient limits",
-        (
-            "Rapid-degradation limits (paper section 2): one requirement per quantity and frame, the most "
-            "severe of the stated limit, what the dynamic requirements need and what the hinge requirements "
-            "need through the kinematics; the other candidates are in the derivation annex (section 6).",
-        ),
-        requirements=tuple(reqs),
-    )
-
-
-def _limit_requirement(b: _Builder, frame: str, key: str, cands: list[_Cand]) -> Requirement:
-    spec = b.spec
-    rid = ids.limit_id(spec, frame, key)
-    rotary = frame == "hinge" or spec.actuator.motion == "rotary"
-    who = "at the hinge" if frame == "hinge" else "at its output"
-    place = "hinge" if frame == "hinge" else "actuator output"
-    position = "rad" if rotary else "m"
-    if key == "travel":
-        stated = next((c for c in cands if c.stated), None)
-        stroke = [c for c in cands if not c.stated]
-        if stated is not None:
-            lo, hi = stated.value
-            gov, value = stated, (lo, hi)
-            text = f"The actuator shall travel from {show(lo, position)} to {show(hi, position)} {who}."
-            shown, bound = f"{show(lo, position)} to {show(hi, position)}", ""
-        else:
-            gov = max(stroke, key=lambda c: c.value)
-            value = gov.value
-            text = (
-                f"The actuator shall provide a stroke of at least {show(value, position)} {who} over the hinge range."
-            )
-            shown, bound = show(value, position), "at least"
-        si_unit, verification, quantity = position, "inspection", f"travel at the {place}"
-        severity = +1
-    else:
-        words, what = _LIMIT_TEXT[key]
-        unit = {
-            "max_load": "N*m" if rotary else "N",
-            "stall_load": "N*m" if rotary else "N",
-            "max_speed": f"{position}/s",
-            "max_acceleration": f"{position}/s^2",
-        }[key]
-        # the most severe; a stated limit wins a tie (it is what the aircraft maker wrote)
-        gov = max(cands, key=lambda c: (c.value, c.stated))
-        value = gov.value
-        shown, bound = show(value, unit), "at least"
-        text = f"The actuator shall {words} {shown} {who}."
-        si_unit, verification, quantity, severity = unit, "test", f"{what} at the {place}", +1
-    others = [c for c in cands if c is not gov]
-    if gov.stated:
-        rationale = "Stated by the aircraft maker."
-    else:
-        rationale = f"Derived from {b.cite_text(gov.source)} ({gov.derivation})."
-    if others:
-        rationale += f" It covers {len(others)} other candidate{'s' * (len(others) > 1)} (derivation annex)."
-    path = ("limits", frame, key) if gov.stated else parse_path(gov.source)
-    for c in cands:
-        cvalue = (
-            f"{show(c.value[0], position)} to {show(c.value[1], position)}"
-            if isinstance(c.value, tuple)
-            else show(c.value, si_unit)
-        )
-        b.candidates.append(
-            Candidate(
-                f"{rid}.{re.sub(r'[^A-Za-z0-9_.-]+', '-', c.source).strip('-')}",
-                rid,
-                quantity,
-                cvalue,
-                c.source,
-                c.derivation,
-                c is gov,
-            )
-        )
-    return b.req(
-        rid,
-        path,
-        text,
-        shown,
-        _display_unit(shown),
-        bound,
-        rationale,
-        verification,
-        gov.derivation,
-        quantity=quantity,
-        si=value,
-        si_unit=si_unit,
-        severity=severity,
-        derived_from=gov.derived_from,
-    )
-
-
-def _display_unit(shown: str) -> str:
-    """The unit of a displayed value: "70 mm/s" -> "mm/s", "-35 mm to 35 mm" -> "mm"."""
-    last = shown.rsplit(" to ", 1)[-1]
-    return last.split(" ", 1)[1] if " " in last else ""
-
-
 def _thermal_model_words(name: str) -> str:
     """A reduced document's model name in words: the spec's own, or the envelope's worst."""
     if name.startswith("spec "):
@@ -839,7 +666,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 f"from cold without exceeding {_thermal_limit(m.motor)}; the load was computed with "
                 f"{_thermal_model_words(st.governing_model)}.",
                 show(st.load, lu),
-                _display_unit(show(st.load, lu)),
+                shown_unit(show(st.load, lu)),
                 "at least",
                 f"Same worst overheat as the mission; {show(st.share_of_max, '%')} of the peak load.",
                 "test",
@@ -925,63 +752,6 @@ def _thermal_limit(duty) -> str:
         f"({duty.temperature_limit_source.replace('degC', '°C')}) at an "
         f"ambient temperature of {_g(duty.ambient_temperature - c)} °C"
     )
-
-
-def _part_limits(b: _Builder, kin) -> list[Requirement]:
-    """The transmission's part limits against the transient load (paper section 2; emaspec.analyses.strength)."""
-    from emaspec.analyses.strength import analyse_strength
-
-    result = analyse_strength(b.spec, kin)
-    if result is None:
-        return []
-    load = f"{show(result.load.value, 'N')} ({path_text(result.load.source)})"
-    text = {
-        "static_load": (
-            "The rolling parts of the transmission shall have a static load rating of at least {limit}, above "
-            "the transient maximum load of {load}.",
-            "Rolling mechanisms must not deform plastically under the transient maximum load (paper section 2).",
-            "static load rating",
-        ),
-        "buckling": (
-            "The rod shall carry at least {limit} without buckling at full extension, above the transient "
-            "maximum load of {load}.",
-            "The static structure must not buckle under the transient maximum load (paper section 2).",
-            "buckling load",
-        ),
-        "rod_end_pressure": (
-            "The rod end shall withstand a contact pressure of at least {limit} on its projected bearing area of "
-            f"{_g(b.spec.transmission.rod_end_area * 1e6 if b.spec.transmission.rod_end_area else 0.0)} mm², "
-            "above the {value} the transient maximum load of {load} gives.",
-            "Sliding mechanisms have a maximum contact pressure against plastic deformation (paper section 2).",
-            "rod-end contact pressure",
-        ),
-    }
-    reqs = []
-    for part in result.parts:
-        sentence, why, quantity = text[part.name]
-        unit = "MPa" if part.unit == "Pa" else part.unit
-        scale = 1e-6 if part.unit == "Pa" else 1.0
-        limit = f"{_g(part.limit * scale)} MPa" if unit == "MPa" else show(part.limit, unit)
-        value = f"{_g(part.value * scale)} MPa" if unit == "MPa" else show(part.value, unit)
-        reqs.append(
-            b.req(
-                ids.part_id(b.spec, part.name),
-                part.limit_path,
-                sentence.format(limit=limit, load=load, value=value),
-                limit,
-                _display_unit(limit),
-                "at least",
-                f"{why} Margin {show(part.margin, '%')}.",
-                "analysis",
-                part.equation,
-                quantity=quantity,
-                si=part.limit,
-                si_unit=part.unit,
-                severity=+1,
-                derived_from=tuple(b.cite(path_text(result.load.source))),
-            )
-        )
-    return reqs
 
 
 def _endurance(b: _Builder) -> Section | None:

@@ -33,3 +33,9 @@ def show(value: float, unit: str) -> str:
     if unit == "-":
         return _g(value)
     return f"{_g(value)} {unit.replace('*', '·')}"
+
+
+def shown_unit(shown: str) -> str:
+    """The unit of a displayed value: "70 mm/s" -> "mm/s", "-35 mm to 35 mm" -> "mm"."""
+    last = shown.rsplit(" to ", 1)[-1]
+    return last.split(" ", 1)[1] if " " in last else ""

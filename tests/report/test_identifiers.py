@@ -38,7 +38,7 @@ def test_limits_life_reformatting_and_reordering_keep_identifiers(tmp_path):
     spec = tmp_path / "specs" / "aileron.yaml"
     text = spec.read_text()
     text = text.replace("max_load: 28 kN ", "max_load: 29 kN ").replace("stall_load: 32 kN", "stall_load: 33000 N")
-    text = text.replace("life_flights: 20000", "life_flights: 30000")
+    text = text.replace("life_flights: 20000", "life_flights: 30000").replace("count: 20000", "count: 30000")
     text = text.replace(
         "max_speed: {value: 70 mm/s, id: AIL-01-SPEED}", "max_speed:\n      value: 0.075 m/s\n      id: AIL-01-SPEED"
     )
