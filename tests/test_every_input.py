@@ -79,6 +79,9 @@ ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
     ("document", "revisions", "*", "author"): ("A. Martin", ()),
     ("architecture", "screw_pitch"): ("4 mm", ()),
     ("architecture", "inertia_threshold"): ("0.5 %", ()),
+    # a revision of its own is the last history entry's, so it is walked without the history
+    ("document", "revision"): ("C", (("document", "revisions"),)),
+    ("document", "date"): ("2026-07-01", ()),
 }
 
 # Where a generic change is not a meaningful one, the variant is built by hand.
@@ -334,6 +337,10 @@ def candidates(value, annotation) -> list:
         return [value + "x"]
     if isinstance(value, list):
         return [[*value, value[-1]]]
+    if isinstance(value, dict) and "value" in value:  # a value with its requirement's id: {value: ..., id: ...}
+        return [{**value, "value": c} for c in candidates(value["value"], annotation)]
+    if isinstance(value, datetime.date):
+        return [value + datetime.timedelta(days=1), value - datetime.timedelta(days=1)]
     raise AssertionError(f"no change for {value!r}")
 
 
@@ -401,7 +408,7 @@ def shared_dear_analyses():
 
     def cached_reduce(spec, spec_file, dynamics=None, *args, **kwargs):
         load_used = spec.mission and any(p.adapt.load_model for p in spec.mission.profiles)
-        exclude = {"actuator": {"name", "description"}} | ({} if load_used else {"load": True})
+        exclude = {"actuator": {"name", "description"}, "document": True} | ({} if load_used else {"load": True})
         key = (spec.model_dump_json(exclude=exclude), args, tuple(sorted(kwargs.items())))
         if key not in reduced:
             reduced[key] = reduce(spec, spec_file, dynamics, *args, **kwargs)
