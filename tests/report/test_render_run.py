@@ -157,7 +157,7 @@ def test_an_output_over_an_input_is_refused(cli, tmp_path):
     # the template folder is also the output folder, and holds a file the render would write
     (tmp_path / "tvc.md").write_text("a file the render reads (it is in --template-dir)\n")
     run = cli("render", str(SPECS / "tvc.yaml"), "-o", str(tmp_path), "-f", "md", "--template-dir", str(tmp_path))
-    assert run.code == 2 and "is an input of this render" in run.err
+    assert run.code == 2 and "is an input of this run" in run.err
     assert (tmp_path / "tvc.md").read_text().startswith("a file the render reads")
 
 
