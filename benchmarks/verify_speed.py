@@ -5,7 +5,8 @@ Not a test: run by hand from the repository root, inside the venv:
 processes, `emaspec drivers specs/tvc.yaml` (check, drivers, the pass region of the
 saturated model and its least pair) and `emaspec check --deep specs/` (every shipped spec
 with the time-domain verification and the profile checks), after one untimed warm-up run
-each (numba's on-disk cache), and prints the median, min and every run.
+each (numba's on-disk cache), and prints the median, min and every run; then the CPU time
+of the verification alone (verify_dynamics, in process) on each shipped spec.
 
 ``--baseline SRC``: a source tree of another emaspec (e.g. ``git archive main | tar -x -C
 SRC``), run as ``python -m emaspec`` with PYTHONPATH=SRC on the same specs, interleaved
@@ -45,6 +46,32 @@ def _line(name: str, times: list[float]) -> str:
     )
 
 
+# In process, the CPU time of emaspec.analyses.verification.verify_dynamics alone (after one
+# warm-up call: numba's cache, the imports): steadier than wall time on a shared machine.
+CPU = """
+import sys, time
+import emaspec
+from emaspec.analyses.dynamics import analyse_dynamics
+from emaspec.analyses.verification import verify_dynamics
+for name in sys.argv[1:]:
+    spec = emaspec.load_spec(name).spec
+    result = analyse_dynamics(spec)
+    verify_dynamics(spec, result)
+    start = time.process_time()
+    for _ in range(3):
+        verify_dynamics(spec, result)
+    print(name, (time.process_time() - start) / 3)
+"""
+
+
+def _cpu(env: dict) -> dict[str, float]:
+    specs = ["specs/tvc.yaml", "specs/aileron.yaml"]
+    proc = subprocess.run(
+        [sys.executable, "-c", CPU, *specs], cwd=ROOT, capture_output=True, text=True, env=env, check=True
+    )
+    return {line.split()[0]: float(line.split()[1]) for line in proc.stdout.splitlines()}
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5)
@@ -64,6 +91,9 @@ def main() -> int:
                 times[label].append(_time([sys.executable, "-m", "emaspec", *cmd], env))
         for label, _ in variants:
             print(_line(f"emaspec {name} ({label})", times[label]))
+    for label, env in variants:
+        for spec, seconds in _cpu(env).items():
+            print(f"verify_dynamics {spec:<18} ({label}) {seconds:.3f} s CPU in process, mean of 3")
     return 0
 
 
