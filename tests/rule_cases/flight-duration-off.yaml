@@ -12,3 +12,7 @@ mission:
       count: 20000
       columns: {time: t, position: beta, load: moment}
       units: {position: deg}
+limits:
+  actuator: {travel: [-35 mm, 35 mm]}
+kinematics:
+  three_bar: {hinge_range: [-25 deg, 20 deg], arm: 80 mm, arm_angle: 90 deg, actuator_pivot: [-350 mm, 40 mm]}

@@ -7,3 +7,5 @@ mission:
   profiles:
     - {id: short, file: life-count-equal.yaml, count: 5000, at: actuator}
     - {id: long, file: life-count-equal.yaml, count: 15000, at: actuator}
+limits:
+  actuator: {travel: [-1 m, 1 m]}

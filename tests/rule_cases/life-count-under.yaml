@@ -8,3 +8,5 @@ mission:
   profiles:
     - {id: short, file: life-count-under.yaml, count: 5000, at: actuator}
     - {id: long, file: life-count-under.yaml, count: 10000, at: actuator}
+limits:
+  actuator: {travel: [-1 m, 1 m]}
