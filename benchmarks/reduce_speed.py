@@ -1,20 +1,31 @@
-"""Benchmark: reduce a 10-million-sample profile (time, position, load) from Parquet, end to end.
+"""Benchmark: `emaspec reduce` end to end on long records and fleets, beside its anchors (issue 12).
 
-Target (issue 5): under 5 s, with the non-linear dynamic adaptation included, and a peak
-memory (ru_maxrss of a fresh process) under 1 GB. Not a test: run by hand from the
-repository root, inside the venv: `python benchmarks/reduce_speed.py [--samples N]`.
+Not a test: run by hand from the repository root, inside the venv, on a quiet machine:
 
-It writes a synthetic actuator-level profile (100 Hz, a random walk of position with
-sinusoidal manoeuvres and a load correlated with it) and a spec beside it into a
-temporary folder, warms up numba's cache with a tiny reduction, then runs
-`emaspec reduce` on it in a fresh process three times, and reports the median wall
-time and the largest ru_maxrss of the child. Exit 0 if both targets are met.
+    python benchmarks/reduce_speed.py [--runs 3] [--cases actuator,hinge,sizes,csv,fleet] [--dir DIR]
+
+Every case runs as a fresh process (the command line a user types), timed by wall clock
+with its peak resident memory (GNU time's maximum RSS); each is run ``--runs`` times,
+interleaved with its anchors so that both see the same machine noise, and the medians are
+printed. numba's on-disk cache is warmed once first (a user's second run). Cases:
+
+- ``actuator``: 10 M samples at the actuator (t, x, f) from Parquet, with the dynamic filter;
+  anchors: the expert script (benchmarks/expert_reduce.py: pyarrow + lfilter) and the floor
+  (benchmarks/floor_read.py: imports, one streaming read, one pass);
+- ``hinge``: 10 M samples at the hinge with phase labels (the ``emaspec synth`` output at
+  1 kHz, the aileron spec: 3-bar, filter, load columns);
+- ``sizes``: peak memory of 10 M, 30 M and 100 M samples at the actuator (flat is the target);
+- ``csv``: the 10 M actuator record as CSV, beside a bare pyarrow CSV read of the same file;
+- ``fleet``: 20 flights of 1 M samples, serial and with ``--workers 2`` (a local Dask
+  cluster), and 1 000 flights of 100 k samples (memory flat in the number of flights).
+
+The files are written once into ``--dir`` (default: a temporary folder, removed after).
 """
 
 from __future__ import annotations
 
 import argparse
-import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -24,7 +35,10 @@ from pathlib import Path
 
 import numpy as np
 
-SPEC = """emaspec: 1
+ROOT = Path(__file__).resolve().parent.parent
+BIN = Path(sys.executable).parent
+
+ACTUATOR_SPEC = """emaspec: 1
 actuator: {{id: BENCH, name: Benchmark actuator, motion: linear}}
 dynamics:
   damping: 0.7
@@ -32,62 +46,182 @@ dynamics:
     - {{from: 0 mm, to: 1 mm, response_time: 0.15 s, overshoot: 5 %}}
     - {{from: -15 mm, to: 15 mm, response_time: 0.85 s}}
 limits:
-  actuator: {{travel: [-40 mm, 40 mm], max_load: 30 kN}}
-transmission: {{preload: 2 kN}}
+  actuator: {{travel: [-40 mm, 40 mm], max_load: 30 kN, max_speed: 120 mm/s, max_acceleration: 2 m/s^2}}
+transmission: {{preload: 2 kN, screw_pitch: 5 mm}}
 thermal: {{model: two_body, time_constant: 15 min, k_R: 0.5, k_C: 0.25}}
+endurance: {{life_flights: {life}}}
 mission:
   profiles:
-    - {{id: long, file: {file}, count: 1000, at: actuator, columns: {{time: t, position: x, load: f}}}}
+{profiles}
   equivalents: {{step_phase: null}}
 """
+PROFILE = "    - {{id: {id}, {files}, count: {count}, at: actuator, columns: {{time: t, position: x, load: f}}}}"
 
 
-def _write(folder: Path, samples: int) -> Path:
-    from emaspec.profile.readers import write_parquet
+def _write_actuator(path: Path, samples: int, seed: int = 7, rate: float = 100.0) -> None:
+    """A random walk of position with slow manoeuvres and a load correlated with it, written by row groups."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
 
-    rng = np.random.Generator(np.random.PCG64(7))
-    t = np.arange(samples) * 0.01
-    x = 0.02 * np.sin(2 * np.pi * 0.05 * t) + 0.002 * np.cumsum(rng.standard_normal(samples)) / np.sqrt(samples)
-    x = np.clip(x, -0.035, 0.035)
-    f = 15e3 * np.sin(2 * np.pi * 0.05 * t + 0.3) + 1e3 * rng.standard_normal(samples)
-    write_parquet(folder / "long.parquet", {"t": t, "x": x, "f": f})
-    spec = folder / "bench.yaml"
-    spec.write_text(SPEC.format(file="long.parquet"))
-    return spec
+    rng = np.random.Generator(np.random.PCG64(seed))
+    schema = pa.schema([("t", pa.float64()), ("x", pa.float64()), ("f", pa.float64())])
+    block = 1_000_000
+    walk = 0.0
+    with pq.ParquetWriter(path, schema) as writer:
+        for lo in range(0, samples, block):
+            n = min(block, samples - lo)
+            t = (lo + np.arange(n)) / rate
+            steps = 0.002 * rng.standard_normal(n) / np.sqrt(max(samples, 1))
+            w = walk + np.cumsum(steps)
+            walk = float(w[-1])
+            x = np.clip(0.02 * np.sin(2 * np.pi * 0.05 * t) + w, -0.035, 0.035)
+            f = 15e3 * np.sin(2 * np.pi * 0.05 * t + 0.3) + 1e3 * rng.standard_normal(n)
+            writer.write_table(pa.table({"t": t, "x": x, "f": f}, schema=schema))
 
 
-def _run(spec: Path) -> tuple[float, float]:
-    exe = Path(sys.executable).with_name("emaspec")
+def _spec(folder: Path, name: str, profiles: list[tuple[str, str, int]]) -> Path:
+    entries = "\n".join(PROFILE.format(id=i, files=files, count=c) for i, files, c in profiles)
+    path = folder / name
+    life = sum(c for _, _, c in profiles)
+    path.write_text(ACTUATOR_SPEC.format(profiles=entries, life=life))
+    return path
+
+
+def _timed(command: list[str]) -> tuple[float, float]:
+    """(wall [s], peak RSS [MB]) of a fresh process (GNU time's maximum resident set size)."""
     start = time.perf_counter()
-    subprocess.run([str(exe), "reduce", str(spec), "-o", str(spec.with_suffix(".reduced.yaml"))], check=True)
+    proc = subprocess.run(
+        ["/usr/bin/time", "-f", "%M", *command], capture_output=True, text=True, cwd=ROOT, check=False
+    )
     wall = time.perf_counter() - start
-    rss_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return wall, rss_kb / 1024.0
+    if proc.returncode != 0:
+        raise SystemExit(f"{' '.join(command)} failed:\n{proc.stdout}\n{proc.stderr}")
+    return wall, int(proc.stderr.strip().splitlines()[-1]) / 1024.0
+
+
+def _emaspec(*args: str) -> list[str]:
+    return [str(BIN / "emaspec"), *args]
+
+
+def _python(script: str, *args: str) -> list[str]:
+    return [sys.executable, str(ROOT / "benchmarks" / script), *args]
+
+
+def _measure(rows: list, label: str, commands: dict[str, list[str]], runs: int) -> None:
+    """Each command ``runs`` times, interleaved; medians of wall and the largest RSS into ``rows``."""
+    walls = {k: [] for k in commands}
+    rss = dict.fromkeys(commands, 0.0)
+    for _ in range(runs):
+        for name, command in commands.items():
+            wall, peak = _timed(command)
+            walls[name].append(wall)
+            rss[name] = max(rss[name], peak)
+    for name in commands:
+        rows.append((label, name, statistics.median(walls[name]), rss[name], walls[name]))
+        print(f"  {label:<28} {name:<34} {statistics.median(walls[name]):7.2f} s  {rss[name]:7.0f} MB", flush=True)
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--samples", type=int, default=10_000_000)
     parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--cases", default="actuator,hinge,sizes,csv,fleet")
+    parser.add_argument("--dir", type=Path, default=None, help="keep the generated files here")
     args = parser.parse_args()
-    with tempfile.TemporaryDirectory() as tmp:
-        folder = Path(tmp)
-        small = _write(folder / "warm" if (folder / "warm").mkdir() is None else folder, 10_000)
-        _run(small)  # numba compiles once into its cache
-        spec = _write(folder, args.samples)
-        walls, rss = [], 0.0
-        for _ in range(args.runs):
-            wall, peak = _run(spec)
-            walls.append(wall)
-            rss = max(rss, peak)
-    median = statistics.median(walls)
-    print(
-        f"reduce {args.samples:,} samples from Parquet: median {median:.2f} s (runs: "
-        f"{', '.join(f'{w:.2f}' for w in walls)}); peak RSS {rss:.0f} MB"
-    )
-    ok = median < 5.0 and rss < 1024.0
-    print(f"targets (5 s, 1 GB): {'met' if ok else 'NOT met'}")
-    return 0 if ok else 1
+    cases = set(args.cases.split(","))
+    folder = args.dir or Path(tempfile.mkdtemp(prefix="emaspec-bench-"))
+    folder.mkdir(parents=True, exist_ok=True)
+    rows: list = []
+    try:
+        warm = folder / "warm.parquet"
+        if not warm.exists():
+            _write_actuator(warm, 20_000)
+        warm_spec = _spec(folder, "warm.yaml", [("warm", "file: warm.parquet", 1)])
+        subprocess.run(_emaspec("reduce", str(warm_spec), "-o", str(folder / "warm.out.yaml")), check=True)
+        out = str(folder / "out.yaml")
+        if cases & {"actuator", "sizes", "csv"}:
+            for n in (10, 30, 100) if "sizes" in cases else (10,):
+                path = folder / f"actuator{n}m.parquet"
+                if not path.exists():
+                    _write_actuator(path, n * 1_000_000)
+        if "actuator" in cases:
+            spec = _spec(folder, "a10.yaml", [("long", "file: actuator10m.parquet", 1000)])
+            _measure(
+                rows,
+                "10 M, actuator, Parquet",
+                {
+                    "emaspec reduce": _emaspec("reduce", str(spec), "-o", out),
+                    "expert (pyarrow + lfilter)": _python("expert_reduce.py", str(folder / "actuator10m.parquet")),
+                    "floor (imports, read, pass)": _python("floor_read.py", str(folder / "actuator10m.parquet")),
+                },
+                args.runs,
+            )
+        if "hinge" in cases:
+            hinge = folder / "hinge10m.parquet"
+            aileron = ROOT / "specs" / "aileron.yaml"
+            if not hinge.exists():
+                subprocess.run(
+                    _emaspec("synth", str(aileron), "-o", str(hinge), "--rate", "1000", "--scale", "2.23"), check=True
+                )
+            text = aileron.read_text().replace("file: profiles/aileron-flight.csv.gz", "file: hinge10m.parquet")
+            text = text.replace("count: 20000", "count: 1")
+            (folder / "hinge.yaml").write_text(text.replace("life_flights: 20000", "life_flights: 1"))
+            _measure(
+                rows,
+                "10 M, hinge, phases, Parquet",
+                {"emaspec reduce": _emaspec("reduce", str(folder / "hinge.yaml"), "-o", out)},
+                args.runs,
+            )
+        if "sizes" in cases:
+            for n in (10, 30, 100):
+                spec = _spec(folder, f"a{n}.yaml", [("long", f"file: actuator{n}m.parquet", 1000)])
+                _measure(rows, f"{n} M, actuator, Parquet", {"emaspec reduce": _emaspec("reduce", str(spec), "-o", out)}, 1)
+        if "csv" in cases:
+            csv = folder / "actuator10m.csv"
+            if not csv.exists():
+                import pyarrow.csv as pc
+                import pyarrow.parquet as pq
+
+                pc.write_csv(pq.read_table(folder / "actuator10m.parquet"), csv)
+            spec = _spec(folder, "c10.yaml", [("long", "file: actuator10m.csv", 1000)])
+            bare = [sys.executable, "-c", f"import pyarrow.csv as c; print(c.read_csv({str(csv)!r}).num_rows)"]
+            _measure(
+                rows,
+                "10 M, actuator, CSV",
+                {"emaspec reduce": _emaspec("reduce", str(spec), "-o", out), "bare pyarrow CSV read": bare},
+                args.runs,
+            )
+        if "fleet" in cases:
+            fleet = folder / "fleet"
+            fleet.mkdir(exist_ok=True)
+            for i in range(20):
+                path = fleet / f"flight{i:02d}.parquet"
+                if not path.exists():
+                    _write_actuator(path, 1_000_000, seed=100 + i)
+            spec = _spec(folder, "fleet.yaml", [("fleet", "files: [fleet/flight*.parquet]", 1)])
+            _measure(
+                rows,
+                "20 flights of 1 M",
+                {
+                    "emaspec reduce (serial)": _emaspec("reduce", str(spec), "-o", out),
+                    "emaspec reduce --workers 2": _emaspec("reduce", str(spec), "-o", out, "--workers", "2"),
+                },
+                args.runs,
+            )
+            many = folder / "many"
+            many.mkdir(exist_ok=True)
+            for i in range(1000):
+                path = many / f"f{i:04d}.parquet"
+                if not path.exists():
+                    _write_actuator(path, 100_000, seed=1000 + i)
+            spec = _spec(folder, "many.yaml", [("many", "files: [many/f*.parquet]", 1)])
+            _measure(rows, "1 000 flights of 100 k", {"emaspec reduce": _emaspec("reduce", str(spec), "-o", out)}, 1)
+    finally:
+        if args.dir is None:
+            shutil.rmtree(folder, ignore_errors=True)
+    print("\n| work | command | median wall | peak RSS |\n|---|---|---|---|")
+    for label, name, wall, rss, _ in rows:
+        print(f"| {label} | {name} | {wall:.2f} s | {rss:.0f} MB |")
+    return 0
 
 
 if __name__ == "__main__":
