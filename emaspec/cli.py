@@ -8,11 +8,9 @@ with --strict); 2 the tool could not do its job (no such file, bad option, inter
 from __future__ import annotations
 
 import os
-import re
 import sys
 from enum import StrEnum
 from pathlib import Path
-from string import Template
 from typing import Annotated, Optional
 
 import typer
@@ -143,6 +141,17 @@ def _emit(text: str, output: Path | None) -> None:
         write_atomic(output, text)
 
 
+def _guard(outputs, reports, options, *extra) -> None:
+    """An output must not land on an input of the run (a spec, its profiles, its configuration): exit 2."""
+    from emaspec.fileio import refuse_overwriting
+    from emaspec.runner import inputs_of
+
+    outputs = [o for o in outputs if o is not None]
+    if outputs:
+        inputs = [p for r in reports for p in inputs_of(r, options)] + [e for e in extra if e is not None]
+        refuse_overwriting(outputs, inputs)
+
+
 def _make_folder(folder: Path) -> None:
     """Create an output's missing folders, as render does for its output folder."""
     try:
@@ -237,6 +246,7 @@ def check(
         chosen = fmt.value
         if chosen == "auto":
             chosen = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
+        _guard([output], report.files, options)
         _emit(render(report, chosen), output)
     except EmaspecError as exc:
         raise _fail(exc) from None
@@ -286,9 +296,13 @@ def drivers(
     try:
         if figures is not None and no_verify:
             raise UsageError("--figures draws the time-domain verification: it cannot go with --no-verify")
-        docs, failed, texts = [], [], []
+        docs, failed, texts, checked = [], [], [], []
+        options = _options(no_config, config)
         for spec in specs:
-            result = compute_drivers(spec, _options(no_config, config), verify=not no_verify)
+            result = compute_drivers(spec, options, verify=not no_verify)
+            checked.append(result.check)
+            if figures is not None:
+                _guard([figures / f"{spec.stem}.pass-region.png"], [result.check], options)
             if any(f.level == "error" for f in result.check.findings):
                 failed.append(result.check)
             elif not result.has_drivers:
@@ -307,6 +321,7 @@ def drivers(
             texts.append(render(Report(tuple(failed)), "json" if fmt is DriversFormat.json else "text"))
         if docs:
             texts.append({"text": out.to_text, "json": out.to_json, "yaml": out.to_yaml}[fmt.value](docs))
+        _guard([output], checked, options)
         _emit("".join(texts), output)
     except EmaspecError as exc:
         raise _fail(exc) from None
@@ -353,18 +368,24 @@ def reduce(
     from emaspec.runner import Report, compute_drivers
 
     try:
-        checked = compute_drivers(spec, _options(no_config, config, allow_outside=allow_outside), verify=False)
+        options = _options(no_config, config, allow_outside=allow_outside)
+        checked = compute_drivers(spec, options, verify=False)
         if any(f.level == "error" for f in checked.check.findings):
             _emit(render(Report((checked.check,)), "text"), None)
             raise typer.Exit(1)
-        from emaspec.reduction import reduce_spec, write_test_profiles
+        from emaspec.reduction import BENCH_FILES, reduce_spec, write_test_profiles
+
+        bench = () if test_profiles is None else (test_profiles / n for n in BENCH_FILES)
+        _guard([output, *bench], [checked.check], options)
 
         with _progress("reducing") as advance:
-            document = reduce_spec(checked.check.loaded.spec, spec, checked.dynamics, chunk_rows, advance)
+            document = reduce_spec(
+                checked.check.loaded.spec, spec, checked.dynamics, chunk_rows, advance, allow_outside=allow_outside
+            )
         chosen = fmt.value if fmt else ("json" if output and output.suffix == ".json" else "yaml")
         text = out.to_json(document) if chosen == "json" else out.to_yaml(document)
         if test_profiles is not None:
-            write_test_profiles(document, test_profiles)
+            write_test_profiles(document, test_profiles, checked.check.loaded.spec)
         _emit(text, output)
     except EmaspecError as exc:
         raise _fail(exc) from None
@@ -376,12 +397,17 @@ def synth(
     output: Annotated[
         Path, typer.Option("--output", "-o", metavar="FILE", help="Profile file: .csv, .csv.gz or .parquet.")
     ],
-    seed: Annotated[int, typer.Option("--seed", metavar="N", help="Seed of the generator.")] = 1,
+    seed: Annotated[
+        int, typer.Option("--seed", min=0, max=2**64 - 1, metavar="N", help="Seed of the generator, 0 to 2**64-1.")
+    ] = 1,
     rate: Annotated[
-        float, typer.Option("--rate", min=1.0, metavar="HZ", help="Sample rate, at least 1 Hz. [Hz]")
+        float, typer.Option("--rate", min=1.0, max=1e5, metavar="HZ", help="Sample rate, 1 Hz to 100 kHz. [Hz]")
     ] = 10.0,
     scale: Annotated[
-        float, typer.Option("--scale", min=0.01, metavar="X", help="Stretch every phase's duration (at least 0.01).")
+        float,
+        typer.Option(
+            "--scale", min=0.01, max=1000.0, metavar="X", help="Stretch every phase's duration, 0.01 to 1000."
+        ),
     ] = 1.0,
     config: ConfigFile = None,
     no_config: NoConfig = False,
@@ -407,13 +433,25 @@ def synth(
 
             _emit(render(Report((report,)), "text"), None)
             raise typer.Exit(1)
+        from emaspec.fileio import refuse_overwriting
+
+        refuse_overwriting([output], [spec])  # synth reads the spec alone (its profile it may write again)
         from emaspec.analyses.load import load_model
-        from emaspec.profile.synth import write_flight
+        from emaspec.profile.synth import missing_phases, write_flight
 
         spec_ = report.loaded.spec
-        n = write_flight(spec_, output, load_model(spec_), rate=rate, seed=seed, scale=scale)
+        model = load_model(spec_)
+        n = write_flight(spec_, output, model, rate=rate, seed=seed, scale=scale)
     except EmaspecError as exc:
         raise _fail(exc) from None
+    missing = missing_phases(model)
+    if missing:
+        where = report.loaded.source.value(("load", "phases") if model else ())
+        typer.echo(
+            f"{report.loaded.file}:{where.line}:{where.column}: warning: the load model has no phase "
+            f"{', '.join(missing)}: the hinge moment is written as zero there",
+            err=True,
+        )
     typer.echo(f"wrote {output}: {n} samples at {rate:g} Hz (seed {seed})")
 
 
@@ -458,70 +496,60 @@ def render(
     reduced: Annotated[
         Optional[Path], typer.Option("--reduced", metavar="FILE", help="A reduced document from emaspec reduce.")
     ] = None,
+    reduced_mismatch_ok: Annotated[
+        bool,
+        typer.Option(
+            "--reduced-mismatch-ok", help="Render with a --reduced document of another spec or revision (noted)."
+        ),
+    ] = False,
     no_reduce: Annotated[bool, typer.Option("--no-reduce", help="Do not reduce the mission profiles.")] = False,
     template_dir: Annotated[
         Optional[Path],
-        typer.Option("--template-dir", metavar="DIR", help="Templates that override the shipped ones by name."),
+        typer.Option(
+            "--template-dir",
+            metavar="DIR",
+            help="Templates that override the shipped ones by name (run sandboxed: no commands, no files).",
+        ),
     ] = None,
     allow_outside: AllowOutside = False,
     no_config: NoConfig = False,
 ) -> None:
     """Render the requirements document: Markdown, HTML, PDF, ReqIF, JSON.
 
+    Every output of the run is written, or none (a failure or a kill leaves the old ones).
+
     \b
     Exit codes:
       0    written
-      1    a spec has error-level findings (printed, nothing written for it)
-      2    emaspec could not run
+      1    a spec has error-level findings (printed; nothing written)
+      2    emaspec could not run (nothing written)
       130  interrupted (Ctrl-C)
     """
     from emaspec.output.formats import render as render_findings
-    from emaspec.render import build, load_reduced, outputs_for, write_all
-    from emaspec.report.render import FORMATS
+    from emaspec.render import render_run
     from emaspec.runner import Report, spec_files
 
-    failed = []
     try:
-        files = spec_files(list(specs))
-        if not files:
-            raise UsageError("no spec files to render")
-        formats = [f.strip() for v in fmt or () for f in v.split(",") if f.strip()]
-        for f in formats:
-            if f not in FORMATS.values():
-                raise UsageError(f"unknown format {f!r}; known: {', '.join(sorted(FORMATS.values()))}")
-        targets = []  # (folder, stem or None, format)
-        for out in output:
-            suffix = out.suffix.lower()
-            if suffix and suffix not in FORMATS and not out.is_dir():
-                raise UsageError(f"{out}: unknown output extension {suffix}; known: {', '.join(sorted(FORMATS))}")
-            fmt_of = FORMATS.get(suffix)
-            if fmt_of and not out.is_dir():
-                if len(files) > 1:
-                    raise UsageError(f"{out}: several specs need a folder as output (with --format)")
-                targets.append((out.parent, out.stem, fmt_of))
-            else:
-                if not formats:
-                    raise UsageError(f"{out}: a folder output needs --format")
-                out.mkdir(parents=True, exist_ok=True)
-                targets += [(out, None, f) for f in formats]
-        shared = load_reduced(reduced) if reduced else None
-        if shared is not None and len(files) > 1:
-            raise UsageError("--reduced applies to one spec")
-        for path in files:
-            report, doc = build(
-                path, shared, reduce=not no_reduce, use_config=not no_config, allow_outside=allow_outside
-            )
-            if doc is None:
-                failed.append(report)
-                continue
-            for folder, stem, f in targets:
-                written = write_all(folder, outputs_for(doc, stem or path.stem, f, template_dir))
-                typer.echo(f"wrote {', '.join(str(p) for p in written if p.suffix != '.png')}", err=True)
-        if failed:
-            _emit(render_findings(Report(tuple(failed)), "text"), None)
+        formats = [f for v in fmt or () for f in v.split(",") if f.strip()]
+        run = render_run(
+            spec_files(list(specs)),
+            list(output),
+            formats,
+            reduced_path=reduced,
+            reduced_mismatch_ok=reduced_mismatch_ok,
+            reduce=not no_reduce,
+            template_dir=template_dir,
+            use_config=not no_config,
+            allow_outside=allow_outside,
+        )
+        if run.failed:
+            _emit(render_findings(Report(tuple(run.failed)), "text"), None)
+            typer.echo("emaspec: nothing written (a spec has errors)", err=True)
+        elif run.documents:
+            typer.echo(f"wrote {', '.join(str(p) for p in run.documents)}", err=True)
     except EmaspecError as exc:
         raise _fail(exc) from None
-    raise typer.Exit(1 if failed else 0)
+    raise typer.Exit(1 if run.failed else 0)
 
 
 class CompareFormat(StrEnum):
@@ -537,19 +565,22 @@ def compare(
     fmt: Annotated[CompareFormat, typer.Option("--format", "-f", help="Output format.")] = CompareFormat.text,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write to FILE.")] = None,
     fail_if_more_severe: Annotated[
-        bool, typer.Option("--fail-if-more-severe", help="Exit 1 when any figure of B is more severe than A's.")
+        bool, typer.Option("--fail-if-more-severe", help="Exit 1 when any requirement of B is more severe than A's.")
     ] = False,
     no_reduce: Annotated[bool, typer.Option("--no-reduce", help="Leave the mission profiles out.")] = False,
+    no_config: NoConfig = False,
 ) -> None:
-    """Compare two specs for severity, figure by figure.
+    """Diff two specs' requirements, with the severity of each change.
 
-    Every driver and reduced figure of A and B side by side, their ratio and which is
-    more severe (paper 4.1.2).
+    Requirements matched by identifier: added, removed, changed (A's value -> B's, in the
+    document's units), each more or less severe; then the informative figures (derived
+    model, motor, transmission, thermal, kinematics). Values of different dimension or
+    frame are "not comparable".
 
     \b
     Exit codes:
       0    compared
-      1    B is more severe somewhere (with --fail-if-more-severe), or a spec has errors
+      1    B is more severe somewhere (with --fail-if-more-severe; named on stderr), or a spec has errors
       2    emaspec could not run
       130  interrupted (Ctrl-C)
     """
@@ -558,18 +589,24 @@ def compare(
     from emaspec.runner import Report
 
     try:
-        fa, ra = cmp.figures_of(a, reduce=not no_reduce)
-        fb, rb = cmp.figures_of(b, reduce=not no_reduce)
-        bad = [r for r in (ra, rb) if any(f.level == "error" for f in r.findings)]
+        ca = cmp.compile_spec(a, reduce=not no_reduce, use_config=not no_config)
+        cb = cmp.compile_spec(b, reduce=not no_reduce, use_config=not no_config)
+        bad = [c.report for c in (ca, cb) if c.document is None]
         if bad:
             _emit(render_findings(Report(tuple(bad)), "text"), None)
             raise typer.Exit(1)
-        rows = cmp.compare(fa, fb)
+        changes = cmp.compare(ca, cb)
         writer = {"text": cmp.to_text, "markdown": cmp.to_markdown, "json": cmp.to_json}[fmt.value]
-        _emit(writer(str(a), str(b), rows), output)
+        _guard([output], [ca.report, cb.report], _options(no_config, None))
+        _emit(writer(str(a), str(b), changes), output)
     except EmaspecError as exc:
         raise _fail(exc) from None
-    raise typer.Exit(1 if fail_if_more_severe and any(r.more_severe == "B" for r in rows) else 0)
+    worse = cmp.more_severe(changes)
+    if fail_if_more_severe and worse:
+        for c in worse:
+            typer.echo(f"emaspec: more severe in {b}: {c.key} {c.what}: {c.a or '—'} -> {c.b or '—'}", err=True)
+        raise typer.Exit(1)
+    raise typer.Exit(0)
 
 
 @app.command(cls=_Command)
@@ -643,29 +680,18 @@ def init(
     ] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
-    """Write a commented starter spec that passes `emaspec check`."""
-    from importlib.resources import files
-
+    """Write a commented starter spec that passes `check --strict`."""
     from emaspec.fileio import write_atomic
+    from emaspec.spec.starter import file_name, starter_text
 
-    ident = re.sub(r"[^A-Za-z0-9_.-]+", "-", name).strip("-.") or "actuator"
-    if not re.match(r"[A-Za-z_]", ident):
-        ident = f"A-{ident}"
-    target = output or Path(f"{ident}.yaml")
+    target = output or Path(file_name(name))
     try:
         if target.exists() and not force:
             raise UsageError(f"{target}: exists already; use --force to overwrite")
-        template = Template(files("emaspec.spec").joinpath("starter.yaml").read_text(encoding="utf-8"))
-        write_atomic(target, template.substitute(ident=ident, name=_yaml_string(name)))
+        write_atomic(target, starter_text(name))
     except EmaspecError as exc:
         raise _fail(exc) from None
     typer.echo(f"wrote {target}; next: emaspec check {target}")
-
-
-def _yaml_string(text: str) -> str:
-    import json
-
-    return json.dumps(text, ensure_ascii=False)  # a JSON string is a valid YAML scalar
 
 
 def run() -> int:

@@ -12,6 +12,7 @@ from pydantic import BaseModel
 from emaspec.analyses.constraints import path_text
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import CheckContext, Rule, known_pattern
+from emaspec.fileio import PathProblem, is_within, real_path
 from emaspec.spec.ids import RequirementId, requirement_ids
 
 # ---- emitted by the loader (emaspec.spec.load) --------------------------------------------
@@ -76,6 +77,31 @@ class Quantity(Rule):
     """
 
     code, name, level = "EMA-SPEC-004", "spec.quantity", "error"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        """The profiles' column units, which the loader keeps as text: each a unit of its column's kind."""
+        from emaspec import units
+        from emaspec.profile.columns import column_kinds
+
+        for i, ref in enumerate(ctx.spec.mission.profiles if ctx.spec.mission else ()):
+            for role, kind in column_kinds(ctx.spec, ref).items():
+                unit = getattr(ref.units, role)
+                if unit is None:
+                    continue
+                try:
+                    units.to_si(f"1 {unit}", kind)
+                except units.QuantityError:
+                    unit_of = kind.example.split(" ", 1)[-1]
+                    frame = (
+                        f": the {role} of a record at the {ref.at} of a {ctx.spec.actuator.motion} actuator"
+                        if role in ("position", "load")
+                        else ""
+                    )
+                    yield self.at(
+                        ctx,
+                        ("mission", "profiles", i, "units", role),
+                        f'units.{role}: "{unit}" is not a unit of {kind.name} (e.g. "{unit_of}"){frame}',
+                    )
 
 
 class UnknownKey(Rule):
@@ -206,30 +232,33 @@ class BandOrder(Rule):
         harmonic = ctx.spec.dynamics and ctx.spec.dynamics.harmonic
         if not harmonic:
             return
-        previous = None
+        previous, previous_index = None, 0
         for i, band in enumerate(harmonic.bands):
             path = ("dynamics", "harmonic", "bands", i)
             if not band.from_ < band.to:
                 yield self.at(
                     ctx,
                     (*path, "to"),
-                    f"band {i + 1}: to must be above from",
+                    f"{ctx.name(path)}: to ({ctx.show((*path, 'to'), band.to)}) must be above "
+                    f"from ({ctx.show((*path, 'from'), band.from_)})",
                     value=band.to,
                     limit=band.from_,
                     unit="Hz",
                 )
                 continue
             if previous is not None and band.from_ < previous.to:
+                before = (*path[:-1], previous_index)
                 yield self.at(
                     ctx,
                     (*path, "from"),
-                    f"band {i + 1} starts at {band.from_:g} Hz, inside band {i} "
-                    f"(which ends at {previous.to:g} Hz); list bands in order, without overlap",
+                    f"{ctx.name(path)} starts at {ctx.show((*path, 'from'), band.from_)}, inside "
+                    f"{ctx.name(before)} (which ends at {ctx.show((*before, 'to'), previous.to)}); "
+                    "list bands in order, without overlap",
                     value=band.from_,
                     limit=previous.to,
                     unit="Hz",
                 )
-            previous = band
+            previous, previous_index = band, i
 
 
 class MissingFile(Rule):
@@ -249,21 +278,22 @@ class MissingFile(Rule):
     code, name, level = "EMA-SPEC-011", "spec.missing-file", "error"
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        root = _root(ctx)
         for i, path, resolved in _referenced_files(ctx):
-            inside = ctx.allow_outside or resolved.is_relative_to(ctx.folder.resolve())
-            if inside and not resolved.is_file():
-                yield self.at(
-                    ctx,
-                    path,
-                    f'referenced file "{ctx.spec.mission.profiles[i].file}" does not exist (looked for {resolved})',
-                )
+            written = ctx.spec.mission.profiles[i].file
+            if isinstance(resolved, PathProblem):
+                yield self.at(ctx, path, f'referenced file "{written}" cannot be opened: {resolved}')
+            elif (ctx.allow_outside or is_within(resolved, root)) and not resolved.is_file():
+                yield self.at(ctx, path, f'referenced file "{written}" does not exist (looked for {resolved})')
 
 
 class PathOutside(Rule):
     """A referenced file lies outside the spec's folder tree.
 
-    Why: a spec from elsewhere must not make emaspec read arbitrary files (``../../``
-    or absolute paths). Allow it explicitly with ``emaspec check --allow-outside``.
+    Why: a spec from elsewhere must not make emaspec read arbitrary files (``../../``,
+    absolute paths, or a symlink in the folder that points out of it; the readers also
+    refuse what an HDF5 file links to outside the folder). Allow it explicitly with
+    ``emaspec check --allow-outside``.
 
     Failing example:
         emaspec: 1
@@ -278,8 +308,9 @@ class PathOutside(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         if ctx.allow_outside:
             return
+        root = _root(ctx)
         for i, path, resolved in _referenced_files(ctx):
-            if not resolved.is_relative_to(ctx.folder.resolve()):
+            if not isinstance(resolved, PathProblem) and not is_within(resolved, root):
                 yield self.at(
                     ctx,
                     path,
@@ -288,10 +319,19 @@ class PathOutside(Rule):
                 )
 
 
-def _referenced_files(ctx: CheckContext) -> Iterator[tuple[int, tuple, Path]]:
+def _root(ctx: CheckContext) -> Path:
+    return real_path(ctx.folder)
+
+
+def _referenced_files(ctx: CheckContext) -> Iterator[tuple[int, tuple, Path | PathProblem]]:
+    """Each profile's file, resolved (symlinks and ``..``), or the PathProblem that stops it."""
     mission = ctx.spec.mission
     for i, profile in enumerate(mission.profiles if mission else ()):
-        yield i, ("mission", "profiles", i, "file"), (ctx.folder / profile.file).resolve()
+        try:
+            resolved = real_path(ctx.folder / profile.file)
+        except PathProblem as exc:
+            resolved = exc
+        yield i, ("mission", "profiles", i, "file"), resolved
 
 
 class BoundsOrder(Rule):
@@ -321,19 +361,22 @@ class BoundsOrder(Rule):
         for frame in ("hinge", "actuator"):
             limits = spec.limits and getattr(spec.limits, frame)
             if limits and limits.travel:
-                pairs.append((("limits", frame, "travel"), *limits.travel, ""))
+                unit = "rad" if frame == "hinge" or spec.actuator.motion == "rotary" else "m"
+                pairs.append((("limits", frame, "travel"), *limits.travel, unit))
         if spec.kinematics and spec.kinematics.three_bar:
             pairs.append((("kinematics", "three_bar", "hinge_range"), *spec.kinematics.three_bar.hinge_range, "rad"))
         for path, low, high, unit in pairs:
             if low is not None and high is not None and not low < high:
-                where = "max" if path[-1] in ("gain", "phase") else 1
+                named = path[-1] in ("gain", "phase")
+                lower, upper = ((*path, "min"), (*path, "max")) if named else ((*path, 0), (*path, 1))
                 yield self.at(
                     ctx,
-                    (*path, where),
-                    f"{path[-1]}: the upper bound must be above the lower one",
+                    upper,
+                    f"{ctx.name(path)} [{ctx.show(lower, low)}, {ctx.show(upper, high)}]: "
+                    "the upper bound must be above the lower one",
                     value=high,
                     limit=low,
-                    unit=unit or None,
+                    unit=unit,
                 )
 
 
@@ -378,7 +421,12 @@ class ZeroStep(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for i, step in enumerate(ctx.spec.dynamics.steps if ctx.spec.dynamics else ()):
             if step.from_ == step.to:
-                yield self.at(ctx, ("dynamics", "steps", i, "to"), f"step {i + 1} has zero magnitude")
+                path = ("dynamics", "steps", i)
+                yield self.at(
+                    ctx,
+                    (*path, "to"),
+                    f"{ctx.name(path)} has zero magnitude: from and to are both {ctx.show((*path, 'to'), step.to)}",
+                )
 
 
 class DuplicateId(Rule):
@@ -421,7 +469,9 @@ class DuplicateId(Rule):
                     continue
                 if ident in seen:
                     reported.add((*path, i, key))
-                    yield self.at(ctx, (*path, i, key), f'{key} "{ident}" is used already by item {seen[ident] + 1}')
+                    yield self.at(
+                        ctx, (*path, i, key), f'{key} "{ident}" is used already by {ctx.name((*path, seen[ident]))}'
+                    )
                 seen.setdefault(ident, i)
         first: dict[str, RequirementId] = {}
         for rid in requirement_ids(spec):
@@ -461,7 +511,8 @@ class EmptyBand(Rule):
         for i, band in enumerate(harmonic.bands if harmonic else ()):
             bounds = [b for b in (band.gain, band.phase) if b is not None]
             if all(b.min is None and b.max is None for b in bounds):
-                yield self.at(ctx, ("dynamics", "harmonic", "bands", i), f"band {i + 1} bounds neither gain nor phase")
+                path = ("dynamics", "harmonic", "bands", i)
+                yield self.at(ctx, path, f"{ctx.name(path)} bounds neither gain nor phase")
 
 
 class DemandOutsideTravel(Rule):
@@ -494,15 +545,18 @@ class DemandOutsideTravel(Rule):
             return
         low, high = frame_limits.travel
         unit = "rad" if dynamics.at == "hinge" or ctx.spec.actuator.motion == "rotary" else "m"
-        travel = f"the {dynamics.at} travel [{low:g}, {high:g}] {unit} ({ctx.where(('limits', dynamics.at, 'travel'))})"
+        path = ("limits", dynamics.at, "travel")
+        travel = f"{ctx.name(path)} {ctx.range(path, low, high)} ({ctx.where(path)})"
         if dynamics.harmonic:
             x0 = dynamics.harmonic.amplitude
             if x0 > high or -x0 < low:
                 limit = high if x0 > high else -low
+                amplitude = ("dynamics", "harmonic", "amplitude")
                 yield self.at(
                     ctx,
-                    ("dynamics", "harmonic", "amplitude"),
-                    f"the harmonic demand spans [{-x0:g}, {x0:g}] {unit} about zero (eq 1), beyond {travel}",
+                    amplitude,
+                    f"the harmonic demand spans [{ctx.show(amplitude, -x0)}, {ctx.show(amplitude, x0)}] about "
+                    f"zero (eq 1), beyond {travel}",
                     value=x0,
                     limit=limit,
                     unit=unit,
@@ -510,10 +564,11 @@ class DemandOutsideTravel(Rule):
         for i, step in enumerate(dynamics.steps):
             for key, x in (("from", step.from_), ("to", step.to)):
                 if not low <= x <= high:
+                    path = ("dynamics", "steps", i, key)
                     yield self.at(
                         ctx,
-                        ("dynamics", "steps", i, key),
-                        f"step {i + 1} {key} lies outside {travel}",
+                        path,
+                        f"{ctx.name(path)} {ctx.show(path, x)} lies outside {travel}",
                         value=x,
                         limit=high if x > high else low,
                         unit=unit,
@@ -536,10 +591,12 @@ class TorqueOrder(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         motor = ctx.spec.motor
         if motor and motor.peak_torque and motor.nominal_torque and motor.nominal_torque > motor.peak_torque:
+            nominal, peak = ("motor", "nominal_torque"), ("motor", "peak_torque")
             yield self.at(
                 ctx,
-                ("motor", "nominal_torque"),
-                "nominal_torque must not exceed peak_torque",
+                nominal,
+                f"nominal_torque {ctx.show(nominal, motor.nominal_torque)} must not exceed "
+                f"peak_torque {ctx.show(peak, motor.peak_torque)}",
                 value=motor.nominal_torque,
                 limit=motor.peak_torque,
                 unit="N*m",
@@ -570,10 +627,12 @@ class KBetaTableOrder(Rule):
             table = phase.k_beta_table or []
             for j in range(1, len(table)):
                 if not table[j][0] > table[j - 1][0]:
+                    path = ("load", "phases", i, "k_beta_table")
                     yield self.at(
                         ctx,
-                        ("load", "phases", i, "k_beta_table", j, 0),
-                        f"q must increase along k_beta_table of phase {phase.name}",
+                        (*path, j, 0),
+                        f"q must increase along {ctx.name(path)} (phase {phase.name}): "
+                        f"{ctx.show((*path, j, 0), table[j][0])} after {ctx.show((*path, j - 1, 0), table[j - 1][0])}",
                         value=table[j][0],
                         limit=table[j - 1][0],
                         unit="Pa",
