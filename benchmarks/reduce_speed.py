@@ -174,7 +174,8 @@ def main() -> int:
         if "sizes" in cases:
             for n in (10, 30, 100):
                 spec = _spec(folder, f"a{n}.yaml", [("long", f"file: actuator{n}m.parquet", 1000)])
-                _measure(rows, f"{n} M, actuator, Parquet", {"emaspec reduce": _emaspec("reduce", str(spec), "-o", out)}, 1)
+                command = {"emaspec reduce": _emaspec("reduce", str(spec), "-o", out)}
+                _measure(rows, f"{n} M, actuator, Parquet", command, 1)
         if "csv" in cases:
             csv = folder / "actuator10m.csv"
             if not csv.exists():

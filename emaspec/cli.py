@@ -347,6 +347,21 @@ def reduce(
     chunk_rows: Annotated[
         int, typer.Option("--chunk-rows", min=1000, metavar="N", help="Rows read at a time (at least 1000).")
     ] = 1_000_000,
+    workers: Annotated[
+        Optional[int],
+        typer.Option(
+            "--workers", min=1, max=1024, metavar="N", help="Reduce the files in parallel on a local Dask cluster of N."
+        ),
+    ] = None,
+    scheduler: Annotated[
+        Optional[str],
+        typer.Option(
+            "--scheduler",
+            metavar="ADDRESS",
+            envvar="DASK_SCHEDULER_ADDRESS",
+            help="Reduce the files on the Dask cluster at ADDRESS (its workers must read the same paths).",
+        ),
+    ] = None,
     allow_outside: AllowOutside = False,
     config: ConfigFile = None,
     no_config: NoConfig = False,
@@ -373,14 +388,25 @@ def reduce(
         if any(f.level == "error" for f in checked.check.findings):
             _emit(render(Report((checked.check,)), "text"), None)
             raise typer.Exit(1)
+        from emaspec.profile.files import mission_files
         from emaspec.reduction import BENCH_FILES, reduce_spec, write_test_profiles
 
         bench = () if test_profiles is None else (test_profiles / n for n in BENCH_FILES)
         _guard([output, *bench], [checked.check], options)
 
-        with _progress("reducing") as advance:
+        if workers is not None and scheduler is not None:
+            raise UsageError("--workers starts a local cluster, --scheduler uses a running one: give one of them")
+        files = len(mission_files(checked.check.loaded.spec, spec.parent))
+        with _progress("reducing", files) as advance:
             document = reduce_spec(
-                checked.check.loaded.spec, spec, checked.dynamics, chunk_rows, advance, allow_outside=allow_outside
+                checked.check.loaded.spec,
+                spec,
+                checked.dynamics,
+                chunk_rows,
+                advance,
+                allow_outside=allow_outside,
+                workers=workers,
+                scheduler=scheduler,
             )
         chosen = fmt.value if fmt else ("json" if output and output.suffix == ".json" else "yaml")
         text = out.to_json(document) if chosen == "json" else out.to_yaml(document)
@@ -455,8 +481,11 @@ def synth(
     typer.echo(f"wrote {output}: {n} samples at {rate:g} Hz (seed {seed})")
 
 
-def _progress(label: str):
-    """A rich progress display of samples read, on stderr when it is a terminal; a no-op otherwise."""
+def _progress(label: str, files: int = 0):
+    """A rich progress display of files and samples done, on stderr when it is a terminal; a no-op otherwise.
+
+    It yields ``advance(samples, files)``; None where there is no terminal.
+    """
     import contextlib
 
     if not sys.stderr.isatty():
@@ -464,16 +493,24 @@ def _progress(label: str):
 
     @contextlib.contextmanager
     def bar():
-        from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+        from rich.progress import BarColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
         with Progress(
             SpinnerColumn(),
-            TextColumn("{task.description} {task.completed:,.0f} samples"),
+            TextColumn("{task.description}"),
+            BarColumn(),
+            TextColumn("{task.completed:,.0f}/{task.total:,.0f} files, {task.fields[samples]:,.0f} samples"),
             TimeElapsedColumn(),
             transient=True,
         ) as progress:
-            task = progress.add_task(label, total=None)
-            yield lambda n: progress.advance(task, n)
+            task = progress.add_task(label, total=files or None, samples=0)
+            done = {"samples": 0}
+
+            def advance(samples: int, finished: int = 0) -> None:
+                done["samples"] += samples
+                progress.update(task, advance=finished, samples=done["samples"])
+
+            yield advance
 
     return bar()
 

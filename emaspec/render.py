@@ -275,7 +275,10 @@ def _inputs(spec_paths: list[Path], reduced_path: Path | None, template_dir: Pat
             spec = parse_spec(path).spec
         except UsageError:
             spec = None
-        found += [path.parent / p.file for p in (spec.mission.profiles if spec is not None and spec.mission else ())]
+        if spec is not None:
+            from emaspec.profile.files import mission_files
+
+            found += [path.parent / f.name for f in mission_files(spec, path.parent)]
     if reduced_path is not None:
         found.append(reduced_path)
     if template_dir is not None and template_dir.is_dir():

@@ -212,7 +212,9 @@ def inputs_of(report: FileReport, options: CheckOptions = CheckOptions()) -> lis
     files = [path]
     spec = report.loaded.spec if report.loaded is not None else None
     if spec is not None and spec.mission is not None:
-        files += [path.parent / ref.file for ref in spec.mission.profiles]
+        from emaspec.profile.files import mission_files
+
+        files += [path.parent / f.name for f in mission_files(spec, path.parent)]
     if options.config is not None:
         files.append(Path(options.config))
     elif options.use_config:

@@ -141,6 +141,17 @@ def _at_actuator(data):
 
 # Fields that exclude fields the aileron sets: walked on a variant of the aileron that uses them.
 ALTERNATIVES = {
+    "aileron-fleet": (
+        ("mission", ("profiles",)),
+        # the same flight named as a fleet of one file with its own count (issue 12)
+        lambda d: d["mission"]["profiles"][0].update(
+            {
+                "files": [
+                    {"file": d["mission"]["profiles"][0].pop("file"), "count": d["mission"]["profiles"][0].pop("count")}
+                ]
+            }
+        ),
+    ),
     "aileron-rc": (
         ("thermal", ("R1", "R2", "C1", "C2")),
         # the same tau = (R1 + R2)(C1 + C2) = 15 min and R_th = 2.5 K/W as the aileron's

@@ -13,6 +13,7 @@ holds (the flight-duration and missing-phase checks).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,7 +27,8 @@ from emaspec.spec.model import ProfileRef, Spec
 @dataclass(frozen=True)
 class ProfileProblem:
     """One problem of profile ``index``: kind is unreadable, limit, load-model, phases, or load-model-agrees
-    (not a problem: the figures of a record within the load model's tolerance)."""
+    (not a problem: the figures of a record within the load model's tolerance). ``path`` is the spec
+    path that names the file (``mission.profiles[i].file``, or ``.files[j].file`` of a fleet)."""
 
     index: int
     kind: str
@@ -35,16 +37,20 @@ class ProfileProblem:
     limit: float | None = None
     unit: str | None = None
     names: tuple[str, ...] = ()  # the phase labels of a "phases" problem
+    path: tuple = ()
 
 
 @dataclass(frozen=True)
 class ProfileSummary:
-    """What the pass saw of a readable profile: its duration [s] (last time - first) and its phase labels."""
+    """What the pass saw of a readable file of profile ``index``: its duration [s] (last time - first),
+    samples, phase labels, and its count over the life."""
 
     index: int
     duration: float
     samples: int
     phases: tuple[str, ...]
+    name: str = ""
+    count: int = 1
 
 
 @dataclass(frozen=True)
@@ -68,47 +74,55 @@ def check_profiles(spec: Spec, folder: Path, chunk_rows: int = 1_000_000, allow_
 
     The data must come from inside ``folder`` (links and symlinks resolved) unless ``allow_outside``.
     """
-    from emaspec.profile.readers import ProfileError, iter_chunks
+    from emaspec.profile.files import mission_files
 
     problems: list[ProfileProblem] = []
     summaries: list[ProfileSummary] = []
-    for i, ref in enumerate(spec.mission.profiles if spec.mission else ()):
-        path = folder / ref.file
-        if not path.is_file():
-            continue  # EMA-SPEC-011 says so already
-        columns, scales = column_map(ref), column_scales(spec, ref)
-        root = None if allow_outside else folder
-        frame, pos_unit, load_unit = _limits(spec, ref)
-        gap = _LoadGap(spec) if _compares_load(spec, ref) else None
-        found: dict[str, ProfileProblem] = {}
-        row0, last, first_t, labels = 0, None, None, set()
-        try:
-            for cols in iter_chunks(path, columns, scales, chunk_rows, root=root):
-                if frame is not None:
-                    _limit_problems(i, ref, cols, frame, pos_unit, load_unit, row0, last, found)
-                if gap is not None:
-                    gap.add(cols)
-                if "phase" in cols:
-                    labels.update(str(x) for x in np.unique(cols["phase"]))
-                if first_t is None and cols["time"].size:
-                    first_t = float(cols["time"][0])
-                row0 += cols["time"].size
-                last = (float(cols["time"][-1]), float(cols["position"][-1]))
-        except ProfileError as exc:
-            problems.append(ProfileProblem(i, "unreadable", str(exc)))
-            continue
-        problems.extend(found.values())
-        if last is not None:
-            summaries.append(ProfileSummary(i, last[0] - first_t, row0, tuple(sorted(labels))))
-        missing = sorted(labels - set(_phase_names(spec))) if spec.load and "phase" in columns else []
-        if missing:
-            text = f"{ref.file}: flight phases {', '.join(missing)}"
-            problems.append(ProfileProblem(i, "phases", text, float(len(missing)), 0.0, "phases", tuple(missing)))
-        result = gap.result(ref) if gap is not None else None
-        if result is not None:
-            kind = "load-model" if result[0] > spec.mission.load_tolerance else "load-model-agrees"
-            problems.append(ProfileProblem(i, kind, result[1], result[0], spec.mission.load_tolerance, "-"))
+    for f in mission_files(spec, folder):
+        _check_file(spec, folder, f, chunk_rows, allow_outside, problems, summaries)
     return ProfilesCheck(tuple(problems), tuple(summaries))
+
+
+def _check_file(spec: Spec, folder: Path, f, chunk_rows: int, allow_outside: bool, problems, summaries) -> None:
+    """One file (emaspec.profile.files.DataFile) of profile f.index, read through once."""
+    from emaspec.profile.readers import ProfileError, iter_chunks
+
+    i, ref = f.index, spec.mission.profiles[f.index]
+    path = folder / f.name
+    if not path.is_file():
+        return  # EMA-SPEC-011 says so already
+    found: dict[str, ProfileProblem] = {}
+    columns, scales = column_map(ref), column_scales(spec, ref)
+    root = None if allow_outside else folder
+    frame, pos_unit, load_unit = _limits(spec, ref)
+    gap = _LoadGap(spec) if _compares_load(spec, ref) else None
+    row0, last, first_t, labels = 0, None, None, set()
+    try:
+        for cols in iter_chunks(path, columns, scales, chunk_rows, root=root):
+            if frame is not None:
+                _limit_problems(i, ref, f.name, cols, frame, pos_unit, load_unit, row0, last, found)
+            if gap is not None:
+                gap.add(cols)
+            if "phase" in cols:
+                labels.update(str(x) for x in np.unique(cols["phase"]))
+            if first_t is None and cols["time"].size:
+                first_t = float(cols["time"][0])
+            row0 += cols["time"].size
+            last = (float(cols["time"][-1]), float(cols["position"][-1]))
+    except ProfileError as exc:
+        problems.append(ProfileProblem(i, "unreadable", str(exc), path=f.path))
+        return
+    problems.extend(dataclasses.replace(p, path=f.path) for p in found.values())
+    if last is not None:
+        summaries.append(ProfileSummary(i, last[0] - first_t, row0, tuple(sorted(labels)), f.name, f.count))
+    missing = sorted(labels - set(_phase_names(spec))) if spec.load and "phase" in columns else []
+    if missing:
+        text = f"{f.name}: flight phases {', '.join(missing)}"
+        problems.append(ProfileProblem(i, "phases", text, float(len(missing)), 0.0, "phases", tuple(missing), f.path))
+    result = gap.result(f.name) if gap is not None else None
+    if result is not None:
+        kind = "load-model" if result[0] > spec.mission.load_tolerance else "load-model-agrees"
+        problems.append(ProfileProblem(i, kind, result[1], result[0], spec.mission.load_tolerance, "-", (), f.path))
 
 
 def _phase_names(spec: Spec) -> list[str]:
@@ -120,7 +134,7 @@ def _compares_load(spec: Spec, ref: ProfileRef) -> bool:
     return bool(spec.load and c and c.q and c.alpha and c.phase and ref.at == "hinge")
 
 
-def _limit_problems(i, ref, cols, frame, pos_unit, load_unit, row0, last, found) -> None:
+def _limit_problems(i, ref, name, cols, frame, pos_unit, load_unit, row0, last, found) -> None:
     checks = []
     if frame.travel:
         low, high = frame.travel
@@ -154,7 +168,7 @@ def _limit_problems(i, ref, cols, frame, pos_unit, load_unit, row0, last, found)
         found[key] = ProfileProblem(
             i,
             "limit",
-            f"{ref.file}: column '{column_map(ref)[role]}', row {row0 + j + 1}: {values[j]:.5g} {unit} beyond "
+            f"{name}: column '{column_map(ref)[role]}', row {row0 + j + 1}: {values[j]:.5g} {unit} beyond "
             f"limits.{ref.at}.{key} ({limit:.5g} {unit}); {int(np.count_nonzero(bad))} such rows in this chunk",
             float(values[j]),
             float(limit),
@@ -202,7 +216,7 @@ class _LoadGap:
             p.gap_sq += float(np.dot(gap, gap))
             p.fit.add(q, alpha, beta, load)
 
-    def result(self, ref: ProfileRef) -> tuple[float, str] | None:
+    def result(self, name: str) -> tuple[float, str] | None:
         """(RMS gap over RMS moment [-], a message naming the worst phase and its fit), or None."""
         from emaspec.physics.load import LoadFitError
 
@@ -224,6 +238,6 @@ class _LoadGap:
         except LoadFitError as exc:
             hint = f"; no fit: {exc}"
         return total, (
-            f"{ref.file}: the recorded hinge moment differs from load.phases by {100 * total:.1f} % RMS "
+            f"{name}: the recorded hinge moment differs from load.phases by {100 * total:.1f} % RMS "
             f"(worst phase {worst}: {100 * worst_gap:.1f} %){hint}"
         )

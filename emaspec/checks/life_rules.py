@@ -37,11 +37,14 @@ class LifeCount(Rule):
         e, mission = ctx.spec.endurance, ctx.spec.mission
         if e is None or e.life_flights is None or mission is None:
             return
-        total = sum(p.count for p in mission.profiles)
+        from emaspec.profile.files import mission_files
+
+        files = mission_files(ctx.spec, ctx.folder)
+        total = sum(f.count for f in files)
         if total == e.life_flights:
             return
         counts = ", ".join(
-            f"{p.id} {p.count} ({ctx.where(('mission', 'profiles', i, 'count'))})"
+            f"{p.id} {sum(f.count for f in files if f.index == i)} ({ctx.where(_count_path(p, i))})"
             for i, p in enumerate(mission.profiles)
         )
         under = total < e.life_flights
@@ -55,6 +58,16 @@ class LifeCount(Rule):
             unit="flights",
         )
         yield finding if under else Finding(**{**finding.__dict__, "level": "warning"})
+
+
+def _count_path(p, i: int) -> tuple:
+    """Where a profile's count is written: its own, else its first file's."""
+    if p.count is not None:
+        return ("mission", "profiles", i, "count")
+    return ("mission", "profiles", i, "files", 0, "count")
+
+
+_LISTED = 10  # files named in a message
 
 
 class FlightDuration(Rule):
@@ -87,19 +100,21 @@ class FlightDuration(Rule):
         e, mission = ctx.spec.endurance, ctx.spec.mission
         if e is None or e.flight_duration is None or mission is None:
             return
-        summaries = ctx.analysis("profiles", lambda: check_profiles(ctx.spec, ctx.folder)).summaries
-        if len(summaries) != len(mission.profiles):
-            return  # a profile could not be read: EMA-MIS-001 says so
-        counts = [mission.profiles[s.index].count for s in summaries]
+        from emaspec.profile.files import mission_files
+
+        summaries = ctx.analysis(
+            "profiles", lambda: check_profiles(ctx.spec, ctx.folder, allow_outside=ctx.allow_outside)
+        ).summaries
+        if len(summaries) != len(mission_files(ctx.spec, ctx.folder)):
+            return  # a file could not be read: EMA-MIS-001 says so
+        counts = [s.count for s in summaries]
         mean = sum(s.duration * c for s, c in zip(summaries, counts, strict=True)) / sum(counts)
         off = mean / e.flight_duration - 1.0
         if abs(off) <= LIFE_TOLERANCE:
             return
         here = ("endurance", "flight_duration")
         each = ", ".join(
-            f"{mission.profiles[s.index].id} {ctx.show(here, s.duration)} "
-            f"({ctx.where(('mission', 'profiles', s.index, 'file'))})"
-            for s in summaries
+            f"{mission.profiles[s.index].id} {s.name} {ctx.show(here, s.duration)}" for s in summaries[:_LISTED]
         )
         yield self.at(
             ctx,

@@ -34,7 +34,7 @@ class UnreadableProfile(Rule):
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for p in _problems(ctx, "unreadable"):
-            yield self.at(ctx, ("mission", "profiles", p.index, "file"), p.message)
+            yield self.at(ctx, p.path or ("mission", "profiles", p.index, "file"), p.message)
 
 
 class ProfileBeyondLimits(Rule):
@@ -63,7 +63,12 @@ class ProfileBeyondLimits(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for p in _problems(ctx, "limit"):
             yield self.at(
-                ctx, ("mission", "profiles", p.index, "file"), p.message, value=p.value, limit=p.limit, unit=p.unit
+                ctx,
+                p.path or ("mission", "profiles", p.index, "file"),
+                p.message,
+                value=p.value,
+                limit=p.limit,
+                unit=p.unit,
             )
 
 

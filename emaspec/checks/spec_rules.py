@@ -262,10 +262,11 @@ class BandOrder(Rule):
 
 
 class MissingFile(Rule):
-    """A file the spec references does not exist.
+    """A file the spec references does not exist, a pattern matches none, or a profile names a file twice.
 
     Why: the analyses that need it (mission profiles) would otherwise be skipped or fail
-    late; the path is resolved from the spec's own folder.
+    late; the path is resolved from the spec's own folder. A file named twice in one
+    profile (two patterns that overlap) would count its flight twice: give it a count.
 
     Failing example:
         emaspec: 1
@@ -278,13 +279,26 @@ class MissingFile(Rule):
     code, name, level = "EMA-SPEC-011", "spec.missing-file", "error"
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        from emaspec.profile.files import is_pattern, profile_entries, profile_files
+
         root = _root(ctx)
-        for i, path, resolved in _referenced_files(ctx):
-            written = ctx.spec.mission.profiles[i].file
+        for f, resolved in _referenced_files(ctx):
             if isinstance(resolved, PathProblem):
-                yield self.at(ctx, path, f'referenced file "{written}" cannot be opened: {resolved}')
+                yield self.at(ctx, f.path, f'referenced file "{f.name}" cannot be opened: {resolved}')
             elif (ctx.allow_outside or is_within(resolved, root)) and not resolved.is_file():
-                yield self.at(ctx, path, f'referenced file "{written}" does not exist (looked for {resolved})')
+                yield self.at(ctx, f.path, f'referenced file "{f.name}" does not exist (looked for {resolved})')
+        mission = ctx.spec.mission
+        for i, ref in enumerate(mission.profiles if mission else ()):
+            files = profile_files(ref, i, ctx.folder)
+            for name, _, path in profile_entries(ref, i):
+                if is_pattern(name) and not any(f.pattern == name and f.path == path for f in files):
+                    yield self.at(ctx, path, f'no file in the spec\'s folder matches the pattern "{name}"')
+            names = [f.name for f in files]
+            for f in files:
+                if names.count(f.name) > 1 and f is next(g for g in files if g.name == f.name):
+                    yield self.at(
+                        ctx, f.path, f'"{f.name}" is named twice in profile {ref.id}: give it a count instead'
+                    )
 
 
 class PathOutside(Rule):
@@ -309,13 +323,12 @@ class PathOutside(Rule):
         if ctx.allow_outside:
             return
         root = _root(ctx)
-        for i, path, resolved in _referenced_files(ctx):
+        for f, resolved in _referenced_files(ctx):
             if not isinstance(resolved, PathProblem) and not is_within(resolved, root):
                 yield self.at(
                     ctx,
-                    path,
-                    f'referenced file "{ctx.spec.mission.profiles[i].file}" is outside '
-                    "the spec's folder; use --allow-outside to read it",
+                    f.path,
+                    f'referenced file "{f.name}" is outside the spec\'s folder; use --allow-outside to read it',
                 )
 
 
@@ -323,15 +336,17 @@ def _root(ctx: CheckContext) -> Path:
     return real_path(ctx.folder)
 
 
-def _referenced_files(ctx: CheckContext) -> Iterator[tuple[int, tuple, Path | PathProblem]]:
-    """Each profile's file, resolved (symlinks and ``..``), or the PathProblem that stops it."""
-    mission = ctx.spec.mission
-    for i, profile in enumerate(mission.profiles if mission else ()):
+def _referenced_files(ctx: CheckContext):
+    """Each data file of the mission (emaspec.profile.files), resolved (symlinks and ``..``), or the
+    PathProblem that stops it."""
+    from emaspec.profile.files import mission_files
+
+    for f in mission_files(ctx.spec, ctx.folder):
         try:
-            resolved = real_path(ctx.folder / profile.file)
+            resolved = real_path(ctx.folder / f.name)
         except PathProblem as exc:
             resolved = exc
-        yield i, ("mission", "profiles", i, "file"), resolved
+        yield f, resolved
 
 
 class BoundsOrder(Rule):

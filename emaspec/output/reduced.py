@@ -161,8 +161,20 @@ class ThermalFigures(_Doc):
     envelope_model: str = Field(description="The model of the envelope's worst case.")
 
 
+class FileProvenance(_Doc):
+    """One file of a profile that names several flights: its hash, not its content."""
+
+    file: str
+    sha256: str
+    samples: int
+    step: float = Field(description="Sample step. [s]")
+    duration: float = Field(description="[s]")
+    count: int = Field(description="Occurrences over the life. [-]")
+
+
 class Provenance(_Doc):
-    """Where a profile came from: the file's hash, not its content."""
+    """Where a profile came from: the file's hash, not its content (several files: the hash of their
+    sorted hashes and names, the samples and durations added up, each file listed)."""
 
     id: str
     file: str
@@ -173,6 +185,9 @@ class Provenance(_Doc):
     count: int = Field(description="Occurrences over the life. [-]")
     at: str = Field(description="Frame of the record: hinge or actuator.")
     resampled: bool
+    files: list[FileProvenance] = Field(
+        default_factory=list, description="A profile of several flights: each file (at most MAX_SERIES listed)."
+    )
 
 
 class Power(_Doc):

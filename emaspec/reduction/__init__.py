@@ -7,12 +7,15 @@ The pipeline, one module a stage, in the order the data flows:
 - ``transform``: hinge -> actuator through the kinematics, the load model where asked;
 - ``accumulate``: one streaming pass into mergeable partial results (extremes, damage
   integrals of eq 17-18, thermal block means, severe points);
-- ``merge``: every profile times its count, over the life;
+- ``merge``: a profile's files into the profile, and every file times its count over the life;
 - ``document``: the reduced document (equivalent sine and stall step with their proofs,
   thermal figures, distributions), and the equivalent test profiles.
 
 This module wires them: it asks the analyses for what the stages are handed (the
-mechanism, the load model, the stroke range, the spec motor's feasible ratios).
+mechanism, the load model, the stroke range, the spec motor's feasible ratios). A profile
+may name many files (a fleet, emaspec.profile.files): each file is one task, reduced
+where it is (serially, or on the workers of a Dask cluster: emaspec.reduction.parallel)
+into a small partial result, and the results merge in the mission's order.
 """
 
 from __future__ import annotations
@@ -27,12 +30,14 @@ from emaspec.output import reduced as doc
 from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
 from emaspec.reduction.bench import BENCH_FILES, test_profile_files, write_test_profiles
 from emaspec.reduction.document import (
+    ThermalPick,
+    file_thermal,
     reduced_document,
     rest_time,
     thermal_models,
     thermal_start,
 )
-from emaspec.reduction.merge import merge_life
+from emaspec.reduction.merge import Life, ProfileMerge
 from emaspec.reduction.transform import ProfileStream
 from emaspec.spec.model import ProfileRef, Spec
 
@@ -72,15 +77,42 @@ def profile_stream(
     chunk_rows: int = 1_000_000,
     limits=None,
     allow_outside: bool = False,
+    name: str | None = None,
 ) -> ProfileStream:
-    """The profile's actuator-frame chunks, with the spec's mechanism, load model and filter limits handed in."""
+    """A file's actuator-frame chunks (``name``, default the profile's one file), with the spec's mechanism,
+    load model and filter limits handed in."""
     from emaspec.analyses.kinematics import linkage
     from emaspec.analyses.load import load_model
 
     limits = filter_limits(spec, dynamics, limits)
     return ProfileStream(
-        spec, ref, folder, chunk_rows, dynamics, linkage(spec), load_model(spec), limits, allow_outside
+        spec, ref, folder, chunk_rows, dynamics, linkage(spec), load_model(spec), limits, allow_outside, name
     )
+
+
+def reduce_file(
+    spec: Spec,
+    index: int,
+    folder: Path,
+    name: str,
+    count: int,
+    dynamics=None,
+    chunk_rows: int = 1_000_000,
+    limits=None,
+    allow_outside: bool = False,
+    progress: Callable[[int], None] | None = None,
+) -> ProfileResult:
+    """One file of profile ``index`` in one streaming pass: its partial results and thermal figures.
+
+    The task of a worker: everything it needs comes in its arguments, and what it returns is
+    small (no sample). ``limits`` are the dynamic filter's (filter_limits, found once).
+    """
+    ref = spec.mission.profiles[index]
+    stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, limits, allow_outside, name)
+    fastest = min(tc for _, model in thermal_models(spec) for tc in model.time_constants)
+    r = accumulate_profile(spec, ref, stream, stroke_range(spec), progress, fastest, name, count)
+    r.thermal = file_thermal(spec, r)
+    return r
 
 
 def reduce_profile(
@@ -93,13 +125,16 @@ def reduce_profile(
     limits=None,
     allow_outside: bool = False,
 ) -> ProfileResult:
-    """One streaming pass over one profile: its partial results (emaspec.reduction.accumulate).
+    """Every file of one profile, each once, merged (emaspec.reduction.merge)."""
+    from emaspec.profile.files import profile_files
 
-    The data must come from inside ``folder`` unless ``allow_outside`` (emaspec.reduction.read).
-    """
-    stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, limits, allow_outside)
-    fastest = min(tc for _, model in thermal_models(spec) for tc in model.time_constants)
-    return accumulate_profile(spec, ref, stream, stroke_range(spec), progress, fastest)
+    index = spec.mission.profiles.index(ref)
+    limits = filter_limits(spec, dynamics, limits)
+    merged = ProfileMerge()
+    for f in profile_files(ref, index, folder):
+        args = (dynamics, chunk_rows, limits, allow_outside, progress)
+        merged.add(reduce_file(spec, index, folder, f.name, f.count, *args))
+    return merged.result()
 
 
 def reduce_spec(
@@ -110,26 +145,61 @@ def reduce_spec(
     progress: Callable[[int], None] | None = None,
     limits=None,
     allow_outside: bool = False,
+    workers: int | None = None,
+    scheduler: str | None = None,
 ) -> doc.ReducedDocument:
-    """Reduce every profile of the spec's mission: the reduced document (no raw samples).
+    """Reduce every file of the spec's mission: the reduced document (no raw samples).
 
     ``dynamics``: the DynamicsResult whose model filters the positions; ``limits``: its
     FilterLimits (emaspec.analyses.verification.filter_limits), else found here by the
     time-domain verification. Every profile's data must come from the spec's folder unless
-    ``allow_outside``.
+    ``allow_outside``. ``workers`` (a local Dask cluster of that many processes) or
+    ``scheduler`` (the address of a running one) reduce the files in parallel; the document
+    is the same, byte for byte, as the serial one. ``progress(samples, files)`` is told of
+    what is done.
     """
     if spec.mission is None:
         raise UsageError("the spec has no mission section: nothing to reduce")
     from emaspec.analyses.architecture import severe_points_van_de_straete
+    from emaspec.profile.files import mission_files
 
+    folder = spec_file.parent
     limits = filter_limits(spec, dynamics, limits)
-    results = [
-        reduce_profile(spec, ref, spec_file.parent, dynamics, chunk_rows, progress, limits, allow_outside)
-        for ref in spec.mission.profiles
-    ]
-    life = merge_life(results)
-    vds = severe_points_van_de_straete(spec, life.acceleration, life.force, life.speed)
-    document = reduced_document(spec, spec_file, results, life, vds)
+    files = mission_files(spec, folder)
+    if not files:
+        raise UsageError("the mission names no data file (a pattern matched none)")
+    args = (dynamics, chunk_rows, limits, allow_outside)
+    if workers is None and scheduler is None:
+        tell = (lambda n: progress(n, 0)) if progress else None
+
+        def serial():
+            for f in files:
+                r = reduce_file(spec, f.index, folder, f.name, f.count, *args, tell)
+                if progress:
+                    progress(0, 1)
+                yield r
+
+        results = serial()
+    else:
+        from emaspec.reduction.parallel import reduce_files
+
+        results = reduce_files(spec, folder, files, args, workers, scheduler, progress)
+    life, pick = Life(), ThermalPick()
+    entries: list[ProfileResult] = []
+    current, index = None, None
+    for f, r in zip(files, results, strict=True):
+        life.add(r)
+        pick.add(r)
+        if f.index != index:
+            if current is not None:
+                entries.append(current.result())
+            current, index = ProfileMerge(), f.index
+        current.add(r)
+        r.heat = None  # the worst file's blocks stay with the pick (fig 22); the rest go
+    entries.append(current.result())
+    a, f_, v, _ = life.severe_points()
+    vds = severe_points_van_de_straete(spec, a, f_, v)
+    document = reduced_document(spec, spec_file, entries, life, pick, vds)
     duty = motor_duty_of(spec, document)
     if duty is None:
         return document
@@ -171,6 +241,7 @@ __all__ = [
     "filter_limits",
     "motor_duty_of",
     "profile_stream",
+    "reduce_file",
     "reduce_profile",
     "reduce_spec",
     "rest_time",

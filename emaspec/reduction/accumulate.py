@@ -21,6 +21,7 @@ import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -30,7 +31,7 @@ from emaspec.physics import fatigue, thermal
 from emaspec.physics.architecture import front_indices
 from emaspec.physics.rainflow import Rainflow
 from emaspec.profile.readers import ProfileError
-from emaspec.reduction.transform import ProfileStream
+from emaspec.reduction.transform import Change, ProfileStream
 from emaspec.spec.model import ProfileRef, Spec
 
 THERMAL_BLOCK = 1.0  # [s] longest block of the square-load means (module docstring)
@@ -260,11 +261,31 @@ class _Phases:
 
 
 @dataclass
+class StreamInfo:
+    """What a file's stream saw and did: samples, step [s], whether the position was filtered, the
+    filter's model and limits (a reduced-document entry, or None) and how much the adaptation changed."""
+
+    samples: int
+    step: float
+    filtered: bool
+    change: Change
+    dynamic_filter: doc.DynamicFilter | None
+
+
+@dataclass
 class ProfileResult:
-    """One profile's partial results, before the document; ``laws`` the (j, k) of fatigue and wear."""
+    """One file's partial results (or a profile's, its files merged), before the document.
+
+    ``name`` the file (from the spec's folder), ``count`` its occurrences over the life,
+    ``sha256`` its digest (computed while it was read), ``laws`` the (j, k) of fatigue and
+    wear; ``thermal`` its thermal figures (emaspec.reduction.document.file_thermal).
+    """
 
     ref: ProfileRef
-    stream: ProfileStream
+    name: str
+    count: int
+    sha256: str
+    stream: StreamInfo
     extremes: _Extremes
     fatigue: DamageSums
     wear: DamageSums
@@ -277,6 +298,8 @@ class ProfileResult:
     dynamic_load: DynamicLoadSums
     load_cycles: Rainflow
     stroke_cycles: Rainflow
+    thermal: object | None = None
+    files: tuple = ()  # a merged profile: the provenance of each of its files (doc.FileProvenance)
 
 
 def accumulate_profile(
@@ -286,12 +309,16 @@ def accumulate_profile(
     stroke: tuple[float, float],
     progress: Callable[[int], None] | None = None,
     fastest: float = math.inf,
+    name: str | None = None,
+    count: int | None = None,
 ) -> ProfileResult:
-    """One streaming pass over a profile: every partial result of the module docstring.
+    """One streaming pass over a file of a profile: every partial result of the module docstring.
 
     ``stroke`` [m or rad] is the range the damage is binned over (about zero deflection);
-    ``fastest`` [s] the fastest time constant of the thermal models, which sets the block.
-    The per-sample work is one compiled loop a chunk (emaspec.reduction.kernel).
+    ``fastest`` [s] the fastest time constant of the thermal models, which sets the block;
+    ``name`` and ``count`` the file (default: the profile's one file) and its occurrences.
+    The per-sample work is one compiled loop a chunk (emaspec.reduction.kernel); the file's
+    digest is computed in a thread beside the read, not in a second pass after it.
     """
     from emaspec.reduction import kernel
 
@@ -317,6 +344,9 @@ def accumulate_profile(
     no_phase = None
     t_first = t_last = math.nan
     rows = 0
+    name = name or stream.name or ref.file
+    stream.name = name
+    digest = _Digest(stream.folder / name)
     for c in stream:
         if heat is None:
             heat = _Thermal(stream.step)
@@ -380,8 +410,8 @@ def accumulate_profile(
         raise UsageError(f"profile {ref.id}: no samples")
     heat.partial_sum, heat.partial_n = float(heat_state[1]), int(heat_state[2])
     heat.sum_sq, heat.samples = float(heat_state[3]), int(heat_state[4])
-    for count in (load_cycles, stroke_cycles, *(x for pair in phase_cycles for x in pair)):
-        count.finish()
+    for cycles in (load_cycles, stroke_cycles, *(x for pair in phase_cycles for x in pair)):
+        cycles.finish()
     fat = DamageSums((preload, fj, fk), time_edges, stroke_edges, total[:2], by_time[:2], by_stroke[:2])
     wear = DamageSums((preload, wj, wk), time_edges, stroke_edges, total[2:], by_time[2:], by_stroke[2:])
     totals = {
@@ -399,9 +429,13 @@ def accumulate_profile(
         )
         for i, name in enumerate(phases.names)
     }
+    info = StreamInfo(stream.samples, stream.step, stream.filtered, stream.change, _dynamic_filter(stream))
     return ProfileResult(
         ref,
-        stream,
+        name,
+        count if count is not None else ref.count,
+        digest.result(),
+        info,
         _extremes_of(extremes, phases.names),
         fat,
         wear,
@@ -430,6 +464,47 @@ def _overflow(ref: ProfileRef, c, laws, rows: int) -> ProfileError:
         f" |F|^{fj:g}|V|^{fk:g}, |F|^{wj:g}|V|^{wk:g} or F^2 beyond the float range"
     )
     return ProfileError(ref.file, message, name, rows + i + 1)
+
+
+class _Digest:
+    """The SHA-256 of a file, computed in a thread while the stream reads the same file (hashlib releases
+    the GIL on large blocks, and the pages are then in the system's cache for the reader)."""
+
+    def __init__(self, path: Path) -> None:
+        import threading
+
+        self._path, self._value, self._error = path, "", None
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        from emaspec.fileio import sha256_of
+
+        try:
+            self._value = sha256_of(self._path)
+        except Exception as exc:  # re-raised in the caller's thread by result()
+            self._error = exc
+
+    def result(self) -> str:
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
+        return self._value
+
+
+def _dynamic_filter(stream) -> doc.DynamicFilter | None:
+    """The model and limits the stream's filter used (its limits in the record's frame), or None."""
+    if not stream.filtered:
+        return None
+    finite = lambda x: float(x) if math.isfinite(x) else None  # noqa: E731
+    return doc.DynamicFilter(
+        natural_frequency=stream.dynamics.natural_frequency.value,
+        damping=stream.dynamics.damping.value,
+        speed_limit=finite(stream.filter.vm),
+        acceleration_limit=finite(stream.filter.am),
+        source=stream.limits.source,
+        note=stream.limits.note,
+    )
 
 
 def _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles) -> None:

@@ -11,6 +11,7 @@ the severe points and the spec motor's feasible ratios over them (eq 19).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -153,102 +154,161 @@ def _time_distribution(ref_id: str, result) -> doc.TimeDistribution:
     return doc.TimeDistribution(id=ref_id, edges=edges.tolist(), fatigue=q.tolist())
 
 
+@dataclass
+class FileThermal:
+    """A file's thermal figures (paper 4.6), computed where the file was reduced (its blocks then go).
+
+    ``peaks`` (model name, peak filtered F^2 [N^2], its time [s]) for every model of
+    thermal_models(), the spec's first; ``used`` how many of them the equivalent step and fig
+    22 take (the spec's alone, or all for the envelope); ``steps`` the equivalent stall load
+    [N or N*m] of each used model over ``duration`` [s] (0 without a duration).
+    """
+
+    peaks: list[tuple[str, float, float]]
+    used: int
+    rest: float
+    start: str
+    sum_sq: float
+    samples: int
+    duration: float
+    duration_source: str
+    steps: list[float]
+    block: float
+
+
+def file_thermal(spec: Spec, r: ProfileResult) -> FileThermal:
+    """The thermal figures of one file's partial results (its heat blocks, rest and step duration)."""
+    models = thermal_models(spec)
+    series = r.heat.series()
+    rest = rest_time(spec, r.duration)
+    start = thermal_start(spec)
+    peaks = [(name, *_thermal_peak(m, series, rest, start == "periodic")[:2]) for name, m in models]
+    eq = spec.mission.equivalents
+    used = len(models) if spec.thermal is None or eq.thermal_model == "envelope" else 1
+    duration, source = _step_duration(spec, r)
+    steps = [thermal.equivalent_step(models[i][1], peaks[i][1], duration) if duration > 0 else 0.0 for i in range(used)]
+    block = r.heat.per_block * r.heat.step
+    return FileThermal(peaks, used, rest, start, r.heat.sum_sq, r.heat.samples, duration, source, steps, block)
+
+
+def worst_thermal(figures: list[FileThermal]) -> FileThermal:
+    """A profile of several files: its plain RMS over all of them, every peak its worst file's."""
+    worst = max(figures, key=lambda f: f.peaks[0][1])  # the first of equals: the spec model's worst file
+    peaks = [max((f.peaks[i] for f in figures), key=lambda p: p[1]) for i in range(len(worst.peaks))]
+    return FileThermal(
+        peaks,
+        worst.used,
+        worst.rest,
+        worst.start,
+        sum(f.sum_sq for f in figures),
+        sum(f.samples for f in figures),
+        worst.duration,
+        worst.duration_source,
+        [max(f.steps[i] for f in figures) for i in range(worst.used)],
+        max(f.block for f in figures),
+    )
+
+
+@dataclass
+class ThermalPick:
+    """Over every file of the mission: the worst overheat (fig 22, kept with that file's blocks) and the
+    governing equivalent stall step (the largest of every file's and used model's)."""
+
+    worst: tuple | None = None  # (peak [N^2], model index, profile id, heat blocks)
+    governing: tuple | None = None  # (F_eq, model index, peak, duration, source)
+
+    def add(self, r: ProfileResult) -> None:
+        t = r.thermal
+        top = max(range(t.used), key=lambda i: t.peaks[i][1])
+        if self.worst is None or t.peaks[top][1] > self.worst[0]:
+            self.worst = (t.peaks[top][1], top, r.ref.id, r.heat)
+        for i, f_eq in enumerate(t.steps):
+            if t.duration > 0 and (self.governing is None or f_eq > self.governing[0]):
+                self.governing = (f_eq, i, t.peaks[i][1], t.duration, t.duration_source)
+
+
+def _profile_reduction(spec: Spec, folder: Path, r: ProfileResult, laws) -> doc.ProfileReduction:
+    """One profile (its files merged) as a document entry."""
+    fatigue_law, wear_law = laws
+    t = r.thermal
+    spec_peak = t.peaks[0] if spec.thermal else None
+    env = max(t.peaks, key=lambda p: p[1])
+    rms_filtered = thermal.filtered_rms((spec_peak or env)[1])
+    ext = r.extremes
+    power = doc.Power(
+        peak=arch.peak_power(ext.force.value, ext.speed.value),
+        nominal=arch.nominal_power(rms_filtered, ext.speed.value),
+        rate=arch.power_rate(ext.accel.value, ext.force.value),
+    )
+    fat_r, wear_r = r.fatigue.result(), r.wear.result()
+    return doc.ProfileReduction(
+        id=r.ref.id,
+        provenance=doc.Provenance(
+            id=r.ref.id,
+            file=r.name,
+            sha256=r.sha256,
+            samples=r.stream.samples,
+            step=r.stream.step,
+            duration=r.duration,
+            count=r.count,
+            at=r.ref.at,
+            resampled=r.ref.resample is not None,
+            files=list(r.files[: doc.MAX_SERIES]),
+        ),
+        adaptation=doc.Adaptation(
+            dynamics_filtered=r.stream.filtered,
+            load_recomputed=r.ref.adapt.load_model,
+            dynamic_filter=r.stream.dynamic_filter,
+            **r.stream.change.summary(),
+        ),
+        extremes=ext.model(),
+        fatigue=_damage_model(fat_r, *fatigue_law),
+        wear=_damage_model(wear_r, *wear_law),
+        phases=[
+            doc.PhaseFigures(
+                phase=name,
+                duration=p.duration,
+                fatigue=doc.Damage(
+                    j=fatigue_law[0], k=fatigue_law[1], q_plus=float(p.fatigue[0]), q_minus=float(p.fatigue[1])
+                ),
+                wear=doc.Damage(j=wear_law[0], k=wear_law[1], q_plus=float(p.wear[0]), q_minus=float(p.wear[1])),
+                max_force=p.max_force,
+                max_speed=p.max_speed,
+                max_acceleration=p.max_acceleration,
+                dynamic_load=_dynamic_load(spec, DynamicLoadSums(p.cube, p.distance)),
+                cycles=_cycles(p.load_cycles, p.stroke_cycles),
+            )
+            for name, p in sorted(r.phases.items())
+        ],
+        thermal=doc.ThermalFigures(
+            rms_plain=math.sqrt(t.sum_sq / max(t.samples, 1)),
+            rms_filtered=rms_filtered,
+            peak_time=(spec_peak or env)[2],
+            rest_time=t.rest,
+            start=t.start,
+            envelope_rms_filtered=thermal.filtered_rms(env[1]),
+            envelope_model=env[0],
+        ),
+        power=power,
+        dynamic_load=_dynamic_load(spec, r.dynamic_load),
+        cycles=_cycles(r.load_cycles, r.stroke_cycles),
+    )
+
+
 def reduced_document(
-    spec: Spec, spec_file: Path, results: list[ProfileResult], life: Life, van_de_straete=None
+    spec: Spec, spec_file: Path, entries: list[ProfileResult], life: Life, pick: ThermalPick, van_de_straete=None
 ) -> doc.ReducedDocument:
-    """The reduced document of ``results`` merged into ``life``; ``van_de_straete`` the spec motor's
-    feasible ratios over the severe points (emaspec.analyses.architecture.VanDeStraete), or None."""
+    """The reduced document: ``entries`` each profile's files merged (emaspec.reduction.merge),
+    ``life`` every file times its count, ``pick`` the worst overheat and the governing stall step,
+    ``van_de_straete`` the spec motor's feasible ratios over the severe points
+    (emaspec.analyses.architecture.VanDeStraete), or None."""
     folder = spec_file.parent
     eq = spec.mission.equivalents
     preload = spec.transmission.preload if spec.transmission and spec.transmission.preload else 0.0
     models = thermal_models(spec)
-    fatigue_law, wear_law = damage_laws(spec)
-    profiles = []
-    worst = (-1.0, None, None, None)  # (peak, name, model, profile result)
-    governing = None  # (F_eq, name, model, peak, duration, source)
-    for r in results:
-        fat_r, wear_r = r.fatigue.result(), r.wear.result()
-        series = r.heat.series()
-        rest = rest_time(spec, r.duration)
-        start = thermal_start(spec)
-        periodic = start == "periodic"
-        peaks = [(name, m, *_thermal_peak(m, series, rest, periodic)) for name, m in models]
-        spec_peak = peaks[0] if spec.thermal else None
-        env = max(peaks, key=lambda p: p[2])
-        # the equivalent step (and fig 22) use the spec's own model, unless it asks for the envelope
-        # or has none
-        used = peaks if spec.thermal is None or eq.thermal_model == "envelope" else peaks[:1]
-        top = max(used, key=lambda p: p[2])
-        if top[2] > worst[0]:
-            worst = (top[2], top[0], top[1], r)
-        duration, source = _step_duration(spec, r)
-        if duration > 0:
-            for name, m, peak, _, _ in used:
-                f_eq = thermal.equivalent_step(m, peak, duration)
-                if governing is None or f_eq > governing[0]:
-                    governing = (f_eq, name, m, peak, duration, source)
-        ext = r.extremes
-        rms_filtered = thermal.filtered_rms(spec_peak[2] if spec_peak else env[2])
-        power = doc.Power(
-            peak=arch.peak_power(ext.force.value, ext.speed.value),
-            nominal=arch.nominal_power(rms_filtered, ext.speed.value),
-            rate=arch.power_rate(ext.accel.value, ext.force.value),
-        )
-        profiles.append(
-            doc.ProfileReduction(
-                id=r.ref.id,
-                provenance=doc.Provenance(
-                    id=r.ref.id,
-                    file=r.ref.file,
-                    sha256=sha256_of(folder / r.ref.file),
-                    samples=r.stream.samples,
-                    step=r.stream.step,
-                    duration=r.duration,
-                    count=r.ref.count,
-                    at=r.ref.at,
-                    resampled=r.ref.resample is not None,
-                ),
-                adaptation=doc.Adaptation(
-                    dynamics_filtered=r.stream.filtered,
-                    load_recomputed=r.ref.adapt.load_model,
-                    dynamic_filter=_dynamic_filter(r.stream),
-                    **r.stream.change.summary(),
-                ),
-                extremes=ext.model(),
-                fatigue=_damage_model(fat_r, *fatigue_law),
-                wear=_damage_model(wear_r, *wear_law),
-                phases=[
-                    doc.PhaseFigures(
-                        phase=name,
-                        duration=p.duration,
-                        fatigue=doc.Damage(
-                            j=fatigue_law[0], k=fatigue_law[1], q_plus=float(p.fatigue[0]), q_minus=float(p.fatigue[1])
-                        ),
-                        wear=doc.Damage(
-                            j=wear_law[0], k=wear_law[1], q_plus=float(p.wear[0]), q_minus=float(p.wear[1])
-                        ),
-                        max_force=p.max_force,
-                        max_speed=p.max_speed,
-                        max_acceleration=p.max_acceleration,
-                        dynamic_load=_dynamic_load(spec, DynamicLoadSums(p.cube, p.distance)),
-                        cycles=_cycles(p.load_cycles, p.stroke_cycles),
-                    )
-                    for name, p in sorted(r.phases.items())
-                ],
-                thermal=doc.ThermalFigures(
-                    rms_plain=math.sqrt(r.heat.sum_sq / max(r.heat.samples, 1)),
-                    rms_filtered=rms_filtered,
-                    peak_time=(spec_peak or env)[3],
-                    rest_time=rest,
-                    start=start,
-                    envelope_rms_filtered=thermal.filtered_rms(env[2]),
-                    envelope_model=env[0],
-                ),
-                power=power,
-                dynamic_load=_dynamic_load(spec, r.dynamic_load),
-                cycles=_cycles(r.load_cycles, r.stroke_cycles),
-            )
-        )
+    laws = damage_laws(spec)
+    fatigue_law, wear_law = laws
+    profiles = [_profile_reduction(spec, folder, r, laws) for r in entries]
     life_ext = life.extremes
     fat_life, wear_life = life.fatigue.result(), life.wear.result()
     distribution = doc.Distribution(
@@ -257,11 +317,16 @@ def reduced_document(
         wear=(wear_life.q_plus_stroke + wear_life.q_minus_stroke).tolist(),
     )
     sine, two_level = _equivalent_sine(spec, fat_life, life_ext, preload, eq, fatigue_law)
-    step = _equivalent_step_model(governing, life_ext, models, worst) if governing else None
+    governing = None
+    if pick.governing is not None:
+        f_eq, i, peak, duration, source = pick.governing
+        governing = (f_eq, models[i][0], models[i][1], peak, duration, source)
+    step = _equivalent_step_model(governing, life_ext) if governing else None
     series = None
-    if worst[3] is not None:
-        s = worst[3].heat.series()
-        _, _, y = _thermal_peak(worst[2], s, 0.0)
+    if pick.worst is not None:
+        _, i, who, heat = pick.worst
+        s = heat.series()
+        _, _, y = _thermal_peak(models[i][1], s, 0.0)
         ends = _block_ends(s)
         t, yy = _decimate(ends, y, THERMAL_POINTS)
         extra = {}
@@ -274,15 +339,15 @@ def reduced_document(
             )
             st, sy = _decimate(grid, response, THERMAL_POINTS)
             extra = {"step_model": name, "step_time": st, "step_filtered_square_load": sy}
-        series = doc.ThermalSeries(id=worst[3].ref.id, model=worst[1], time=t, filtered_square_load=yy, **extra)
+        series = doc.ThermalSeries(id=who, model=models[i][0], time=t, filtered_square_load=yy, **extra)
     severe, vds = _severe_points(life, van_de_straete)
     mission = doc.MissionReduction(
-        life_count=sum(r.ref.count for r in results),
+        life_count=life.count,
         fatigue=_damage_model(fat_life, *fatigue_law),
         wear=_damage_model(wear_life, *wear_law),
         extremes=life_ext.model(),
         distribution=distribution,
-        time_distributions=[_time_distribution(r.ref.id, r.fatigue.result()) for r in results],
+        time_distributions=[_time_distribution(r.ref.id, r.fatigue.result()) for r in entries],
         equivalent_sine=sine,
         equivalent_two_level=two_level,
         equivalent_step=step,
@@ -305,27 +370,12 @@ def reduced_document(
             "time_interval": eq.time_interval,
             "stroke_bins": eq.stroke_bins,
             "preload": preload,
-            "thermal_block": max(r.heat.per_block * r.heat.step for r in results),
+            "thermal_block": max(r.thermal.block for r in entries),
             "thermal_model": models[0][0] if spec.thermal else None,
             "step_thermal_model": "spec" if spec.thermal is not None and eq.thermal_model == "spec" else "envelope",
         },
         profiles=profiles,
         mission=mission,
-    )
-
-
-def _dynamic_filter(stream) -> doc.DynamicFilter | None:
-    """The model and limits the stream's filter used (its limits in the record's frame), or None."""
-    if not stream.filtered:
-        return None
-    finite = lambda x: float(x) if math.isfinite(x) else None  # noqa: E731
-    return doc.DynamicFilter(
-        natural_frequency=stream.dynamics.natural_frequency.value,
-        damping=stream.dynamics.damping.value,
-        speed_limit=finite(stream.filter.vm),
-        acceleration_limit=finite(stream.filter.am),
-        source=stream.limits.source,
-        note=stream.limits.note,
     )
 
 
@@ -441,7 +491,7 @@ def _prove_levels(levels, frequency, load, preload, stroke_edges, eq, side, law)
     return obtained, list(fatigue.damage_band(stroke_edges, per_bin, eq.damage_share))
 
 
-def _equivalent_step_model(governing, extremes, models, worst) -> doc.EquivalentStep:
+def _equivalent_step_model(governing, extremes) -> doc.EquivalentStep:
     """The stall step of the governing model, proven by filtering it (held for its duration, from cold)."""
     f_eq, name, model, peak, duration, source = governing
     # held for its duration from cold: one block, filtered exactly
@@ -459,12 +509,8 @@ def _equivalent_step_model(governing, extremes, models, worst) -> doc.Equivalent
 
 def _severe_points(life: Life, van_de_straete):
     """The severe points and the spec motor's feasible ratios over them, as document entries."""
-    points = doc.SeverePoints(
-        acceleration=life.acceleration.tolist(),
-        force=life.force.tolist(),
-        speed=life.speed.tolist(),
-        profile=list(life.profile),
-    )
+    a, f, v, who = life.severe_points()
+    points = doc.SeverePoints(acceleration=a.tolist(), force=f.tolist(), speed=v.tolist(), profile=list(who))
     vds = None
     if van_de_straete is not None:
         rng = van_de_straete.ratio_range

@@ -1,64 +1,179 @@
-"""Merge: every profile's partial results over the life, each profile times its ``count``.
+"""Merge: the files of a profile into the profile, and every file over the life, each times its ``count``.
 
-The accumulators merge associatively, so the life totals do not depend on the order of
-the profiles (nor, for a worker pool, on how the profiles were split).
+A file's partial results are small (sums, bins, fronts, rainflow matrices; its thermal
+figures already computed), so a fleet of any size merges in bounded memory as its files
+come. Merges run in the mission's own order (profile by profile, each profile's files
+sorted by name), whichever worker finished first: the document does not depend on the
+order the files were listed in, nor on how the work was split (the floating-point sums
+are then the same sums).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import hashlib
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from emaspec.output import reduced as doc
 from emaspec.output.reduced import MAX_SERIES
 from emaspec.physics.architecture import front_indices
 from emaspec.physics.rainflow import Rainflow
-from emaspec.reduction.accumulate import DamageSums, DynamicLoadSums, ProfileResult, _Extremes
+from emaspec.reduction.accumulate import (
+    DamageSums,
+    DynamicLoadSums,
+    ProfileResult,
+    StreamInfo,
+    _Extremes,
+    _PhaseTotals,
+    _Severe,
+)
 
 
-@dataclass(frozen=True)
+def _phase_merge(a: _PhaseTotals, b: _PhaseTotals) -> _PhaseTotals:
+    return _PhaseTotals(
+        duration=a.duration + b.duration,
+        fatigue=a.fatigue + b.fatigue,
+        wear=a.wear + b.wear,
+        max_force=max(a.max_force, b.max_force),
+        max_speed=max(a.max_speed, b.max_speed),
+        max_acceleration=max(a.max_acceleration, b.max_acceleration),
+        cube=a.cube + b.cube,
+        distance=a.distance + b.distance,
+        load_cycles=(a.load_cycles or Rainflow()).merge(b.load_cycles or Rainflow()),
+        stroke_cycles=(a.stroke_cycles or Rainflow()).merge(b.stroke_cycles or Rainflow()),
+    )
+
+
+def _severe_merge(a: _Severe, b: _Severe) -> _Severe:
+    out = _Severe(a.a, a.f, a.v, a.fastest)
+    out._merge(b.a, b.f, b.v)
+    if b.fastest is not None and (out.fastest is None or abs(b.fastest[2]) > abs(out.fastest[2])):
+        out.fastest = b.fastest
+    return out
+
+
+def provenance(r: ProfileResult) -> doc.FileProvenance:
+    return doc.FileProvenance(
+        file=r.name, sha256=r.sha256, samples=r.stream.samples, step=r.stream.step, duration=r.duration, count=r.count
+    )
+
+
+class ProfileMerge:
+    """One profile's files (each once) as one result, merged as they come; its thermal figures are those
+    of its worst file. A profile of one file is that file's result, untouched."""
+
+    def __init__(self) -> None:
+        self._out: ProfileResult | None = None
+        self._first: ProfileResult | None = None
+        self._thermals: list = []
+        self._files: list[doc.FileProvenance] = []
+        self._digest = hashlib.sha256()
+        self._count = 0
+
+    def add(self, r: ProfileResult) -> None:
+        self._thermals.append(r.thermal)
+        self._files.append(provenance(r))
+        self._digest.update(f"{r.sha256}  {r.name}\n".encode())
+        self._count += r.count
+        if self._out is None:
+            self._out = self._first = r
+            return
+        out = self._out
+        phases = dict(out.phases)
+        for name, p in r.phases.items():
+            phases[name] = _phase_merge(phases[name], p) if name in phases else p
+        self._out = replace(
+            out,
+            extremes=out.extremes.merge(r.extremes),
+            fatigue=out.fatigue.merge(r.fatigue),
+            wear=out.wear.merge(r.wear),
+            phases=phases,
+            duration=out.duration + r.duration,
+            phase_time={k: v.duration for k, v in phases.items()},
+            severe=_severe_merge(out.severe, r.severe),
+            dynamic_load=out.dynamic_load.merge(r.dynamic_load),
+            load_cycles=out.load_cycles.merge(r.load_cycles),
+            stroke_cycles=out.stroke_cycles.merge(r.stroke_cycles),
+            stream=StreamInfo(
+                out.stream.samples + r.stream.samples,
+                out.stream.step,
+                out.stream.filtered or r.stream.filtered,
+                out.stream.change.merge(r.stream.change),
+                out.stream.dynamic_filter or r.stream.dynamic_filter,
+            ),
+        )
+
+    def result(self) -> ProfileResult:
+        if len(self._files) == 1:
+            return self._first
+        from emaspec.reduction.document import worst_thermal
+
+        ref = self._first.ref
+        return replace(
+            self._out,
+            name=ref.file if ref.file is not None else ", ".join(f.file for f in ref.files),
+            count=self._count,
+            sha256=self._digest.hexdigest(),
+            heat=None,
+            thermal=worst_thermal(self._thermals),
+            files=tuple(self._files),
+        )
+
+
+@dataclass
 class Life:
-    """The mission over the life: damage accumulators, extremes and severe points of every profile."""
+    """The mission over the life, file by file (each times its count): damage accumulators, extremes,
+    the equivalent dynamic load, rainflow counts, and the severe points' fronts."""
 
-    fatigue: DamageSums
-    wear: DamageSums
-    extremes: _Extremes
-    dynamic_load: DynamicLoadSums
-    load_cycles: Rainflow
-    stroke_cycles: Rainflow
+    fatigue: DamageSums | None = None
+    wear: DamageSums | None = None
+    extremes: _Extremes | None = None
+    dynamic_load: DynamicLoadSums = field(default_factory=lambda: DynamicLoadSums(0.0, 0.0))
+    load_cycles: Rainflow = field(default_factory=Rainflow)
+    stroke_cycles: Rainflow = field(default_factory=Rainflow)
+    count: int = 0
     # severe points (paper eq 19): acceleration, load, speed at the actuator, and the profile of each
-    acceleration: np.ndarray
-    force: np.ndarray
-    speed: np.ndarray
-    profile: tuple[str, ...]
+    acceleration: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    force: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    speed: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    profile: tuple[str, ...] = ()
+    _fastest: tuple | None = None
 
+    def add(self, r: ProfileResult) -> None:
+        """One file, ``r.count`` times."""
+        fat, wear = r.fatigue.scaled(r.count), r.wear.scaled(r.count)
+        self.fatigue = fat if self.fatigue is None else self.fatigue.merge(fat)
+        self.wear = wear if self.wear is None else self.wear.merge(wear)
+        self.extremes = r.extremes if self.extremes is None else self.extremes.merge(r.extremes)
+        self.dynamic_load = self.dynamic_load.merge(r.dynamic_load.scaled(r.count))
+        self.load_cycles = self.load_cycles.merge(r.load_cycles.scaled(r.count))
+        self.stroke_cycles = self.stroke_cycles.merge(r.stroke_cycles.scaled(r.count))
+        self.count += r.count
+        self._severe(r)
 
-def merge_life(results: list[ProfileResult]) -> Life:
-    """Every profile scaled by its count, merged."""
-    life_fat = life_wear = life_ext = None
-    dynamic, load_cycles, stroke_cycles = DynamicLoadSums(0.0, 0.0), Rainflow(), Rainflow()
-    for r in results:
-        fat, wear = r.fatigue.scaled(r.ref.count), r.wear.scaled(r.ref.count)
-        life_fat = fat if life_fat is None else life_fat.merge(fat)
-        life_wear = wear if life_wear is None else life_wear.merge(wear)
-        life_ext = r.extremes if life_ext is None else life_ext.merge(r.extremes)
-        dynamic = dynamic.merge(r.dynamic_load.scaled(r.ref.count))
-        load_cycles = load_cycles.merge(r.load_cycles.scaled(r.ref.count))
-        stroke_cycles = stroke_cycles.merge(r.stroke_cycles.scaled(r.ref.count))
-    a, f, v, who = _severe_points(results)
-    return Life(life_fat, life_wear, life_ext, dynamic, load_cycles, stroke_cycles, a, f, v, who)
+    def _severe(self, r: ProfileResult) -> None:
+        """The fronts of the fronts so far and of this file's, and the fastest point."""
+        a, f, v = r.severe.a, r.severe.f, r.severe.v
+        a = np.concatenate((self.acceleration, a))
+        f = np.concatenate((self.force, f))
+        v = np.concatenate((self.speed, v))
+        who = np.array([*self.profile, *[r.ref.id] * r.severe.a.size], dtype=object)
+        keep = front_indices(a, f)
+        self.acceleration, self.force, self.speed, self.profile = a[keep], f[keep], v[keep], tuple(who[keep])
+        if r.severe.fastest is not None and (self._fastest is None or abs(r.severe.fastest[2]) > abs(self._fastest[2])):
+            self._fastest = (*r.severe.fastest, r.ref.id)
 
-
-def _severe_points(results: list[ProfileResult]):
-    """The mission's severe points over every profile: the fronts of their fronts, and the fastest point."""
-    parts = [(r.ref.id, *r.severe.points()) for r in results]
-    a = np.concatenate([p[1] for p in parts])
-    f = np.concatenate([p[2] for p in parts])
-    v = np.concatenate([p[3] for p in parts])
-    who = np.concatenate([np.full(p[1].size, p[0], dtype=object) for p in parts])
-    keep = front_indices(a, f)
-    fastest = int(np.argmax(np.abs(v)))
-    keep = np.unique(np.append(keep, fastest))
-    if keep.size > MAX_SERIES:  # a front this long is rare; keep an even subset and the fastest
-        keep = np.unique(np.append(keep[np.linspace(0, keep.size - 1, MAX_SERIES - 1).astype(int)], fastest))
-    return a[keep], f[keep], v[keep], tuple(str(x) for x in who[keep])
+    def severe_points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[str, ...]]:
+        """The fronts plus the fastest point, at most MAX_SERIES of them (an even subset beyond)."""
+        a, f, v, who = self.acceleration, self.force, self.speed, list(self.profile)
+        if self._fastest is not None:
+            fa, ff, fv, fid = self._fastest
+            a, f, v, who = np.append(a, fa), np.append(f, ff), np.append(v, fv), [*who, fid]
+        keep = front_indices(a, f)
+        fastest = int(np.argmax(np.abs(v))) if v.size else None
+        if fastest is not None:
+            keep = np.unique(np.append(keep, fastest))
+        if keep.size > MAX_SERIES:  # a front this long is rare; keep an even subset and the fastest
+            keep = np.unique(np.append(keep[np.linspace(0, keep.size - 1, MAX_SERIES - 1).astype(int)], fastest))
+        return a[keep], f[keep], v[keep], tuple(str(who[i]) for i in keep)

@@ -11,14 +11,15 @@ from emaspec.spec.model import ProfileRef, Spec
 
 
 def raw_chunks(
-    spec: Spec, ref: ProfileRef, folder: Path, chunk_rows: int, allow_outside: bool = False
+    spec: Spec, ref: ProfileRef, folder: Path, chunk_rows: int, allow_outside: bool = False, name: str | None = None
 ) -> Iterator[dict]:
     """Scaled columns role -> array, ``chunk_rows`` rows at a time, checked by the readers.
 
-    The data must come from inside ``folder`` (the spec's), links and symlinks resolved,
-    unless ``allow_outside``.
+    ``name`` is the file, from ``folder`` (default the profile's one file). The data must
+    come from inside ``folder`` (the spec's), links and symlinks resolved, unless
+    ``allow_outside``.
     """
-    path = folder / ref.file
+    path = folder / (name if name is not None else ref.file)
     scales = column_scales(spec, ref)
     columns = column_map(ref)
     root = None if allow_outside else folder

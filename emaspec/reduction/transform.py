@@ -70,6 +70,18 @@ class Change:
             self.position_max = max(self.position_max, float(np.max(np.abs(dx))))
             self.load_max = max(self.load_max, float(np.max(np.abs(df))))
 
+    def merge(self, other: Change) -> Change:
+        """Both records' changes (sums add, the larger maxima win)."""
+        return Change(
+            self.samples + other.samples,
+            self.position_sq + other.position_sq,
+            max(self.position_max, other.position_max),
+            self.load_sq + other.load_sq,
+            max(self.load_max, other.load_max),
+            self.position_ref_sq + other.position_ref_sq,
+            self.load_ref_sq + other.load_ref_sq,
+        )
+
     def summary(self) -> dict:
         n = max(self.samples, 1)
         rel = lambda sq, ref: math.sqrt(sq / ref) if ref > 0 else 0.0  # noqa: E731
@@ -102,12 +114,12 @@ class ProfileStream:
     model: object | None = None
     limits: object | None = None
     allow_outside: bool = False
+    name: str | None = None  # the file, from ``folder``; default the profile's one file
     change: Change = field(default_factory=Change)
     filtered: bool = False
     filter: object | None = None  # the ProfileFilter used (its limits in the record's frame)
     samples: int = 0
     step: float = math.nan
-    sha256: str = ""
 
     def __iter__(self) -> Iterator[Chunk]:
         spec, ref = self.spec, self.ref
@@ -122,7 +134,10 @@ class ProfileStream:
         ratio_at_zero = float(link.ratio(0.0)) if link is not None else None
         filt = None
         diff = Differences()
-        for cols, after in _with_next(raw_chunks(spec, ref, self.folder, self.chunk_rows, self.allow_outside)):
+        if self.name is None:
+            self.name = ref.file
+        chunks = raw_chunks(spec, ref, self.folder, self.chunk_rows, self.allow_outside, self.name)
+        for cols, after in _with_next(chunks):
             t, pos, load = cols["time"], cols["position"], cols["load"]
             if self.samples == 0:
                 self.step = float(t[1] - t[0]) if t.size > 1 else 1.0

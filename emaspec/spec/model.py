@@ -14,7 +14,7 @@ import datetime
 import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, WrapValidator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, WrapValidator, model_validator
 from pydantic_core import PydanticCustomError
 
 from emaspec import units as u
@@ -584,12 +584,38 @@ class Adaptation(_Section):
     )
 
 
+class FlightFile(_Section):
+    """One file of a profile that names several (a fleet, a test campaign): each file one flight."""
+
+    file: str = Field(min_length=1, max_length=4096, description="Data file or glob pattern, from the spec's folder.")
+    count: int | None = Field(None, gt=0, description="Its occurrences over the life; default the profile's count. [-]")
+
+
+def _flight_files(value: Any) -> Any:
+    return [{"file": v} if isinstance(v, str) else v for v in value] if isinstance(value, list) else value
+
+
 class ProfileRef(_Section):
-    """A recorded or simulated mission profile kept by the aircraft maker."""
+    """A recorded or simulated mission profile kept by the aircraft maker: one file, or many flights."""
 
     id: Identifier = Field(description="Profile identifier.")
-    file: str = Field(min_length=1, description="Data file, relative to the spec's folder (CSV, Parquet, MAT, HDF5).")
-    count: int = Field(gt=0, description="How many times the profile occurs over the life (e.g. flights). [-]")
+    file: str | None = Field(
+        None,
+        min_length=1,
+        max_length=4096,
+        description="Data file, relative to the spec's folder (CSV, Parquet, MAT, HDF5); a glob pattern "
+        "(flights/*.parquet) names several flights.",
+    )
+    files: Annotated[list[FlightFile], BeforeValidator(_flight_files)] | None = Field(
+        None,
+        min_length=1,
+        description="Several flights instead of one file: names or glob patterns, or {file, count} each.",
+    )
+    count: int | None = Field(
+        None,
+        gt=0,
+        description="How many times the profile (each of its files) occurs over the life, e.g. flights. [-]",
+    )
     description: str | None = Field(None, description="What the profile records.")
     at: Literal["hinge", "actuator"] = Field("hinge", description="Frame of the position and load columns.")
     columns: Columns | None = Field(None, description="Column mapping; default time, position, load.")
@@ -599,6 +625,16 @@ class ProfileRef(_Section):
         description="Resample a non-uniform record to this step; without it, non-uniform sampling is an error. [s]",
     )
     adapt: Adaptation = Field(default_factory=Adaptation, description="Dynamic and load adaptation.")
+
+    @model_validator(mode="after")
+    def _files_and_counts(self) -> ProfileRef:
+        if (self.file is None) == (self.files is None):
+            raise PydanticCustomError("incomplete", "give file or files (a list of flights), not both")
+        if self.count is None and (self.files is None or any(f.count is None for f in self.files)):
+            raise PydanticCustomError(
+                "incomplete", "give count (how many times it occurs over the life), or a count for every file"
+            )
+        return self
 
 
 class Equivalents(_Section):

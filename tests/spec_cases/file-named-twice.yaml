@@ -1,0 +1,6 @@
+# expect: EMA-SPEC-011 6:27
+emaspec: 1
+actuator: {id: A, name: Aileron, motion: linear}
+mission:
+  profiles:
+    - {id: fleet, files: [empty.yaml, "e*.yaml"], count: 1}
