@@ -10,6 +10,12 @@ below (names, ``*`` or ``·``, ``/``, juxtaposition, ``^`` or ``**`` with a plai
 parentheses), one pass over at most MAX_UNIT_LENGTH characters with at most MAX_FACTORS
 factors and MAX_NESTING levels of parentheses: linear time, no recursion beyond that
 bound. pint only ever sees one unit *name* at a time; the parser combines pint's units.
+
+The fast path: every unit of ``units.txt`` (and its prefixed forms) is also in the table
+TABLE below, a factor to SI and the exponents of the base dimensions, and the same parser
+combines those; pint is imported only for a name outside it (a plural, an unusual form).
+A test holds every entry equal to pint's own conversion. ``emaspec check`` of specs written
+with the format's usual units then never imports pint (nor numpy through it).
 """
 
 from __future__ import annotations
@@ -120,7 +126,7 @@ def to_si(value: object, kind: Kind) -> float:
         return _in_window(number, value, kind)
     number, unit = split_number(value)
     _require_finite(number, value)
-    if unit in ("", "1") and _si_dims(kind.si) == _dims("1"):
+    if unit in ("", "1") and _kind_unit(kind)[0].dims == ONE.dims:
         return _in_window(number, value, kind)
     if not unit:
         raise QuantityError(
@@ -129,6 +135,12 @@ def to_si(value: object, kind: Kind) -> float:
         )
     if unit.lower() == "db":
         raise QuantityError(f'dB is only for Bode gains; must be {kind.name}, got "{value}"')
+    try:
+        fast = _fast_si(number, unit, value, kind)
+    except _BadExpression as exc:
+        raise QuantityError(f'"{unit}" is not a unit expression ({exc}) in "{value}"') from None
+    if fast is not None:
+        return _in_window(fast, value, kind)
     try:
         parsed = parse_unit(unit)
     except _UnknownName as exc:
@@ -226,10 +238,12 @@ class _Parser:
     Left-associative as pint (and Python) read it: "W/m K" is W*K/m. Juxtaposition multiplies.
     """
 
-    def __init__(self, tokens: list[tuple[str, str]]) -> None:
+    def __init__(self, tokens: list[tuple[str, str]], name=None, one=None) -> None:
         self.tokens = tokens
         self.at = 0
         self.factors = 0
+        self.name = name or _unit  # a unit name -> a unit object that multiplies, divides and powers
+        self.one = one  # the dimensionless unit (pint's by default)
 
     def peek(self) -> str | None:
         return self.tokens[self.at][0] if self.at < len(self.tokens) else None
@@ -278,12 +292,12 @@ class _Parser:
         if self.factors > MAX_FACTORS:
             raise _BadExpression(f"more than {MAX_FACTORS} factors")
         if kind == "name":
-            return _unit(self.take("name"))
+            return self.name(self.take("name"))
         if kind == "number":
             # only the 1 of "1/s": a scale inside the unit ("2 m") is a typo, not a unit
             if _number(self.take("number")) != 1.0:
                 raise _BadExpression("a number inside the unit")
-            return registry().dimensionless
+            return self.one if self.one is not None else registry().dimensionless
         if kind == "(":
             if depth >= MAX_NESTING:
                 raise _BadExpression(f"parentheses nested deeper than {MAX_NESTING}")
@@ -295,15 +309,157 @@ class _Parser:
         raise _BadExpression(f"expected a unit, found {found!r}")
 
 
-def parse_unit(text: str):
-    """A unit expression as a pint Unit, in one bounded pass (see the module docstring)."""
+def parse_unit(text: str, name=None, one=None):
+    """A unit expression as a pint Unit (or, with ``name`` and ``one``, in that algebra), in one bounded pass."""
     if len(text) > MAX_UNIT_LENGTH:
         raise _BadExpression(f"{len(text)} characters, at most {MAX_UNIT_LENGTH}")
-    parser = _Parser(_tokens(text))
+    parser = _Parser(_tokens(text), name, one)
     result = parser.product(0)
     if parser.at != len(parser.tokens):
         raise _BadExpression(f"unexpected {parser.tokens[parser.at][1]!r}")
     return result
+
+
+# ---- the fast path: the format's units without pint ------------------------------------------
+
+BASE = ("length", "time", "mass", "current", "temperature", "angle")
+
+
+@dataclass(frozen=True)
+class Unit:
+    """A unit as its factor to SI and the exponents of BASE (offset: a temperature scale's zero, in K)."""
+
+    factor: float
+    dims: tuple[float, ...]
+    offset: float = 0.0
+
+    def __mul__(self, other: Unit) -> Unit:
+        return Unit(self.factor * other.factor, tuple(a + b for a, b in zip(self.dims, other.dims, strict=True)))
+
+    def __truediv__(self, other: Unit) -> Unit:
+        return Unit(self.factor / other.factor, tuple(a - b for a, b in zip(self.dims, other.dims, strict=True)))
+
+    def __pow__(self, exponent: float) -> Unit:
+        return Unit(self.factor**exponent, tuple(a * exponent for a in self.dims))
+
+
+def _base(*exponents: float, factor: float = 1.0, offset: float = 0.0) -> Unit:
+    return Unit(factor, tuple(float(e) for e in exponents), offset)
+
+
+_L, _T, _M, _I, _K, _A = (_base(*(1 if i == j else 0 for j in range(6))) for i in range(6))
+ONE = _base(0, 0, 0, 0, 0, 0)
+_PI = math.pi
+_N = _M * _L / _T**2
+_J = _N * _L
+_W = _J / _T
+_V = _W / _I
+_INCH = Unit(0.0254, _L.dims)
+_LBF = Unit(4.4482216152605, _N.dims)
+
+# every name of units.txt, its factor to SI and dimensions (the prefixes below combine with them)
+TABLE: dict[str, Unit] = {
+    **dict.fromkeys(("meter", "m", "metre"), _L),
+    **dict.fromkeys(("second", "s", "sec"), _T),
+    **dict.fromkeys(("gram", "g"), Unit(1e-3, _M.dims)),
+    **dict.fromkeys(("ampere", "A", "amp"), _I),
+    **dict.fromkeys(("kelvin", "K"), _K),
+    **dict.fromkeys(("degree_Celsius", "degC", "celsius", "degreeC"), Unit(1.0, _K.dims, 273.15)),
+    **dict.fromkeys(("radian", "rad"), _A),
+    **dict.fromkeys(("pi", "π"), Unit(_PI, ONE.dims)),
+    **dict.fromkeys(("degree", "deg", "°"), Unit(_PI / 180, _A.dims)),
+    **dict.fromkeys(("arcminute", "arcmin"), Unit(_PI / 180 / 60, _A.dims)),
+    **dict.fromkeys(("revolution", "rev", "turn", "cycle"), Unit(2 * _PI, _A.dims)),
+    **dict.fromkeys(("percent", "pct", "%"), Unit(0.01, ONE.dims)),
+    "ppm": Unit(1e-6, ONE.dims),
+    **dict.fromkeys(("inch", "in"), _INCH),
+    **dict.fromkeys(("foot", "ft"), Unit(12 * 0.0254, _L.dims)),
+    **dict.fromkeys(("minute", "min"), Unit(60.0, _T.dims)),
+    **dict.fromkeys(("hour", "h", "hr"), Unit(3600.0, _T.dims)),
+    **dict.fromkeys(("day", "d"), Unit(86400.0, _T.dims)),
+    **dict.fromkeys(("hertz", "Hz"), Unit(2 * _PI, (_A / _T).dims)),
+    **dict.fromkeys(("revolutions_per_minute", "rpm"), Unit(2 * _PI / 60, (_A / _T).dims)),
+    **dict.fromkeys(("newton", "N"), _N),
+    **dict.fromkeys(("pound_force", "lbf"), _LBF),
+    **dict.fromkeys(("joule", "J"), _J),
+    **dict.fromkeys(("watt", "W"), _W),
+    **dict.fromkeys(("pascal", "Pa"), _N / _L**2),
+    "bar": Unit(1e5, (_N / _L**2).dims),
+    "psi": Unit(4.4482216152605 / 0.0254**2, (_N / _L**2).dims),
+    **dict.fromkeys(("volt", "V"), _V),
+    **dict.fromkeys(("ohm", "Ω"), _V / _I),
+    **dict.fromkeys(("coulomb", "C"), _I * _T),
+    **dict.fromkeys(("farad", "F"), _I * _T / _V),
+    **dict.fromkeys(("henry", "H"), _V * _T / _I),
+}
+PREFIXES = {
+    **dict.fromkeys(("pico", "p"), 1e-12),
+    **dict.fromkeys(("nano", "n"), 1e-9),
+    **dict.fromkeys(("micro", "µ", "μ", "u"), 1e-6),
+    **dict.fromkeys(("milli", "m"), 1e-3),
+    **dict.fromkeys(("centi", "c"), 1e-2),
+    **dict.fromkeys(("deci", "d"), 1e-1),
+    **dict.fromkeys(("kilo", "k"), 1e3),
+    **dict.fromkeys(("mega", "M"), 1e6),
+    **dict.fromkeys(("giga", "G"), 1e9),
+}
+
+
+class _NotInTable(LookupError):
+    """A name the fast table does not hold: pint decides."""
+
+
+def table_unit(name: str) -> Unit:
+    """A unit name as the table holds it: the name itself, else a prefix and a name (as pint reads them)."""
+    if name == "%":
+        return TABLE["%"]
+    unit = TABLE.get(name)
+    if unit is not None:
+        return unit
+    for prefix in sorted((p for p in PREFIXES if name.startswith(p)), key=len, reverse=True):
+        base = TABLE.get(name[len(prefix) :])
+        if base is not None and base.offset == 0.0 and name[len(prefix) :] not in ("%", "pi", "π"):
+            return Unit(PREFIXES[prefix] * base.factor, base.dims)
+    raise _NotInTable(name)
+
+
+@cache
+def _kind_unit(kind: Kind) -> tuple[Unit, Unit | None]:
+    """The kind's SI unit and its fill unit in the table's algebra."""
+    fill = parse_unit(kind.fill, table_unit, ONE) if kind.fill else None
+    return parse_unit(kind.si.replace("**", "^"), table_unit, ONE), fill
+
+
+def _fast_si(number: float, unit: str, value: object, kind: Kind) -> float | None:
+    """``number`` ``unit`` in SI by the table, or None where a name is not in it (pint then decides)."""
+    try:
+        tokens = _tokens(unit)
+        if len(tokens) == 1 and tokens[0][0] == "name":
+            only = table_unit(tokens[0][1])
+            if only.offset:
+                written, si = only, number * only.factor + only.offset
+            else:
+                written = parse_unit(unit, table_unit, ONE)
+                si = number * written.factor
+        else:
+            written = parse_unit(unit, table_unit, ONE)
+            if any(table_unit(text).offset for k, text in tokens if k == "name"):
+                return None  # a temperature scale inside an expression: pint says what it makes of it
+            si = number * written.factor
+        target, fill = _kind_unit(kind)
+    except _NotInTable:
+        return None
+    have = written.dims
+    if have != target.dims and fill is not None:
+        missing = target.dims[5] - have[5]
+        have = (fill**missing * written).dims
+        si *= fill.factor**missing
+    if have != target.dims:
+        raise QuantityError(f'must be {kind.name} (e.g. "{kind.example}"), got "{value}"')
+    si /= target.factor
+    if not math.isfinite(si):
+        raise QuantityError(f"must be a finite number, got {value!r} (beyond the float range in {kind.unit_label})")
+    return si
 
 
 def _number(text: str) -> float:

@@ -278,12 +278,13 @@ def test_outputs_are_deterministic(cli, fmt):
 
 
 def test_check_path_keeps_heavy_modules_out():
-    # issue 2: scipy.optimize, matplotlib and pyarrow stay off the fast check path
+    # issues 2 and 12: the fast check path of the shipped specs imports neither pint (the units table
+    # holds their units), nor scipy, numba, matplotlib, pyarrow, jinja2, dask, typst or h5py
     code = (
         "import sys; from emaspec.cli import app\n"
         "try:\n    app(['check', '--no-config', 'specs/'])\n"
         "except SystemExit as e:\n    assert e.code == 0\n"
-        "heavy = ('scipy.optimize', 'matplotlib', 'pyarrow', 'jinja2')\n"
+        "heavy = ('pint', 'scipy', 'numba', 'matplotlib', 'pyarrow', 'jinja2', 'dask', 'typst', 'h5py')\n"
         "print('heavy:' + ','.join(m for m in heavy if m in sys.modules))"
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)

@@ -166,3 +166,56 @@ def test_values_beyond_the_float_range_are_not_finite():
         u.parse_gain(10**400)
     with pytest.raises(u.QuantityError, match="finite"):
         u.to_si("1e400 m", u.LENGTH)
+
+
+def _si_expression(dims) -> str:
+    names = ("m", "s", "kg", "A", "K", "rad")
+    return "*".join(f"{n}**{e:g}" for n, e in zip(names, dims, strict=True) if e) or "dimensionless"
+
+
+def test_the_fast_table_is_pint_for_every_entry():
+    # issue 12: the format's units without pint; pint (on u.txt) is the reference for every
+    # name and every prefixed form, to 1e-15 (the factors are products of a few exact constants)
+    reg = u.registry()
+    names = list(u.TABLE)
+    prefixed = [p + n for p in u.PREFIXES for n in ("m", "s", "g", "A", "N", "Pa", "rad", "deg", "Hz", "V", "W")]
+    for name in names + prefixed:
+        fast = u.table_unit(name)
+        if fast.offset:
+            assert reg.Quantity(0.0, name).to("K").magnitude == pytest.approx(fast.offset, rel=1e-15)
+            continue
+        ref = reg.Quantity(1.0, "percent" if name == "%" else name).to(_si_expression(fast.dims)).magnitude
+        assert fast.factor == pytest.approx(ref, rel=1e-15), name
+
+
+@pytest.mark.parametrize(
+    ("text", "kind"),
+    [
+        ("70 mm/s", u.SPEED),
+        ("40 deg/s^2", u.ANGULAR_ACCELERATION),
+        ("0.1 N*m/A", u.TORQUE_CONSTANT),
+        ("1.5e-5 kg*m^2", u.INERTIA),
+        ("-0.62 N*m/Pa/rad", u.HINGE_COEFFICIENT),
+        ("5 mm", u.SCREW_LEAD),
+        ("12000 rpm", u.ANGULAR_SPEED),
+        ("300 mm^2", u.AREA),
+        ("150 MPa", u.PRESSURE),
+        ("15 min", u.TIME),
+        ("0.4 Hz", u.FREQUENCY),
+        ("70 degC", u.TEMPERATURE),
+        ("6 K/W", u.THERMAL_RESISTANCE),
+        ("13 %", u.FRACTION),
+        ("2 h", u.TIME),
+    ],
+)
+def test_the_fast_path_converts_as_pint_does(text, kind):
+    # the same value through the table and through pint's own parser (the path the table skips)
+    number, unit = u.split_number(text)
+    fast = u._fast_si(number, unit, text, kind)
+    reg = u.registry()
+    written = reg.Quantity(number, u.parse_unit(unit))
+    target = reg.parse_units(kind.si)
+    if written.dimensionality != target.dimensionality and kind.fill:
+        missing = float(target.dimensionality.get("[angle]", 0)) - float(written.dimensionality.get("[angle]", 0))
+        written = written * reg.parse_units(kind.fill) ** missing
+    assert fast == pytest.approx(float(written.to(target).magnitude), rel=1e-15)
