@@ -278,7 +278,7 @@ def _inputs(spec_paths: list[Path], reduced_path: Path | None, template_dir: Pat
         if spec is not None:
             from emaspec.profile.files import mission_files
 
-            found += [path.parent / f.name for f in mission_files(spec, path.parent)]
+            found += [path.parent / name for f in mission_files(spec, path.parent) for name in f.names]
     if reduced_path is not None:
         found.append(reduced_path)
     if template_dir is not None and template_dir.is_dir():

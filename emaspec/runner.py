@@ -214,7 +214,7 @@ def inputs_of(report: FileReport, options: CheckOptions = CheckOptions()) -> lis
     if spec is not None and spec.mission is not None:
         from emaspec.profile.files import mission_files
 
-        files += [path.parent / f.name for f in mission_files(spec, path.parent)]
+        files += [path.parent / name for f in mission_files(spec, path.parent) for name in f.names]
     if options.config is not None:
         files.append(Path(options.config))
     elif options.use_config:

@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from emaspec.profile.columns import column_map, column_scales
+from emaspec.profile.columns import column_map
 from emaspec.spec.model import ProfileRef, Spec
 
 
@@ -84,23 +85,25 @@ def check_profiles(spec: Spec, folder: Path, chunk_rows: int = 1_000_000, allow_
 
 
 def _check_file(spec: Spec, folder: Path, f, chunk_rows: int, allow_outside: bool, problems, summaries) -> None:
-    """One file (emaspec.profile.files.DataFile) of profile f.index, read through once."""
-    from emaspec.profile.readers import ProfileError, iter_chunks
+    """One flight (emaspec.profile.files.DataFile: a file, or its segments) of profile f.index, read through once,
+    as the reduction reads it (emaspec.profile.record)."""
+    from emaspec.profile.readers import ProfileError
+    from emaspec.profile.record import record_stream
 
     i, ref = f.index, spec.mission.profiles[f.index]
-    path = folder / f.name
-    if not path.is_file():
+    if not all((folder / name).is_file() for name in f.names):
         return  # EMA-SPEC-011 says so already
     found: dict[str, ProfileProblem] = {}
-    columns, scales = column_map(ref), column_scales(spec, ref)
-    root = None if allow_outside else folder
+    columns = column_map(ref)
     frame, pos_unit, load_unit = _limits(spec, ref)
     gap = _LoadGap(spec) if _compares_load(spec, ref) else None
     row0, last, first_t, labels = 0, None, None, set()
     try:
-        for cols in iter_chunks(path, columns, scales, chunk_rows, root=root):
+        stream = record_stream(spec, ref, folder, f.names, chunk_rows, allow_outside)
+        shown = {os.fspath(folder / name): name for name in f.names}
+        for cols in stream:
             if frame is not None:
-                _limit_problems(i, ref, f.name, cols, frame, pos_unit, load_unit, row0, last, found)
+                _limit_problems(i, ref, f.name, cols, frame, pos_unit, load_unit, row0, last, found, stream, shown)
             if gap is not None:
                 gap.add(cols)
             if "phase" in cols:
@@ -134,7 +137,8 @@ def _compares_load(spec: Spec, ref: ProfileRef) -> bool:
     return bool(spec.load and c and c.q and c.alpha and c.phase and ref.at == "hinge")
 
 
-def _limit_problems(i, ref, name, cols, frame, pos_unit, load_unit, row0, last, found) -> None:
+def _limit_problems(i, ref, name, cols, frame, pos_unit, load_unit, row0, last, found, stream, shown) -> None:
+    """The first sample beyond each limit of the record's frame; ``shown``: stream file -> its name in the spec."""
     checks = []
     if frame.travel:
         low, high = frame.travel
@@ -145,12 +149,10 @@ def _limit_problems(i, ref, name, cols, frame, pos_unit, load_unit, row0, last, 
         load = cols["load"]
         checks.append(("max_load", "load", np.abs(load) > frame.max_load, load, frame.max_load, load_unit))
     if frame.max_speed is not None and cols["time"].size:
-        t = cols["time"]
+        # over the record's step, as the reduction's speeds: the written times' rounding stays out
         x = cols["position"]
-        t_prev = np.concatenate(([last[0]], t[:-1])) if last else np.concatenate(([t[0]], t[:-1]))
         x_prev = np.concatenate(([last[1]], x[:-1])) if last else np.concatenate(([x[0]], x[:-1]))
-        with np.errstate(invalid="ignore", divide="ignore"):
-            speed = np.where(t > t_prev, (x - x_prev) / (t - t_prev), 0.0)
+        speed = (x - x_prev) / stream.step
         checks.append(
             (
                 "max_speed",
@@ -165,11 +167,16 @@ def _limit_problems(i, ref, name, cols, frame, pos_unit, load_unit, row0, last, 
         if key in found or not np.any(bad):
             continue
         j = int(np.argmax(bad))
+        where, column = stream.locate(row0 + j), column_map(ref)[role]
+        if where is not None:  # a file's own row (the stream's files are named from the spec's folder)
+            at = f"{shown.get(where[0], where[0])}: column '{column}', row {where[1]}"
+        else:  # resampled: a time, not a row
+            at = f"{name}: column '{column}', at {cols['time'][j]:.9g} s"
         found[key] = ProfileProblem(
             i,
             "limit",
-            f"{name}: column '{column_map(ref)[role]}', row {row0 + j + 1}: {values[j]:.5g} {unit} beyond "
-            f"limits.{ref.at}.{key} ({limit:.5g} {unit}); {int(np.count_nonzero(bad))} such rows in this chunk",
+            f"{at}: {values[j]:.5g} {unit} beyond "
+            f"limits.{ref.at}.{key} ({limit:.5g} {unit}); {int(np.count_nonzero(bad))} such samples in this chunk",
             float(values[j]),
             float(limit),
             unit,

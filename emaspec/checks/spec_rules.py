@@ -282,16 +282,17 @@ class MissingFile(Rule):
         from emaspec.profile.files import is_pattern, profile_entries, profile_files
 
         root = _root(ctx)
-        for f, resolved in _referenced_files(ctx):
+        for name, path, resolved in _referenced_files(ctx):
             if isinstance(resolved, PathProblem):
-                yield self.at(ctx, f.path, f'referenced file "{f.name}" cannot be opened: {resolved}')
+                yield self.at(ctx, path, f'referenced file "{name}" cannot be opened: {resolved}')
             elif (ctx.allow_outside or is_within(resolved, root)) and not resolved.is_file():
-                yield self.at(ctx, f.path, f'referenced file "{f.name}" does not exist (looked for {resolved})')
+                yield self.at(ctx, path, f'referenced file "{name}" does not exist (looked for {resolved})')
         mission = ctx.spec.mission
         for i, ref in enumerate(mission.profiles if mission else ()):
             files = profile_files(ref, i, ctx.folder)
+            parts = [part for f in files for part in f.parts]
             for name, _, path in profile_entries(ref, i):
-                if is_pattern(name) and not any(f.pattern == name and f.path == path for f in files):
+                if is_pattern(name) and not any(pattern == name and at == path for _, at, pattern in parts):
                     yield self.at(ctx, path, f'no file in the spec\'s folder matches the pattern "{name}"')
             names = [f.name for f in files]
             for f in files:
@@ -323,12 +324,12 @@ class PathOutside(Rule):
         if ctx.allow_outside:
             return
         root = _root(ctx)
-        for f, resolved in _referenced_files(ctx):
+        for name, path, resolved in _referenced_files(ctx):
             if not isinstance(resolved, PathProblem) and not is_within(resolved, root):
                 yield self.at(
                     ctx,
-                    f.path,
-                    f'referenced file "{f.name}" is outside the spec\'s folder; use --allow-outside to read it',
+                    path,
+                    f'referenced file "{name}" is outside the spec\'s folder; use --allow-outside to read it',
                 )
 
 
@@ -337,16 +338,17 @@ def _root(ctx: CheckContext) -> Path:
 
 
 def _referenced_files(ctx: CheckContext):
-    """Each data file of the mission (emaspec.profile.files), resolved (symlinks and ``..``), or the
-    PathProblem that stops it."""
+    """(name, spec path, resolved) of each data file of the mission (emaspec.profile.files; a flight's
+    segments each), resolved (symlinks and ``..``), or the PathProblem that stops it."""
     from emaspec.profile.files import mission_files
 
     for f in mission_files(ctx.spec, ctx.folder):
-        try:
-            resolved = real_path(ctx.folder / f.name)
-        except PathProblem as exc:
-            resolved = exc
-        yield f, resolved
+        for name, path, _ in f.parts:
+            try:
+                resolved = real_path(ctx.folder / name)
+            except PathProblem as exc:
+                resolved = exc
+            yield name, path, resolved
 
 
 class BoundsOrder(Rule):

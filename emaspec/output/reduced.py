@@ -161,6 +161,51 @@ class ThermalFigures(_Doc):
     envelope_model: str = Field(description="The model of the envelope's worst case.")
 
 
+class SegmentProvenance(_Doc):
+    """One file of a flight recorded in several (segments, joined in order into one record)."""
+
+    file: str
+    sha256: str
+    rows: int = Field(description="Data rows read from it. [-]")
+
+
+class ClockProvenance(_Doc):
+    """One clock of a record (a multi-rate or resampled one): a time column and the channels sampled with it."""
+
+    time: str = Field(description="Its time column.")
+    channels: list[str] = Field(description="The roles sampled with it.")
+    samples: int = Field(description="Its samples, exact duplicates dropped. [-]")
+    step: float | None = Field(description="Its own step, the mean of its first 65 536 steps. [s]")
+    jitter: float = Field(description="Largest deviation of one of its steps from its step, share of it. [-]")
+    largest_step: float = Field(description="Its longest step between samples. [s]")
+    duplicates_dropped: int = Field(description="Exact duplicates dropped. [-]")
+
+
+class Reading(_Doc):
+    """How a record was read (mission.profiles[]: duplicates, jitter, resample, max_gap, multirate,
+    segments) and what the read measured; a profile of several flights: added up (the largest
+    jitter and step)."""
+
+    duplicates: str = Field("drop-exact", description="The duplicate policy: drop-exact or error.")
+    duplicates_dropped: int = Field(0, description="Samples dropped as exact repeats of the one before. [-]")
+    jitter: float | None = Field(
+        None,
+        description="Measured: the largest deviation of a sample step from the record's step, as a share of it; "
+        "none when resampled. The reduction's speeds are differences over the record's step. [-]",
+    )
+    jitter_tolerance: float | None = Field(None, description="The largest jitter accepted (the spec's jitter). [-]")
+    largest_step: float | None = Field(
+        None, description="The longest step between two samples read (with resample: interpolated across). [s]"
+    )
+    max_gap: float | None = Field(None, description="With resample: the longest step accepted. [s]")
+    trimmed: float = Field(
+        0.0, description="Time left out at the record's ends where a multi-rate channel had no sample. [s]"
+    )
+    clocks: list[ClockProvenance] = Field(
+        default_factory=list, description="A multi-rate or resampled record: each of its clocks."
+    )
+
+
 class FileProvenance(_Doc):
     """One file of a profile that names several flights: its hash, not its content."""
 
@@ -170,6 +215,10 @@ class FileProvenance(_Doc):
     step: float = Field(description="Sample step. [s]")
     duration: float = Field(description="[s]")
     count: int = Field(description="Occurrences over the life. [-]")
+    reading: Reading | None = Field(None, description="How it was read and what the read measured.")
+    segments: list[SegmentProvenance] = Field(
+        default_factory=list, description="A flight in several files: each, in order."
+    )
 
 
 class Provenance(_Doc):
@@ -187,6 +236,10 @@ class Provenance(_Doc):
     resampled: bool
     files: list[FileProvenance] = Field(
         default_factory=list, description="A profile of several flights: each file (at most MAX_SERIES listed)."
+    )
+    reading: Reading | None = Field(None, description="How the record was read and what the read measured.")
+    segments: list[SegmentProvenance] = Field(
+        default_factory=list, description="A flight in several files: each, in order (at most MAX_SERIES listed)."
     )
 
 

@@ -94,7 +94,7 @@ def reduce_file(
     spec: Spec,
     index: int,
     folder: Path,
-    name: str,
+    name: str | tuple[str, ...],
     count: int,
     dynamics=None,
     chunk_rows: int = 1_000_000,
@@ -102,7 +102,8 @@ def reduce_file(
     allow_outside: bool = False,
     progress: Callable[[int], None] | None = None,
 ) -> ProfileResult:
-    """One file of profile ``index`` in one streaming pass: its partial results and thermal figures.
+    """One flight of profile ``index`` (its file, or its segments in order) in one streaming pass: its
+    partial results and thermal figures.
 
     The task of a worker: everything it needs comes in its arguments, and what it returns is
     small (no sample). ``limits`` are the dynamic filter's (filter_limits, found once).
@@ -133,7 +134,7 @@ def reduce_profile(
     merged = ProfileMerge()
     for f in profile_files(ref, index, folder):
         args = (dynamics, chunk_rows, limits, allow_outside, progress)
-        merged.add(reduce_file(spec, index, folder, f.name, f.count, *args))
+        merged.add(reduce_file(spec, index, folder, f.names, f.count, *args))
     return merged.result()
 
 
@@ -174,7 +175,7 @@ def reduce_spec(
 
         def serial():
             for f in files:
-                r = reduce_file(spec, f.index, folder, f.name, f.count, *args, tell)
+                r = reduce_file(spec, f.index, folder, f.names, f.count, *args, tell)
                 if progress:
                     progress(0, 1)
                 yield r

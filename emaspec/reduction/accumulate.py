@@ -276,8 +276,10 @@ class StreamInfo:
 class ProfileResult:
     """One file's partial results (or a profile's, its files merged), before the document.
 
-    ``name`` the file (from the spec's folder), ``count`` its occurrences over the life,
-    ``sha256`` its digest (computed while it was read), ``laws`` the (j, k) of fatigue and
+    ``name`` the file (from the spec's folder; a flight's segments joined with " + "), ``count``
+    its occurrences over the life, ``sha256`` its digest (computed while it was read; of segments,
+    the digest of their digests and names in order), ``segments`` the digest of each segment
+    (a flight in several files), ``laws`` the (j, k) of fatigue and
     wear; ``thermal`` its thermal figures (emaspec.reduction.document.file_thermal).
     """
 
@@ -300,6 +302,8 @@ class ProfileResult:
     stroke_cycles: Rainflow
     thermal: object | None = None
     files: tuple = ()  # a merged profile: the provenance of each of its files (doc.FileProvenance)
+    segments: tuple = ()  # a flight in several files: its doc.SegmentProvenance, in order
+    reading: object | None = None  # how the record was read and what the read measured (doc.Reading)
 
 
 def accumulate_profile(
@@ -316,7 +320,8 @@ def accumulate_profile(
 
     ``stroke`` [m or rad] is the range the damage is binned over (about zero deflection);
     ``fastest`` [s] the fastest time constant of the thermal models, which sets the block;
-    ``name`` and ``count`` the file (default: the profile's one file) and its occurrences.
+    ``name`` and ``count`` the flight's file (or its segments; default: the profile's one flight)
+    and its occurrences.
     The per-sample work is one compiled loop a chunk (emaspec.reduction.kernel); the file's
     digest is computed in a thread beside the read, not in a second pass after it.
     """
@@ -344,9 +349,12 @@ def accumulate_profile(
     no_phase = None
     t_first = t_last = math.nan
     rows = 0
-    name = name or stream.name or ref.file
-    stream.name = name
-    digest = _Digest(stream.folder / name)
+    from emaspec.profile.record import flight_names
+
+    given = name or stream.name
+    names = flight_names(ref, stream.folder) if given is None else (given,) if isinstance(given, str) else tuple(given)
+    stream.name = names
+    digests = [_Digest(stream.folder / n) for n in names]
     for c in stream:
         if heat is None:
             heat = _Thermal(stream.step)
@@ -398,7 +406,7 @@ def accumulate_profile(
             blocks,
         )
         if not (np.isfinite(total).all() and np.isfinite(heat_state[1:4]).all()):
-            raise _overflow(ref, c, laws, rows)
+            raise _overflow(ref, c, laws, rows, stream)
         rows += c.t.size
         if done:
             heat.blocks.append(blocks[:done].copy())
@@ -430,11 +438,16 @@ def accumulate_profile(
         for i, name in enumerate(phases.names)
     }
     info = StreamInfo(stream.samples, stream.step, stream.filtered, stream.change, _dynamic_filter(stream))
+    stats = stream.record.stats
+    rows = list(stats.files.values())
+    segments = tuple(
+        doc.SegmentProvenance(file=n, sha256=d.result(), rows=k) for n, d, k in zip(names, digests, rows, strict=True)
+    )
     return ProfileResult(
         ref,
-        name,
+        " + ".join(names),
         count if count is not None else ref.count,
-        digest.result(),
+        segments[0].sha256 if len(segments) == 1 else _digest_of(segments),
         info,
         _extremes_of(extremes, phases.names),
         fat,
@@ -448,10 +461,49 @@ def accumulate_profile(
         DynamicLoadSums(float(total[kernel.R_CUBE]), float(total[kernel.R_SPEED])),
         load_cycles,
         stroke_cycles,
+        segments=segments if len(segments) > 1 else (),
+        reading=_reading(stats),
     )
 
 
-def _overflow(ref: ProfileRef, c, laws, rows: int) -> ProfileError:
+def _digest_of(segments) -> str:
+    """The digest of a flight in segments: of each one's digest and name, in order (as a fleet's, in its order)."""
+    import hashlib
+
+    return hashlib.sha256("".join(f"{s.sha256}  {s.file}\n" for s in segments).encode()).hexdigest()
+
+
+def _reading(stats) -> doc.Reading:
+    """What the read saw (emaspec.profile.readers.RecordStats) as the provenance's entry; each clock listed
+    for a multi-rate or resampled record."""
+    finite = lambda x: float(x) if math.isfinite(x) else None  # noqa: E731
+    clocks = []
+    if len(stats.clocks) > 1 or stats.resampled:
+        clocks = [
+            doc.ClockProvenance(
+                time=c.time,
+                channels=list(c.roles),
+                samples=c.samples,
+                step=finite(c.step),
+                jitter=c.jitter,
+                largest_step=c.largest_step,
+                duplicates_dropped=c.dropped,
+            )
+            for c in stats.clocks
+        ]
+    return doc.Reading(
+        duplicates=stats.duplicates,
+        duplicates_dropped=stats.dropped,
+        jitter=stats.jitter,
+        jitter_tolerance=None if stats.resampled else stats.jitter_tolerance,
+        largest_step=stats.largest_step,
+        max_gap=stats.max_gap,
+        trimmed=stats.trimmed,
+        clocks=clocks,
+    )
+
+
+def _overflow(ref: ProfileRef, c, laws, rows: int, stream) -> ProfileError:
     """The row where the damage integrals |F|^j |V|^k or the square load leave the float range."""
     (fj, fk), (wj, wk) = laws
     with np.errstate(all="ignore"):
@@ -463,7 +515,10 @@ def _overflow(ref: ProfileRef, c, laws, rows: int) -> ProfileError:
         f"the load {c.load[i]:.6g} at the actuator (speed {c.v[i]:.6g}) puts the damage integrals"
         f" |F|^{fj:g}|V|^{fk:g}, |F|^{wj:g}|V|^{wk:g} or F^2 beyond the float range"
     )
-    return ProfileError(ref.file, message, name, rows + i + 1)
+    where = stream.record.locate(rows + i) if stream.record is not None else None
+    if where is None:
+        return ProfileError(" + ".join(stream.name), f"{message}, at {c.t[i]:.9g} s", name)
+    return ProfileError(where[0], message, name, where[1])
 
 
 class _Digest:

@@ -254,6 +254,8 @@ def _profile_reduction(spec: Spec, folder: Path, r: ProfileResult, laws) -> doc.
             at=r.ref.at,
             resampled=r.ref.resample is not None,
             files=list(r.files[: doc.MAX_SERIES]),
+            reading=r.reading,
+            segments=list(r.segments[: doc.MAX_SERIES]),
         ),
         adaptation=doc.Adaptation(
             dynamics_filtered=r.stream.filtered,

@@ -55,7 +55,30 @@ def _severe_merge(a: _Severe, b: _Severe) -> _Severe:
 
 def provenance(r: ProfileResult) -> doc.FileProvenance:
     return doc.FileProvenance(
-        file=r.name, sha256=r.sha256, samples=r.stream.samples, step=r.stream.step, duration=r.duration, count=r.count
+        file=r.name,
+        sha256=r.sha256,
+        samples=r.stream.samples,
+        step=r.stream.step,
+        duration=r.duration,
+        count=r.count,
+        reading=r.reading,
+        segments=list(r.segments),
+    )
+
+
+def merged_reading(readings: list[doc.Reading]) -> doc.Reading:
+    """The reading of a profile's flights: drops and trims added up, the largest jitter and step (each
+    flight's clocks stay with its file)."""
+    first = readings[0]
+    jitters = [r.jitter for r in readings if r.jitter is not None]
+    return doc.Reading(
+        duplicates=first.duplicates,
+        duplicates_dropped=sum(r.duplicates_dropped for r in readings),
+        jitter=max(jitters) if jitters else None,
+        jitter_tolerance=first.jitter_tolerance,
+        largest_step=max(r.largest_step for r in readings),
+        max_gap=first.max_gap,
+        trimmed=sum(r.trimmed for r in readings),
     )
 
 
@@ -118,6 +141,8 @@ class ProfileMerge:
             heat=None,
             thermal=worst_thermal(self._thermals),
             files=tuple(self._files),
+            segments=(),
+            reading=merged_reading([f.reading for f in self._files]),
         )
 
 

@@ -60,7 +60,7 @@ def reduce_files(
         def submit() -> None:
             f = next(todo, None)
             if f is not None:
-                future = client.submit(reduce_file, spec, f.index, folder, f.name, f.count, *args, None, pure=False)
+                future = client.submit(reduce_file, spec, f.index, folder, f.names, f.count, *args, None, pure=False)
                 pending.append((f, future))
 
         for _ in range(window):

@@ -1,33 +1,29 @@
-"""Read: a recorded profile's columns, scaled to SI, chunk by chunk (a resampled record whole, then sliced)."""
+"""Read: a recorded flight's columns, scaled to SI and checked, chunk by chunk (emaspec.profile.record)."""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Sequence
 from pathlib import Path
 
-from emaspec.profile.columns import column_map, column_scales
-from emaspec.profile.readers import iter_chunks, read_profile
+from emaspec.profile.readers import RecordStream
+from emaspec.profile.record import record_stream
 from emaspec.spec.model import ProfileRef, Spec
 
 
 def raw_chunks(
-    spec: Spec, ref: ProfileRef, folder: Path, chunk_rows: int, allow_outside: bool = False, name: str | None = None
-) -> Iterator[dict]:
-    """Scaled columns role -> array, ``chunk_rows`` rows at a time, checked by the readers.
+    spec: Spec,
+    ref: ProfileRef,
+    folder: Path,
+    chunk_rows: int,
+    allow_outside: bool = False,
+    name: str | Sequence[str] | None = None,
+) -> RecordStream:
+    """Scaled columns role -> array, ``chunk_rows`` rows at a time, on the record's uniform grid.
 
-    ``name`` is the file, from ``folder`` (default the profile's one file). The data must
-    come from inside ``folder`` (the spec's), links and symlinks resolved, unless
-    ``allow_outside``.
+    ``name`` is the flight's file, or its segments in order, from ``folder`` (default the
+    profile's one flight). The data must come from inside ``folder`` (the spec's), links and
+    symlinks resolved, unless ``allow_outside``. The stream's ``step`` is the grid's (the
+    record's own step, or resample's), set before its first chunk; its ``stats`` say what the
+    read saw (jitter, duplicates dropped, segments) once it is read through.
     """
-    path = folder / (name if name is not None else ref.file)
-    scales = column_scales(spec, ref)
-    columns = column_map(ref)
-    root = None if allow_outside else folder
-    if ref.resample is None:
-        yield from iter_chunks(path, columns, scales, chunk_rows, root=root)
-        return
-    p = read_profile(path, columns, scales, resample_step=ref.resample, root=root)
-    whole = {"time": p.time, "position": p.position, "load": p.load, "q": p.q, "alpha": p.alpha, "phase": p.phase}
-    whole = {k: v for k, v in whole.items() if v is not None and k in columns}
-    for i in range(0, p.samples, chunk_rows):
-        yield {k: v[i : i + chunk_rows] for k, v in whole.items()}
+    return record_stream(spec, ref, folder, name, chunk_rows, allow_outside)

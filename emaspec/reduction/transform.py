@@ -114,12 +114,13 @@ class ProfileStream:
     model: object | None = None
     limits: object | None = None
     allow_outside: bool = False
-    name: str | None = None  # the file, from ``folder``; default the profile's one file
+    name: str | tuple[str, ...] | None = None  # the flight's file or segments, from ``folder``; default the profile's
     change: Change = field(default_factory=Change)
     filtered: bool = False
     filter: object | None = None  # the ProfileFilter used (its limits in the record's frame)
     samples: int = 0
     step: float = math.nan
+    record: object | None = None  # the RecordStream read (emaspec.profile.readers.align): its stats, locate
 
     def __iter__(self) -> Iterator[Chunk]:
         spec, ref = self.spec, self.ref
@@ -135,12 +136,16 @@ class ProfileStream:
         filt = None
         diff = Differences()
         if self.name is None:
-            self.name = ref.file
-        chunks = raw_chunks(spec, ref, self.folder, self.chunk_rows, self.allow_outside, self.name)
+            from emaspec.profile.record import flight_names
+
+            self.name = flight_names(ref, self.folder)
+        chunks = self.record = raw_chunks(spec, ref, self.folder, self.chunk_rows, self.allow_outside, self.name)
         for cols, after in _with_next(chunks):
             t, pos, load = cols["time"], cols["position"], cols["load"]
             if self.samples == 0:
-                self.step = float(t[1] - t[0]) if t.size > 1 else 1.0
+                # the record's step (the mean of its first steps, or resample's): the speeds and the
+                # filter work on it, so the rounding of the written times does not enter them
+                self.step = chunks.step
                 filt = dynamic_filter(spec, ref, self.dynamics, self.limits, ratio_at_zero, self.step)
                 self.filtered, self.filter = filt is not None, filt
             self.samples += t.size

@@ -14,7 +14,16 @@ import datetime
 import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, WrapValidator, model_validator
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    StringConstraints,
+    WrapValidator,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
 from emaspec import units as u
@@ -596,11 +605,49 @@ class Adaptation(_Section):
     )
 
 
-class FlightFile(_Section):
-    """One file of a profile that names several (a fleet, a test campaign): each file one flight."""
+DataName = Annotated[str, StringConstraints(min_length=1, max_length=4096)]
+# the readers' defaults (emaspec.profile.readers.base; the spec imports nothing above it, a test
+# keeps the two equal)
+JITTER = 0.2
 
-    file: str = Field(min_length=1, max_length=4096, description="Data file or glob pattern, from the spec's folder.")
+
+class FlightFile(_Section):
+    """One flight of a profile that names several (a fleet, a test campaign): one file, or its segments."""
+
+    file: str | None = Field(
+        None, min_length=1, max_length=4096, description="Data file or glob pattern, from the spec's folder."
+    )
+    segments: list[DataName] | None = Field(
+        None,
+        min_length=1,
+        description="Or the files of this one flight, joined in order into one record (names or glob patterns, "
+        "a pattern's matches in name order).",
+    )
     count: int | None = Field(None, gt=0, description="Its occurrences over the life; default the profile's count. [-]")
+
+    @model_validator(mode="after")
+    def _file_or_segments(self) -> FlightFile:
+        if (self.file is None) == (self.segments is None):
+            raise PydanticCustomError("incomplete", "give file or segments (the files of one flight), not both")
+        return self
+
+
+class Multirate(_Section):
+    """Channels sampled on a clock of their own: each names the time column its samples go with.
+
+    A channel's own time column (its cells empty below its last sample in a table, or a dataset
+    of its own length), or the record's time column itself for a channel left empty between its
+    samples (NaN, a null, an empty cell). Channels that name the same time column are sampled
+    together. Each clock is checked as a record is (duplicates, jitter, gaps), and its channels
+    are interpolated linearly onto the record's grid (columns.time's samples, or resample's),
+    a phase label held until the next.
+    """
+
+    position: str | None = Field(None, min_length=1, description="Time column of the position's samples.")
+    load: str | None = Field(None, min_length=1, description="Time column of the load's samples.")
+    q: str | None = Field(None, min_length=1, description="Time column of the dynamic pressure's samples.")
+    alpha: str | None = Field(None, min_length=1, description="Time column of the angle of attack's samples.")
+    phase: str | None = Field(None, min_length=1, description="Time column of the phase labels (events: each holds).")
 
 
 def _flight_files(value: Any) -> Any:
@@ -634,18 +681,69 @@ class ProfileRef(_Section):
     units: ColumnUnits = Field(default_factory=ColumnUnits, description="Units of the columns.")
     resample: quantity(u.TIME, gt=0) | None = Field(
         None,
-        description="Resample a non-uniform record to this step; without it, non-uniform sampling is an error. [s]",
+        description="Interpolate every channel onto a uniform grid of this step (a record sampled at several "
+        "rates, or with holes up to max_gap); without it, the record must be uniformly sampled. [s]",
+    )
+    max_gap: quantity(u.TIME, gt=0) | None = Field(
+        None,
+        description="With resample: the longest step between samples interpolated across; default 50 ms (half "
+        "the period of the paper's fastest position loop, 10 Hz), or 1.5 times a clock's own step where longer. [s]",
+    )
+    jitter: Share = Field(
+        JITTER,
+        description="Without resample: the largest deviation of a sample step from the record's step (the mean of "
+        "its first 65 536 steps), as a share of it, still read as uniform sampling; default 20 %: twice what 9 "
+        "significant digits leave on a 10 h record at 1 kHz. The measured jitter is in the reduced document. [-]",
+    )
+    duplicates: Literal["drop-exact", "error"] = Field(
+        "drop-exact",
+        description="A sample at the time of the one before (blocks written one after another repeat the joint "
+        "one): drop-exact drops it when it repeats every value (counted in the reduced document) and refuses it "
+        "otherwise; error refuses every repeated time.",
+    )
+    multirate: Multirate | None = Field(
+        None, description="Channels sampled on a clock of their own, interpolated onto the record's grid."
+    )
+    segments: list[DataName] | None = Field(
+        None,
+        min_length=1,
+        description="One flight recorded in several files, joined in order into one record, its joints checked "
+        "(names or glob patterns, a pattern's matches in name order); instead of file. Not files: those are "
+        "flights of their own.",
     )
     adapt: Adaptation = Field(default_factory=Adaptation, description="Dynamic and load adaptation.")
 
     @model_validator(mode="after")
     def _files_and_counts(self) -> ProfileRef:
-        if (self.file is None) == (self.files is None):
-            raise PydanticCustomError("incomplete", "give file or files (a list of flights), not both")
+        given = [name for name in ("file", "files", "segments") if getattr(self, name) is not None]
+        if len(given) != 1:
+            raise PydanticCustomError(
+                "incomplete", "give one of file, files (flights of their own) or segments (the files of one flight)"
+            )
         if self.count is None and (self.files is None or any(f.count is None for f in self.files)):
             raise PydanticCustomError(
                 "incomplete", "give count (how many times it occurs over the life), or a count for every file"
             )
+        return self
+
+    @model_validator(mode="after")
+    def _sampling(self) -> ProfileRef:
+        if self.max_gap is not None and self.resample is None:
+            raise PydanticCustomError(
+                "incomplete", "max_gap is the longest hole resample interpolates across: give resample too"
+            )
+        if "jitter" in self.model_fields_set and self.resample is not None:
+            raise PydanticCustomError(
+                "conflict", "jitter bounds the steps of a record read as it is; with resample, max_gap bounds them"
+            )
+        if self.multirate is not None:
+            mapped = {k for k, v in (self.columns.model_dump() if self.columns else {}).items() if v is not None}
+            mapped |= {"time", "position", "load"}
+            for role, time in self.multirate.model_dump().items():
+                if time is not None and role not in mapped:
+                    raise PydanticCustomError(
+                        "incomplete", "multirate.{role} names a time column, but columns maps no {role}", {"role": role}
+                    )
         return self
 
 

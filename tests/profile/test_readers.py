@@ -20,7 +20,7 @@ import scipy.io
 
 from emaspec.errors import EmaspecError
 from emaspec.profile import readers as r
-from emaspec.profile.readers import ProfileError, iter_chunks, read_profile, write_csv, write_parquet
+from emaspec.profile.readers import ProfileError, Sampling, iter_chunks, read_profile, write_csv, write_parquet
 
 COLUMNS = {"time": "t", "position": "x_mm", "load": "F", "q": "q", "alpha": "aoa", "phase": "phase"}
 BASIC = {"time": "t", "position": "x_mm", "load": "F"}
@@ -229,8 +229,11 @@ def test_unreadable_files(tmp_path, name, phrase):
         (BASIC, {"load": 0.0}, {}, "non-zero"),
         (BASIC, {"time": -1.0}, {}, "positive"),
         (BASIC, {"q": 2.0}, {}, "no column"),
-        (BASIC, None, {"max_gap": 1.0}, "max_gap"),
-        (BASIC, None, {"resample_step": 0.0}, "resample_step"),
+        (BASIC, None, {"sampling": Sampling(max_gap=1.0)}, "give resample too"),
+        (BASIC, None, {"sampling": Sampling(resample=0.0)}, "resample must be a positive"),
+        (BASIC, None, {"sampling": Sampling(duplicates="keep")}, "drop-exact, error"),
+        (BASIC, None, {"sampling": Sampling(jitter=2.0)}, "jitter must be"),
+        (BASIC, None, {"sampling": Sampling(multirate=(("time", "t2"),))}, "not a mapped channel"),
     ],
 )
 def test_bad_arguments(tmp_path, columns, scale, options, phrase):
@@ -383,26 +386,39 @@ def test_duplicate_time(tmp_path):
     assert "duplicate time 0.2 s" in str(exc) and "row 3" in str(exc)
 
 
-def test_gap_is_an_error_even_when_resampling(tmp_path):
+def test_a_gap_is_an_error_and_resample_interpolates_up_to_max_gap(tmp_path):
     table = _table(100)
     table["t"][60:] += 0.05  # the step to row 61 is 0.06 s, six median steps
     write_csv(tmp_path / "p.csv", table)
-    for options in ({}, {"resample_step": 0.01}):
-        exc = _raises(tmp_path / "p.csv", **options)
-        _located(exc, "t", 61)
-        assert "gap of 0.06 s" in str(exc)
-    # a wider max_gap lets it through to the uniformity check
-    _located(_raises(tmp_path / "p.csv", max_gap=10.0), "t", 61)
+    exc = _raises(tmp_path / "p.csv")
+    _located(exc, "t", 61)
+    assert "gap of 0.06 s" in str(exc) and "give resample" in str(exc)
+    # resample: the gap check is max_gap's only, default 0.05 s (the step's 1.5 times is less)
+    exc = _raises(tmp_path / "p.csv", sampling=Sampling(resample=0.01))
+    _located(exc, "t", 61)
+    assert "longer than max_gap 0.05 s" in str(exc) and "larger max_gap" in str(exc)
+    profile = read_profile(tmp_path / "p.csv", BASIC, sampling=Sampling(resample=0.01, max_gap=0.1))
+    assert profile.samples == 105 and profile.stats.largest_step == pytest.approx(0.06)
+    assert profile.stats.max_gap == 0.1 and profile.stats.jitter is None
 
 
 def test_non_uniform_names_the_worst_step(tmp_path):
     table = _table(100)
-    table["t"][30] += 0.001  # steps 0.011 then 0.009
-    table["t"][70] += 0.002  # steps 0.012 then 0.008: the worst, to row 71
+    table["t"][30] += 0.001  # steps 0.011 then 0.009: within the default jitter 0.2
+    table["t"][70] += 0.003  # steps 0.013 then 0.007: the worst, to row 71
     write_csv(tmp_path / "p.csv", table)
     exc = _raises(tmp_path / "p.csv")
     _located(exc, "t", 71)
-    assert "resample_step" in str(exc)
+    assert "give resample (e.g. resample: 10 ms)" in str(exc) and "jitter 0.2" in str(exc)
+    table["t"][70] -= 0.003
+    write_csv(tmp_path / "p.csv", table)
+    exc = _raises(tmp_path / "p.csv", sampling=Sampling(jitter=0.05))
+    _located(exc, "t", 31)  # beyond a tighter tolerance
+    assert "a relative 0.1 from the record's step 0.01 s" in str(exc) and "jitter 0.05" in str(exc)
+    table["t"][70] += 0.003
+    write_csv(tmp_path / "p.csv", table)
+    profile = read_profile(tmp_path / "p.csv", BASIC, sampling=Sampling(jitter=0.35))
+    assert profile.stats.jitter == pytest.approx(0.3, rel=1e-9) and profile.step == pytest.approx(0.01)
 
 
 def test_columns_of_different_lengths(tmp_path):
@@ -459,12 +475,12 @@ def test_phase_empty_label_and_non_integer_code(tmp_path):
 def test_resampling_matches_np_interp(tmp_path):
     rng = np.random.default_rng(3)
     n = 500
-    t = np.cumsum(rng.uniform(0.008, 0.012, n))  # jittered, never a gap at max_gap 1.5
+    t = np.cumsum(rng.uniform(0.006, 0.014, n))  # jittered beyond 0.2, never a gap (1.5 median steps)
     table = {"t": t, "x_mm": np.sin(3 * t), "F": np.cos(t), "q": t**2, "aoa": -t}
     table["phase"] = np.where(t < t[n // 2], "climb", "cruise")
     write_parquet(tmp_path / "p.parquet", table)
     assert "non-uniform" in str(_raises(tmp_path / "p.parquet", COLUMNS))
-    profile = read_profile(tmp_path / "p.parquet", COLUMNS, resample_step=0.005)
+    profile = read_profile(tmp_path / "p.parquet", COLUMNS, sampling=Sampling(resample=0.005))
     grid = t[0] + np.arange(int((t[-1] - t[0]) / 0.005) + 1) * 0.005
     assert profile.resampled and profile.step == 0.005
     assert np.array_equal(profile.time, grid)
@@ -477,13 +493,13 @@ def test_resampling_matches_np_interp(tmp_path):
 def test_resampling_a_uniform_profile_keeps_its_samples(tmp_path):
     table = _table(100, step=0.25)
     write_csv(tmp_path / "p.csv", table)
-    profile = read_profile(tmp_path / "p.csv", COLUMNS, resample_step=0.25)
+    profile = read_profile(tmp_path / "p.csv", COLUMNS, sampling=Sampling(resample=0.25))
     assert profile.resampled and profile.samples == 100
     assert profile.time == pytest.approx(table["t"], abs=1e-12)
     assert profile.position == pytest.approx(table["x_mm"], abs=1e-9)
     assert list(profile.phase) == list(table["phase"])
-    exc = _raises(tmp_path / "p.csv", resample_step=1e3)
-    assert "longer than the profile" in str(exc)
+    exc = _raises(tmp_path / "p.csv", sampling=Sampling(resample=1e3))
+    assert "longer than the record" in str(exc)
 
 
 # ---- streaming -----------------------------------------------------------------------------
@@ -515,13 +531,10 @@ def test_duplicate_time_at_a_chunk_boundary(tmp_path, name):
     table["t"][1000:] -= 1e-3  # row 1001, the first of the second chunk, repeats row 1000
     path = tmp_path / name
     (write_parquet if name.endswith("parquet") else write_csv)(path, table)
-    chunks = iter_chunks(path, BASIC, chunk_rows=1000)
-    first = next(chunks)
-    assert np.array_equal(first["time"], table["t"][:1000])
     with pytest.raises(ProfileError) as info:
-        next(chunks)
+        list(iter_chunks(path, BASIC, chunk_rows=1000))
     _located(info.value, "t", 1001)
-    assert "row 1000" in info.value.message
+    assert "row 1000" in info.value.message and "another value in column 'x_mm'" in info.value.message
     _located(_raises(path), "t", 1001)  # the whole read agrees
 
 
@@ -541,12 +554,15 @@ def test_stream_checks_with_global_rows(tmp_path):
     table["F"][4321] = 0.0
     write_parquet(tmp_path / "p.parquet", table)
     _located(error(), "t", 7001)
-    _located(error(max_gap=20.0), "t", 7001)  # then non-uniform
+    _located(error(sampling=Sampling(resample=1e-3, max_gap=5e-3)), "t", 7001)  # the 11 ms step
+    stream = iter_chunks(tmp_path / "p.parquet", BASIC, chunk_rows=1000, sampling=Sampling(resample=1e-3))
+    assert sum(chunk["time"].size for chunk in stream) == 10_010 and stream.stats.largest_step == pytest.approx(0.011)
 
 
 def test_stream_csv_falls_back_after_the_delivered_rows(tmp_path, monkeypatch):
     # small pyarrow blocks: several batches are delivered before the bad cell's batch fails
     monkeypatch.setattr(r.csvfile, "CSV_BLOCK", 8192)
+    monkeypatch.setattr(r.clock, "STEP_WINDOW", 500)  # the record's step from its first 500 steps: chunks go on
     table = _table(10_000, step=1e-3)
     write_csv(tmp_path / "p.csv", table)
     good = list(iter_chunks(tmp_path / "p.csv", COLUMNS, chunk_rows=1000))

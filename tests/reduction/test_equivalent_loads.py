@@ -16,7 +16,7 @@ import rainflow
 
 import emaspec
 from emaspec.physics import rainflow as rf
-from emaspec.profile.readers import write_csv
+from emaspec.profile.readers import ProfileError, write_csv
 from emaspec.reduction import reduce_spec
 
 # (frequency [Hz], amplitude A [m], load [N], cycles): the classic six-block sizing profile
@@ -55,6 +55,21 @@ def six_blocks(rate: float = RATE) -> dict[str, np.ndarray]:
     return {"t": np.arange(x.size) / rate, "x": x, "f": f, "block": block}
 
 
+def written_block_after_block(rate: float = RATE) -> tuple[dict[str, np.ndarray], list[np.ndarray]]:
+    """The six blocks as a bench writes them one after another: each block's record ends on the joint
+    sample, and the next block's begins with it again (the same row twice: same time, same values).
+
+    Gives the whole file's columns and the rows of each block's own file (segments), the joint
+    in both of the files it joins.
+    """
+    table = six_blocks(rate)
+    starts = np.cumsum([round(c / f * rate) for f, _, _, c in BLOCKS])  # the first sample of each block after
+    starts[-1] = table["t"].size - 1  # ... and the record's last sample, which closes the sixth
+    rows = [np.arange(lo, hi + 1) for lo, hi in zip(np.concatenate(([0], starts[:-1])), starts, strict=True)]
+    whole = np.concatenate(rows)
+    return {k: v[whole] for k, v in table.items()}, rows
+
+
 def closed_form_rmc() -> float:
     distance = [4.0 * amp * cycles for _, amp, _, cycles in BLOCKS]
     cube = [load**3 * d for (_, _, load, _), d in zip(BLOCKS, distance, strict=True)]
@@ -89,6 +104,53 @@ def test_root_mean_cube_load_of_the_six_blocks(reduced):
         _, amp, load, cycles = BLOCKS[k]
         assert phase.dynamic_load.f_rmc == pytest.approx(load, rel=1e-6)
         assert phase.dynamic_load.distance == pytest.approx(4.0 * amp * cycles, rel=1e-4)
+
+
+def _reduce(folder, spec_text: str):
+    (folder / "bench.yaml").write_text(spec_text)
+    r = emaspec.compute_drivers(folder / "bench.yaml", verify=False)
+    assert not [f for f in r.check.findings if f.level == "error"], r.check.findings
+    return reduce_spec(r.check.loaded.spec, folder / "bench.yaml", r.dynamics, chunk_rows=50_000)
+
+
+def test_the_six_blocks_written_block_after_block_drop_their_joint_duplicates(tmp_path, reduced):
+    # issue 14: the file written block after block repeats each joint sample; the exact repeats are
+    # dropped (duplicates: drop-exact, the default) and counted, and the record is the six blocks':
+    # F_RMC within 1e-4 of the closed form (the tolerance of the test above, the same samples)
+    table, rows = written_block_after_block()
+    assert table["t"].size == six_blocks()["t"].size + 5 and np.count_nonzero(np.diff(table["t"]) == 0) == 5
+    write_csv(tmp_path / "joints.csv", table)
+    one = _reduce(tmp_path, SPEC.replace("file: blocks.csv", "file: joints.csv")).profiles[0]
+    assert one.dynamic_load.f_rmc == pytest.approx(closed_form_rmc(), rel=1e-4)
+    assert one.dynamic_load.f_rmc == reduced.profiles[0].dynamic_load.f_rmc  # the very samples of the clean file
+    assert one.provenance.reading.duplicates_dropped == 5 and one.provenance.samples == six_blocks()["t"].size
+    assert one.provenance.reading.jitter < 1e-9 and one.provenance.reading.jitter_tolerance == 0.2
+    # one file a block (segments joined in order), each joint in both files: the same record
+    for k, index in enumerate(rows):
+        write_csv(tmp_path / f"block-{k + 1}.csv", {c: v[index] for c, v in six_blocks().items()})
+    segmented = SPEC.replace("file: blocks.csv", "segments: [block-*.csv]")
+    seg = _reduce(tmp_path, segmented).profiles[0]
+    assert seg.dynamic_load.f_rmc == one.dynamic_load.f_rmc
+    assert seg.provenance.reading.duplicates_dropped == 5
+    assert [s.file for s in seg.provenance.segments] == [f"block-{k + 1}.csv" for k in range(6)]
+    assert [s.rows for s in seg.provenance.segments] == [index.size for index in rows]
+
+
+def test_a_joint_duplicate_is_refused_when_it_differs_or_the_policy_says_so(tmp_path):
+    table, rows = written_block_after_block(1000.0)
+    joint = rows[0].size  # the second copy of the first joint: data row joint + 1
+    strict = SPEC.replace("file: blocks.csv", "file: joints.csv\n      duplicates: error")
+    write_csv(tmp_path / "joints.csv", table)
+    with pytest.raises(ProfileError) as info:
+        _reduce(tmp_path, strict)
+    assert (info.value.column, info.value.row) == ("t", joint + 1)
+    assert f"the same as row {joint}" in info.value.message and "drop-exact" in info.value.message
+    table["f"][joint] = 2.5e3  # the joint written with the first block's load: another value
+    write_csv(tmp_path / "joints.csv", table)
+    with pytest.raises(ProfileError) as info:
+        _reduce(tmp_path, SPEC.replace("file: blocks.csv", "file: joints.csv"))
+    assert (info.value.column, info.value.row) == ("t", joint + 1)
+    assert f"(the same as row {joint}) with another value in column 'f' (2500 here, 6000 there)" in str(info.value)
 
 
 def test_the_standard_example_and_random_series_count_as_the_rainflow_package():

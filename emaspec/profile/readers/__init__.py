@@ -28,7 +28,7 @@ first record after the header; blank lines are skipped and not counted, as the p
 A step is reported at the row of its later sample.
 
 Checks, in this order; each failure is a :class:`ProfileError` naming the file, and the column
-and row where they apply. Nothing is repaired silently.
+and row where they apply. Nothing is repaired silently (what is dropped is counted).
 
 1. the file exists, has a known extension and can be read; with a ``root``, it and every file
    it refers to lie inside that folder (symlinks and ``..`` resolved); every mapped column
@@ -38,86 +38,81 @@ and row where they apply. Nothing is repaired silently.
 2. numeric cells parse (CSV: the row and the cell's text) and are finite after scaling;
    phase labels match LABEL_PATTERN (a name of 1-64 letters, digits, _ . + -), checked once
    per distinct label;
-3. at least two rows; time strictly increasing (no decrease, no duplicate);
-4. no gap: no step larger than ``max_gap`` times the median step;
-5. uniform sampling: every step within a relative 1e-6 of the median step, unless
-   ``resample_step`` is given, in which case the profile is interpolated onto a uniform grid.
-
-The package has one module a format (``csvfile``, ``parquet``, ``matlab``, ``hdf5``), the
-checks they share (``validate``), pyarrow's glue (``arrow``) and the writers (``write``).
+3. the time base (emaspec.profile.readers.clock, with ``Sampling``): at least two samples;
+   time increasing; a repeated time dropped when its sample repeats every value
+   (``duplicates: drop-exact``, counted) else refused; no gap (a step over GAP_FACTOR median
+   steps); uniform sampling: every step within ``jitter`` (default JITTER, 0.2) of the
+   record's step h, the mean of its first STEP_WINDOW steps, and the rate steady
+   (RATE_TOLERANCE). With ``resample``, the steps may vary up to ``max_gap`` and every
+   channel is interpolated onto t0 + k resample;
+4. multi-rate channels and segments (emaspec.profile.readers.align): each clock checked as
+   above, the channels interpolated onto the record's grid; segments joined in order, each
+   joint checked as any step.
 """
 
 from __future__ import annotations
 
-import math
+import hashlib
 import os
-from collections.abc import Iterator, Mapping
-
-import numpy as np
+from collections.abc import Mapping, Sequence
 
 from emaspec.profile.readers import csvfile, hdf5, matlab, parquet
 from emaspec.profile.readers import validate as v
+from emaspec.profile.readers.align import RecordStats, RecordStream
 from emaspec.profile.readers.base import (
+    DUPLICATES,
     EXTENSIONS,
+    GAP_FACTOR,
+    JITTER,
+    MAX_GAP,
     MAX_RESAMPLED,
     NUMERIC_ROLES,
+    RATE_TOLERANCE,
     REQUIRED_ROLES,
     ROLES,
+    STEP_WINDOW,
     UNIFORM_TOLERANCE,
     Profile,
     ProfileError,
+    Sampling,
 )
 from emaspec.profile.readers.write import write_csv, write_parquet
 
 
 def read_profile(
-    path: str | os.PathLike,
+    path: str | os.PathLike | Sequence[str | os.PathLike],
     columns: Mapping[str, str],
     scale: Mapping[str, float] | None = None,
-    resample_step: float | None = None,
-    max_gap: float = 1.5,
+    sampling: Sampling | None = None,
     root: str | os.PathLike | None = None,
 ) -> Profile:
-    """Read, scale and check a mission profile (see the module docstring for formats and checks).
+    """Read, scale and check a mission profile whole (see the module docstring for formats and checks).
 
-    columns: role -> column name in the file, roles from ROLES; time, position, load required.
-    scale: role -> multiplicative factor to SI (e.g. {"position": 1e-3} for mm); default 1.0.
-    resample_step [s]: when given, interpolate linearly onto t0 + k * resample_step (the
-    labels of phase take the nearest earlier sample), even if the file is already uniform.
-    max_gap [-]: a step larger than max_gap times the median step is an error.
-    root: the folder the data must come from (the spec's folder): the file, once its symlinks
-    and ``..`` are resolved, and every file an HDF5 file links to (external links, external
-    storage, virtual-dataset sources) must lie inside it. None reads from anywhere.
+    path: the file, or the segments of one record in order (joined). columns: role -> column
+    name in the file, roles from ROLES; time, position, load required. scale: role ->
+    multiplicative factor to SI (e.g. {"position": 1e-3} for mm); default 1.0. sampling: the
+    time base's options (base.Sampling: duplicates, jitter, resample [s], max_gap [s],
+    multirate); default Sampling(). root: the folder the data must come from (the spec's
+    folder): the file, once its symlinks and ``..`` are resolved, and every file an HDF5 file
+    links to (external links, external storage, virtual-dataset sources) must lie inside it.
+    None reads from anywhere.
     """
-    file = os.fspath(path)
-    v.check_columns(file, columns)
-    factors = v.check_scale(file, columns, scale)
-    v.check_max_gap(file, max_gap)
-    if resample_step is not None and not (v.is_number(resample_step) and 0.0 < resample_step < math.inf):
-        raise ProfileError(file, f"resample_step must be a positive number of seconds, not {resample_step!r}")
-    reader = _READERS[v.format_of(file)]
-    real = v.located(file, root)
-    v.check_file(file, real)
-    before = v.fingerprint(real)
-    digest = v.sha256(real)
-    data = v.scaled(reader(file, real, columns, root), factors)
-    if v.fingerprint(real) != before:
-        raise ProfileError(file, "the file changed while it was read")
-    v.check_values(file, columns, data, offset=0)
-    time = data["time"]
-    v.check_rows(file, time.size)
-    steps = v.check_time(file, columns["time"], time, row0=1)
-    median = float(np.median(steps))
-    v.check_gaps(file, columns["time"], steps, row0=1, reference=median, max_gap=max_gap)
-    if resample_step is None:
-        v.check_uniform(file, columns["time"], steps, row0=1, reference=median)
-        step = float(time[-1] - time[0]) / (time.size - 1)
+    files, columns, factors, sampling = _arguments(path, columns, scale, sampling)
+    located = _located(files, root)
+    before = [v.fingerprint(real) for _, real in located]
+    digests = [v.sha256(real) for _, real in located]
+    stream = RecordStream(located, columns, factors, None, sampling, _source(root, whole=True))
+    parts = list(stream)
+    if [v.fingerprint(real) for _, real in located] != before:
+        raise ProfileError(files[0], "the file changed while it was read")
+    data = {role: v.frozen(values) for role, values in v.concatenated(parts).items()}
+    if len(files) == 1:
+        digest = digests[0]
     else:
-        data = v.resampled(file, data, float(resample_step))
-        step = float(resample_step)
-    data = {role: v.frozen(values) for role, values in data.items()}
+        digest = hashlib.sha256("".join(f"{d}  {f}\n" for d, f in zip(digests, files, strict=True)).encode())
+        digest = digest.hexdigest()
     return Profile(
-        file=file,
+        file=files[0] if len(files) == 1 else " + ".join(files),
         sha256=digest,
         time=data["time"],
         position=data["position"],
@@ -125,42 +120,70 @@ def read_profile(
         q=data.get("q"),
         alpha=data.get("alpha"),
         phase=data.get("phase"),
-        step=step,
-        resampled=resample_step is not None,
+        step=float(stream.stats.step),
+        resampled=sampling.resample is not None,
+        stats=stream.stats,
     )
 
 
 def iter_chunks(
-    path: str | os.PathLike,
+    path: str | os.PathLike | Sequence[str | os.PathLike],
     columns: Mapping[str, str],
     scale: Mapping[str, float] | None = None,
     chunk_rows: int = 1_000_000,
-    max_gap: float = 1.5,
+    sampling: Sampling | None = None,
     root: str | os.PathLike | None = None,
-) -> Iterator[dict[str, np.ndarray]]:
-    """Stream a profile as dicts role -> array of ``chunk_rows`` rows (the last may be shorter).
+) -> RecordStream:
+    """Stream a profile as dicts role -> array of ``chunk_rows`` rows (fewer where samples are dropped,
+    at a segment's end, and the last chunk).
 
     Parquet is read batch by batch, CSV block by block (pyarrow), HDF5 (and MAT v7.3) slice by
     slice; MAT v5 is read whole and sliced (scipy reads a variable whole). The checks of
     :func:`read_profile` run chunk by chunk with global row numbers, carried across chunk
-    boundaries (the first step of a chunk is from the last sample
-    of the previous one). Differences, since a stream cannot look ahead: the median step of
-    the gap and uniformity checks is that of the first chunk (the same for a uniform profile);
-    counts of bad values and the worst non-uniform step are those of the failing chunk; there
-    is no resampling, so a non-uniform profile is an error. Arguments are checked on the call,
-    the data while iterating. ``root`` as in read_profile.
+    boundaries, to the same results whatever the chunk size (the record's step is that of its
+    first STEP_WINDOW steps either way); resampling streams too. Arguments are checked on the
+    call, the data while iterating; the RecordStream's ``stats`` fill in as it goes. ``root``
+    and ``sampling`` as in read_profile.
     """
-    file = os.fspath(path)
-    v.check_columns(file, columns)
-    factors = v.check_scale(file, columns, scale)
-    v.check_max_gap(file, max_gap)
+    files, columns, factors, sampling = _arguments(path, columns, scale, sampling)
     if isinstance(chunk_rows, bool) or not isinstance(chunk_rows, int) or chunk_rows < 2:
-        raise ProfileError(file, f"chunk_rows must be an integer >= 2, not {chunk_rows!r}")
-    source = _SOURCES[v.format_of(file)]
-    real = v.located(file, root)
-    v.check_file(file, real)
-    parts = source(file, real, columns, chunk_rows, root)
-    return v.checked_stream(file, columns, factors, parts, chunk_rows, max_gap)
+        raise ProfileError(files[0], f"chunk_rows must be an integer >= 2, not {chunk_rows!r}")
+    return RecordStream(_located(files, root), columns, factors, chunk_rows, sampling, _source(root, whole=False))
+
+
+def _arguments(path, columns, scale, sampling):
+    paths = [path] if isinstance(path, str | os.PathLike) else list(path)
+    files = [os.fspath(p) for p in paths]
+    if not files:
+        raise ProfileError("", "no file: give a file, or the segments of a record")
+    v.check_columns(files[0], columns)
+    factors = v.check_scale(files[0], columns, scale)
+    sampling = v.check_sampling(files[0], columns, sampling)
+    for file in files:
+        v.format_of(file)
+    return files, dict(columns), factors, sampling
+
+
+def _located(files: list[str], root) -> list[tuple[str, str]]:
+    out = []
+    for file in files:
+        real = v.located(file, root)
+        v.check_file(file, real)
+        out.append((file, real))
+    return out
+
+
+def _source(root, whole: bool):
+    """source(file, real path, columns, chunk_rows, missing) -> parts of one clock's columns of one file."""
+
+    def source(file: str, real: str, columns: Mapping[str, str], chunk_rows, missing: bool):
+        kind = v.format_of(file)
+        if whole:
+            yield _READERS[kind](file, real, columns, root, missing=missing)
+        else:
+            yield from _SOURCES[kind](file, real, columns, chunk_rows, root, missing=missing)
+
+    return source
 
 
 # reader(file as named in messages, real path to open, columns, root) -> role -> array
@@ -174,14 +197,23 @@ _SOURCES = {
 }
 
 __all__ = [
+    "DUPLICATES",
     "EXTENSIONS",
+    "GAP_FACTOR",
+    "JITTER",
+    "MAX_GAP",
     "MAX_RESAMPLED",
     "NUMERIC_ROLES",
+    "RATE_TOLERANCE",
     "REQUIRED_ROLES",
     "ROLES",
+    "STEP_WINDOW",
     "UNIFORM_TOLERANCE",
     "Profile",
     "ProfileError",
+    "RecordStats",
+    "RecordStream",
+    "Sampling",
     "iter_chunks",
     "read_profile",
     "write_csv",

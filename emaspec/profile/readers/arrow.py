@@ -36,23 +36,29 @@ def to_numpy(pa, column) -> np.ndarray:
     return column.to_numpy(zero_copy_only=False)
 
 
-def columns_from(file: str, columns: Mapping[str, str], table, offset: int) -> dict[str, np.ndarray]:
-    """Role -> numpy array from a pyarrow Table or RecordBatch; ``offset`` rows came before."""
+def columns_from(file: str, columns: Mapping[str, str], table, offset: int, missing: bool = False) -> dict:
+    """Role -> numpy array from a pyarrow Table or RecordBatch; ``offset`` rows came before.
+
+    A null is an error, or with ``missing`` no value (NaN; an empty phase label).
+    """
     pa = load()
     data = {}
     for role, name in columns.items():
         column = table.column(name)
-        if column.null_count:
+        if column.null_count and missing and role == "phase" and not _is_number(pa, column.type):
+            column = pa.compute.fill_null(pa.compute.cast(column, pa.string()), "")
+        elif column.null_count and not missing:
             first = int(np.argmax(to_numpy(pa, pa.compute.is_null(column))))
             span = f"rows {offset + 1}-{offset + len(column)}"
             raise ProfileError(file, f"missing value (null; {column.null_count} in {span})", name, offset + first + 1)
         kind = column.type
-        is_number = pa.types.is_integer(kind) or pa.types.is_floating(kind) or pa.types.is_decimal(kind)
+        is_number = _is_number(pa, kind)
         if role == "phase" and is_number:
-            codes = column if pa.types.is_integer(kind) else pa.compute.cast(column, pa.float64())
-            data[role] = labels_from_codes(file, name, to_numpy(pa, codes), offset)
+            whole = pa.types.is_integer(kind) and not column.null_count
+            codes = column if whole else pa.compute.cast(column, pa.float64())
+            data[role] = labels_from_codes(file, name, to_numpy(pa, codes), offset, missing)
         elif role == "phase":
-            data[role] = labels(file, name, pa, column, offset)
+            data[role] = labels(file, name, pa, column, offset, missing)
         elif is_number:
             try:
                 data[role] = to_numpy(pa, pa.compute.cast(column, pa.float64()))
@@ -63,7 +69,11 @@ def columns_from(file: str, columns: Mapping[str, str], table, offset: int) -> d
     return data
 
 
-def labels(file: str, name: str, pa, column, offset: int) -> np.ndarray:
+def _is_number(pa, kind) -> bool:
+    return pa.types.is_integer(kind) or pa.types.is_floating(kind) or pa.types.is_decimal(kind)
+
+
+def labels(file: str, name: str, pa, column, offset: int, missing: bool = False) -> np.ndarray:
     """Phase labels from a string or dictionary column: checked once per distinct label, then indexed."""
     kind = column.type
     if isinstance(column, pa.ChunkedArray):
@@ -78,4 +88,4 @@ def labels(file: str, name: str, pa, column, offset: int) -> np.ndarray:
     # millions of rows; the str array is as wide as the longest label that passed the check)
     words = column.dictionary.to_pylist()
     codes = column.indices.to_numpy(zero_copy_only=False)
-    return labels_from_dictionary(file, name, words, codes, offset)
+    return labels_from_dictionary(file, name, words, codes, offset, missing)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -13,7 +13,26 @@ REQUIRED_ROLES = ("time", "position", "load")
 NUMERIC_ROLES = ("time", "position", "load", "q", "alpha")
 EXTENSIONS = (".csv", ".csv.gz", ".parquet", ".mat", ".h5", ".hdf5")
 
-UNIFORM_TOLERANCE = 1e-6  # max relative deviation of a step from the median step [-]
+# The time base (README, "Data files"). A record is taken as uniformly sampled at its step h
+# (the mean of its first STEP_WINDOW steps) when every step is within JITTER of h: a written
+# time is off by at most half its last digit, so a step (a difference of two) by one digit;
+# 9 significant digits on a 10 h record (36 000 s: the last digit 1e-4 s) at 1 kHz leave the
+# steps within 0.1 of h, and a logger's sampling clock (a crystal: under 1 us, 1e-3 of a
+# 1 ms step) far less; 0.2 allows twice that written resolution and stays well below a lost
+# sample (a step of 2 h) and the gap factor 1.5. The speeds are differences over h, so the
+# written times' rounding does not enter them; RATE_TOLERANCE catches a rate that drifts
+# within JITTER (the mean step of each further window of STEP_WINDOW steps against h).
+JITTER = 0.2  # default largest relative deviation of a step from the record's step [-]
+UNIFORM_TOLERANCE = JITTER  # (its former name)
+STEP_WINDOW = 65_536  # steps the record's step is the mean of, and the windows of the rate check [-]
+RATE_TOLERANCE = 1e-3  # largest relative change of the mean step from window to window [-]
+GAP_FACTOR = 1.5  # without resample: a step over 1.5 record steps is a gap (a lost sample at least) [-]
+# With resample: the longest step interpolated across, by default; half the period of the
+# fastest position loop the paper names (10 Hz, section 4.1.1), so no hole can hide a cycle
+# of it (Nyquist); or GAP_FACTOR times a clock's own step where that is longer (a slow
+# channel's regular samples are not holes).
+MAX_GAP = 0.05  # [s]
+DUPLICATES = ("drop-exact", "error")  # policies for a sample repeating the time of the one before
 MAX_RESAMPLED = 500_000_000  # samples; beyond this a resampled grid would not fit in memory
 
 # A phase label is a name, not text: it is matched against load.phases and printed in the
@@ -59,6 +78,28 @@ class ProfileError(EmaspecError, ValueError):
         return (type(self), (self.file, self.message, self.column, self.row))
 
 
+@dataclass(frozen=True)
+class Sampling:
+    """How a record's time base is read: the spec's ``mission.profiles[]`` fields of the same names.
+
+    duplicates: "drop-exact" drops a sample that repeats the time and every value of the one
+    before it (counted); one that repeats the time only is an error naming both rows;
+    "error" refuses any repeated time. jitter [-]: the largest deviation of a step from the
+    record's step, as a share of it, taken as uniform sampling (without resample).
+    resample [s]: interpolate every channel onto t0 + k resample; the record's steps may then
+    vary, up to max_gap [s] (default MAX_GAP, or GAP_FACTOR times a clock's own step where
+    longer). multirate: role -> the time column of a channel sampled on its own clock
+    (columns.time itself for a channel left empty between its samples), interpolated onto
+    the record's grid (emaspec.profile.readers.align).
+    """
+
+    duplicates: str = "drop-exact"
+    jitter: float = JITTER
+    resample: float | None = None
+    max_gap: float | None = None
+    multirate: tuple[tuple[str, str], ...] = field(default=())
+
+
 @dataclass(frozen=True, eq=False)
 class Profile:
     """A checked mission profile in SI units. Arrays are read-only; equality is identity.
@@ -67,8 +108,10 @@ class Profile:
     and alpha are float64 arrays in the SI units the caller's scale factors produce (e.g.
     position [m] or [rad], load [N] or [N m], q [Pa], alpha [rad]); phase is an array of str
     whose labels match LABEL_PATTERN (so its fixed width is at most MAX_LABEL characters).
-    ``sha256`` is the hex digest of the file's bytes; ``resampled`` says whether the samples
-    were interpolated onto a grid of step ``resample_step``.
+    ``sha256`` is the hex digest of the file's bytes (of a record in segments, of their digests
+    and names in order); ``resampled`` says whether the samples were interpolated onto a grid
+    of step ``Sampling.resample``; ``stats`` what the read saw (emaspec.profile.readers.align
+    .RecordStats: the measured jitter, duplicates dropped, segments, clocks).
     """
 
     file: str
@@ -81,6 +124,7 @@ class Profile:
     phase: np.ndarray | None
     step: float
     resampled: bool
+    stats: object | None = None
 
     @property
     def samples(self) -> int:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import gzip
+import math
 import zlib
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
@@ -108,30 +109,36 @@ def _csv_header(file: str, path: str) -> list[str]:
     raise ProfileError(file, "empty file: no header row")
 
 
-def _csv_options(pa, columns: Mapping[str, str]):
+def _csv_options(pa, columns: Mapping[str, str], missing: bool):
     types = {name: pa.float64() for role, name in columns.items() if role != "phase"}
     if "phase" in columns:
         types[columns["phase"]] = pa.dictionary(pa.int32(), pa.string())
-    # no null markers: an empty cell or "NA" is an error to locate, not a silent NaN
+    # no null markers: an empty cell or "NA" is an error to locate, not a silent NaN; a
+    # multi-rate channel's empty cells (``missing``) are no sample of it
     return pa.csv.ConvertOptions(
         include_columns=distinct(columns.values()),
         column_types=types,
-        null_values=[],
-        strings_can_be_null=False,
+        null_values=[""] if missing else [],
+        strings_can_be_null=missing,
         quoted_strings_can_be_null=False,
     )
 
 
-def read_csv(file: str, path: str, columns: Mapping[str, str], root=None) -> dict[str, np.ndarray]:
+def read_csv(file: str, path: str, columns: Mapping[str, str], root=None, missing: bool = False) -> dict:
     """The whole file, role -> array (CSV refers to no other file: ``root`` is the caller's check)."""
-    parts = list(csv_stream(file, path, columns, None, root))
+    parts = list(csv_stream(file, path, columns, None, root, missing))
     if not parts:
         return {role: np.array([], dtype=str if role == "phase" else np.float64) for role in columns}
     return concatenated(parts)
 
 
-def csv_stream(file: str, path: str, columns: Mapping[str, str], chunk_rows, root=None) -> Iterator[dict]:
-    """Blocks of rows, role -> array; the last check of the fast path (one record a line) at its end."""
+def csv_stream(
+    file: str, path: str, columns: Mapping[str, str], chunk_rows, root=None, missing: bool = False
+) -> Iterator[dict]:
+    """Blocks of rows, role -> array; the last check of the fast path (one record a line) at its end.
+
+    With ``missing``, an empty cell is no value (NaN; an empty phase label): a multi-rate channel's.
+    """
     header = _csv_header(file, path)
     check_names(file, columns, header)
     pa = arrow.load()
@@ -142,10 +149,10 @@ def csv_stream(file: str, path: str, columns: Mapping[str, str], chunk_rows, roo
                 reader = pa.csv.open_csv(
                     source,
                     read_options=pa.csv.ReadOptions(block_size=CSV_BLOCK),
-                    convert_options=_csv_options(pa, columns),
+                    convert_options=_csv_options(pa, columns, missing),
                 )
                 for batch in reader:
-                    part = arrow.columns_from(file, columns, batch, offset=delivered)
+                    part = arrow.columns_from(file, columns, batch, offset=delivered, missing=missing)
                     delivered += batch.num_rows
                     yield part
                 if source.quotes % 2 or source.records() != delivered:
@@ -156,11 +163,11 @@ def csv_stream(file: str, path: str, columns: Mapping[str, str], chunk_rows, roo
                 raise  # no quote yet: every line was a record, pyarrow's place is the place
         except (_Mismatch, pa.ArrowException, *_READ_ERRORS):
             pass  # the careful path below finds the row and cell (or the quote), after the rows delivered
-    yield from _csv_careful(file, path, header, columns, skip=delivered)
+    yield from _csv_careful(file, path, header, columns, skip=delivered, missing=missing)
 
 
 def _csv_careful(
-    file: str, path: str, header: list[str], columns: Mapping[str, str], skip: int = 0
+    file: str, path: str, header: list[str], columns: Mapping[str, str], skip: int = 0, missing: bool = False
 ) -> Iterator[dict[str, np.ndarray]]:
     """The stdlib csv path: every record and cell checked, rows after ``skip`` delivered."""
     width = len(header)
@@ -190,10 +197,11 @@ def _csv_careful(
                 if row <= skip:
                     continue
                 for role, index, name in numeric:
-                    buffers[role].append(_number(file, name, row, record[index]))
+                    cell = record[index]
+                    buffers[role].append(math.nan if missing and cell == "" else _number(file, name, row, cell))
                 if "phase" in where:
                     label = record[where["phase"]]
-                    if label not in good_labels:
+                    if label not in good_labels and not (missing and label == ""):
                         problem = label_problem(label)
                         if problem:
                             raise ProfileError(file, problem, columns["phase"], row)

@@ -126,22 +126,29 @@ class _Files:
         return dataset
 
 
-def read_hdf5(file: str, path: str, columns: Mapping[str, str], root=None, matlab: bool = False) -> dict:
+def read_hdf5(
+    file: str, path: str, columns: Mapping[str, str], root=None, matlab: bool = False, missing: bool = False
+) -> dict:
     """The whole file, role -> array (see hdf5_stream); v7.3 .mat when ``matlab``."""
-    return concatenated(list(_stream(file, path, columns, None, root, matlab)) or [_empty(columns)])
+    return concatenated(list(_stream(file, path, columns, None, root, matlab, missing)) or [_empty(columns)])
 
 
-def hdf5_stream(file: str, path: str, columns: Mapping[str, str], chunk_rows, root=None) -> Iterator[dict]:
-    return _stream(file, path, columns, chunk_rows, root, matlab=False)
+def hdf5_stream(
+    file: str, path: str, columns: Mapping[str, str], chunk_rows, root=None, missing: bool = False
+) -> Iterator[dict]:
+    """Slices of ``chunk_rows`` rows, role -> array; with ``missing``, an empty label or a NaN code is no label."""
+    return _stream(file, path, columns, chunk_rows, root, matlab=False, missing=missing)
 
 
-def _stream(file, path, columns, chunk_rows, root, matlab) -> Iterator[dict]:
+def _stream(file, path, columns, chunk_rows, root, matlab, missing=False) -> Iterator[dict]:
     h5py = _h5py(file)
     with ExitStack() as stack:
         files = _Files(file, h5py, stack, root)
         handle = files.open(path)
         try:
-            readers = {role: _column(file, h5py, files, handle, role, name, matlab) for role, name in columns.items()}
+            readers = {
+                role: _column(file, h5py, files, handle, role, name, matlab, missing) for role, name in columns.items()
+            }
         except ProfileError:
             raise
         except (OSError, KeyError, ValueError, RuntimeError) as exc:
@@ -168,8 +175,9 @@ def _empty(columns: Mapping[str, str]) -> dict[str, np.ndarray]:
 class _Column:
     """One dataset as a column: its row count and its rows start:stop, converted and checked."""
 
-    def __init__(self, file: str, name: str, role: str, dataset, text: bool, empty: bool) -> None:
+    def __init__(self, file: str, name: str, role: str, dataset, text: bool, empty: bool, missing: bool) -> None:
         self.file, self.name, self.role, self.dataset, self.text = file, name, role, dataset, text
+        self.missing = missing
         shape = dataset.shape or (1,)
         self.axis = int(np.argmax(shape)) if len(shape) == 2 else 0
         self.rows = 0 if empty else (math.prod(shape) if shape else 1)
@@ -188,11 +196,11 @@ class _Column:
         if self.role != "phase":
             return values.astype(np.float64)
         if self.text:
-            return checked_labels(self.file, self.name, values, offset=start)
-        return labels_from_codes(self.file, self.name, values, offset=start)
+            return checked_labels(self.file, self.name, values, offset=start, missing=self.missing)
+        return labels_from_codes(self.file, self.name, values, offset=start, missing=self.missing)
 
 
-def _column(file: str, h5py, files: _Files, handle, role: str, name: str, matlab: bool) -> _Column:
+def _column(file: str, h5py, files: _Files, handle, role: str, name: str, matlab: bool, missing: bool) -> _Column:
     dataset = files.dataset(handle, name, name)
     if dataset is None:
         raise missing_column(file, role, name, _datasets(h5py, handle))
@@ -222,7 +230,7 @@ def _column(file: str, h5py, files: _Files, handle, role: str, name: str, matlab
                 " write it with smaller chunks",
                 name,
             )
-    return _Column(file, name, role, dataset, text, empty)
+    return _Column(file, name, role, dataset, text, empty, missing)
 
 
 def _datasets(h5py, handle) -> list[str]:

@@ -48,17 +48,19 @@ def is_hdf5(file: str, path: str) -> bool:
     return False
 
 
-def mat_stream(file: str, path: str, columns: Mapping[str, str], chunk_rows: int, root=None) -> Iterator[dict]:
+def mat_stream(
+    file: str, path: str, columns: Mapping[str, str], chunk_rows: int, root=None, missing: bool = False
+) -> Iterator[dict]:
     """v7.3 slice by slice (HDF5); v5 whole (scipy reads a variable whole)."""
     if is_hdf5(file, path):
-        yield from _stream(file, path, columns, chunk_rows, root, matlab=True)
+        yield from _stream(file, path, columns, chunk_rows, root, matlab=True, missing=missing)
         return
-    yield read_mat(file, path, columns, root)
+    yield read_mat(file, path, columns, root, missing)
 
 
-def read_mat(file: str, path: str, columns: Mapping[str, str], root=None) -> dict[str, np.ndarray]:
+def read_mat(file: str, path: str, columns: Mapping[str, str], root=None, missing: bool = False) -> dict:
     if is_hdf5(file, path):
-        return read_hdf5(file, path, columns, root, matlab=True)
+        return read_hdf5(file, path, columns, root, matlab=True, missing=missing)
     import scipy.io  # imported on use, like pyarrow and h5py
 
     try:
@@ -70,11 +72,11 @@ def read_mat(file: str, path: str, columns: Mapping[str, str], root=None) -> dic
         raise
     except NotImplementedError:
         # scipy's answer to a v7.3 file whose HDF5 signature the scan above did not find
-        return read_hdf5(file, path, columns, root, matlab=True)
+        return read_hdf5(file, path, columns, root, matlab=True, missing=missing)
     except Exception as exc:
         # a corrupt file can make scipy's parser raise nearly anything; it is a located error here
         raise ProfileError(file, f"not a readable MATLAB file: {exc}") from None
-    data = {role: _mat_column(file, role, name, values[name]) for role, name in columns.items()}
+    data = {role: _mat_column(file, role, name, values[name], missing) for role, name in columns.items()}
     same_length(file, columns, data)
     return data
 
@@ -160,19 +162,20 @@ def _array_name(head: bytes, order: str) -> str | None:
         return None
 
 
-def _mat_column(file: str, role: str, name: str, value) -> np.ndarray:
+def _mat_column(file: str, role: str, name: str, value, missing: bool = False) -> np.ndarray:
     if not isinstance(value, np.ndarray):
         raise ProfileError(file, f"is a {type(value).__name__} (sparse?), not a full vector", name)
     kind = value.dtype.kind
     if role == "phase":
         if kind == "O":
-            return checked_labels(file, name, _cellstr(file, name, vector(file, name, value, "the cell array")))
+            cells = _cellstr(file, name, vector(file, name, value, "the cell array"))
+            return checked_labels(file, name, cells, missing=missing)
         if kind == "U":
             # a char matrix: one row per sample, padded with spaces to the longest
             padded = vector(file, name, value, "the char matrix")
-            return checked_labels(file, name, np.char.rstrip(padded, " "))
+            return checked_labels(file, name, np.char.rstrip(padded, " "), missing=missing)
         if kind in "iuf":
-            return labels_from_codes(file, name, vector(file, name, value, "the variable"))
+            return labels_from_codes(file, name, vector(file, name, value, "the variable"), missing=missing)
         raise ProfileError(file, "phase labels must be a cell array of strings, a char matrix or integer codes", name)
     if kind not in "iuf":
         what = {"O": "a cell array", "U": "text", "V": "a struct", "c": "complex", "b": "logical"}.get(kind, kind)

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 
-import numpy as np
-
 from emaspec.profile.readers import arrow
 from emaspec.profile.readers.base import MAX_CHUNK_BYTES, ProfileError
 from emaspec.profile.readers.validate import check_names, check_whole, distinct, size_text
@@ -48,7 +46,7 @@ def _check_metadata(file: str, metadata, names: list[str]) -> None:
             )
 
 
-def read_parquet(file: str, path: str, columns: Mapping[str, str], root=None) -> dict[str, np.ndarray]:
+def read_parquet(file: str, path: str, columns: Mapping[str, str], root=None, missing: bool = False) -> dict:
     """The whole file (Parquet refers to no other file here: ``root`` is the caller's check)."""
     pa, handle = _parquet_file(file, path, columns)
     with handle:
@@ -58,10 +56,13 @@ def read_parquet(file: str, path: str, columns: Mapping[str, str], root=None) ->
             table = handle.read(columns=distinct(columns.values()))
         except (pa.ArrowException, OSError) as exc:
             raise ProfileError(file, f"cannot read: {exc}") from None
-    return arrow.columns_from(file, columns, table, offset=0)
+    return arrow.columns_from(file, columns, table, offset=0, missing=missing)
 
 
-def parquet_stream(file: str, path: str, columns: Mapping[str, str], chunk_rows: int, root=None) -> Iterator[dict]:
+def parquet_stream(
+    file: str, path: str, columns: Mapping[str, str], chunk_rows: int, root=None, missing: bool = False
+) -> Iterator[dict]:
+    """Batches of ``chunk_rows`` rows, role -> array (nulls: see arrow.columns_from)."""
     pa, handle = _parquet_file(file, path, columns)
     delivered = 0
     with handle:
@@ -73,6 +74,6 @@ def parquet_stream(file: str, path: str, columns: Mapping[str, str], chunk_rows:
                 raise ProfileError(file, f"cannot read after row {delivered}: {exc}", row=delivered + 1) from None
             if batch is None:
                 return
-            part = arrow.columns_from(file, columns, batch, offset=delivered)
+            part = arrow.columns_from(file, columns, batch, offset=delivered, missing=missing)
             delivered += batch.num_rows
             yield part

@@ -18,16 +18,16 @@ import numpy as np
 
 from emaspec.fileio import PathProblem, is_within, real_path
 from emaspec.profile.readers.base import (
+    DUPLICATES,
     EXTENSIONS,
     LABEL_PATTERN,
     MAX_LABEL,
-    MAX_RESAMPLED,
     MAX_WHOLE_BYTES,
     NUMERIC_ROLES,
     REQUIRED_ROLES,
     ROLES,
-    UNIFORM_TOLERANCE,
     ProfileError,
+    Sampling,
 )
 from emaspec.units import MAGNITUDE
 
@@ -70,10 +70,27 @@ def check_scale(file: str, columns: Mapping[str, str], scale: Mapping[str, float
     return factors
 
 
-def check_max_gap(file: str, max_gap: float) -> None:
-    # max_gap <= 1 would call ordinary steps just above the median a gap
-    if not (is_number(max_gap) and 1.0 < max_gap < math.inf):
-        raise ProfileError(file, f"max_gap must be a number > 1 (a multiple of the median step), not {max_gap!r}")
+def check_sampling(file: str, columns: Mapping[str, str], sampling: Sampling | None) -> Sampling:
+    """The Sampling options checked (base.Sampling); None is the defaults."""
+    s = Sampling() if sampling is None else sampling
+    if s.duplicates not in DUPLICATES:
+        raise ProfileError(file, f"duplicates must be one of {', '.join(DUPLICATES)}, not {s.duplicates!r}")
+    if not (is_number(s.jitter) and 0.0 <= s.jitter <= 1.0):
+        raise ProfileError(file, f"jitter must be a share of the step from 0 to 1, not {s.jitter!r}")
+    for name in ("resample", "max_gap"):
+        value = getattr(s, name)
+        if value is not None and not (is_number(value) and 0.0 < value < math.inf):
+            raise ProfileError(file, f"{name} must be a positive number of seconds, not {value!r}")
+    if s.max_gap is not None and s.resample is None:
+        raise ProfileError(file, "max_gap is the longest hole resample interpolates across: give resample too")
+    for role, time in s.multirate:
+        if role not in columns or role == "time":
+            raise ProfileError(file, f"multirate: {role!r} is not a mapped channel ({', '.join(columns)})")
+        if not isinstance(time, str) or not time:
+            raise ProfileError(file, f"multirate: the time column of {role} must be a non-empty name, not {time!r}")
+        if time == columns[role]:
+            raise ProfileError(file, f"multirate: {role}'s time column is its own column '{time}'", time)
+    return s
 
 
 def is_number(value) -> bool:
@@ -210,8 +227,9 @@ def scaled(data: dict[str, np.ndarray], factors: Mapping[str, float]) -> dict[st
         }
 
 
-def check_values(file: str, columns: Mapping[str, str], data: dict[str, np.ndarray], offset: int) -> None:
-    """Finite numbers within MAGNITUDE; ``offset`` is the number of rows before ``data``.
+def check_values(file: str, columns: Mapping[str, str], data: dict[str, np.ndarray], offset: int, row_of=None) -> None:
+    """Finite numbers within MAGNITUDE; ``offset`` is the number of rows before ``data`` (or
+    ``row_of(i)`` the file row of its sample i, where some rows were left out).
 
     The bound is the spec's own (emaspec.units.MAGNITUDE, 1e15 in SI): no measured load,
     position or time comes near it, and the damage and thermal integrals (F^3 |V|, F^2
@@ -227,7 +245,8 @@ def check_values(file: str, columns: Mapping[str, str], data: dict[str, np.ndarr
         if not bad.any():
             continue
         first = int(np.argmax(bad))
-        span = f"rows {offset + 1}-{offset + values.size}"
+        row = (lambda i: offset + i + 1) if row_of is None else row_of
+        span = f"rows {row(0)}-{row(values.size - 1)}"
         if np.isfinite(values[first]):
             message = f"value {values[first]:.6g} is beyond the {high:g} (SI) any measurement stays under"
         else:
@@ -235,7 +254,7 @@ def check_values(file: str, columns: Mapping[str, str], data: dict[str, np.ndarr
         odd = int(np.count_nonzero(~np.isfinite(values)))
         counts = [f"{odd} NaN or inf"] if odd else []
         counts += [f"{int(bad.sum()) - odd} beyond {high:g}"] if bad.sum() > odd else []
-        raise ProfileError(file, f"{message} ({', '.join(counts)} in {span})", columns[role], offset + first + 1)
+        raise ProfileError(file, f"{message} ({', '.join(counts)} in {span})", columns[role], row(first))
 
 
 def label_problem(word: str) -> str | None:
@@ -249,21 +268,24 @@ def label_problem(word: str) -> str | None:
     return f"phase label {shown(word)} is not a name: letters, digits and _ . + - only ({LABEL_PATTERN})"
 
 
-def checked_labels(file: str, name: str, values: np.ndarray, offset: int = 0) -> np.ndarray:
+def checked_labels(file: str, name: str, values: np.ndarray, offset: int = 0, missing: bool = False) -> np.ndarray:
     """Phase labels (str or object array) checked once per distinct label, as a str array.
 
-    Its width is that of the longest label, at most MAX_LABEL characters once checked.
+    Its width is that of the longest label, at most MAX_LABEL characters once checked. With
+    ``missing``, an empty label is no label (a multi-rate channel's padding).
     """
     values = np.asarray(values)
     if values.size == 0:
         return np.array([], dtype=str)
     words, inverse = np.unique(values, return_inverse=True)
-    return labels_from_dictionary(file, name, [str(w) for w in words], inverse.reshape(-1), offset)
+    return labels_from_dictionary(file, name, [str(w) for w in words], inverse.reshape(-1), offset, missing)
 
 
-def labels_from_dictionary(file: str, name: str, words: list[str], codes: np.ndarray, offset: int) -> np.ndarray:
+def labels_from_dictionary(
+    file: str, name: str, words: list[str], codes: np.ndarray, offset: int, missing: bool = False
+) -> np.ndarray:
     """Labels given as distinct ``words`` and per-row ``codes`` into them, checked, as a str array."""
-    bad = [k for k, word in enumerate(words) if label_problem(word) is not None]
+    bad = [k for k, word in enumerate(words) if label_problem(word) is not None and not (missing and word == "")]
     if bad:
         first = int(np.argmax(np.isin(codes, bad)))
         raise ProfileError(file, label_problem(words[int(codes[first])]), name, offset + first + 1)
@@ -275,70 +297,6 @@ def check_rows(file: str, rows: int) -> None:
         raise ProfileError(file, "no data rows")
     if rows == 1:
         raise ProfileError(file, "only one data row: a sample step needs two", row=1)
-
-
-def check_time(file: str, name: str, time: np.ndarray, row0: int) -> np.ndarray:
-    """The steps [s] of ``time``, checked strictly positive; ``row0`` is the row of time[0]."""
-    steps = np.diff(time)
-    # min() first: one cheap pass over millions of good steps, the mask only for a bad file
-    if steps.size and steps.min() <= 0.0:
-        i = int(np.argmax(steps <= 0.0))
-        row = row0 + i + 1
-        if steps[i] == 0.0:
-            message = f"duplicate time {time[i + 1]:.9g} s (the same as row {row - 1})"
-        else:
-            message = f"time decreases: {time[i + 1]:.9g} s after {time[i]:.9g} s at row {row - 1}"
-        raise ProfileError(file, message, name, row)
-    return steps
-
-
-def check_gaps(file: str, name: str, steps: np.ndarray, row0: int, reference: float, max_gap: float) -> None:
-    # a gap is lost data, not a sampling choice: resampling across it would invent samples
-    if steps.max() <= max_gap * reference:
-        return
-    gaps = steps > max_gap * reference
-    i = int(np.argmax(gaps))
-    row = row0 + i + 1
-    message = (
-        f"gap of {steps[i]:.9g} s from row {row - 1}, {steps[i] / reference:.3g} times the median step"
-        f" {reference:.9g} s (max_gap {max_gap:g}; {int(gaps.sum())} gap(s))"
-    )
-    raise ProfileError(file, message, name, row)
-
-
-def check_uniform(file: str, name: str, steps: np.ndarray, row0: int, reference: float) -> None:
-    if max(steps.max() - reference, reference - steps.min()) / reference <= UNIFORM_TOLERANCE:
-        return
-    deviation = np.abs(steps - reference) / reference
-    worst = int(np.argmax(deviation))
-    message = (
-        f"non-uniform sampling: the step to this row is {steps[worst]:.9g} s, a relative"
-        f" {deviation[worst]:.3g} from the median step {reference:.9g} s (tolerance {UNIFORM_TOLERANCE:g});"
-        " give resample_step to interpolate onto a uniform grid"
-    )
-    raise ProfileError(file, message, name, row0 + worst + 1)
-
-
-def resampled(file: str, data: dict[str, np.ndarray], step: float) -> dict[str, np.ndarray]:
-    """Linear interpolation onto time[0] + k step [s]; a label holds until the next sample."""
-    time = data["time"]
-    span = float(time[-1] - time[0])
-    # the small allowance keeps a last grid point that rounding puts a hair past the end
-    count = math.floor(span / step * (1.0 + 1e-12)) + 1
-    if count < 2:
-        raise ProfileError(file, f"resample_step {step:g} s is longer than the profile ({span:.9g} s)")
-    if count > MAX_RESAMPLED:
-        raise ProfileError(file, f"resample_step {step:g} s would give {count} samples (at most {MAX_RESAMPLED})")
-    grid = time[0] + np.arange(count) * step
-    out = {"time": grid}
-    for role, values in data.items():
-        if role == "phase":
-            # a grid point that rounding puts just before its sample still takes that sample's label
-            earlier = np.searchsorted(time, grid + 1e-9 * step, side="right") - 1
-            out[role] = values[earlier]
-        elif role != "time":
-            out[role] = np.interp(grid, time, values)
-    return out
 
 
 def frozen(values: np.ndarray) -> np.ndarray:
@@ -356,14 +314,20 @@ def same_length(file: str, columns: Mapping[str, str], data: dict[str, np.ndarra
             raise ProfileError(file, message, columns[role], min(size, rows) + 1)
 
 
-def labels_from_codes(file: str, name: str, codes: np.ndarray, offset: int = 0) -> np.ndarray:
-    """Integer phase codes (stored as integers or integral floats) as labels '1', '2', ..."""
+def labels_from_codes(file: str, name: str, codes: np.ndarray, offset: int = 0, missing: bool = False) -> np.ndarray:
+    """Integer phase codes (stored as integers or integral floats) as labels '1', '2', ...
+
+    With ``missing``, NaN is no label (an empty one).
+    """
     if codes.dtype.kind in "iu":
         return codes.astype(str)  # at most 20 characters: an int64 label always passes LABEL_PATTERN
-    bad = ~np.isfinite(codes) | (codes != np.round(codes))
+    empty = np.isnan(codes) if missing else np.zeros(codes.shape, dtype=bool)
+    bad = ~empty & (~np.isfinite(codes) | (codes != np.round(codes)))
     if bad.any():
         first = int(np.argmax(bad))
         raise ProfileError(file, f"phase code {codes[first]} is not an integer", name, offset + first + 1)
+    if empty.any():
+        return np.where(empty, "", np.where(empty, 0, codes).astype(np.int64).astype(str))
     return codes.astype(np.int64).astype(str)
 
 
@@ -397,37 +361,6 @@ def concatenated(parts: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
     if len(parts) == 1:
         return parts[0]
     return {role: np.concatenate([part[role] for part in parts]) for role in parts[0]}
-
-
-def checked_stream(
-    file: str,
-    columns: Mapping[str, str],
-    factors: Mapping[str, float],
-    parts: Iterator[dict[str, np.ndarray]],
-    chunk_rows: int,
-    max_gap: float,
-) -> Iterator[dict[str, np.ndarray]]:
-    rows = 0
-    last: float | None = None  # the last time of the previous chunk [s]
-    reference: float | None = None  # the median step of the first chunk [s]
-    name = columns["time"]
-    for chunk in rechunk(parts, chunk_rows):
-        chunk = scaled(chunk, factors)
-        check_values(file, columns, chunk, offset=rows)
-        time = chunk["time"]
-        # prepend the previous chunk's last sample so that the boundary step is checked too
-        joined = time if last is None else np.concatenate(([last], time))
-        row0 = rows + 1 if last is None else rows
-        steps = check_time(file, name, joined, row0)
-        if reference is None and steps.size:
-            reference = float(np.median(steps))
-        if steps.size:
-            check_gaps(file, name, steps, row0, reference, max_gap)
-            check_uniform(file, name, steps, row0, reference)
-        rows += time.size
-        last = float(time[-1])
-        yield chunk
-    check_rows(file, rows)
 
 
 def vector(file: str, name: str, values: np.ndarray, what: str) -> np.ndarray:
