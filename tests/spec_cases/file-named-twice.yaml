@@ -3,4 +3,6 @@ emaspec: 1
 actuator: {id: A, name: Aileron, motion: linear}
 mission:
   profiles:
-    - {id: fleet, files: [empty.yaml, "e*.yaml"], count: 1}
+    - {id: fleet, files: [empty.yaml, "e*.yaml"], count: 1, at: actuator}
+limits:
+  actuator: {travel: [-1 m, 1 m]}

@@ -14,7 +14,8 @@ from emaspec.profile.readers.validate import check_names, check_whole, distinct,
 def _parquet_file(file: str, path: str, columns: Mapping[str, str]):
     pa = arrow.required(file, "reading Parquet")
     try:
-        handle = pa.parquet.ParquetFile(path)
+        # no pre-buffering: it holds whole row groups of every column at once (23 bytes a sample more)
+        handle = pa.parquet.ParquetFile(path, pre_buffer=False)
     except (pa.ArrowException, OSError) as exc:
         raise ProfileError(file, f"not a readable Parquet file: {exc}") from None
     try:
