@@ -8,6 +8,7 @@ import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import pytest
 
@@ -67,7 +68,8 @@ def test_text_format_carries_value_limit_unit(cli):
 def test_parsable_format(cli):
     run = cli("check", "--no-config", "--format", "parsable", BAD)
     assert run.out.splitlines() == [
-        f'{BAD}:6:49: [error] response_time must be a duration (e.g. "0.12 s"), got "0.12 m" (EMA-SPEC-004)'
+        f"{BAD}:6:49: [error] dynamics.steps[0].response_time must be a duration "
+        '(e.g. "0.12 s"), got "0.12 m" (EMA-SPEC-004)'
     ]
 
 
@@ -75,7 +77,9 @@ def test_github_format(cli):
     run = cli("check", "--no-config", "--format", "github", BAD)
     assert run.code == 1
     (line,) = run.out.splitlines()
-    assert line.startswith(f"::error file={BAD},line=6,col=49,title=EMA-SPEC-004::response_time must be")
+    assert line.startswith(
+        f"::error file={BAD},line=6,col=49,title=EMA-SPEC-004::dynamics.steps[0].response_time must be"
+    )
 
 
 def test_auto_is_github_on_github_actions(cli):
@@ -317,6 +321,17 @@ def test_drivers_json_contract(cli):
     region = limits["region"]
     assert len(region["together"]) == len(region["acceleration_factors"])
     assert {len(row) for row in region["together"]} == {len(region["speed_factors"])}
+
+
+def test_drivers_figures_draw_the_pass_region(cli, tmp_path):
+    # --figures DIR (created where missing): one PNG a spec; it draws the verification, so not with --no-verify
+    folder = tmp_path / "new" / "figs"
+    run = cli("drivers", "--no-config", "--figures", str(folder), GOOD)
+    assert run.code == 0, run.err
+    png = folder / f"{Path(GOOD).stem}.pass-region.png"
+    assert png.read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+    refused = cli("drivers", "--no-config", "--no-verify", "--figures", str(folder), GOOD)
+    assert refused.code == 2 and "--figures" in refused.err
 
 
 def test_drivers_text_and_yaml(cli):

@@ -27,12 +27,14 @@ class RatioRangeEmpty(Rule):
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for i, r in enumerate(ctx.spec.architecture.reducers):
             if r.min_ratio > r.max_ratio:
+                path = ("architecture", "reducers", i)
                 yield self.at(
                     ctx,
-                    ("architecture", "reducers", i, "max_ratio"),
-                    f"reducer {r.name}: max_ratio is below min_ratio",
+                    (*path, "max_ratio"),
+                    f"{ctx.name(path)} ({r.name}): max_ratio {r.max_ratio:g} is below min_ratio {r.min_ratio:g}",
                     value=r.max_ratio,
                     limit=r.min_ratio,
+                    unit="-",
                 )
 
 
@@ -56,14 +58,14 @@ class NoTechnology(Rule):
         a = ctx.architecture()
         if a is not None and a.suitable is None:
             where = ("architecture",) if ("architecture",) in ctx.source.keys else parse_path(a.force.source)
-            unit = "m" if ctx.spec.actuator.motion == "linear" else "rad"
-            load = "N" if unit == "m" else "N*m"
+            linear = ctx.spec.actuator.motion == "linear"
+            load, speed = ("N", "m/s") if linear else ("N*m", "rad/s")
             yield self.at(
                 ctx,
                 where,
                 f"no reducer technology ({', '.join(t.name for t in a.technologies)}) meets "
-                f"{a.force.value:.4g} {load} (from {a.force.source}) at {a.speed.value:.4g} {unit}/s "
-                f"(from {a.speed.source})",
+                f"{ctx.show(None, a.force.value, load)} (from {a.force.source}) at "
+                f"{ctx.show(None, a.speed.value, speed)} (from {a.speed.source})",
             )
 
 
@@ -72,7 +74,9 @@ class InertiaShare(Rule):
 
     Why: under ``architecture.inertia_threshold`` (paper: 1 %) inertia is negligible and no
     inertial mission profile is needed (info); above it, the motor must be checked on the
-    mission's acceleration points too (warning).
+    mission's acceleration points too (warning). The warning is for the spec's own motor or
+    reducer ratio; a share of the scaled reference motor at a ratio emaspec chose, with neither
+    given, is an info.
 
     Failing example:
         emaspec: 1
@@ -89,20 +93,21 @@ class InertiaShare(Rule):
         if a is None or a.inertia is None:
             return
         share, limit = a.inertia.share, ctx.spec.architecture.inertia_threshold
+        threshold = ("architecture", "inertia_threshold")
         text = (
-            f"the {a.inertia.motor_source} spends {100 * share:.2f} % of its {a.inertia.motor_torque:.3g} N*m "
-            f"peak torque on its own rotor at ratio {a.inertia.ratio:.3g} ({a.inertia.ratio_source})"
+            f"the {a.inertia.motor_source} spends {ctx.show(threshold, share)} of its "
+            f"{ctx.show(None, a.inertia.motor_torque, 'N*m')} peak torque on its own rotor at ratio "
+            f"{a.inertia.ratio:.4g} ({a.inertia.ratio_source})"
         )
         path = parse_path(a.acceleration.source) if a.acceleration else ("transmission",)
-        finding = self.at(
-            ctx,
-            path,
-            text
-            + (
-                ": inertia is negligible" if share < limit else ": check the motor on the mission's acceleration points"
-            ),
-            value=share,
-            limit=limit,
-            unit="-",
-        )
-        yield finding if share >= limit else Finding(**{**finding.__dict__, "level": "info"})
+        # a warning concerns the spec's own architecture (its motor or reducer); with neither, the share is
+        # of a motor and a ratio emaspec chose itself (the scaled reference motor): an indication, info
+        own = ctx.spec.motor is not None or bool(ctx.spec.transmission and ctx.spec.transmission.reducer_ratio)
+        if share < limit:
+            advice = ": inertia is negligible"
+        elif own:
+            advice = ": check the motor on the mission's acceleration points"
+        else:
+            advice = ": not negligible for that motor; give the candidate motor (motor, transmission) to check it"
+        finding = self.at(ctx, path, text + advice, value=share, limit=limit, unit="-")
+        yield finding if share >= limit and own else Finding(**{**finding.__dict__, "level": "info"})

@@ -16,9 +16,10 @@ def _through(ctx: CheckContext, efficiency: bool = False) -> str:
     if t and t.reducer_ratio:
         parts.append(f"ratio {t.reducer_ratio:g}")
     if ctx.spec.actuator.motion == "linear":
-        parts.append(f"lead {1000 * t.screw_pitch:g} mm")
+        parts.append(f"lead {ctx.show(('transmission', 'screw_pitch'), t.screw_pitch)}")
     if efficiency:
-        parts.append(f"efficiency {m.efficiency:g}" + ("" if m.efficiency_given else " (not stated: 1 taken)"))
+        efficiency = ctx.show(("transmission", "efficiency"), m.efficiency)
+        parts.append(f"efficiency {efficiency}" + ("" if m.efficiency_given else " (not stated: 100 % taken)"))
     return ", ".join(parts)
 
 
@@ -27,12 +28,13 @@ def _limit_findings(rule: type[Rule], ctx: CheckContext, keys: tuple[str, ...]) 
     for c in m.limits if m else ():
         if c.key not in keys or c.passed:
             continue
+        path = ("limits", "actuator", c.key)
         yield rule.at(
             ctx,
-            ("limits", "actuator", c.key),
-            f"the motor gives {c.available:.5g} {c.unit} at the output ({c.equation}; {c.capability.source} "
-            f"{ctx.where(c.capability.path)}, {_through(ctx, c.key.endswith('load'))}), below this {c.key}; "
-            f"margin {100 * c.margin:.1f} %",
+            path,
+            f"the motor gives {ctx.show(path, c.available)} at the output ({c.equation}; {c.capability.source} "
+            f"{ctx.where(c.capability.path)}, {_through(ctx, c.key.endswith('load'))}), below "
+            f"{ctx.name(path)} {ctx.show(path, c.needed)}; margin {100 * c.margin:.1f} %",
             value=c.needed,
             limit=c.available,
             unit=c.unit,
@@ -137,8 +139,9 @@ class MotorStep(Rule):
                 yield self.at(
                     ctx,
                     (*path, "response_time"),
-                    f"step {s.index + 1} needs {s.acceleration_needed:.5g} {m.unit}/s^2 (eq 10: 4 x0 / tm^2); the "
-                    f"motor gives its rotor alone {s.acceleration_available:.5g} (T k / J, {m.torque.source} "
+                    f"{ctx.name(path)} needs {ctx.show(None, s.acceleration_needed, f'{m.unit}/s^2')} "
+                    f"(eq 10: 4 x0 / tm^2); the motor gives its rotor alone "
+                    f"{ctx.show(None, s.acceleration_available, f'{m.unit}/s^2')} (T k / J, {m.torque.source} "
                     f"{ctx.where(m.torque.path)}, {_through(ctx)})",
                     value=s.acceleration_needed,
                     limit=s.acceleration_available,
@@ -148,14 +151,15 @@ class MotorStep(Rule):
                 accel = (
                     "unbounded (no rotor_inertia)"
                     if math.isinf(s.acceleration_available)
-                    else (f"{s.acceleration_available:.5g} {m.unit}/s^2")
+                    else ctx.show(None, s.acceleration_available, f"{m.unit}/s^2")
                 )
                 yield self.at(
                     ctx,
                     (*path, "response_time"),
-                    f"step {s.index + 1} needs {s.speed_needed:.5g} {m.unit}/s (eq 11 with the motor's acceleration, "
-                    f"{accel}); the motor reaches {s.speed_available:.5g} ({m.speed.source} "
-                    f"{ctx.where(m.speed.path)}, {_through(ctx)})",
+                    f"{ctx.name(path)} needs {ctx.show(None, s.speed_needed, f'{m.unit}/s')} (eq 11 with the "
+                    f"motor's acceleration, {accel}); the motor reaches "
+                    f"{ctx.show(None, s.speed_available, f'{m.unit}/s')} "
+                    f"({m.speed.source} {ctx.where(m.speed.path)}, {_through(ctx)})",
                     value=s.speed_needed,
                     limit=s.speed_available,
                     unit=f"{m.unit}/s",
@@ -205,8 +209,8 @@ class RatioOutsideRange(Rule):
         yield self.at(
             ctx,
             ("transmission", "reducer_ratio"),
-            f"ratio {r.ratio:g} is outside {lo:.5g}-{hi:.5g}, the ratios with which the motor meets the working "
-            f"point ({point}) by eq 19",
+            f"ratio {r.ratio:g} is outside [{lo:.4g}, {hi:.4g}], the ratios with which the motor meets the "
+            f"working point ({point}) by eq 19",
             value=r.ratio,
             limit=hi if r.ratio > hi else lo,
             unit="-",
@@ -248,12 +252,15 @@ class NominalTorque(Rule):
         d = ctx.motor_duty()
         if d is None or d.nominal_torque is None or d.torque_margin >= -1e-9:
             return
+        nominal = ("motor", "nominal_torque")
+        load = "N*m" if ctx.spec.actuator.motion == "rotary" else "N"
         yield self.at(
             ctx,
-            ("motor", "nominal_torque"),
-            f"the mission's filtered RMS load {d.rms_load:.5g} ({d.rms_load_source}, mission.profiles "
-            f"{ctx.where(('mission', 'profiles'))}) needs {d.rms_torque:.4g} N*m at the motor ({_through(ctx, True)}), "
-            f"above this nominal torque; margin {100 * d.torque_margin:.1f} %",
+            nominal,
+            f"the mission's filtered RMS load {ctx.show(None, d.rms_load, load)} ({d.rms_load_source}, "
+            f"mission.profiles {ctx.where(('mission', 'profiles'))}) needs {ctx.show(nominal, d.rms_torque)} at "
+            f"the motor ({_through(ctx, True)}), above {ctx.name(nominal)} {ctx.show(nominal, d.nominal_torque)}; "
+            f"margin {100 * d.torque_margin:.1f} %",
             value=d.rms_torque,
             limit=d.nominal_torque,
             unit="N*m",

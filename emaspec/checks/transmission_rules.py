@@ -25,14 +25,17 @@ def _part_findings(rule: type[Rule], ctx: CheckContext, name: str) -> Iterator[F
         if load.at_deflection is not None:
             where += " through the kinematics"
         what, consequence = _LOAD_WORDS[name]
+        force = ctx.show(None, load.value, "N")
         if name == "rod_end_pressure":
-            lead = f"the transient load {load.value:.5g} N of {where} gives {part.value / 1e6:.5g} MPa on the rod end"
+            pressure = ctx.show(("transmission", "rod_end_max_pressure"), part.value)
+            lead = f"the transient load {force} of {where} gives {pressure} on the rod end"
         else:
-            lead = f"the transient load {load.value:.5g} N of {where}"
+            lead = f"the transient load {force} of {where}"
         yield rule.at(
             ctx,
             part.limit_path,
-            f"{lead}, above this {what} ({consequence}); margin {100 * part.margin:.1f} %",
+            f"{lead}, above {ctx.name(part.limit_path)} {ctx.show(part.limit_path, part.limit)} "
+            f"({what}: {consequence}); margin {100 * part.margin:.1f} %",
             value=part.value,
             limit=part.limit,
             unit=part.unit,

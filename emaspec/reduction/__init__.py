@@ -25,12 +25,12 @@ import numpy as np
 from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
 from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
+from emaspec.reduction.bench import test_profile_files, write_test_profiles
 from emaspec.reduction.document import (
     reduced_document,
     rest_time,
     thermal_models,
     thermal_start,
-    write_test_profiles,
 )
 from emaspec.reduction.merge import merge_life
 from emaspec.reduction.transform import ProfileStream
@@ -65,14 +65,22 @@ def filter_limits(spec: Spec, dynamics, limits=None):
 
 
 def profile_stream(
-    spec: Spec, ref: ProfileRef, folder: Path, dynamics=None, chunk_rows: int = 1_000_000, limits=None
+    spec: Spec,
+    ref: ProfileRef,
+    folder: Path,
+    dynamics=None,
+    chunk_rows: int = 1_000_000,
+    limits=None,
+    allow_outside: bool = False,
 ) -> ProfileStream:
     """The profile's actuator-frame chunks, with the spec's mechanism, load model and filter limits handed in."""
     from emaspec.analyses.kinematics import linkage
     from emaspec.analyses.load import load_model
 
     limits = filter_limits(spec, dynamics, limits)
-    return ProfileStream(spec, ref, folder, chunk_rows, dynamics, linkage(spec), load_model(spec), limits)
+    return ProfileStream(
+        spec, ref, folder, chunk_rows, dynamics, linkage(spec), load_model(spec), limits, allow_outside
+    )
 
 
 def reduce_profile(
@@ -83,9 +91,13 @@ def reduce_profile(
     chunk_rows: int = 1_000_000,
     progress: Callable[[int], None] | None = None,
     limits=None,
+    allow_outside: bool = False,
 ) -> ProfileResult:
-    """One streaming pass over one profile: its partial results (emaspec.reduction.accumulate)."""
-    stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, limits)
+    """One streaming pass over one profile: its partial results (emaspec.reduction.accumulate).
+
+    The data must come from inside ``folder`` unless ``allow_outside`` (emaspec.reduction.read).
+    """
+    stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, limits, allow_outside)
     fastest = min(tc for _, model in thermal_models(spec) for tc in model.time_constants)
     return accumulate_profile(spec, ref, stream, stroke_range(spec), progress, fastest)
 
@@ -97,12 +109,14 @@ def reduce_spec(
     chunk_rows: int = 1_000_000,
     progress: Callable[[int], None] | None = None,
     limits=None,
+    allow_outside: bool = False,
 ) -> doc.ReducedDocument:
     """Reduce every profile of the spec's mission: the reduced document (no raw samples).
 
     ``dynamics``: the DynamicsResult whose model filters the positions; ``limits``: its
     FilterLimits (emaspec.analyses.verification.filter_limits), else found here by the
-    time-domain verification.
+    time-domain verification. Every profile's data must come from the spec's folder unless
+    ``allow_outside``.
     """
     if spec.mission is None:
         raise UsageError("the spec has no mission section: nothing to reduce")
@@ -110,7 +124,7 @@ def reduce_spec(
 
     limits = filter_limits(spec, dynamics, limits)
     results = [
-        reduce_profile(spec, ref, spec_file.parent, dynamics, chunk_rows, progress, limits)
+        reduce_profile(spec, ref, spec_file.parent, dynamics, chunk_rows, progress, limits, allow_outside)
         for ref in spec.mission.profiles
     ]
     life = merge_life(results)
@@ -160,6 +174,7 @@ __all__ = [
     "reduce_spec",
     "rest_time",
     "stroke_range",
+    "test_profile_files",
     "thermal_models",
     "thermal_start",
     "write_test_profiles",

@@ -16,12 +16,12 @@ from pathlib import Path
 import numpy as np
 
 from emaspec import __version__
-from emaspec.errors import UsageError
 from emaspec.fileio import sha256_of
 from emaspec.output import reduced as doc
 from emaspec.physics import architecture as arch
 from emaspec.physics import fatigue, thermal
-from emaspec.reduction.accumulate import ProfileResult, damage_laws
+from emaspec.physics.rainflow import Rainflow
+from emaspec.reduction.accumulate import DynamicLoadSums, ProfileResult, damage_laws
 from emaspec.reduction.merge import Life
 from emaspec.spec.model import Spec
 
@@ -175,11 +175,15 @@ def reduced_document(
         peaks = [(name, m, *_thermal_peak(m, series, rest, periodic)) for name, m in models]
         spec_peak = peaks[0] if spec.thermal else None
         env = max(peaks, key=lambda p: p[2])
-        if env[2] > worst[0]:
-            worst = (env[2], env[0], env[1], r)
+        # the equivalent step (and fig 22) use the spec's own model, unless it asks for the envelope
+        # or has none
+        used = peaks if spec.thermal is None or eq.thermal_model == "envelope" else peaks[:1]
+        top = max(used, key=lambda p: p[2])
+        if top[2] > worst[0]:
+            worst = (top[2], top[0], top[1], r)
         duration, source = _step_duration(spec, r)
         if duration > 0:
-            for name, m, peak, _, _ in peaks:
+            for name, m, peak, _, _ in used:
                 f_eq = thermal.equivalent_step(m, peak, duration)
                 if governing is None or f_eq > governing[0]:
                     governing = (f_eq, name, m, peak, duration, source)
@@ -226,6 +230,8 @@ def reduced_document(
                         max_force=p.max_force,
                         max_speed=p.max_speed,
                         max_acceleration=p.max_acceleration,
+                        dynamic_load=_dynamic_load(spec, DynamicLoadSums(p.cube, p.distance)),
+                        cycles=_cycles(p.load_cycles, p.stroke_cycles),
                     )
                     for name, p in sorted(r.phases.items())
                 ],
@@ -239,6 +245,8 @@ def reduced_document(
                     envelope_model=env[0],
                 ),
                 power=power,
+                dynamic_load=_dynamic_load(spec, r.dynamic_load),
+                cycles=_cycles(r.load_cycles, r.stroke_cycles),
             )
         )
     life_ext = life.extremes
@@ -281,6 +289,8 @@ def reduced_document(
         thermal_series=series,
         severe_points=severe,
         van_de_straete=vds,
+        dynamic_load=_dynamic_load(spec, life.dynamic_load),
+        cycles=_cycles(life.load_cycles, life.stroke_cycles),
     )
     rotary = spec.actuator.motion == "rotary"
     return doc.ReducedDocument(
@@ -297,6 +307,7 @@ def reduced_document(
             "preload": preload,
             "thermal_block": max(r.heat.per_block * r.heat.step for r in results),
             "thermal_model": models[0][0] if spec.thermal else None,
+            "step_thermal_model": "spec" if spec.thermal is not None and eq.thermal_model == "spec" else "envelope",
         },
         profiles=profiles,
         mission=mission,
@@ -446,59 +457,6 @@ def _equivalent_step_model(governing, extremes, models, worst) -> doc.Equivalent
     )
 
 
-def write_test_profiles(document: doc.ReducedDocument, folder: Path) -> list[Path]:
-    """The equivalent profiles as time series for a test bench, in ``folder`` (created if needed).
-
-    ``equivalent_sine.csv``: one cycle (200 samples) of position and load, to repeat
-    ``cycles`` times; ``equivalent_two_level_1.csv`` and ``_2.csv`` likewise, one a level,
-    where the reduction gives the two-level profile; ``equivalent_step.csv``: the stall step, load held for its duration
-    then released, at 1 s. ``test_profiles.yaml`` says how to play them. Each file is written
-    whole (temporary file, then renamed).
-    """
-    import yaml
-
-    from emaspec.fileio import write_atomic
-    from emaspec.profile.readers import write_csv
-
-    folder = Path(folder)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
-    written, plan = [], {"emaspec_test_profiles": 1, "source": document.spec["file"], "profiles": []}
-    m = document.mission
-    if m.equivalent_sine is not None:
-        s = m.equivalent_sine
-        t = np.linspace(0.0, 1.0 / s.frequency, 201)
-        x = s.centre + s.amplitude * np.sin(2 * np.pi * s.frequency * t)
-        path = folder / "equivalent_sine.csv"
-        write_csv(path, {"t": t, "position": x, "load": np.full_like(t, s.load)})
-        written.append(path)
-        plan["profiles"].append({"file": path.name, "repeat": s.cycles, "what": "fatigue-equivalent sine, one cycle"})
-    if m.equivalent_two_level is not None:
-        tl = m.equivalent_two_level
-        t = np.linspace(0.0, 1.0 / tl.frequency, 201)
-        for i, level in enumerate(tl.levels, start=1):
-            x = level.centre + level.amplitude * np.sin(2 * np.pi * tl.frequency * t)
-            path = folder / f"equivalent_two_level_{i}.csv"
-            write_csv(path, {"t": t, "position": x, "load": np.full_like(t, tl.load)})
-            written.append(path)
-            plan["profiles"].append(
-                {"file": path.name, "repeat": level.cycles, "what": f"fatigue-equivalent two-level profile, level {i}"}
-            )
-    if m.equivalent_step is not None:
-        st = m.equivalent_step
-        t = np.arange(0.0, st.duration + 1.0, 1.0)
-        path = folder / "equivalent_step.csv"
-        write_csv(path, {"t": t, "position": np.zeros_like(t), "load": np.where(t < st.duration, st.load, 0.0)})
-        written.append(path)
-        plan["profiles"].append({"file": path.name, "repeat": 1, "what": "thermally equivalent stall step, from cold"})
-    path = folder / "test_profiles.yaml"
-    write_atomic(path, yaml.safe_dump(doc._round(plan), sort_keys=False))
-    written.append(path)
-    return written
-
-
 def _severe_points(life: Life, van_de_straete):
     """The severe points and the spec motor's feasible ratios over them, as document entries."""
     points = doc.SeverePoints(
@@ -516,3 +474,40 @@ def _severe_points(life: Life, van_de_straete):
             least_peak_torque=van_de_straete.best_torque,
         )
     return points, vds
+
+
+def _dynamic_load(spec: Spec, sums: DynamicLoadSums) -> doc.DynamicLoad | None:
+    """F_RMC = (int |F|^3 |V| dt / int |V| dt)^(1/3) [N or N*m], and the rating it implies (doc.DynamicLoad)."""
+    if not sums.distance > 0.0:
+        return None
+    f_rmc = (sums.cube / sums.distance) ** (1.0 / 3.0)
+    lead = spec.transmission.screw_pitch if spec.transmission and spec.transmission.screw_pitch else None
+    lead = lead or spec.architecture.screw_pitch
+    if spec.actuator.motion == "rotary":
+        return doc.DynamicLoad(f_rmc=f_rmc, distance=sums.distance, revolutions=sums.distance / (2.0 * math.pi))
+    if lead is None:  # no screw lead stated: the distance cannot be counted in turns
+        return doc.DynamicLoad(f_rmc=f_rmc, distance=sums.distance)
+    turns = sums.distance / lead
+    return doc.DynamicLoad(
+        f_rmc=f_rmc, distance=sums.distance, revolutions=turns, rating=f_rmc * (turns / 1e6) ** (1.0 / 3.0)
+    )
+
+
+def _cycle_count(count: Rainflow) -> doc.CycleCount:
+    _, spectrum = count.spectrum()
+    i, j = np.nonzero(count.hist)
+    return doc.CycleCount(
+        width=count.width,
+        range_edges=count.range_edges().tolist(),
+        mean_edges=count.mean_edges().tolist(),
+        cells=[[float(a), float(b), float(count.hist[a, b])] for a, b in zip(i, j, strict=True)],
+        cycles=float(count.hist.sum()),
+        spectrum=spectrum.tolist(),
+    )
+
+
+def _cycles(load: Rainflow | None, stroke: Rainflow | None) -> doc.Cycles | None:
+    """Rainflow counts of load and stroke as document entries, or None without any sample."""
+    if load is None or stroke is None:
+        return None
+    return doc.Cycles(load=_cycle_count(load), stroke=_cycle_count(stroke))
