@@ -126,8 +126,8 @@ class CheckContext:
                     self.spec,
                     self.folder / Path(self.file).name,
                     dynamics,
-                    allow_outside=self.allow_outside,
                     limits=limits,
+                    allow_outside=self.allow_outside,
                 )
             except EmaspecError:
                 return None

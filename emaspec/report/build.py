@@ -5,10 +5,9 @@ the spec lacks is left out, never filled with a placeholder. Every requirement i
 "shall" sentence with its value, bound, rationale, verification method, the spec line it
 comes from and the derivation behind it.
 
-One normative requirement per quantity and frame: the transient limits gather every
-candidate of a quantity (the stated limit, what the dynamics need, what the hinge
-requirements need through the kinematics, the mission's extremes); the most severe one is
-the requirement, every other is listed in the derivation annex as "covered by" it.
+One normative requirement per quantity and frame: the transient limits (emaspec.report.limits)
+gather every candidate of a quantity and keep the most severe; the others are listed in the
+derivation annex as "covered by" it.
 Identifiers come from emaspec.spec.ids: the spec's own ``id:``, else the requirement's path.
 Figures that are not requirements (the derived model, architecture indications) are
 marked informative and never phrased with "shall".
@@ -26,7 +25,8 @@ from emaspec import __version__
 from emaspec.analyses.constraints import parse_path, path_text
 from emaspec.reduction import bench
 from emaspec.report import document_figures as dfig
-from emaspec.report.display import _g, show
+from emaspec.report.display import _g, show, shown_unit
+from emaspec.report.limits import limits_section
 from emaspec.report.model import (
     Attachment,
     Candidate,
@@ -137,10 +137,6 @@ class _Builder:
         return source
 
 
-def _canon_date(value) -> str:
-    return value.isoformat() if value is not None else ""
-
-
 def document_date(spec: Spec | None = None) -> str:
     """The document's date: the document section's, else SOURCE_DATE_EPOCH's (reproducible builds), else today."""
     given = spec.document.current_date if spec is not None and spec.document is not None else None
@@ -186,7 +182,7 @@ def build_document(
         for s in (
             _interfaces(b, kin, figures),
             _dynamics(b, dyn, drivers.verification if drivers else None, figures),
-            _limits(b, dyn, kin, reduced),
+            limits_section(b, dyn, kin, reduced),
             _mission(b, reduced, figures),
             _endurance(b),
         )
@@ -447,7 +443,8 @@ def _dynamics(b: _Builder, dyn, verification, figures: bool) -> Section | None:
                             "Closed-loop harmonic performance stated by the aircraft maker (Bode table).",
                             "test",
                             "stated",
-                            quantity=f"{part} of the {where}, {_g(band.from_)}–{_g(band.to)} Hz",
+                            quantity=f"{'least' if bound == 'min' else 'largest'} {part} of the {where}, "
+                            f"{_g(band.from_)}–{_g(band.to)} Hz",
                             si=v,
                             si_unit="-" if part == "gain" else "rad",
                             # a higher least gain or phase, a lower highest one, is harder to meet
@@ -569,184 +566,54 @@ def _derived(b: _Builder, dyn, verification, unit, figures: bool = True) -> Sect
     )
 
 
-# what each limit asks, and the quantity it bounds
-_LIMIT_TEXT = {
-    "max_load": ("move a load of at least", "load"),
-    "max_speed": ("reach a speed of at least", "speed"),
-    "max_acceleration": ("reach an acceleration of at least", "acceleration"),
-    "stall_load": ("hold a load of at least", "stall load"),
-}
-_KIN_TO_LIMIT = {
-    "actuator_max_force": "max_load",
-    "actuator_max_speed": "max_speed",
-    "actuator_max_acceleration": "max_acceleration",
-}
-
-
-@dataclasses.dataclass(frozen=True)
-class _Cand:
-    value: float
-    source: str  # a spec path, or words
-    derivation: str
-    stated: bool
-    derived_from: tuple[str, ...] = ()
-
-
-def _limits(b: _Builder, dyn, kin, reduced) -> Section | None:
-    """One requirement per quantity and frame: the most severe of its candidates."""
-    spec = b.spec
-    groups: dict[tuple[str, str], list[_Cand]] = {}
-
-    def add(frame, key, cand):
-        groups.setdefault((frame, key), []).append(cand)
-
-    for frame in ("hinge", "actuator"):
-        section = getattr(spec.limits, frame) if spec.limits else None
-        for key in ids.LIMIT_KEYS:
-            v = getattr(section, key) if section is not None else None
-            if v is not None:
-                add(frame, key, _Cand(v, f"limits.{frame}.{key}", "stated", True))
-    if dyn is not None and dyn.feasible:
-        frame = "hinge" if spec.dynamics.at == "hinge" else "actuator"
-        for drv in (dyn.max_speed, dyn.max_acceleration):
-            if drv is not None:
-                add(
-                    frame,
-                    drv.name,
-                    _Cand(drv.value, drv.governed_by, drv.equation, False, tuple(b.cite(drv.governed_by))),
-                )
-    for d in kin.drivers if kin else ():
-        key = _KIN_TO_LIMIT.get(d.name, "travel" if d.name == "actuator_stroke" else None)
-        if key is None:
-            continue
-        how = (
-            f"{d.equation}, at a deflection of {show(d.at_deflection, 'rad')}"
-            if d.at_deflection is not None
-            else d.equation
-        )
-        add("actuator", key, _Cand(d.value, d.governed_by, how, False, tuple(b.cite(d.governed_by))))
-    if reduced is not None:
-        ext = reduced.mission.extremes
-        for key, loc in (
-            ("max_load", ext.max_force),
-            ("max_speed", ext.max_speed),
-            ("max_acceleration", ext.max_acceleration),
-        ):
-            at = f" ({loc.phase})" if loc.phase else ""
-            add("actuator", key, _Cand(loc.value, "mission.profiles", f"largest over the reduced mission{at}", False))
-    reqs = []
-    for frame in ("hinge", "actuator"):
-        for key in ids.LIMIT_KEYS:
-            cands = groups.get((frame, key))
-            if cands:
-                reqs.append(_limit_requirement(b, frame, key, cands))
-    reqs += _part_limits(b, kin)
-    if not reqs:
-        return None
-    return Section(
-        "",
-        "Transient limits",
-        (
-            "Rapid-degradation limits (paper section 2): one requirement per quantity and frame, the most "
-            "severe of the stated limit, what the dynamic requirements need and what the hinge requirements "
-            "need through the kinematics; the other candidates are in the derivation annex (section 6).",
-        ),
-        requirements=tuple(reqs),
-    )
-
-
-def _limit_requirement(b: _Builder, frame: str, key: str, cands: list[_Cand]) -> Requirement:
-    spec = b.spec
-    rid = ids.limit_id(spec, frame, key)
-    rotary = frame == "hinge" or spec.actuator.motion == "rotary"
-    who = "at the hinge" if frame == "hinge" else "at its output"
-    place = "hinge" if frame == "hinge" else "actuator output"
-    position = "rad" if rotary else "m"
-    if key == "travel":
-        stated = next((c for c in cands if c.stated), None)
-        stroke = [c for c in cands if not c.stated]
-        if stated is not None:
-            lo, hi = stated.value
-            gov, value = stated, (lo, hi)
-            text = f"The actuator shall travel from {show(lo, position)} to {show(hi, position)} {who}."
-            shown, bound = f"{show(lo, position)} to {show(hi, position)}", ""
-        else:
-            gov = max(stroke, key=lambda c: c.value)
-            value = gov.value
-            text = (
-                f"The actuator shall provide a stroke of at least {show(value, position)} {who} over the hinge range."
-            )
-            shown, bound = show(value, position), "at least"
-        si_unit, verification, quantity = position, "inspection", f"travel at the {place}"
-        severity = +1
-    else:
-        words, what = _LIMIT_TEXT[key]
-        unit = {
-            "max_load": "N*m" if rotary else "N",
-            "stall_load": "N*m" if rotary else "N",
-            "max_speed": f"{position}/s",
-            "max_acceleration": f"{position}/s^2",
-        }[key]
-        # the most severe; a stated limit wins a tie (it is what the aircraft maker wrote)
-        gov = max(cands, key=lambda c: (c.value, c.stated))
-        value = gov.value
-        shown, bound = show(value, unit), "at least"
-        text = f"The actuator shall {words} {shown} {who}."
-        si_unit, verification, quantity, severity = unit, "test", f"{what} at the {place}", +1
-    others = [c for c in cands if c is not gov]
-    if gov.stated:
-        rationale = "Stated by the aircraft maker."
-    else:
-        rationale = f"Derived from {b.cite_text(gov.source)} ({gov.derivation})."
-    if others:
-        rationale += f" It covers {len(others)} other candidate{'s' * (len(others) > 1)} (derivation annex)."
-    path = ("limits", frame, key) if gov.stated else parse_path(gov.source)
-    for c in cands:
-        cvalue = (
-            f"{show(c.value[0], position)} to {show(c.value[1], position)}"
-            if isinstance(c.value, tuple)
-            else show(c.value, si_unit)
-        )
-        b.candidates.append(
-            Candidate(
-                f"{rid}.{re.sub(r'[^A-Za-z0-9_.-]+', '-', c.source).strip('-')}",
-                rid,
-                quantity,
-                cvalue,
-                c.source,
-                c.derivation,
-                c is gov,
-            )
-        )
-    return b.req(
-        rid,
-        path,
-        text,
-        shown,
-        _display_unit(shown),
-        bound,
-        rationale,
-        verification,
-        gov.derivation,
-        quantity=quantity,
-        si=value,
-        si_unit=si_unit,
-        severity=severity,
-        derived_from=gov.derived_from,
-    )
-
-
-def _display_unit(shown: str) -> str:
-    """The unit of a displayed value: "70 mm/s" -> "mm/s", "-35 mm to 35 mm" -> "mm"."""
-    last = shown.rsplit(" to ", 1)[-1]
-    return last.split(" ", 1)[1] if " " in last else ""
-
-
 def _thermal_model_words(name: str) -> str:
     """A reduced document's model name in words: the spec's own, or the envelope's worst."""
     if name.startswith("spec "):
         return f"the spec's own thermal model ({name.removeprefix('spec ')})"
     return f"the worst model of the envelope over the paper's ranges ({name})"
+
+
+def _two_level(b: _Builder, m, pu: str, lu: str, paras: list, life: list) -> Requirement:
+    """The fatigue requirement as the two-level profile, where no sine inside the stroke used matches the
+    mission's damage band (the reduced document's equivalent_two_level), and a paragraph saying why."""
+    tl, s, fat = m.equivalent_two_level, m.equivalent_sine, m.fatigue
+    paras.append(
+        f"No sinusoidal motion inside the stroke the mission used ({show(m.extremes.stroke_used, pu)}) spreads its "
+        f"rolling fatigue as the mission does (its damage lies nearer the stroke's ends): the equivalent profile "
+        f"is the two-level one, a sine at each end of the stroke (the nearest sine, amplitude "
+        f"{show(s.amplitude, pu)} about {show(s.centre, pu)}, would leave its damage band at "
+        f"{show(s.proof.band_obtained[1], pu)} either side instead of {show(s.proof.band_target[1], pu)})."
+    )
+    counts = [bench.cycles_count(x.cycles) for x in tl.levels]
+    levels = " and ".join(
+        f"{bench.grouped(n)} cycles of amplitude {show(x.amplitude, pu)} about {show(x.centre, pu)}"
+        for n, x in zip(counts, tl.levels, strict=True)
+    )
+    files = ", ".join(test_profile_prefix(b.stem) + name for name in bench.TWO_LEVEL_FILES)
+    return b.req(
+        ids.mission_id(b.spec, "sine"),
+        ("mission", "profiles"),
+        f"The actuator shall withstand a {_g(tl.frequency)} Hz sinusoidal motion under a constant load of "
+        f"{show(tl.load, lu)}: {levels}.",
+        f"{bench.grouped(sum(counts))} cycles",
+        "cycles",
+        "at least",
+        f"Same rolling-fatigue damage (j = {_g(fat.j)}, k = {_g(fat.k)}) over the life as the mission, and the "
+        f"same damage band over the stroke; proof ratio {_g(tl.proof.ratio, 6)}.",
+        "test",
+        "paper eq 17-18, 4.4.2",
+        test_profile=files,
+        acceptance=(
+            "All cycles of both levels completed at the stated motions and load; afterwards the actuator meets the "
+            "dynamic performance and transient limits of this specification again, and the inspection of its "
+            "rolling parts shows no spalling."
+        ),
+        quantity="fatigue-equivalent two-level cycles",
+        si=float(sum(counts)),
+        si_unit="-",
+        severity=+1,
+        derived_from=tuple(life),
+    )
 
 
 def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
@@ -766,46 +633,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     life = [ids.life_id(b.spec, "life_flights")] if b.spec.endurance and b.spec.endurance.life_flights else []
     law = f"j = {_g(m.fatigue.j)}, k = {_g(m.fatigue.k)}"
     if m.equivalent_two_level is not None:
-        tl, s = m.equivalent_two_level, m.equivalent_sine
-        paras.append(
-            f"No sinusoidal motion inside the stroke the mission used ({show(m.extremes.stroke_used, pu)}) spreads "
-            f"its rolling fatigue as the mission does (its damage lies nearer the stroke's ends): the equivalent "
-            f"profile is the two-level one, a sine at each end of the stroke (the nearest sine, amplitude "
-            f"{show(s.amplitude, pu)} about {show(s.centre, pu)}, would leave its damage band at "
-            f"{show(s.proof.band_obtained[1], pu)} either side instead of {show(s.proof.band_target[1], pu)})."
-        )
-        levels = " and ".join(
-            f"{bench.grouped(bench.cycles_count(x.cycles))} cycles of amplitude {show(x.amplitude, pu)} about "
-            f"{show(x.centre, pu)}"
-            for x in tl.levels
-        )
-        n = sum(bench.cycles_count(x.cycles) for x in tl.levels)
-        reqs.append(
-            b.req(
-                ids.mission_id(b.spec, "sine"),
-                path,
-                f"The actuator shall withstand a {_g(tl.frequency)} Hz sinusoidal motion under a constant load of "
-                f"{show(tl.load, lu)}: {levels}.",
-                f"{bench.grouped(n)} cycles",
-                "cycles",
-                "at least",
-                f"Same rolling-fatigue damage ({law}) over the life as the mission, and the same damage band over "
-                f"the stroke; proof ratio {_g(tl.proof.ratio, 6)}.",
-                "test",
-                "paper eq 17-18, 4.4.2",
-                test_profile=", ".join(prefix + name for name in bench.TWO_LEVEL_FILES),
-                acceptance=(
-                    "Both levels completed at the stated motion and load; afterwards the actuator meets the dynamic "
-                    "performance and transient limits of this specification again, and the inspection of its "
-                    "rolling parts shows no spalling."
-                ),
-                quantity="fatigue-equivalent sine cycles",
-                si=float(n),
-                si_unit="-",
-                severity=+1,
-                derived_from=tuple(life),
-            )
-        )
+        reqs.append(_two_level(b, m, pu, lu, paras, life))
     elif m.equivalent_sine is not None:
         s = m.equivalent_sine
         n = bench.cycles_count(s.cycles)
@@ -842,7 +670,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 f"from cold without exceeding {_thermal_limit(m.motor)}; the load was computed with "
                 f"{_thermal_model_words(st.governing_model)}.",
                 show(st.load, lu),
-                _display_unit(show(st.load, lu)),
+                shown_unit(show(st.load, lu)),
                 "at least",
                 f"Same worst overheat as the mission; {show(st.share_of_max, '%')} of the peak load.",
                 "test",
@@ -928,63 +756,6 @@ def _thermal_limit(duty) -> str:
         f"({duty.temperature_limit_source.replace('degC', '°C')}) at an "
         f"ambient temperature of {_g(duty.ambient_temperature - c)} °C"
     )
-
-
-def _part_limits(b: _Builder, kin) -> list[Requirement]:
-    """The transmission's part limits against the transient load (paper section 2; emaspec.analyses.strength)."""
-    from emaspec.analyses.strength import analyse_strength
-
-    result = analyse_strength(b.spec, kin)
-    if result is None:
-        return []
-    load = f"{show(result.load.value, 'N')} ({path_text(result.load.source)})"
-    text = {
-        "static_load": (
-            "The rolling parts of the transmission shall have a static load rating of at least {limit}, above "
-            "the transient maximum load of {load}.",
-            "Rolling mechanisms must not deform plastically under the transient maximum load (paper section 2).",
-            "static load rating",
-        ),
-        "buckling": (
-            "The rod shall carry at least {limit} without buckling at full extension, above the transient "
-            "maximum load of {load}.",
-            "The static structure must not buckle under the transient maximum load (paper section 2).",
-            "buckling load",
-        ),
-        "rod_end_pressure": (
-            "The rod end shall withstand a contact pressure of at least {limit} on its projected bearing area of "
-            f"{_g(b.spec.transmission.rod_end_area * 1e6 if b.spec.transmission.rod_end_area else 0.0)} mm², "
-            "above the {value} the transient maximum load of {load} gives.",
-            "Sliding mechanisms have a maximum contact pressure against plastic deformation (paper section 2).",
-            "rod-end contact pressure",
-        ),
-    }
-    reqs = []
-    for part in result.parts:
-        sentence, why, quantity = text[part.name]
-        unit = "MPa" if part.unit == "Pa" else part.unit
-        scale = 1e-6 if part.unit == "Pa" else 1.0
-        limit = f"{_g(part.limit * scale)} MPa" if unit == "MPa" else show(part.limit, unit)
-        value = f"{_g(part.value * scale)} MPa" if unit == "MPa" else show(part.value, unit)
-        reqs.append(
-            b.req(
-                ids.part_id(b.spec, part.name),
-                part.limit_path,
-                sentence.format(limit=limit, load=load, value=value),
-                limit,
-                _display_unit(limit),
-                "at least",
-                f"{why} Margin {show(part.margin, '%')}.",
-                "analysis",
-                part.equation,
-                quantity=quantity,
-                si=part.limit,
-                si_unit=part.unit,
-                severity=+1,
-                derived_from=tuple(b.cite(path_text(result.load.source))),
-            )
-        )
-    return reqs
 
 
 def _endurance(b: _Builder) -> Section | None:

@@ -21,7 +21,7 @@ import math
 import numpy as np
 import pytest
 
-from emaspec.checks.loading import load_spec
+from emaspec.checks.loading import load_spec, load_spec_text
 from emaspec.output import reduced as out
 from emaspec.physics import fatigue
 from emaspec.reduction import reduce_spec, write_test_profiles
@@ -155,7 +155,6 @@ def test_a_reduced_document_without_the_new_fields_still_reads(at_the_ends):
 
 
 def test_the_document_gives_the_two_level_profile(at_the_ends):
-    from emaspec.checks.loading import load_spec_text
     from emaspec.report.build import _Builder, _mission
 
     spec = load_spec_text("emaspec: 1\nactuator: {id: E, name: Ends, motion: linear}\n").spec
