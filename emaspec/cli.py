@@ -316,6 +316,7 @@ def drivers(
                     )
                 )
                 if figures is not None:
+                    _make_folder(figures)
                     out.write_pass_region(result, figures / f"{spec.stem}.pass-region.png")
         if failed:
             texts.append(render(Report(tuple(failed)), "json" if fmt is DriversFormat.json else "text"))
