@@ -147,7 +147,8 @@ def judge(argv: list[str], result: dict, folder: Path, output: Path, memory_limi
 
 def signature(breach: str, result: dict) -> str:
     """Group failures by what went wrong: the breach and the last line of what was said."""
-    said = (result["stderr"].strip().splitlines() or [""])[-1]
+    lines = result["stderr"].strip().splitlines() or [""]
+    said = next((line for line in lines if "internal error" in line), lines[-1])
     if breach.startswith(("internal error", "traceback")):
         return f"{breach.split(':')[0]}: {said[:160]}"
     return breach

@@ -699,7 +699,8 @@ def run() -> int:
         return exc.code
     except Exception as exc:
         if not interrupt.interrupted():  # else it is the interrupt's aftermath (numba: "no compiled object yet")
-            sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {exc} (please report it)\n")
+            said = " ".join(str(exc).split())  # one line, whatever the exception's text holds
+            sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {said} (please report it)\n")
         return 2
 
 
