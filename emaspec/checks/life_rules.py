@@ -95,17 +95,17 @@ class FlightDuration(Rule):
         off = mean / e.flight_duration - 1.0
         if abs(off) <= LIFE_TOLERANCE:
             return
-        duration = ("endurance", "flight_duration")
+        here = ("endurance", "flight_duration")
         each = ", ".join(
-            f"{mission.profiles[s.index].id} {ctx.show(duration, s.duration)} "
+            f"{mission.profiles[s.index].id} {ctx.show(here, s.duration)} "
             f"({ctx.where(('mission', 'profiles', s.index, 'file'))})"
             for s in summaries
         )
         yield self.at(
             ctx,
-            duration,
-            f"the mission's flights last {ctx.show(duration, mean)} on average ({each}), {100 * off:+.1f} % "
-            f"from this {ctx.show(duration, e.flight_duration)} flight (tolerance {100 * LIFE_TOLERANCE:g} %)",
+            here,
+            f"the mission's flights last {ctx.show(here, mean)} on average ({each}), {100 * off:+.1f} % "
+            f"from this {ctx.stated(here)} flight (tolerance {100 * LIFE_TOLERANCE:g} %)",
             value=mean,
             limit=e.flight_duration,
             unit="s",
@@ -134,14 +134,13 @@ class LifeHours(Rule):
         off = e.life_hours / product - 1.0
         if abs(off) <= LIFE_TOLERANCE:
             return
-        hours, duration = ("endurance", "life_hours"), ("endurance", "flight_duration")
         yield self.at(
             ctx,
-            hours,
-            f"{ctx.show(hours, e.life_hours)} is {100 * off:+.1f} % from life_flights x flight_duration = "
-            f"{e.life_flights} x {ctx.show(duration, e.flight_duration)} = {ctx.show(hours, product)} "
-            f"({ctx.where(('endurance', 'life_flights'))}, {ctx.where(duration)}; "
-            f"tolerance {100 * LIFE_TOLERANCE:g} %)",
+            ("endurance", "life_hours"),
+            f"{ctx.stated(('endurance', 'life_hours'))} is {100 * off:+.1f} % from life_flights x flight_duration = "
+            f"{e.life_flights} x {ctx.stated(('endurance', 'flight_duration'))} = "
+            f"{ctx.show(('endurance', 'life_hours'), product)} ({ctx.where(('endurance', 'life_flights'))}, "
+            f"{ctx.where(('endurance', 'flight_duration'))}; tolerance {100 * LIFE_TOLERANCE:g} %)",
             value=e.life_hours,
             limit=product,
             unit="s",

@@ -25,12 +25,12 @@ import numpy as np
 from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
 from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
+from emaspec.reduction.bench import BENCH_FILES, test_profile_files, write_test_profiles
 from emaspec.reduction.document import (
     reduced_document,
     rest_time,
     thermal_models,
     thermal_start,
-    write_test_profiles,
 )
 from emaspec.reduction.merge import merge_life
 from emaspec.reduction.transform import ProfileStream
@@ -165,6 +165,7 @@ def motor_duty_of(spec: Spec, document: doc.ReducedDocument):
 
 
 __all__ = [
+    "BENCH_FILES",
     "ProfileResult",
     "damage_laws",
     "filter_limits",
@@ -174,6 +175,7 @@ __all__ = [
     "reduce_spec",
     "rest_time",
     "stroke_range",
+    "test_profile_files",
     "thermal_models",
     "thermal_start",
     "write_test_profiles",
