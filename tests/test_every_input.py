@@ -373,7 +373,8 @@ def _pop(data, path):
 # The time-domain verification reads spec.dynamics only (emaspec.analyses.verification), the
 # profiles' pass of check --deep the mission, load, limits and actuator sections, and
 # the reduction reads every section but the load model when no profile recomputes the load
-# (adapt.load_model), the actuator's name and description, and the spec file's bytes: variants
+# (adapt.load_model), the document control, the suppressions, the actuator's name and
+# description, and the spec file's bytes: variants
 # that leave those inputs alone share one computation. Keys are the inputs themselves.
 
 
@@ -401,7 +402,8 @@ def shared_dear_analyses():
 
     def cached_reduce(spec, spec_file, dynamics=None, *args, **kwargs):
         load_used = spec.mission and any(p.adapt.load_model for p in spec.mission.profiles)
-        exclude = {"actuator": {"name", "description"}} | ({} if load_used else {"load": True})
+        exclude = {"actuator": {"name", "description"}, "document": True, "ignore": True}
+        exclude |= {} if load_used else {"load": True}
         key = (spec.model_dump_json(exclude=exclude), args, tuple(sorted(kwargs.items())))
         if key not in reduced:
             reduced[key] = reduce(spec, spec_file, dynamics, *args, **kwargs)

@@ -92,22 +92,21 @@ def _thermal_peak(model, series, rest: float, periodic: bool = False) -> tuple[f
     ``series`` is (block means [N^2], block [s], last partial block [s] or None), filtered
     exactly for held block means (emaspec.physics.thermal.filter_block_means); the rest is
     one zero block of its own length, exact too. From cold, or (periodic) from the state
-    that repeated flights with their rest settle to: the cycle is repeated from its own end
-    state until that state changes by less than 1e-12 of the peak (a few cycles: each
-    decays by exp(-cycle/tau)).
+    that repeated flights with their rest settle to, in closed form: the filter is linear
+    and modal (each mode s_i obeys s <- a s + (1 - a) u on its own), so one cycle of
+    length T (flight and rest) maps a start state x to x exp(-T/tau_i) + b_i, b_i the
+    cycle's end state from cold; its fixed point is x_i = b_i / (1 - exp(-T/tau_i)).
     """
     means, block, last = series
-    start = thermal.initial_state(model)
-    y = np.zeros(0)
-    state = start
-    for _ in range(200 if periodic else 1):
-        y, state = thermal.filter_block_means(model, means, block, start, last)
+    y, state = thermal.filter_block_means(model, means, block, thermal.initial_state(model), last)
+    if rest > 0:
+        _, state = thermal.filter_block_means(model, np.zeros(1), rest, state)
+    if periodic and means.size:
+        cycle = block * (means.size - 1) + (last if last is not None else block) + max(rest, 0.0)
+        start = tuple(b / -math.expm1(-cycle / tau) for b, tau in zip(state.x, model.time_constants, strict=True))
+        y, state = thermal.filter_block_means(model, means, block, thermal.FilterState(x=start), last)
         if rest > 0:
             _, state = thermal.filter_block_means(model, np.zeros(1), rest, state)
-        settled = max(abs(a - b) for a, b in zip(state.x, start.x, strict=True)) <= 1e-12 * max(state.peak, 1e-300)
-        start = thermal.FilterState(x=state.x)
-        if settled:
-            break
     return max(state.peak, 0.0), state.peak_time, y
 
 

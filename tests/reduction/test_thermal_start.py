@@ -62,3 +62,25 @@ def test_a_stated_rest_counts_through_the_periodic_start(tmp_path):
     assert cold.rms_filtered == pytest.approx(F * math.sqrt(1 - a), rel=1e-4)
     assert unstated.rms_filtered == pytest.approx(cold.rms_filtered, rel=1e-12)
     assert half.rms_filtered > cold.rms_filtered
+
+
+def test_the_periodic_state_in_closed_form_is_the_repeated_flights():
+    # reference: flights with their rest repeated from cold until the state settles (the
+    # definition of the periodic state); the closed form's fixed point must give the same
+    # peak and time, on a random load and for one and two bodies (1e-12: rounding only)
+    from emaspec.physics import thermal
+    from emaspec.reduction.document import _thermal_peak
+
+    means = np.random.default_rng(3).uniform(0.0, 1e7, 4485)
+    for model in (thermal.one_body(900.0), thermal.two_body(1200.0, 0.25, 0.25), thermal.two_body(600.0, 1, 0.5)):
+        start = thermal.initial_state(model)
+        for _ in range(200):
+            _, state = thermal.filter_block_means(model, means, 1.0, start, 0.9)
+            _, state = thermal.filter_block_means(model, np.zeros(1), 2242.0, state)
+            settled = max(abs(a - b) for a, b in zip(state.x, start.x, strict=True)) <= 1e-15 * state.peak
+            start = thermal.FilterState(x=state.x)
+            if settled:
+                break
+        _, repeated = thermal.filter_block_means(model, means, 1.0, start, 0.9)
+        peak, when, _ = _thermal_peak(model, (means, 1.0, 0.9), 2242.0, periodic=True)
+        assert peak == pytest.approx(repeated.peak, rel=1e-12) and when == repeated.peak_time
