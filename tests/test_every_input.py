@@ -12,9 +12,11 @@ suite: a new field must be read by something, or be declared informative here an
 the README ("Informative fields").
 
 Outputs are compared with their locations taken out (a changed value can move lines) and
-without the spec's own digest. Cost: about a hundred and fifty variants; the cheap outputs
-decide most of them, the deep ones (a reduction, the time-domain verification) share one
-computation per variant through the check's context.
+without the spec's own digest. Cost: 211 variants; the cheap outputs decide about half of
+them; the dear analyses (verification, architecture, profiles' pass, reduction) are shared
+across variants that leave their inputs alone (shared_dear_analyses) and within a variant
+through the check's context. About 90 s of CPU on this 2-core machine (measured with
+/usr/bin/time while other work shared it: 91 s user, 3 min 50 s wall).
 """
 
 from __future__ import annotations
@@ -370,16 +372,18 @@ def _pop(data, path):
 
 # ---- shared caches of the dear analyses ------------------------------------------------------------
 #
-# The time-domain verification reads spec.dynamics only (emaspec.analyses.verification), the
-# profiles' pass of check --deep the mission, load, limits and actuator sections, and
-# the reduction reads every section but the load model when no profile recomputes the load
-# (adapt.load_model), the document control, the suppressions, the actuator's name and
-# description, and the spec file's bytes: variants
-# that leave those inputs alone share one computation. Keys are the inputs themselves.
+# Each dear analysis is computed once for the inputs it reads, keyed by those inputs: the
+# time-domain verification reads spec.dynamics only (emaspec.analyses.verification); the
+# architecture (its continuous optimum) the sections named in cached_architecture; the
+# profiles' pass of check --deep the mission, load, limits and actuator sections; the
+# reduction every section but the load model when no profile recomputes the load
+# (adapt.load_model), the document control, the suppressions and the actuator's name and
+# description (and the spec file's digest, which the comparison leaves out).
 
 
 @pytest.fixture(autouse=True, scope="module")
 def shared_dear_analyses():
+    import emaspec.analyses.architecture as architecture
     import emaspec.analyses.profiles as profiles
     import emaspec.analyses.verification as verification
     import emaspec.reduction as reduction
@@ -409,10 +413,23 @@ def shared_dear_analyses():
             reduced[key] = reduce(spec, spec_file, dynamics, *args, **kwargs)
         return reduced[key]
 
+    def cached_architecture(spec, dynamics=None, kinematics=None, points=None):
+        # the architecture reads the actuator's motion, the limits, the dynamics (at the actuator),
+        # the kinematics, the transmission, the motor and its own section
+        if points is not None:
+            return architect(spec, dynamics, kinematics, points)
+        include = {"actuator", "limits", "dynamics", "kinematics", "transmission", "motor", "architecture"}
+        key = spec.model_dump_json(include=include)
+        if key not in architected:
+            architected[key] = architect(spec, dynamics, kinematics)
+        return architected[key]
+
+    architect, architected = architecture.analyse_architecture, {}
     verification.verify_dynamics, reduction.reduce_spec = cached_verify, cached_reduce
-    profiles.check_profiles = cached_read
+    profiles.check_profiles, architecture.analyse_architecture = cached_read, cached_architecture
     yield
     verification.verify_dynamics, reduction.reduce_spec, profiles.check_profiles = verify, reduce, read
+    architecture.analyse_architecture = architect
 
 
 # ---- the outputs -----------------------------------------------------------------------------
