@@ -14,12 +14,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from emaspec.errors import UsageError
-from emaspec.fileio import sha256_of
+from emaspec.fileio import PathProblem, real_path, refuse_overwriting, sha256_of
 
 # format name -> its file extension; every name and alias the command line accepts
 EXTENSIONS = {"markdown": ".md", "html": ".html", "pdf": ".pdf", "typst": ".typ", "reqif": ".reqif", "json": ".json"}
 ALIASES = {"md": "markdown", "htm": "html", "typ": "typst", "xml": "reqif"}
 SUFFIXES = {**{ext: fmt for fmt, ext in EXTENSIONS.items()}, ".markdown": "markdown", ".htm": "html"}
+FIGURED = ("markdown", "html", "typst", "pdf")  # the formats that show the figures
 
 
 def format_name(name: str) -> str:
@@ -114,8 +115,11 @@ def build(
     use_config: bool = True,
     allow_outside: bool = False,
     reduced_note: str | None = None,
+    figures: bool = True,
 ):
-    """(FileReport, Document or None): the document of one spec, None when it has errors."""
+    """(FileReport, Document or None): the document of one spec, None when it has errors.
+
+    ``figures`` False leaves the figures out (ReqIF and JSON carry none): much faster."""
     from emaspec.reduction import reduce_spec
     from emaspec.report.build import build_document
     from emaspec.runner import CheckOptions, compute_drivers
@@ -215,17 +219,26 @@ def render_run(
                     raise UsageError(f"{mismatch}; give --reduced-mismatch-ok to render it anyway")
                 note = mismatch
         report, doc = build(
-            path, shared, reduce=reduce, use_config=use_config, allow_outside=allow_outside, reduced_note=note
+            path,
+            shared,
+            reduce=reduce,
+            use_config=use_config,
+            allow_outside=allow_outside,
+            reduced_note=note,
+            figures=any(t.fmt in FIGURED for t in targets),
         )
         if doc is None:
             run.failed.append(report)
             continue
         for t in targets:
-            for name, data in outputs_for(doc, t.stem or path.stem, t.fmt, template_dir).items():
+            made = outputs_for(doc, t.stem or path.stem, t.fmt, template_dir)
+            refuse_overwriting([t.folder / name for name in made], inputs)
+            for name, data in made.items():
                 target = t.folder / name
-                key = target.resolve()
-                if key in inputs:
-                    raise UsageError(f"{target}: is an input of this render ({inputs[key]}); refusing to replace it")
+                try:
+                    key = real_path(target)
+                except PathProblem as exc:
+                    raise UsageError(f"{target}: cannot write: {exc}") from None
                 if key in files and (files[key][1] != path or files[key][0] != data):
                     other = files[key][1]
                     raise UsageError(
@@ -247,24 +260,26 @@ def render_run(
     return run
 
 
-def _inputs(spec_paths: list[Path], reduced_path: Path | None, template_dir: Path | None) -> dict[Path, Path]:
-    """Every file the run reads, resolved: the specs, their profiles, the reduced document, the templates."""
+def _inputs(spec_paths: list[Path], reduced_path: Path | None, template_dir: Path | None) -> list[Path]:
+    """Every file the run reads: the specs, their profiles, the reduced document, the templates.
+
+    Compared with the outputs by emaspec.fileio.refuse_overwriting (symlinks, ``..`` and hard
+    links resolved; a path no system opens is left to the check that reports it).
+    """
     from emaspec.spec.load import parse_spec
 
-    found: dict[Path, Path] = {}
+    found: list[Path] = []
     for path in spec_paths:
-        found[path.resolve()] = path
+        found.append(path)
         try:
             spec = parse_spec(path).spec
         except UsageError:
             spec = None
-        for p in spec.mission.profiles if spec is not None and spec.mission else ():
-            found[(path.parent / p.file).resolve()] = path.parent / p.file
+        found += [path.parent / p.file for p in (spec.mission.profiles if spec is not None and spec.mission else ())]
     if reduced_path is not None:
-        found[reduced_path.resolve()] = reduced_path
+        found.append(reduced_path)
     if template_dir is not None and template_dir.is_dir():
-        for t in template_dir.iterdir():
-            found[t.resolve()] = t
+        found += list(template_dir.iterdir())
     return found
 
 

@@ -25,7 +25,7 @@ import numpy as np
 from emaspec.errors import UsageError
 from emaspec.output import reduced as doc
 from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
-from emaspec.reduction.bench import test_profile_files, write_test_profiles
+from emaspec.reduction.bench import BENCH_FILES, test_profile_files, write_test_profiles
 from emaspec.reduction.document import (
     reduced_document,
     rest_time,
@@ -165,6 +165,7 @@ def motor_duty_of(spec: Spec, document: doc.ReducedDocument):
 
 
 __all__ = [
+    "BENCH_FILES",
     "ProfileResult",
     "damage_laws",
     "filter_limits",
