@@ -588,3 +588,22 @@ def test_writers_replace_whole_or_not_at_all(tmp_path, monkeypatch):
         write_csv(path, _table(20))
     assert path.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.csv"]
+
+
+def test_hdf5_phase_text_in_its_declared_encoding(tmp_path):
+    # A fixed-length HDF5 string is declared ASCII (or UTF-8); a byte outside it is located,
+    # not a UnicodeDecodeError (campaign of issue 13: byte 0xf5 in an ASCII label).
+    t = np.arange(10) * 0.1
+    labels = np.array([b"climb"] * 6 + [b"cr\xf5ise"] + [b"climb"] * 3, dtype="S8")
+    with h5py.File(tmp_path / "p.h5", "w") as handle:
+        handle["t"], handle["x_mm"], handle["F"], handle["ph"] = t, t, t, labels
+    exc = _raises(tmp_path / "p.h5", {**BASIC, "phase": "ph"})
+    _located(exc, "ph", 7)
+    assert "not ascii text" in str(exc)
+    # declared UTF-8 and valid, it decodes, and is then refused as any label that is not a name
+    with h5py.File(tmp_path / "q.h5", "w") as handle:
+        handle["t"], handle["x_mm"], handle["F"] = t, t, t
+        handle.create_dataset("ph", data=["climb"] * 3 + ["montée"] * 7, dtype=h5py.string_dtype("utf-8"))
+    exc = _raises(tmp_path / "q.h5", {**BASIC, "phase": "ph"})
+    _located(exc, "ph", 4)
+    assert "'montée' is not a name" in str(exc)

@@ -168,8 +168,10 @@ def _empty(columns: Mapping[str, str]) -> dict[str, np.ndarray]:
 class _Column:
     """One dataset as a column: its row count and its rows start:stop, converted and checked."""
 
-    def __init__(self, file: str, name: str, role: str, dataset, text: bool, empty: bool) -> None:
-        self.file, self.name, self.role, self.dataset, self.text = file, name, role, dataset, text
+    def __init__(self, file: str, name: str, role: str, dataset, encoding: str | None, empty: bool) -> None:
+        """``encoding``: that of a text dataset of phase labels, None for numbers."""
+        self.file, self.name, self.role, self.dataset, self.encoding = file, name, role, dataset, encoding
+        text = encoding is not None
         shape = dataset.shape or (1,)
         self.axis = int(np.argmax(shape)) if len(shape) == 2 else 0
         self.rows = 0 if empty else (math.prod(shape) if shape else 1)
@@ -178,18 +180,33 @@ class _Column:
     def read(self, start: int, stop: int) -> np.ndarray:
         d = self.dataset
         if d.shape == ():
-            values = np.asarray(d[()]).reshape(-1)
+            values = d[()]
         elif d.ndim == 1:
-            values = d.asstr()[start:stop] if self.text else d[start:stop]
+            values = d[start:stop]
         else:
-            index = (slice(start, stop), 0) if self.axis == 0 else (0, slice(start, stop))
-            values = d.asstr()[index] if self.text else d[index]
+            values = d[(slice(start, stop), 0) if self.axis == 0 else (0, slice(start, stop))]
         values = np.asarray(values).reshape(-1)
         if self.role != "phase":
             return values.astype(np.float64)
-        if self.text:
-            return checked_labels(self.file, self.name, values, offset=start)
+        if self.encoding is not None:
+            return self._decoded(values, start)
         return labels_from_codes(self.file, self.name, values, offset=start)
+
+    def _decoded(self, raw: np.ndarray, start: int) -> np.ndarray:
+        """Text rows (bytes as stored) decoded once per distinct word with the dataset's declared encoding."""
+        if raw.size == 0:
+            return np.array([], dtype=str)
+        encoding = self.encoding
+        words, inverse = np.unique(raw, return_inverse=True)
+        decoded = []
+        for k, word in enumerate(words):
+            try:
+                decoded.append(bytes(word).decode(encoding))
+            except UnicodeDecodeError as exc:
+                row = start + int(np.argmax(inverse.reshape(-1) == k)) + 1
+                message = f"phase label is not {encoding} text (byte {exc.object[exc.start]:#04x} at {exc.start})"
+                raise ProfileError(self.file, message, self.name, row) from None
+        return checked_labels(self.file, self.name, np.array(decoded, dtype=object)[inverse.reshape(-1)], offset=start)
 
 
 def _column(file: str, h5py, files: _Files, handle, role: str, name: str, matlab: bool) -> _Column:
@@ -222,7 +239,7 @@ def _column(file: str, h5py, files: _Files, handle, role: str, name: str, matlab
                 " write it with smaller chunks",
                 name,
             )
-    return _Column(file, name, role, dataset, text, empty)
+    return _Column(file, name, role, dataset, string.encoding if text else None, empty)
 
 
 def _datasets(h5py, handle) -> list[str]:
