@@ -41,63 +41,72 @@ S_N, S_FIRST, S_X, S_D, S_SIZE = 0, 1, 2, 3, 4
 STATE_SIZE = 5
 
 
-@njit(cache=True)
-def _push(p, stack, state, out_r, out_m, out_c, k):  # pragma: no cover - compiled
-    """Push reversal p and count what the standard's three-point rule counts; returns the cycles written."""
-    size = int(state[S_SIZE])
+@njit(cache=True, inline="always")
+def _push(p, stack, size, out_r, out_m, out_c, k):  # pragma: no cover - compiled
+    """Push reversal p on the stack of ``size`` points and count what the standard's three-point
+    rule counts; returns the new size and the cycles written."""
     stack[size] = p
     size += 1
     while size >= 3:
         x1 = stack[size - 3]
         x2 = stack[size - 2]
         x3 = stack[size - 1]
-        big_x = abs(x3 - x2)
         big_y = abs(x2 - x1)
-        if big_x < big_y:
+        if abs(x3 - x2) < big_y:
             break
+        out_r[k] = big_y
+        out_m[k] = 0.5 * (x1 + x2)
         if size == 3:
-            # Y holds the starting point: half a cycle, and the first point goes
-            out_r[k] = big_y
-            out_m[k] = 0.5 * (x1 + x2)
             out_c[k] = 0.5
-            k += 1
-            stack[0] = stack[1]
-            stack[1] = stack[2]
+            stack[0] = x2
+            stack[1] = x3
             size = 2
         else:
-            out_r[k] = big_y
-            out_m[k] = 0.5 * (x1 + x2)
             out_c[k] = 1.0
-            k += 1
             stack[size - 3] = x3
             size -= 2
-    state[S_SIZE] = size
-    return k
+        k += 1
+    return size, k
 
 
 @njit(cache=True)
 def _feed(values, stack, state, out_r, out_m, out_c):  # pragma: no cover - compiled
-    """Samples into the count; the cycles counted go to out_* (their number is returned)."""
+    """Samples into the count; the cycles counted go to out_* (their number is returned).
+
+    The state is read into locals once and written back at the end (kept in registers, the
+    loop costs a few ns a sample; through the array it cost 30).
+    """
     k = 0
-    for i in range(values.shape[0]):
+    n = state[S_N]
+    x = state[S_X]
+    d = state[S_D]
+    size = int(state[S_SIZE])
+    i = 0
+    if n == 0.0 and values.shape[0] > 0:
+        state[S_FIRST] = values[0]
+        n = 1.0
+        i = 1
+    if n == 1.0 and i < values.shape[0]:
+        # the first sample is a reversal; the direction is that of the first step
         y = values[i]
-        n = state[S_N]
-        if n == 0.0:
-            state[S_FIRST] = y
-        elif n == 1.0:
-            # the first sample is a reversal; the direction is that of the first step
-            state[S_X] = y
-            state[S_D] = y - state[S_FIRST]
-            k = _push(state[S_FIRST], stack, state, out_r, out_m, out_c, k)
-        else:
-            x = state[S_X]
-            if y != x:
-                d = y - x
-                if state[S_D] * d < 0.0:
-                    k = _push(x, stack, state, out_r, out_m, out_c, k)
-                state[S_X] = y
-                state[S_D] = d
-        state[S_N] = n + 1.0
+        x = y
+        d = y - state[S_FIRST]
+        size, k = _push(state[S_FIRST], stack, size, out_r, out_m, out_c, k)
+        n = 2.0
+        i += 1
+    for j in range(i, values.shape[0]):
+        y = values[j]
+        if y != x:
+            step = y - x
+            if d * step < 0.0:
+                size, k = _push(x, stack, size, out_r, out_m, out_c, k)
+            x = y
+            d = step
+    n += values.shape[0] - i
+    state[S_N] = n
+    state[S_X] = x
+    state[S_D] = d
+    state[S_SIZE] = size
     return k
 
 
@@ -105,9 +114,9 @@ def _feed(values, stack, state, out_r, out_m, out_c):  # pragma: no cover - comp
 def _finish(stack, state, out_r, out_m, out_c):  # pragma: no cover - compiled
     """The last sample as a reversal, then every range left as a half cycle."""
     k = 0
-    if state[S_N] >= 2.0:
-        k = _push(state[S_X], stack, state, out_r, out_m, out_c, k)
     size = int(state[S_SIZE])
+    if state[S_N] >= 2.0:
+        size, k = _push(state[S_X], stack, size, out_r, out_m, out_c, k)
     for i in range(size - 1):
         out_r[k] = abs(stack[i] - stack[i + 1])
         out_m[k] = 0.5 * (stack[i] + stack[i + 1])
