@@ -277,3 +277,26 @@ def three_bar(beta, rate, acc, moment, arm, arm_angle, ax, ay, zero, out_x, out_
         out_v[i] = lam * w
         out_a[i] = lam * acc[i] + slope * w * w
         out_f[i] = moment[i] / lam
+
+
+@njit(cache=True)
+def change_sums(before_x, after_x, before_f, after_f, out):  # pragma: no cover - compiled
+    """Into ``out`` (added in, maxima kept): sum dx^2, sum df^2, sum x^2, sum F^2, max |dx|, max |df|
+    with dx = after_x - before_x, df = after_f - before_f (units of the record squared, then of it)."""
+    sdx = sdf = sx = sf = 0.0
+    mdx, mdf = out[4], out[5]
+    for i in range(before_x.shape[0]):
+        dx = after_x[i] - before_x[i]
+        df = after_f[i] - before_f[i]
+        sdx += dx * dx
+        sdf += df * df
+        sx += before_x[i] * before_x[i]
+        sf += before_f[i] * before_f[i]
+        mdx = max(mdx, abs(dx))
+        mdf = max(mdf, abs(df))
+    out[0] += sdx
+    out[1] += sdf
+    out[2] += sx
+    out[3] += sf
+    out[4] = mdx
+    out[5] = mdf

@@ -60,15 +60,17 @@ class Change:
     load_ref_sq: float = 0.0
 
     def add(self, before_x, after_x, before_f, after_f) -> None:
-        dx, df = after_x - before_x, after_f - before_f
-        self.samples += dx.size
-        self.position_sq += float(np.dot(dx, dx))
-        self.load_sq += float(np.dot(df, df))
-        self.position_ref_sq += float(np.dot(before_x, before_x))
-        self.load_ref_sq += float(np.dot(before_f, before_f))
-        if dx.size:
-            self.position_max = max(self.position_max, float(np.max(np.abs(dx))))
-            self.load_max = max(self.load_max, float(np.max(np.abs(df))))
+        from emaspec.reduction.kernel import change_sums
+
+        sums = np.array([0.0, 0.0, 0.0, 0.0, self.position_max, self.load_max])
+        arrays = (np.ascontiguousarray(v, dtype=np.float64) for v in (before_x, after_x, before_f, after_f))
+        change_sums(*arrays, sums)
+        self.samples += before_x.size
+        self.position_sq += float(sums[0])
+        self.load_sq += float(sums[1])
+        self.position_ref_sq += float(sums[2])
+        self.load_ref_sq += float(sums[3])
+        self.position_max, self.load_max = float(sums[4]), float(sums[5])
 
     def merge(self, other: Change) -> Change:
         """Both records' changes (sums add, the larger maxima win)."""
