@@ -104,6 +104,19 @@ def filter_limits(spec: Spec, result: DynamicsResult, v: VerificationResult | No
     return FilterLimits(math.inf, math.inf, "linear", f"no limit: only the linear loop meets {what}{why}")
 
 
+def mission_filter_limits(spec: Spec, result: DynamicsResult) -> FilterLimits:
+    """``filter_limits(spec, result, verify_dynamics(spec, result))``, without mapping the pass region
+    when the stated limits meet every requirement (the first answer filter_limits gives; the
+    mapping only matters when they do not)."""
+    stated = stated_limits(spec)
+    natural = result.natural_frequency
+    if stated is not None and result.feasible and natural is not None and natural.value > 0:
+        if not resolution_problems(spec, result) and all(c.passed for c in Simulator(spec, result).checks(*stated)):
+            frame = f"limits.{spec.dynamics.at}"
+            return FilterLimits(*stated, "stated", f"the spec's stated {frame} max_speed and max_acceleration")
+    return filter_limits(spec, result, verify_dynamics(spec, result))
+
+
 def verify_dynamics(spec: Spec, result: DynamicsResult) -> VerificationResult | None:
     """Simulate every dynamic requirement and map the pass region; None when the drivers are infeasible."""
     if not result.feasible or result.natural_frequency is None or result.natural_frequency.value <= 0:

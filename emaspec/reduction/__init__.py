@@ -63,10 +63,9 @@ def filter_limits(spec: Spec, dynamics, limits=None):
         return limits
     if not any(ref.adapt.dynamics for ref in spec.mission.profiles):
         return None
-    from emaspec.analyses.verification import filter_limits as choose
-    from emaspec.analyses.verification import verify_dynamics
+    from emaspec.analyses.verification import mission_filter_limits
 
-    return choose(spec, dynamics, verify_dynamics(spec, dynamics))
+    return mission_filter_limits(spec, dynamics)
 
 
 def profile_stream(

@@ -17,7 +17,7 @@ import emaspec
 from emaspec.analyses import pass_region as pr
 from emaspec.analyses import simulated
 from emaspec.analyses.dynamics import analyse_dynamics
-from emaspec.analyses.verification import filter_limits, verify_dynamics
+from emaspec.analyses.verification import filter_limits, mission_filter_limits, verify_dynamics
 from emaspec.physics import dynamics as d
 from emaspec.physics import saturated as sat
 from emaspec.runner import CheckOptions, check_file
@@ -198,4 +198,7 @@ def test_filter_limits_never_use_limits_that_miss(aileron, tmp_path):
     assert all(c.passed for c in v.stated_checks)
     limits = filter_limits(spec, result, v)
     assert (limits.source, limits.speed, limits.acceleration) == ("stated", 0.1, 10.0)
+    # reduce's short cut (no region mapped when the stated limits pass) gives the same limits
+    assert mission_filter_limits(spec, result) == limits
+    assert mission_filter_limits(*aileron[:2]) == filter_limits(*aileron)
     assert filter_limits(spec, result, None).note.endswith("not verified in the time domain")

@@ -30,9 +30,24 @@ def required(file: str, task: str):
     return pa
 
 
+_NUMPY = {"double": np.float64, "int64": np.int64, "int32": np.int32, "int16": np.int16, "int8": np.int8}
+
+
 def to_numpy(pa, column) -> np.ndarray:
+    """A numpy array of a column; a view of its buffer for a number type without nulls.
+
+    The view is taken here because pyarrow's own conversion imports pandas (0.4 s), even
+    ``zero_copy_only`` for a float column.
+    """
     if isinstance(column, pa.ChunkedArray):
-        return column.to_numpy()
+        column = column.combine_chunks()
+    dtype = _NUMPY.get(str(column.type))
+    if dtype is not None and column.null_count == 0:
+        data = column.buffers()[1]
+        if data is None:  # no rows
+            return np.empty(0, dtype=dtype)
+        itemsize = np.dtype(dtype).itemsize
+        return np.frombuffer(data, dtype=dtype, count=len(column), offset=column.offset * itemsize)
     return column.to_numpy(zero_copy_only=False)
 
 
@@ -77,5 +92,5 @@ def labels(file: str, name: str, pa, column, offset: int) -> np.ndarray:
     # labels repeat: the few distinct ones are checked and converted, then indexed (fast for
     # millions of rows; the str array is as wide as the longest label that passed the check)
     words = column.dictionary.to_pylist()
-    codes = column.indices.to_numpy(zero_copy_only=False)
+    codes = to_numpy(pa, column.indices)
     return labels_from_dictionary(file, name, words, codes, offset)
