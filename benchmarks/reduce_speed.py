@@ -160,7 +160,7 @@ def main() -> int:
             aileron = ROOT / "specs" / "aileron.yaml"
             if not hinge.exists():
                 subprocess.run(
-                    _emaspec("synth", str(aileron), "-o", str(hinge), "--rate", "1000", "--scale", "2.23"), check=True
+                    _emaspec("synth", str(aileron), "-o", str(hinge), "--rate", "1000", "--scale", "2.22"), check=True
                 )
             text = aileron.read_text().replace("file: profiles/aileron-flight.csv.gz", "file: hinge10m.parquet")
             text = text.replace("count: 20000", "count: 1")
