@@ -8,6 +8,7 @@ import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import pytest
 
@@ -321,6 +322,17 @@ def test_drivers_json_contract(cli):
     region = limits["region"]
     assert len(region["together"]) == len(region["acceleration_factors"])
     assert {len(row) for row in region["together"]} == {len(region["speed_factors"])}
+
+
+def test_drivers_figures_draw_the_pass_region(cli, tmp_path):
+    # --figures DIR (created where missing): one PNG a spec; it draws the verification, so not with --no-verify
+    folder = tmp_path / "new" / "figs"
+    run = cli("drivers", "--no-config", "--figures", str(folder), GOOD)
+    assert run.code == 0, run.err
+    png = folder / f"{Path(GOOD).stem}.pass-region.png"
+    assert png.read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+    refused = cli("drivers", "--no-config", "--no-verify", "--figures", str(folder), GOOD)
+    assert refused.code == 2 and "--figures" in refused.err
 
 
 def test_drivers_text_and_yaml(cli):

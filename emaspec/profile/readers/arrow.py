@@ -30,9 +30,24 @@ def required(file: str, task: str):
     return pa
 
 
+_NUMPY = {"double": np.float64, "int64": np.int64, "int32": np.int32, "int16": np.int16, "int8": np.int8}
+
+
 def to_numpy(pa, column) -> np.ndarray:
+    """A numpy array of a column; a view of its buffer for a number type without nulls.
+
+    The view is taken here because pyarrow's own conversion imports pandas (0.4 s), even
+    ``zero_copy_only`` for a float column.
+    """
     if isinstance(column, pa.ChunkedArray):
-        return column.to_numpy()
+        column = column.combine_chunks()
+    dtype = _NUMPY.get(str(column.type))
+    if dtype is not None and column.null_count == 0:
+        data = column.buffers()[1]
+        if data is None:  # no rows
+            return np.empty(0, dtype=dtype)
+        itemsize = np.dtype(dtype).itemsize
+        return np.frombuffer(data, dtype=dtype, count=len(column), offset=column.offset * itemsize)
     return column.to_numpy(zero_copy_only=False)
 
 
@@ -55,18 +70,24 @@ def columns_from(file: str, columns: Mapping[str, str], table, offset: int, miss
         is_number = _is_number(pa, kind)
         if role == "phase" and is_number:
             whole = pa.types.is_integer(kind) and not column.null_count
-            codes = column if whole else pa.compute.cast(column, pa.float64())
+            codes = column if whole else _floats(pa, column)
             data[role] = labels_from_codes(file, name, to_numpy(pa, codes), offset, missing)
         elif role == "phase":
             data[role] = labels(file, name, pa, column, offset, missing)
         elif is_number:
             try:
-                data[role] = to_numpy(pa, pa.compute.cast(column, pa.float64()))
+                data[role] = to_numpy(pa, _floats(pa, column))
             except pa.ArrowException as exc:
                 raise ProfileError(file, f"cannot convert to float64: {exc}", name) from None
         else:
             raise ProfileError(file, f"has type {kind}, not a number", name)
     return data
+
+
+def _floats(pa, column):
+    """A column cast to float64, a null (a multi-rate channel's padding) as NaN: the buffer view stays."""
+    column = pa.compute.cast(column, pa.float64())
+    return pa.compute.fill_null(column, float("nan")) if column.null_count else column
 
 
 def _is_number(pa, kind) -> bool:
@@ -87,5 +108,5 @@ def labels(file: str, name: str, pa, column, offset: int, missing: bool = False)
     # labels repeat: the few distinct ones are checked and converted, then indexed (fast for
     # millions of rows; the str array is as wide as the longest label that passed the check)
     words = column.dictionary.to_pylist()
-    codes = column.indices.to_numpy(zero_copy_only=False)
+    codes = to_numpy(pa, column.indices)
     return labels_from_dictionary(file, name, words, codes, offset, missing)
