@@ -166,6 +166,10 @@ class Clock:
             self.stats.median = float(np.median(steps))
             if self.sampling.resample is not None:
                 self.stats.max_gap = self.max_gap()
+        # the gaps of the whole window first: a hole (a bad joint) among the steps h is the mean of
+        # is reported as the gap it is, not as the other steps' deviation from a mean it shifted
+        for part, s in pending:
+            self._gaps(part, s)
         for part, s in pending:
             self._check(part, s)
             yield part
@@ -322,13 +326,10 @@ class Clock:
         largest, least = float(steps.max()), float(steps.min())
         s.largest_step = max(s.largest_step, largest)
         deviation = max(largest / s.step - 1.0, 1.0 - least / s.step)
+        self._gaps(part, steps)
         if self.sampling.resample is not None:
-            if largest > s.max_gap:
-                self._gap(part, steps, lead, s.max_gap, resampled=True)
             s.jitter = max(s.jitter, deviation)
             return
-        if largest > GAP_FACTOR * s.median:
-            self._gap(part, steps, lead, GAP_FACTOR * s.median, resampled=False)
         if deviation > self.sampling.jitter:
             relative = np.abs(steps / s.step - 1.0)
             k = int(np.argmax(relative))
@@ -342,12 +343,22 @@ class Clock:
         s.jitter = max(s.jitter, deviation)
         self._rate(part, steps, lead, first)
 
+    def _gaps(self, part: Part, steps: np.ndarray) -> None:
+        """A step over max_gap (with resample) or GAP_FACTOR median steps (without) is a gap: an error."""
+        if steps.size == 0:
+            return
+        lead = 1 if part.before is None else 0
+        resampled = self.sampling.resample is not None
+        limit = self.stats.max_gap if resampled else GAP_FACTOR * self.stats.median
+        if float(steps.max()) > limit:
+            self._gap(part, steps, lead, limit, resampled)
+
     def _gap(self, part: Part, steps: np.ndarray, lead: int, limit: float, resampled: bool) -> None:
         s = self.stats
         gaps = steps > limit
         k = int(np.argmax(gaps))
         file, before = self._where(part, k + lead - 1)
-        there = f"row {before}" if file == part.file else f"{file} row {before}"
+        there = f"row {before}" if file == part.file else f"{file} row {before}, the segment before"
         rows = f"rows {part.row(lead)}-{part.row(part.size - 1)}"
         if resampled:
             stated = self.sampling.max_gap is not None
