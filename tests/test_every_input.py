@@ -24,6 +24,7 @@ from __future__ import annotations
 import copy
 import datetime
 import functools
+import gzip
 import json
 import re
 import shutil
@@ -70,6 +71,18 @@ ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
     ("kinematics", "min_transmission_angle"): ("65 deg", ()),
     ("kinematics", "simplified_tolerance"): ("1 %", ()),
     ("mission", "profiles", "*", "resample"): ("0.2 s", ()),
+    # the time base: each is stated in the reduced document's provenance.reading
+    ("mission", "profiles", "*", "jitter"): ("5 %", ()),
+    ("mission", "profiles", "*", "duplicates"): ("error", ()),
+    ("mission", "profiles", "*", "max_gap"): (lambda ref: ref.update({"resample": "0.1 s", "max_gap": "1 s"}), ()),
+    # a channel on a clock of its own (here every row a sample of it): the clocks are listed
+    **{("mission", "profiles", "*", "multirate", role): ("t", ()) for role in ("position", "load", "q", "alpha")},
+    ("mission", "profiles", "*", "multirate", "phase"): ("t", ()),
+    # the flight in two segment files (split in _scratch): the provenance names them
+    ("mission", "profiles", "*", "segments"): (
+        ["profiles/part-1.csv.gz", "profiles/part-2.csv.gz"],
+        (("mission", "profiles", 0, "file"),),
+    ),
     ("mission", "equivalents", "step_duration"): ("30 min", ()),
     ("mission", "equivalents", "time_interval"): ("120 s", ()),
     ("mission", "equivalents", "stroke_bins"): (50, ()),
@@ -138,6 +151,11 @@ def _at_actuator(data):
     ref["columns"] = {"time": "t", "position": "beta", "load": "moment"}
 
 
+def _in_segments(ref: dict) -> None:
+    ref.pop("file")
+    ref["files"] = [{"segments": ["profiles/part-1.csv.gz", "profiles/part-2.csv.gz"], "count": ref.pop("count")}]
+
+
 # Fields that exclude fields the aileron sets: walked on a variant of the aileron that uses them.
 ALTERNATIVES = {
     "aileron-fleet": (
@@ -150,6 +168,11 @@ ALTERNATIVES = {
                 ]
             }
         ),
+    ),
+    "aileron-segments": (
+        ("mission", ("profiles",)),
+        # the flight as a fleet of one, recorded in two segment files (split in _scratch)
+        lambda d: _in_segments(d["mission"]["profiles"][0]),
     ),
     "aileron-rc": (
         ("thermal", ("R1", "R2", "C1", "C2")),
@@ -472,6 +495,11 @@ def _scratch() -> Path:
     shutil.copytree(SPECS / "profiles", folder / "profiles")
     # the same record under another name, for the variant that changes profiles[].file
     shutil.copy(folder / "profiles" / "aileron-flight.csv.gz", folder / "profiles" / "other.csv.gz")
+    # ... and in two segments, the header in each, for the variants with segments
+    lines = gzip.decompress((folder / "profiles" / "aileron-flight.csv.gz").read_bytes()).splitlines(keepends=True)
+    half = len(lines) // 2
+    for name, rows in (("part-1", lines[1:half]), ("part-2", lines[half:])):
+        (folder / "profiles" / f"{name}.csv.gz").write_bytes(gzip.compress(b"".join([lines[0], *rows]), mtime=0))
     return folder
 
 
@@ -601,7 +629,10 @@ def _additions_for(base: Base, gpath: tuple):
     def add(data):
         for r in replaces:
             _pop(data, r)
-        _set(data, concrete, copy.deepcopy(value))
+        if callable(value):  # fields that go together: set on the item they belong to
+            value(_get(data, concrete[:-1]))
+        else:
+            _set(data, concrete, copy.deepcopy(value))
 
     return [add]
 

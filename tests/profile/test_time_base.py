@@ -203,6 +203,10 @@ def test_a_channel_padded_on_the_record_time_and_labels_as_events(tmp_path):
     p = read_profile(tmp_path / "p.csv", columns, sampling=Sampling(multirate=(("load", "t"), ("phase", "t"))))
     assert p.samples == t.size and np.allclose(p.load, 1e3 + 100.0 * t, rtol=1e-15, atol=1e-12)
     assert list(p.phase) == ["climb"] * 700 + ["cruise"] * (t.size - 700)
+    # the labels alone on a clock of their own (every numeric channel on the record's)
+    write_csv(tmp_path / "p.csv", {"t": t, "x": fast["x"], "F": fast["x"] * 1e4, "phase": phase})
+    p = read_profile(tmp_path / "p.csv", columns, sampling=Sampling(multirate=(("phase", "t"),)))
+    assert p.samples == t.size and list(p.phase) == ["climb"] * 700 + ["cruise"] * (t.size - 700)
     # a missing sample of a padded channel is a gap of its clock, located at the sample after it
     load[20] = np.nan
     write_csv(tmp_path / "p.csv", {"t": t, "x": fast["x"], "F": load, "phase": phase})

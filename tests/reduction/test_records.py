@@ -134,3 +134,17 @@ def test_time_base_fields_that_contradict_are_located_spec_errors(tmp_path, fiel
     errors = [f for f in r.check.findings if f.level == "error"]
     assert errors and any(phrase in f.message for f in errors), [f.message for f in errors]
     assert all(f.line is not None for f in errors)
+
+
+def test_the_spec_states_the_readers_defaults():
+    # the spec model imports nothing above it: its default and the figures its descriptions
+    # state are the readers' constants (emaspec.profile.readers.base), kept equal here
+    from emaspec.profile.readers import base
+    from emaspec.spec import model
+
+    fields = model.ProfileRef.model_fields
+    assert model.JITTER == base.JITTER == fields["jitter"].default
+    assert f"{base.STEP_WINDOW:,}".replace(",", " ") in fields["jitter"].description
+    assert f"{base.MAX_GAP * 1e3:g} ms" in fields["max_gap"].description
+    assert f"{base.GAP_FACTOR:g} times" in fields["max_gap"].description
+    assert fields["duplicates"].default == base.DUPLICATES[0] and set(base.DUPLICATES) == {"drop-exact", "error"}

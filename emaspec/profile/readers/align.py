@@ -273,7 +273,7 @@ class RecordStream:
             lo = 0
             if first_out is None:
                 lo = int(np.searchsorted(t, start, side="left"))
-                if min(start, float(t[-1])) - main.stats.first > late.allowance:
+                if late is not None and min(start, float(t[-1])) - main.stats.first > late.allowance:
                     self._begun_late(main, late, part)
                 if lo == t.size:
                     continue
