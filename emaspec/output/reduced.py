@@ -217,7 +217,7 @@ class FileProvenance(_Doc):
     count: int = Field(description="Occurrences over the life. [-]")
     reading: Reading | None = Field(None, description="How it was read and what the read measured.")
     segments: list[SegmentProvenance] = Field(
-        default_factory=list, description="A flight in several files: each, in order."
+        default_factory=list, description="A flight in several files: each, in order (at most MAX_SERIES listed)."
     )
 
 

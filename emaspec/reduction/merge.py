@@ -62,7 +62,7 @@ def provenance(r: ProfileResult) -> doc.FileProvenance:
         duration=r.duration,
         count=r.count,
         reading=r.reading,
-        segments=list(r.segments),
+        segments=list(r.segments[: doc.MAX_SERIES]),
     )
 
 
