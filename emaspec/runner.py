@@ -15,7 +15,7 @@ import yaml
 from emaspec.checks import RULES
 from emaspec.checks.findings import Finding
 from emaspec.checks.loading import LoadedSpec, load_spec_bytes
-from emaspec.checks.registry import CheckContext, known_pattern, matches, run_checks
+from emaspec.checks.registry import CheckContext, known_pattern, matches, run_checks, stages_run
 from emaspec.errors import UsageError
 from emaspec.spec.load import read_spec_bytes
 from emaspec.spec.yamlsource import Mark
@@ -132,6 +132,7 @@ def check_file(path: str | Path, options: CheckOptions = CheckOptions(), data: b
         ctx = CheckContext(loaded.spec, loaded.source, loaded.file, path.parent, options.allow_outside, options.deep)
         findings.extend(run_checks(ctx))
     findings.extend(_unknown_inline_codes(loaded))
+    findings.extend(_unused_inline_codes(loaded, findings, stages_run(ctx)))
     inline = _inline_suppressed(loaded)
     kept = [f for f in findings if _selected(f.code, options, loaded.ignore) and not inline(f)]
     kept.sort(key=Finding.sort_key)
@@ -156,13 +157,44 @@ def _inline_suppressed(loaded: LoadedSpec):
         return lambda finding: False
 
     def suppressed(f: Finding) -> bool:
-        lines = {f.line}
-        key = loaded.source.key_of_value_at(Mark(f.line, f.column)) if loaded.source else None
-        if key is not None:
-            lines.add(key.line)
-        return any(matches(f.code, by_line.get(line, ())) for line in lines)
+        return any(matches(f.code, by_line.get(line, ())) for line in _comment_lines(loaded, f))
 
     return suppressed
+
+
+def _comment_lines(loaded: LoadedSpec, f: Finding) -> set[int]:
+    """The lines whose ``# emaspec: ignore[...]`` comment covers finding ``f``."""
+    lines = {f.line}
+    key = loaded.source.key_of_value_at(Mark(f.line, f.column)) if loaded.source else None
+    if key is not None:
+        lines.add(key.line)
+    return lines
+
+
+def _unused_inline_codes(loaded: LoadedSpec, findings: list[Finding], ran: tuple[str, ...]) -> list[Finding]:
+    """An info for each code of a ``# emaspec: ignore[...]`` comment that covers no finding, as
+    ruff's unused ``# noqa`` (RUF100). A code whose rules could have fired in a stage that did
+    not run (``--deep`` ones in a fast check, analyses after an error) is not judged."""
+    if not loaded.inline or not ran:
+        return []
+    covered: dict[int, list[str]] = {}
+    for f in findings:
+        for line in _comment_lines(loaded, f):
+            covered.setdefault(line, []).append(f.code)
+    rule = RULES["EMA-SPEC-031"]
+    unused = []
+    for comment in loaded.inline:
+        for code in comment.codes:
+            rules = [c for c in RULES if matches(c, (code,))]
+            if not rules or any(RULES[c].stage not in ran for c in rules):
+                continue
+            if not any(matches(c, (code,)) for c in covered.get(comment.mark.line, ())):
+                unused.append(
+                    rule.finding(
+                        loaded.file, comment.mark, f'# emaspec: ignore[...] names "{code}", which finds nothing here'
+                    )
+                )
+    return unused
 
 
 def _unknown_inline_codes(loaded: LoadedSpec) -> list[Finding]:

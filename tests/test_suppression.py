@@ -36,7 +36,8 @@ def test_without_a_comment_the_warning_stands(tmp_path):
     ],
 )
 def test_a_comment_on_the_findings_line_suppresses_it(tmp_path, comment):
-    codes = _codes(tmp_path, EMPTY_BAND.replace("@C@", comment))
+    # EMA-DYN-004 finds nothing on that line: its own info is tested below
+    codes = [c for c in _codes(tmp_path, EMPTY_BAND.replace("@C@", comment)) if c[0] != "EMA-SPEC-031"]
     if "why:" in comment:
         assert codes == [("EMA-SPEC-018", 7, 9)]  # the marker must open the comment
     else:
@@ -51,9 +52,31 @@ def test_a_comment_on_the_keys_line_suppresses_what_stands_below(tmp_path):
 
 
 def test_another_code_or_another_line_does_not_suppress(tmp_path):
-    assert _codes(tmp_path, EMPTY_BAND.replace("@C@", "  # emaspec: ignore[EMA-DYN-004]")) == [("EMA-SPEC-018", 7, 9)]
+    other = EMPTY_BAND.replace("@C@", "  # emaspec: ignore[EMA-DYN-004]")
+    assert _codes(tmp_path, other) == [("EMA-SPEC-018", 7, 9), ("EMA-SPEC-031", 7, 33)]
     above = EMPTY_BAND.replace("@C@", "").replace("    bands:\n", "    # emaspec: ignore[EMA-SPEC-018]\n    bands:\n")
-    assert _codes(tmp_path, above) == [("EMA-SPEC-018", 8, 9)]
+    assert _codes(tmp_path, above) == [("EMA-SPEC-031", 6, 5), ("EMA-SPEC-018", 8, 9)]
+
+
+def test_a_code_that_finds_nothing_on_its_line_is_an_info(tmp_path):
+    # as ruff's RUF100: the comment outlived its finding; an info, so --strict passes
+    text = EMPTY_BAND.replace("@C@", "  # emaspec: ignore[EMA-SPEC-018, EMA-SPEC-016]")
+    spec = tmp_path / "s.yaml"
+    spec.write_text(text)
+    report = check_file(spec, CheckOptions(use_config=False, strict=True))
+    assert [(f.code, f.level, f.line, f.column) for f in report.findings] == [("EMA-SPEC-031", "info", 7, 33)]
+    assert '"EMA-SPEC-016", which finds nothing here' in report.findings[0].message
+    assert not report.failed
+
+
+def test_codes_whose_rules_did_not_run_are_not_judged(tmp_path):
+    # EMA-MIS rules run under --deep only; analyses (EMA-DYN) do not run after a spec error
+    deep = EMPTY_BAND.replace("@C@", "  # emaspec: ignore[EMA-SPEC-018, EMA-MIS-001]")
+    assert _codes(tmp_path, deep) == []
+    broken = EMPTY_BAND.replace("@C@", "  # emaspec: ignore[EMA-DYN-004]").replace(
+        "2 Hz}", "2 Hz}\n      - {from: 3 Hz, to: 1 Hz}"
+    )
+    assert "EMA-SPEC-031" not in [c for c, _, _ in _codes(tmp_path, broken)]
 
 
 def test_the_marker_inside_a_string_is_no_comment(tmp_path):

@@ -222,10 +222,18 @@ def run_checks(ctx: CheckContext) -> list[Finding]:
     """Run every rule's check on a validated spec, stage by stage (see Rule.stage)."""
     findings: list[Finding] = []
     stages = ("spec", "analysis", "deep") if ctx.deep else ("spec", "analysis")
+    ran: list[str] = []
     for stage in stages:
         if any(f.level == "error" for f in findings):
             break
+        ran.append(stage)
         for code in sorted(RULES):
             if RULES[code].stage == stage:
                 findings.extend(RULES[code]().check(ctx))
+    ctx._cache["stages run"] = tuple(ran)
     return findings
+
+
+def stages_run(ctx: CheckContext | None) -> tuple[str, ...]:
+    """The stages whose rules ``run_checks`` ran on ``ctx`` (none before it ran)."""
+    return ctx._cache.get("stages run", ()) if ctx is not None else ()

@@ -418,6 +418,23 @@ class UnknownCode(Rule):
                 )
 
 
+class UnusedSuppression(Rule):
+    """A ``# emaspec: ignore[...]`` comment names a code that finds nothing on its line.
+
+    Why: a suppression outlives the finding it was written for (the value was corrected, the
+    rule changed); left standing, it hides the next real finding on that line unseen. As
+    ruff's unused ``# noqa`` (RUF100), an info, so ``--strict`` does not fail on it. A code
+    whose rules did not run (``--deep`` ones in a fast check, analyses after an error) is
+    not judged.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}  # emaspec: ignore[EMA-SPEC-016]
+    """
+
+    code, name, level = "EMA-SPEC-031", "spec.unused-suppression", "info"
+
+
 class ZeroStep(Rule):
     """A step whose ``from`` equals its ``to``.
 
