@@ -55,9 +55,18 @@ class LimitCheck:
 
 @dataclass(frozen=True)
 class StepCheck:
-    """A step (dynamics at the actuator) against the motor: eq 10 on acceleration, then eq 11 on speed."""
+    """A step against the motor, at the actuator: eq 10 on acceleration, then eq 11 on speed.
+
+    A step stated at the hinge is the actuator's step from lambda(from) to lambda(to) [m or
+    rad] (the mechanism's output at each end) in the same response time: the motor moves the
+    actuator, and the least motion that gets it there in tm is eq 10-11's bang-bang motion
+    in the actuator's own coordinate, whatever the ratio does on the way.
+    """
 
     index: int
+    #: x0 at the actuator [m or rad]; "hinge" when mapped through the kinematics
+    stroke: float
+    stated_at: str
     acceleration_needed: float  # eq 10 [m/s^2 or rad/s^2]
     acceleration_available: float  # inf without a rotor inertia
     speed_needed: float | None  # eq 11 with the motor's acceleration; None when eq 10 already fails
@@ -193,26 +202,37 @@ def analyse_motor(spec: Spec, architecture=None) -> MotorResult | None:
         output_speed=v_out,
         output_acceleration=a_out,
         limits=tuple(checks),
-        steps=_steps(spec, a_out, v_out),
+        steps=_steps(spec, a_out, v_out, unit),
         ratio=_ratio(spec, architecture),
     )
 
 
-def _steps(spec: Spec, a_out: float | None, v_out: float | None) -> tuple[StepCheck, ...]:
-    """Each step at the actuator (a step at the hinge is the kinematics' and the limits' to carry)."""
+def _steps(spec: Spec, a_out: float | None, v_out: float | None, unit: str) -> tuple[StepCheck, ...]:
+    """Each step at the actuator: as stated there, or from the hinge through the kinematics
+    (none for a step at the hinge without kinematics, or whose output is not the motor's unit)."""
     dynamics = spec.dynamics
-    if dynamics is None or dynamics.at != "actuator" or (a_out is None and v_out is None):
+    if dynamics is None or (a_out is None and v_out is None):
         return ()
+    strokes = [s.to - s.from_ for s in dynamics.steps]
+    if dynamics.at == "hinge":
+        from emaspec.analyses.kinematics import linkage
+
+        link = linkage(spec)
+        if link is None or link.unit != unit:
+            return ()
+        strokes = [float(link.output(s.to) - link.output(s.from_)) for s in dynamics.steps]
     out = []
     a_avail = a_out if a_out is not None else math.inf
-    for i, s in enumerate(dynamics.steps):
-        x0, tm = s.to - s.from_, s.response_time
+    for i, (s, x0) in enumerate(zip(dynamics.steps, strokes, strict=True)):
+        tm = s.response_time
+        if x0 == 0.0:
+            continue  # a zero step is EMA-SPEC-016's
         a_need = dyn.step_acceleration_bound(x0, tm)
         v_need = None
         if a_avail >= a_need * (1 - 1e-9) and v_out is not None:
             # eq 11 with the motor's acceleration; an unbounded one leaves x0 / tm (its limit)
             v_need = abs(x0) / tm if math.isinf(a_avail) else dyn.step_speed_bound(x0, tm, max(a_avail, a_need))
-        out.append(StepCheck(i, a_need, a_avail, v_need, v_out if v_need is not None else None))
+        out.append(StepCheck(i, x0, dynamics.at, a_need, a_avail, v_need, v_out if v_need is not None else None))
     return tuple(out)
 
 

@@ -115,7 +115,8 @@ class MotorStep(Rule):
     acceleration A >= 4 x0 / tm^2 (eq 10) and, with the acceleration A the motor gives
     (T k / J, eq 2; unbounded without a rotor inertia), a speed
     V >= A (tm - sqrt(tm^2 - 4 x0/A)) / 2 (eq 11). Below either, no controller can make
-    the step in time with this motor. Steps stated at the actuator.
+    the step in time with this motor. A step stated at the hinge is the actuator's step from
+    lambda(from) to lambda(to) through the kinematics, in the same response time.
 
     Failing example:
         emaspec: 1
@@ -135,11 +136,14 @@ class MotorStep(Rule):
             if s.passed:
                 continue
             path = ("dynamics", "steps", s.index)
+            name = ctx.name(path)
+            if s.stated_at == "hinge":
+                name += f" ({ctx.show(None, abs(s.stroke), m.unit)} at the actuator through the kinematics)"
             if s.acceleration_available < s.acceleration_needed * (1 - 1e-9):
                 yield self.at(
                     ctx,
                     (*path, "response_time"),
-                    f"{ctx.name(path)} needs {ctx.show(None, s.acceleration_needed, f'{m.unit}/s^2')} "
+                    f"{name} needs {ctx.show(None, s.acceleration_needed, f'{m.unit}/s^2')} "
                     f"(eq 10: 4 x0 / tm^2); the motor gives its rotor alone "
                     f"{ctx.show(None, s.acceleration_available, f'{m.unit}/s^2')} (T k / J, {m.torque.source} "
                     f"{ctx.where(m.torque.path)}, {_through(ctx)})",
@@ -156,7 +160,7 @@ class MotorStep(Rule):
                 yield self.at(
                     ctx,
                     (*path, "response_time"),
-                    f"{ctx.name(path)} needs {ctx.show(None, s.speed_needed, f'{m.unit}/s')} (eq 11 with the "
+                    f"{name} needs {ctx.show(None, s.speed_needed, f'{m.unit}/s')} (eq 11 with the "
                     f"motor's acceleration, {accel}); the motor reaches "
                     f"{ctx.show(None, s.speed_available, f'{m.unit}/s')} "
                     f"({m.speed.source} {ctx.where(m.speed.path)}, {_through(ctx)})",
