@@ -286,6 +286,13 @@ def _van_de_straete(spec, force, speed, accel, lead, points) -> VanDeStraete | N
         a_arr, f_arr, v_arr = np.array([accel]), np.array([force]), np.array([speed])
     else:
         a_arr, f_arr, v_arr = (np.asarray(x, dtype=float) for x in points)
+    # the transmission's losses (the paper neglects them): the motor drives the load through
+    # the screw and reducer with F k / eta where F V >= 0 (power to the load, holding
+    # included), and is driven back by it with F k eta where F V < 0; eta = 1 unless stated
+    from emaspec.analyses.motor import efficiency
+
+    eta, _ = efficiency(spec)
+    f_arr = np.where(f_arr * v_arr >= 0, f_arr / eta, f_arr * eta)
     t_star = motor.peak_torque / math.sqrt(j)
     w_star = math.sqrt(j) * motor.max_speed
     lo, hi = arch.feasible_range(a_arr * per, f_arr / per, v_arr * per, t_star, w_star)

@@ -118,3 +118,30 @@ def test_lightest_motor_is_the_continuous_optimum_whatever_the_grid(max_ratio, p
     assert tech.motor_torque == pytest.approx(t, rel=1e-6)
     assert tech.feasible[0] == 1.0 and tech.feasible[1] == pytest.approx(n, rel=1e-6)
     assert tech.motor_mass == pytest.approx(REF[3] * (t / REF[0]) ** (3 / 3.5), rel=1e-6)
+
+
+ONE_POINT = """\
+emaspec: 1
+actuator: {id: A, name: Aileron, motion: linear}
+limits:
+  actuator: {max_load: 28 kN, max_speed: 70 mm/s, max_acceleration: 0.08 m/s^2}
+motor: {peak_torque: 2.5 N*m, rotor_inertia: 1.5e-5 kg*m^2, max_speed: 12000 rpm}
+transmission: {screw_pitch: 5 mm, reducer_ratio: 12@ETA@}
+"""
+
+
+@pytest.mark.parametrize("eta", [1.0, 0.8])
+def test_van_de_straete_range_counts_the_transmission_efficiency(eta):
+    # One driving point (F, V, a > 0): the motor gives T = J a c N + F / (c N eta) <= T_peak,
+    # c = 2 pi / lead the motor radians per metre at N = 1, and w = V c N <= w_max. The torque
+    # condition is a quadratic in N, J a c N^2 - T_peak N + F / (c eta) <= 0, whose roots bound
+    # the range (closed form); the speed caps it. Both exact, so the tolerance is rounding.
+    text = ONE_POINT.replace("@ETA@", "" if eta == 1.0 else f", efficiency: {eta * 100:g} %")
+    spec = load_spec_text(text, "s.yaml").spec
+    vds = analyse_architecture(spec).van_de_straete
+    f, v, a, j, t_peak, w_max = 28e3, 0.070, 0.08, 1.5e-5, 2.5, 12000 * 2 * math.pi / 60
+    c = 2 * math.pi / 0.005
+    disc = math.sqrt(t_peak**2 - 4 * j * a * c * f / (c * eta))
+    lo, hi = (t_peak - disc) / (2 * j * a * c), (t_peak + disc) / (2 * j * a * c)
+    assert vds.ratio_range[0] == pytest.approx(lo, rel=1e-9)
+    assert vds.ratio_range[1] == pytest.approx(min(hi, w_max / (v * c)), rel=1e-9)
