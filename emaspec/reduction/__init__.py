@@ -106,6 +106,9 @@ def reduce_file(
     The task of a worker: everything it needs comes in its arguments, and what it returns is
     small (no sample). ``limits`` are the dynamic filter's (filter_limits, found once).
     """
+    from emaspec.reduction.heap import release_freed_memory
+
+    release_freed_memory()
     ref = spec.mission.profiles[index]
     stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, limits, allow_outside, name)
     fastest = min(tc for _, model in thermal_models(spec) for tc in model.time_constants)
