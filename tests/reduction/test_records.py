@@ -148,3 +148,25 @@ def test_the_spec_states_the_readers_defaults():
     assert f"{base.MAX_GAP * 1e3:g} ms" in fields["max_gap"].description
     assert f"{base.GAP_FACTOR:g} times" in fields["max_gap"].description
     assert fields["duplicates"].default == base.DUPLICATES[0] and set(base.DUPLICATES) == {"drop-exact", "error"}
+
+
+def test_check_deep_and_reduce_locate_a_bad_joint_and_a_limit_in_the_segment_files(cli, tmp_path):
+    t = np.arange(3000) * 1e-2
+    table = _sines(t)
+    table["x"][2200] = 0.069  # within the travel, but a 1.2 m/s step: beyond max_speed, in segment 2
+    write_csv(tmp_path / "seg-1.csv", {k: v[:1500] for k, v in table.items()})
+    later = {k: v[1499:].copy() for k, v in table.items()}  # begins with the joint sample again
+    later["t"] += 0.5  # ... half a second late: a hole at the joint
+    write_csv(tmp_path / "seg-2.csv", later)
+    text = SPEC.replace("FILE", "segments: [seg-*.csv]").replace("70 mm]}", "70 mm], max_speed: 0.5 m/s}")
+    (tmp_path / "bench.yaml").write_text(text)
+    run = cli("check", "--deep", "--no-config", str(tmp_path / "bench.yaml"))
+    joint = f"seg-2.csv: column 't', row 1: gap of 0.5 s from {tmp_path / 'seg-1.csv'} row 1500, the segment before"
+    assert run.code == 1 and joint in run.out
+    out = tmp_path / "reduced.json"
+    run = cli("reduce", str(tmp_path / "bench.yaml"), "-o", str(out))
+    assert run.code == 2 and joint in run.err and not out.exists()
+    later["t"] -= 0.5  # the joint mended: the limit is located in the second file, at its own row
+    write_csv(tmp_path / "seg-2.csv", later)
+    run = cli("check", "--deep", "--no-config", str(tmp_path / "bench.yaml"))
+    assert run.code == 1 and "seg-2.csv: column 'x', row 702:" in run.out and "limits.actuator.max_speed" in run.out
