@@ -23,7 +23,6 @@ EXTENSIONS = (".csv", ".csv.gz", ".parquet", ".mat", ".h5", ".hdf5")
 # written times' rounding does not enter them; RATE_TOLERANCE catches a rate that drifts
 # within JITTER (the mean step of each further window of STEP_WINDOW steps against h).
 JITTER = 0.2  # default largest relative deviation of a step from the record's step [-]
-UNIFORM_TOLERANCE = JITTER  # (its former name)
 STEP_WINDOW = 65_536  # steps the record's step is the mean of, and the windows of the rate check [-]
 RATE_TOLERANCE = 1e-3  # largest relative change of the mean step from window to window [-]
 GAP_FACTOR = 1.5  # without resample: a step over 1.5 record steps is a gap (a lost sample at least) [-]
