@@ -379,7 +379,7 @@ def reduce(
       2    emaspec could not run (a profile cannot be read: file, column and row)
       130  interrupted (Ctrl-C); nothing written
     """
-    from emaspec.output import reduced as out
+    from emaspec import reduced as out
     from emaspec.output.formats import render
     from emaspec.runner import Report, compute_drivers
 
@@ -694,7 +694,7 @@ def schema(
 
     try:
         if reduced:
-            from emaspec.output.reduced import reduced_schema_text
+            from emaspec.reduced import reduced_schema_text
 
             _emit(reduced_schema_text(), output)
             return

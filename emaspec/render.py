@@ -79,7 +79,7 @@ def load_reduced(path: Path):
     import yaml
     from pydantic import ValidationError
 
-    from emaspec.output.reduced import ReducedDocument
+    from emaspec.reduced import ReducedDocument
 
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))

@@ -523,7 +523,7 @@ def dear(path: Path):
     """check --deep's findings, the drivers with their verification, the reduced document and the
     requirements document, one after the other (a generator: the comparison stops at the first that
     differs); one reduction and one verification shared through the check's context."""
-    from emaspec.output import reduced as out
+    from emaspec import reduced as out
     from emaspec.output.drivers import drivers_document
     from emaspec.report.build import build_document
     from emaspec.report.render import document_json

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import emaspec
-from emaspec.output import reduced as out
+from emaspec import reduced as out
 from emaspec.reduction import reduce_spec
 from tests.conftest import SPECS
 

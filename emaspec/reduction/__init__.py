@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from emaspec import reduced as doc
 from emaspec.errors import UsageError
-from emaspec.output import reduced as doc
 from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
 from emaspec.reduction.bench import BENCH_FILES, test_profile_files, write_test_profiles
 from emaspec.reduction.document import (

@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from emaspec import reduced as doc
 from emaspec.errors import UsageError
-from emaspec.output import reduced as doc
 from emaspec.physics import fatigue, thermal
 from emaspec.physics.architecture import front_indices
 from emaspec.physics.rainflow import Rainflow

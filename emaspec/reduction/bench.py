@@ -2,7 +2,7 @@
 
 ``reduce --test-profiles DIR`` writes them, and ``render`` writes the same bytes beside the
 document that cites them (its file names prefixed by the document's stem). Their numbers are
-the reduced document's, rounded as it is written (emaspec.output.reduced.SIGNIFICANT digits),
+the reduced document's, rounded as it is written (emaspec.reduced.SIGNIFICANT digits),
 so a render from ``--reduced`` gives the same files as one that reduces on the way, and the
 document's sentences (cycles, load, duration) read the same numbers.
 
@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from emaspec import reduced as doc
 from emaspec.errors import UsageError
-from emaspec.output import reduced as doc
 from emaspec.spec.model import MAX_STEP_DURATION
 
 SINE_FILE, STEP_FILE, PLAN_FILE = "equivalent_sine.csv", "equivalent_step.csv", "test_profiles.yaml"

@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from emaspec import __version__
+from emaspec import reduced as doc
 from emaspec.fileio import sha256_of
-from emaspec.output import reduced as doc
 from emaspec.physics import architecture as arch
 from emaspec.physics import fatigue, thermal
 from emaspec.physics.rainflow import Rainflow

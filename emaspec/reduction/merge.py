@@ -15,10 +15,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from emaspec.output import reduced as doc
-from emaspec.output.reduced import MAX_SERIES
+from emaspec import reduced as doc
 from emaspec.physics.architecture import front_indices
 from emaspec.physics.rainflow import Rainflow
+from emaspec.reduced import MAX_SERIES
 from emaspec.reduction.accumulate import (
     DamageSums,
     DynamicLoadSums,

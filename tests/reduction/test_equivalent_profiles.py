@@ -21,8 +21,8 @@ import math
 import numpy as np
 import pytest
 
+from emaspec import reduced as out
 from emaspec.checks.loading import load_spec, load_spec_text
-from emaspec.output import reduced as out
 from emaspec.physics import fatigue
 from emaspec.reduction import reduce_spec, write_test_profiles
 

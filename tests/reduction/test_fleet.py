@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import emaspec
-from emaspec.output import reduced as out
+from emaspec import reduced as out
 from emaspec.profile.readers import write_parquet
 from emaspec.reduction import reduce_spec
 

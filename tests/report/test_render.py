@@ -172,7 +172,7 @@ def test_the_date_is_the_documents_else_source_date_epoch_else_today(monkeypatch
 def test_test_profiles_agree_with_the_document_and_with_a_reduced_file(aileron_doc, tmp_path):
     import yaml
 
-    from emaspec.output.reduced import to_yaml
+    from emaspec.reduced import to_yaml
     from emaspec.reduction import reduce_spec, test_profile_files
     from emaspec.render import load_reduced
     from emaspec.runner import compute_drivers
