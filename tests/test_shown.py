@@ -143,3 +143,21 @@ def test_one_typo_one_error(typo, key, where):
 def test_an_unknown_key_unlike_the_missing_one_is_two_errors():
     findings = load_spec_text("emaspec: 1\nactuator: {id: A, name: n, colour: red}\n").findings
     assert sorted(f.code for f in findings) == ["EMA-SPEC-005", "EMA-SPEC-006"]
+
+
+def test_a_record_beyond_the_limits_in_the_specs_units(tmp_path):
+    # EMA-MIS-002 said "0.0100109 m beyond limits.actuator.travel (0.01 m)" for a travel in mm
+    shutil.copytree(SPECS / "profiles", tmp_path / "profiles")
+    spec = tmp_path / "s.yaml"
+    spec.write_text(
+        "emaspec: 1\nactuator: {id: A, name: Aileron, motion: linear}\n"
+        "limits:\n  actuator: {max_load: 1 kN, travel: [-10 mm, 10 mm], max_speed: 1 mm/s}\n"
+        "mission:\n  profiles:\n    - {id: flight, file: profiles/aileron-flight.csv.gz, count: 1, at: actuator,\n"
+        "       columns: {time: t, position: beta, load: moment}, units: {position: mm}}\n"
+    )
+    found = check_file(spec, CheckOptions(use_config=False, deep=True)).findings
+    messages = [f.message for f in found if f.code == "EMA-MIS-002"]
+    assert len(messages) == 3
+    assert re.search(r"row \d+: [\d.]+ mm/s beyond limits\.actuator\.max_speed \(1 mm/s\)", messages[0])
+    assert re.search(r"row \d+: [\d.]+ mm beyond limits\.actuator\.travel \(10 mm\)", messages[1])
+    assert re.search(r"row \d+: [\d.]+ kN beyond limits\.actuator\.max_load \(1 kN\)", messages[2])

@@ -39,6 +39,12 @@ class ProfileProblem:
     unit: str | None = None
     names: tuple[str, ...] = ()  # the phase labels of a "phases" problem
     path: tuple = ()
+    #: a "limit" problem: where the sample stands (file, column, row), the spec path of the
+    #: limit it is beyond, and how many samples of its chunk are, so that a finding can say
+    #: the value and the limit in the spec's own units (``message`` says them in SI)
+    where: str = ""
+    limit_path: tuple = ()
+    count: int = 0
 
 
 @dataclass(frozen=True)
@@ -164,6 +170,9 @@ def _limit_problems(i, ref, name, cols, frame, pos_unit, load_unit, row0, last, 
             )
         )
     for key, role, bad, values, limit, unit in checks:
+        limit_path = ("limits", ref.at, key)
+        if key == "travel":
+            limit_path += (1 if limit == frame.travel[1] else 0,)
         if key in found or not np.any(bad):
             continue
         j = int(np.argmax(bad))
@@ -180,6 +189,9 @@ def _limit_problems(i, ref, name, cols, frame, pos_unit, load_unit, row0, last, 
             float(values[j]),
             float(limit),
             unit,
+            where=at,
+            limit_path=limit_path,
+            count=int(np.count_nonzero(bad)),
         )
 
 

@@ -64,10 +64,15 @@ class ProfileBeyondLimits(Rule):
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         for p in _problems(ctx, "limit"):
+            limit = p.limit_path
+            key = ".".join(str(k) for k in limit[:3])
+            # the sample in the limit's own unit (a speed beyond a length's unit says it per second)
+            kind = None if limit[2] != "max_speed" else p.unit
             yield self.at(
                 ctx,
                 p.path or ("mission", "profiles", p.index, "file"),
-                p.message,
+                f"{p.where}: {ctx.show(limit, p.value, kind)} beyond {key} ({ctx.show(limit, p.limit, kind)}); "
+                f"{p.count} such samples in this chunk",
                 value=p.value,
                 limit=p.limit,
                 unit=p.unit,
