@@ -23,6 +23,7 @@ import numpy as np
 DPI = 150
 SIZE = (7.0, 3.6)  # [in]: 1050 x 540 px
 TALL = (7.0, 5.0)  # two stacked axes (Bode): 1050 x 750 px
+PAD = 4.0  # [pt] between what a figure carries and its edge
 MAX_CURVES = 50  # Van de Straete: at most this many point curves
 RPM = 60.0 / (2.0 * math.pi)  # rad/s -> rpm
 
@@ -60,12 +61,65 @@ def _figure(size: tuple[float, float] = SIZE):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=size, dpi=DPI, layout="constrained")
+    fig = Figure(figsize=size, dpi=DPI)
     FigureCanvasAgg(fig)
     return fig
 
 
+def _fit(fig) -> None:
+    """Margins that hold what the axes carry (tick labels, axis labels, titles, legends beside
+    them; a figure legend below them), measured once.
+
+    matplotlib's constrained layout does the same in two measuring passes before the drawing
+    pass, each laying out every tick label: about half of the figure's time. One pass with a
+    pad is enough here: the figures have one column of axes (and a colorbar), fixed sizes.
+    """
+    from matplotlib.ticker import NullLocator
+    from matplotlib.transforms import Bbox
+
+    renderer = fig.canvas.get_renderer()
+    width, height = fig.bbox.width, fig.bbox.height
+    pad = PAD * DPI / 72.0  # [px]
+    below = 0.0
+    for legend in fig.legends:  # below the axes, centred, a pad above the figure's edge
+        legend.set_loc("lower center")
+        legend.set_bbox_to_anchor((0.5, pad / height), transform=fig.transFigure)
+        legend.borderaxespad = 0.0
+        below = max(below, legend.get_window_extent(renderer).height + pad)
+    inner = Bbox.union([ax.bbox for ax in fig.axes])
+    # unlabelled minor ticks take no room: measured without them (most of a log axis's ticks)
+    quiet = [a for ax in fig.axes for a in (ax.xaxis, ax.yaxis) if not _labels_minor(a)]
+    saved = [(a.get_minor_locator(), a.isDefault_minloc) for a in quiet]
+    for a in quiet:
+        a.set_minor_locator(NullLocator())
+    outer = Bbox.union([ax.get_tightbbox(renderer) for ax in fig.axes])
+    for a, (locator, default) in zip(quiet, saved, strict=True):
+        a.set_minor_locator(locator)
+        a.isDefault_minloc = default
+    fig.subplots_adjust(
+        left=(inner.x0 - outer.x0 + pad) / width,
+        right=1.0 - (outer.x1 - inner.x1 + pad) / width,
+        bottom=(inner.y0 - outer.y0 + pad + below) / height,
+        top=1.0 - (outer.y1 - inner.y1 + pad) / height,
+    )
+
+
+def _labels_minor(axis) -> bool:
+    """Whether ``axis`` may label its minor ticks: a log axis's default formatter does so only
+    over at most ``minor_thresholds[0]`` decades (else too many labels)."""
+    from matplotlib.ticker import LogFormatter, NullFormatter, NullLocator
+
+    formatter = axis.get_minor_formatter()
+    if isinstance(formatter, NullFormatter) or isinstance(axis.get_minor_locator(), NullLocator):
+        return False
+    if isinstance(formatter, LogFormatter):
+        lo, hi = sorted(axis.get_view_interval())
+        return not (lo > 0 and math.isfinite(hi) and math.log10(hi / lo) > formatter.minor_thresholds[0])
+    return True
+
+
 def _png(fig) -> bytes:
+    _fit(fig)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
     return buf.getvalue()
@@ -374,7 +428,7 @@ def pass_region(m, position_unit: str) -> bytes:
         ax.set_xlabel(f"speed limit V [{unit}/s]")
         ax.set_ylabel(f"acceleration limit A [{unit}/s²]")
         ax.set_title("Pass region of the saturated model (paper fig 7)")
-        fig.legend(handles=handles, loc="outside lower center", ncols=2)
+        fig.legend(handles=handles, loc="lower center", ncols=2)
         return _png(fig)
 
 
@@ -442,7 +496,7 @@ def ratio_window(w) -> bytes:
         ax.set_xlabel("arm R [mm]")
         ax.set_ylabel(r"initial angle $\beta_i$ [deg]")
         ax.set_title("Reduction ratio operating window")
-        fig.legend(handles=handles, loc="outside lower center", ncols=len(handles))
+        fig.legend(handles=handles, loc="lower center", ncols=len(handles))
         return _png(fig)
 
 
