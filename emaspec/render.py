@@ -15,6 +15,7 @@ from pathlib import Path
 
 from emaspec.errors import UsageError
 from emaspec.fileio import PathProblem, real_path, refuse_overwriting, sha256_of
+from emaspec.report import drawing
 
 # format name -> its file extension; every name and alias the command line accepts
 EXTENSIONS = {"markdown": ".md", "html": ".html", "pdf": ".pdf", "typst": ".typ", "reqif": ".reqif", "json": ".json"}
@@ -119,7 +120,8 @@ def build(
 ):
     """(FileReport, Document or None): the document of one spec, None when it has errors.
 
-    ``figures`` False leaves the figures out (ReqIF and JSON carry none): much faster."""
+    ``figures`` False leaves the figures out (ReqIF and JSON carry none): much faster. Inside
+    emaspec.report.drawing.workers the figures are Futures until emaspec.report.drawing.finished."""
     from emaspec.reduction import reduce_spec
     from emaspec.report.build import build_document
     from emaspec.runner import CheckOptions, compute_drivers
@@ -137,7 +139,9 @@ def build(
             limits = filter_limits(spec, drivers.dynamics, drivers.verification)
         reduced = reduce_spec(spec, spec_path, drivers.dynamics, limits=limits, allow_outside=allow_outside)
     sha = sha256_of(spec_path)
-    doc = build_document(spec, report.loaded.source, spec_path.name, sha, drivers, reduced, reduced_note=reduced_note)
+    doc = build_document(
+        spec, report.loaded.source, spec_path.name, sha, drivers, reduced, figures=figures, reduced_note=reduced_note
+    )
     return report, doc
 
 
@@ -188,8 +192,13 @@ def render_run(
     template_dir: Path | None = None,
     use_config: bool = True,
     allow_outside: bool = False,
+    jobs: int | None = None,
 ) -> RenderRun:
     """Render every spec to every target as one transaction; a spec with errors means nothing is written.
+
+    The figures are drawn by ``jobs`` worker processes (default: one a core, at most 4; 1 draws
+    them in this process) while the next spec is checked, verified and reduced; the bytes are
+    the same either way.
 
     Raises UsageError (exit 2) before writing anything for: a bad option, a reduced document
     of another spec (unless ``reduced_mismatch_ok``), two outputs on one file, an output over
@@ -207,6 +216,29 @@ def render_run(
     files: dict[Path, tuple[bytes, Path]] = {}  # resolved target -> (bytes, the spec it is of)
     shown: dict[Path, Path] = {}  # resolved target -> the path as the user will read it
     inputs = _inputs(spec_paths, reduced_path, template_dir)
+    figured = any(t.fmt in FIGURED for t in targets)
+    workers = (jobs if jobs is not None else drawing.default_workers()) if figured else 1
+    with drawing.workers(workers):
+        built = _build_all(
+            run, spec_paths, shared, reduced_path, reduced_mismatch_ok, reduce, use_config, allow_outside, figured
+        )
+        if run.failed:
+            return run  # all or nothing: a spec with errors writes nothing for any spec
+        for path, doc in built:
+            _collect(drawing.finished(doc), path, targets, template_dir, inputs, files, shown, run)
+    for folder in sorted({p.parent for p in shown.values()}):
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
+    transaction.write_files({shown[k]: data for k, (data, _) in files.items()})
+    run.written = list(shown.values())
+    return run
+
+
+def _build_all(run, spec_paths, shared, reduced_path, mismatch_ok, reduce, use_config, allow_outside, figures):
+    """[(spec, document)] of every spec without errors; the others' reports go to ``run.failed``."""
+    built = []
     for path in spec_paths:
         note = None
         if shared is not None:
@@ -215,7 +247,7 @@ def render_run(
             parsed = parse_spec(path)
             if parsed.spec is not None:
                 mismatch = check_reduced_matches(shared, reduced_path, parsed.spec, path, sha256_of(path))
-                if mismatch and not reduced_mismatch_ok:
+                if mismatch and not mismatch_ok:
                     raise UsageError(f"{mismatch}; give --reduced-mismatch-ok to render it anyway")
                 note = mismatch
         report, doc = build(
@@ -225,39 +257,36 @@ def render_run(
             use_config=use_config,
             allow_outside=allow_outside,
             reduced_note=note,
-            figures=any(t.fmt in FIGURED for t in targets),
+            figures=figures,
         )
         if doc is None:
             run.failed.append(report)
-            continue
-        for t in targets:
-            made = outputs_for(doc, t.stem or path.stem, t.fmt, template_dir)
-            refuse_overwriting([t.folder / name for name in made], inputs)
-            for name, data in made.items():
-                target = t.folder / name
-                try:
-                    key = real_path(target)
-                except PathProblem as exc:
-                    raise UsageError(f"{target}: cannot write: {exc}") from None
-                if key in files and (files[key][1] != path or files[key][0] != data):
-                    other = files[key][1]
-                    raise UsageError(
-                        f"{other} and {path} would both write {target}: render specs of the same file name "
-                        "to separate folders (one -o each), or rename one"
-                    )
-                files[key] = (data, path)
-                shown[key] = target
-            run.documents.append(t.folder / f"{t.stem or path.stem}{EXTENSIONS[t.fmt]}")
-    if run.failed:
-        return run  # all or nothing: a spec with errors writes nothing for any spec
-    for folder in sorted({p.parent for p in shown.values()}):
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
-    transaction.write_files({shown[k]: data for k, (data, _) in files.items()})
-    run.written = list(shown.values())
-    return run
+        else:
+            built.append((path, doc))
+    return built
+
+
+def _collect(doc, path: Path, targets, template_dir, inputs, files: dict, shown: dict, run: RenderRun) -> None:
+    """Every file of ``doc`` for every target, in memory (``files``, ``shown``), refused where two
+    outputs would land on one file or an output on an input."""
+    for t in targets:
+        made = outputs_for(doc, t.stem or path.stem, t.fmt, template_dir)
+        refuse_overwriting([t.folder / name for name in made], inputs)
+        for name, data in made.items():
+            target = t.folder / name
+            try:
+                key = real_path(target)
+            except PathProblem as exc:
+                raise UsageError(f"{target}: cannot write: {exc}") from None
+            if key in files and (files[key][1] != path or files[key][0] != data):
+                other = files[key][1]
+                raise UsageError(
+                    f"{other} and {path} would both write {target}: render specs of the same file name "
+                    "to separate folders (one -o each), or rename one"
+                )
+            files[key] = (data, path)
+            shown[key] = target
+        run.documents.append(t.folder / f"{t.stem or path.stem}{EXTENSIONS[t.fmt]}")
 
 
 def _inputs(spec_paths: list[Path], reduced_path: Path | None, template_dir: Path | None) -> list[Path]:

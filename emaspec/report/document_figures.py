@@ -1,17 +1,21 @@
 """The document's figures: analyses' figure data drawn by emaspec.report.figures (paper figs 7-22).
 
-Called by the document builder; every format renders the same PNG bytes.
+Called by the document builder; every format renders the same PNG bytes. The data is
+computed here, the drawing is a function of emaspec.report.figures and that data, handed
+to emaspec.report.drawing (drawn at once, or by a worker process while the run goes on).
 """
 
 from __future__ import annotations
 
 import math
 
+from emaspec.report import drawing
 from emaspec.report.model import Figure
 
 
-def figure(ident: str, title: str, draw) -> Figure:
-    return Figure(ident, title, f"{ident}.png", draw())
+def figure(ident: str, title: str, draw, *args, **kwargs) -> Figure:
+    """The figure ``ident``: ``draw(*args, **kwargs)`` (a function of emaspec.report.figures) gives its PNG."""
+    return Figure(ident, title, f"{ident}.png", drawing.draw(draw, *args, **kwargs))
 
 
 def dynamic_figures(spec, dyn, unit, harmonic: bool, limits: tuple[float, float] | None = None) -> list[Figure]:
@@ -25,9 +29,7 @@ def dynamic_figures(spec, dyn, unit, harmonic: bool, limits: tuple[float, float]
         bode = df.bode(spec, dyn)
         if bode is not None:
             out.append(
-                figure(
-                    "fig-bode", "Bode diagram of the model with the table's bounds (paper fig 9)", lambda: fg.bode(bode)
-                )
+                figure("fig-bode", "Bode diagram of the model with the table's bounds (paper fig 9)", fg.bode, bode)
             )
         area = df.operating_area(spec, dyn)
         if area is not None:
@@ -35,7 +37,9 @@ def dynamic_figures(spec, dyn, unit, harmonic: bool, limits: tuple[float, float]
                 figure(
                     "fig-operating-area",
                     "Operating area in the frequency plane (paper fig 8)",
-                    lambda: fg.operating_area(area, unit),
+                    fg.operating_area,
+                    area,
+                    unit,
                 )
             )
     else:
@@ -43,7 +47,7 @@ def dynamic_figures(spec, dyn, unit, harmonic: bool, limits: tuple[float, float]
         if traces:
             title = "Saturated model's step responses against their limits (paper fig 7)"
             title += ", with the verified speed and acceleration limits" if limits else ", at the paper's bounds"
-            out.append(figure("fig-steps", title, lambda: fg.step_traces(traces, unit)))
+            out.append(figure("fig-steps", title, fg.step_traces, traces, unit))
     return [f for f in out if f is not None]
 
 
@@ -58,7 +62,9 @@ def pass_region_figure(verification, unit: str, stated=None, note: str = "") -> 
     return figure(
         "fig-pass-region",
         "Speed and acceleration limits with which the saturated model meets every requirement (paper fig 7)",
-        lambda: fg.pass_region(data, unit),
+        fg.pass_region,
+        data,
+        unit,
     )
 
 
@@ -87,7 +93,7 @@ def ratio_window_figure(spec, kin) -> Figure | None:
         angles,
         (travel[1] - travel[0]) if travel else None,
     )
-    return figure("fig-ratio-window", "Reduction ratio operating window (paper fig 16)", lambda: fg.ratio_window(w))
+    return figure("fig-ratio-window", "Reduction ratio operating window (paper fig 16)", fg.ratio_window, w)
 
 
 def mission_figures(reduced) -> list[Figure]:
@@ -100,9 +106,11 @@ def mission_figures(reduced) -> list[Figure]:
         figure(
             "fig-damage",
             "Damage over the stroke, over the life (paper fig 17)",
-            lambda: fg.damage_distribution(
-                m.distribution.edges, m.distribution.fatigue, m.distribution.wear, reduced.position_unit
-            ),
+            fg.damage_distribution,
+            m.distribution.edges,
+            m.distribution.fatigue,
+            m.distribution.wear,
+            reduced.position_unit,
         )
     ]
     if m.thermal_series is not None:
@@ -110,15 +118,10 @@ def mission_figures(reduced) -> list[Figure]:
         title = f"Filtered square load, worst case ({ts.model})"
         if ts.step_time:
             title += f", and the equivalent stall step ({ts.step_model})"
-
-        def draw():
-            step_t = np.asarray(ts.step_time) if ts.step_time else None
-            step_y = np.asarray(ts.step_filtered_square_load) if ts.step_time else None
-            return fg.thermal(
-                np.asarray(ts.time), np.asarray(ts.filtered_square_load), step_t, step_y, load_unit=reduced.load_unit
-            )
-
-        out.append(figure("fig-thermal", title + " (paper fig 22)", draw))
+        step_t = np.asarray(ts.step_time) if ts.step_time else None
+        step_y = np.asarray(ts.step_filtered_square_load) if ts.step_time else None
+        series = (np.asarray(ts.time), np.asarray(ts.filtered_square_load), step_t, step_y)
+        out.append(figure("fig-thermal", title + " (paper fig 22)", fg.thermal, *series, load_unit=reduced.load_unit))
     return [f for f in out if f is not None]
 
 
@@ -127,9 +130,9 @@ def architecture_figures(spec, arch, reduced) -> list[Figure]:
 
     from emaspec.report import figures as fg
 
-    out = [figure("fig-technology", "Technology selection (paper fig 18)", lambda: fg.technology(arch))]
+    out = [figure("fig-technology", "Technology selection (paper fig 18)", fg.technology, arch)]
     if arch.power_rate is not None:
-        out.append(figure("fig-power-rate", "Power and power rate (paper fig 20)", lambda: fg.power_rate(arch)))
+        out.append(figure("fig-power-rate", "Power and power rate (paper fig 20)", fg.power_rate, arch))
     motor = spec.motor
     if arch.van_de_straete is not None and motor is not None:
         per = 2 * math.pi / arch.output_per_rev  # motor radians per output unit at ratio 1
@@ -148,7 +151,13 @@ def architecture_figures(spec, arch, reduced) -> list[Figure]:
             figure(
                 "fig-van-de-straete",
                 f"Van de Straete diagram of {what} with the spec motor (paper fig 19)",
-                lambda: fg.van_de_straete(a * per, f / per, v * per, t_star, w_star, n_star=rng),
+                fg.van_de_straete,
+                a * per,
+                f / per,
+                v * per,
+                t_star,
+                w_star,
+                n_star=rng,
             )
         )
     return [f for f in out if f is not None]

@@ -185,3 +185,19 @@ def test_style_is_not_leaked():
     assert dict(matplotlib.rcParams) == before
     with matplotlib.rc_context({"lines.linewidth": 7.0, "font.size": 20.0, "axes.grid": False}):
         assert F.operating_area(area, "m") == reference
+
+
+def test_workers_draw_the_same_bytes(aileron):
+    """A figure drawn by emaspec.report.drawing's worker processes is the same PNG as one drawn
+    here: the render's output does not depend on ``jobs`` (the drawing fixes style, size, metadata)."""
+    from emaspec.report import drawing
+
+    spec, _r, reduced = aileron
+    d = reduced.mission.distribution
+    args = (d.edges, d.fatigue, d.wear, reduced.position_unit)
+    here = drawing.draw(F.damage_distribution, *args)
+    with drawing.workers(2):
+        future = drawing.draw(F.damage_distribution, *args)
+        assert not isinstance(future, bytes)  # handed to a worker, not drawn here
+        there = drawing._result(future)
+    assert there == here
