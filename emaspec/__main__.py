@@ -4,6 +4,15 @@ The Ctrl-C handling (emaspec.interrupt, standard library only) is in place befor
 command line (typer, numpy) is imported.
 """
 
+import os
+
+# One BLAS thread unless the user says otherwise, set before numpy is imported: emaspec's
+# matrix products are small (the thermal filter's 64 x 64 blocks), where a second thread
+# costs more than it brings (the aileron's reduction: 0.17 s with one, 0.6 to 2 s with two
+# on a shared 2-core machine); parallel work goes to processes (Dask, the figure workers).
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+
 
 def main() -> None:
     from emaspec import interrupt
