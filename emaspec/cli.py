@@ -316,6 +316,7 @@ def drivers(
                     )
                 )
                 if figures is not None:
+                    _make_folder(figures)
                     out.write_pass_region(result, figures / f"{spec.stem}.pass-region.png")
         if failed:
             texts.append(render(Report(tuple(failed)), "json" if fmt is DriversFormat.json else "text"))
@@ -751,7 +752,8 @@ def run() -> int:
         return exc.code
     except Exception as exc:
         if not interrupt.interrupted():  # else it is the interrupt's aftermath (numba: "no compiled object yet")
-            sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {exc} (please report it)\n")
+            said = " ".join(str(exc).split())  # one line, whatever the exception's text holds
+            sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {said} (please report it)\n")
         return 2
 
 

@@ -8,11 +8,12 @@ log-spaced grid of V/V_p and A/A_p:
 1. the grid: one node an octave, from an octave under the largest necessary bound
    (``floors``) to an octave above the corner where the model never saturates
    (``linear_corner``); every requirement is simulated at every node;
-2. refined at its boundary: a cell whose corners differ for some requirement is split in
-   four (its new nodes simulated), a uniform cell passes its corners' flags to its inner
-   nodes; three times, down to 1/8 octave (9 %). A feature thinner than an octave that
-   touches no node of the coarse grid can be missed; the chosen pair is simulated
-   whatever the grid says;
+2. refined at its boundaries: a cell whose corners differ for a step's requirements or for
+   the harmonic table's is split in four (its new nodes simulated), a uniform cell passes
+   its corners' flags to its inner nodes; twice (1/4 octave, the figure's lines), then
+   once more where every requirement together changes (1/8 octave, 9 %). A feature
+   thinner than an octave that touches no node of the coarse grid can be missed; the
+   chosen pair is simulated whatever the grid says;
 3. the least pair by the criterion c = max(V/V_p, A/A_p) (the least k such that limits of
    at most k times the paper's bounds suffice): the passing node of least c, then c
    bisected along the box path (V, A) = (min(V*, c V_p), min(A*, c A_p)) from the node
