@@ -25,6 +25,7 @@ from emaspec import __version__
 from emaspec.analyses.constraints import parse_path, path_text
 from emaspec.reduction import bench
 from emaspec.report import document_figures as dfig
+from emaspec.report import spectra
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.limits import limits_section
 from emaspec.report.model import (
@@ -740,6 +741,23 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 ("#", "acceleration", "load", "speed"),
                 rows,
             )
+        )
+    rating = spectra.dynamic_load_requirement(b, reduced, tuple(life))
+    if rating is not None:
+        reqs.append(rating)
+    dynamic = spectra.dynamic_load_table(reduced)
+    if dynamic is not None:
+        tables.append(dynamic)
+    counted = spectra.cycles_paragraph(reduced)
+    if counted is not None:
+        paras.append(counted)
+        tables.extend(
+            t
+            for t in (
+                spectra.spectrum_table(m.cycles.load, "load", lu),
+                spectra.spectrum_table(m.cycles.stroke, "stroke", pu),
+            )
+            if t is not None
         )
     if figures:
         figs = dfig.mission_figures(reduced)

@@ -122,7 +122,52 @@ def mission_figures(reduced) -> list[Figure]:
         step_y = np.asarray(ts.step_filtered_square_load) if ts.step_time else None
         series = (np.asarray(ts.time), np.asarray(ts.filtered_square_load), step_t, step_y)
         out.append(figure("fig-thermal", title + " (paper fig 22)", fg.thermal, *series, load_unit=reduced.load_unit))
+    out.extend(cycle_figures(reduced))
     return [f for f in out if f is not None]
+
+
+MAX_SPECTRA = 10  # phase curves a load spectrum draws beside the life's (all are in the reduced document)
+
+
+def _spectra(reduced, what: str) -> tuple[list, int]:
+    """([(label, range_edges, spectrum over the life, width)], phases in all): the life's count, then each
+    profile's phases (each flight's count times the profile's flights), a profile without phases whole."""
+    life = getattr(reduced.mission.cycles, what)
+    series = [("life", life.range_edges, life.spectrum, life.width)]
+    for p in reduced.profiles:
+        n = p.provenance.count
+        parts = [(f"{p.id}: {ph.phase}", ph.cycles) for ph in p.phases if ph.cycles is not None]
+        for label, cycles in parts or [(p.id, p.cycles)]:
+            c = getattr(cycles, what) if cycles is not None else None
+            if c is not None and c.width is not None:
+                series.append((label, c.range_edges, [x * n for x in c.spectrum], c.width))
+    return series[: MAX_SPECTRA + 1], len(series) - 1
+
+
+def cycle_figures(reduced) -> list[Figure]:
+    """The load spectrum (life and phases) and the load's rainflow matrix over the life, where counted."""
+    from emaspec.report import figures as fg
+
+    cy = reduced.mission.cycles
+    if cy is None or cy.load.width is None:
+        return []
+    load, phases = _spectra(reduced, "load")
+    stroke, _ = _spectra(reduced, "stroke")
+    title = "Load spectrum: cycles of at least a range of the actuator load and stroke, over the life and by phase"
+    if phases > MAX_SPECTRA:
+        title += f" (the first {MAX_SPECTRA} of {phases} phases)"
+    return [
+        figure("fig-load-spectrum", title, fg.load_spectrum, load, stroke, reduced.load_unit, reduced.position_unit),
+        figure(
+            "fig-rainflow-matrix",
+            "Rainflow matrix of the actuator load over the life, bins as stated in the text",
+            fg.rainflow_matrix,
+            cy.load.cells,
+            cy.load.range_edges,
+            cy.load.mean_edges,
+            reduced.load_unit,
+        ),
+    ]
 
 
 def architecture_figures(spec, arch, reduced) -> list[Figure]:

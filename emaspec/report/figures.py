@@ -754,3 +754,101 @@ def van_de_straete(a, f, v, t_star: float, w_star: float, *, n_star=None) -> byt
         ax.set_title("Van de Straete diagram")
         _outside_legend(ax)
         return _png(fig)
+
+
+# ---- rainflow: load spectrum and matrix (ASTM E1049-85 counts of the reduced document) --------
+
+
+def _plain(text: str) -> str:
+    """Free text (a profile id, a phase name) as matplotlib shows it literally: ``$`` starts mathtext."""
+    return str(text).replace("$", r"\$")
+
+
+def load_spectrum(load, stroke, load_unit: str, position_unit: str) -> bytes:
+    """Cumulative cycles (at least a range, log) against the range: load above, stroke below.
+
+    ``load``, ``stroke``: [(label, range_edges, spectrum, width)], the life first (drawn black,
+    thicker), then the phases; range_edges [N, N*m, m or rad] the 33 edges k w of the count,
+    spectrum[k] the cycles whose range is at least range_edges[k] (the reduced document's
+    CycleCount.spectrum, already times the flights over the life). Drawn as steps from each
+    edge: the count is known at the edges only (bin resolution). Bins without cycles are left
+    out (a log axis).
+    """
+    with _style():
+        fig = _figure(TALL)
+        ax_l, ax_s = fig.subplots(2, 1)
+        for ax, series, what in ((ax_l, load, "load"), (ax_s, stroke, "stroke")):
+            largest = max((float(e[-1]) for _, e, _, _ in series), default=0.0)
+            if what == "load":
+                factor, unit = _load_display(load_unit, largest)
+            else:
+                factor, unit = _position_display(position_unit, [largest])
+            top = 0.0
+            for i, (label, edges, spectrum, _w) in enumerate(series):
+                x = np.asarray(edges, dtype=float)[:-1] * factor
+                y = np.asarray(spectrum, dtype=float)
+                keep = y > 0
+                if not keep.any():
+                    continue
+                n = int(np.nonzero(keep)[0][-1]) + 1  # up to the largest range counted
+                xs = np.append(x[:n], x[n - 1] + (x[1] - x[0] if x.size > 1 else 0.0))
+                ys = np.append(y[:n], y[n - 1])
+                top = max(top, float(xs[-1]))
+                life = i == 0
+                ax.step(
+                    xs,
+                    ys,
+                    where="post",
+                    color="black" if life else f"C{(i - 1) % 10}",
+                    linewidth=2.0 if life else 1.0,
+                    label=_plain(label),
+                )
+            ax.set_yscale("log")
+            if top > 0:
+                ax.set_xlim(0.0, top)
+            ax.set_xlabel(f"{what} range [{unit}]")
+            ax.set_ylabel("cycles at least the range [-]")
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(loc="upper right")
+        ax_l.set_title("Load spectrum over the life (rainflow, ASTM E1049-85)")
+        return _png(fig)
+
+
+def rainflow_matrix(cells, range_edges, mean_edges, load_unit: str) -> bytes:
+    """The rainflow matrix over the life: cycles (log colour) by range and mean of the load.
+
+    ``cells``: [[range bin, mean bin, cycles]] (the reduced document's non-zero cells);
+    ``range_edges``, ``mean_edges``: the 33 bin edges of each axis [N or N*m]. The view spans
+    the bins that hold cycles (the edges are those of the document; empty bins white).
+    """
+    from matplotlib.colors import LogNorm
+
+    with _style():
+        fig = _figure()
+        ax = fig.subplots()
+        re_, me = np.asarray(range_edges, dtype=float), np.asarray(mean_edges, dtype=float)
+        factor, unit = _load_display(load_unit, max(float(re_[-1]), float(np.max(np.abs(me)))))
+        grid = np.full((re_.size - 1, me.size - 1), np.nan)
+        for i, j, n in cells:
+            grid[int(i), int(j)] = float(n)
+        held = np.argwhere(np.isfinite(grid))
+        if held.size:
+            r1 = int(held[:, 0].max()) + 1
+            m0, m1 = int(held[:, 1].min()), int(held[:, 1].max()) + 1
+            values = grid[np.isfinite(grid)]
+            mesh = ax.pcolormesh(
+                me * factor,
+                re_ * factor,
+                np.ma.masked_invalid(grid),
+                norm=LogNorm(vmin=float(values.min()), vmax=float(values.max())),
+                cmap="viridis",
+                edgecolors="face",
+                linewidth=0,
+            )
+            fig.colorbar(mesh, ax=ax, label="cycles over the life [-]", pad=0.01)
+            ax.set_xlim(float(me[m0] * factor), float(me[m1] * factor))
+            ax.set_ylim(0.0, float(re_[r1] * factor))
+        ax.set_xlabel(f"mean load [{unit}]")
+        ax.set_ylabel(f"load range [{unit}]")
+        ax.set_title("Rainflow matrix of the actuator load over the life (ASTM E1049-85)")
+        return _png(fig)

@@ -12,7 +12,9 @@ add). Derived identifiers are the actuator id and a readable form of the spec pa
   The one requirement of a quantity in a frame takes this identifier whichever candidate
   governs it (stated, derived from the dynamics, carried through the kinematics);
 - ``transmission.rolling_static_load`` -> ``AIL-01-TRN-STATIC-LOAD`` (``-TRN-BUCKLING``,
-  ``-TRN-ROD-END``): the part limits against the transient load;
+  ``-TRN-ROD-END``): the part limits against the transient load; the rolling screw's dynamic
+  load rating the mission's life needs (root mean cube load, emaspec.report.spectra) ->
+  ``AIL-01-TRN-DYNAMIC-LOAD``;
 - ``endurance.life_flights`` -> ``AIL-01-LIFE-FLIGHTS``; the mission's equivalent profiles ->
   ``AIL-01-MIS-FATIGUE`` and ``AIL-01-MIS-THERMAL`` (or ``mission.equivalents.sine_id``/``step_id``).
 
@@ -92,6 +94,11 @@ def part_id(spec: Spec, name: str) -> str:
     return f"{spec.actuator.id}-TRN-{PART_TAG[name]}"
 
 
+def dynamic_load_id(spec: Spec) -> str:
+    """The rolling screw's basic dynamic load rating over the mission's life, as a requirement."""
+    return f"{spec.actuator.id}-TRN-DYNAMIC-LOAD"
+
+
 def requirement_ids(spec: Spec) -> Iterator[RequirementId]:
     """Every identifier the document of ``spec`` can carry, in spec order (derived ones included)."""
     d = spec.dynamics
@@ -130,3 +137,4 @@ def requirement_ids(spec: Spec) -> Iterator[RequirementId]:
             path = ("mission", "equivalents", f"{what}_id")
             given = getattr(spec.mission.equivalents, f"{what}_id") is not None
             yield RequirementId(path, mission_id(spec, what), given, path)
+        yield RequirementId(("mission", "profiles"), dynamic_load_id(spec), False, ("mission", "profiles"))

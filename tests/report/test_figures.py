@@ -192,7 +192,7 @@ def test_workers_draw_the_same_bytes(aileron):
     here: the render's output does not depend on ``jobs`` (the drawing fixes style, size, metadata)."""
     from emaspec.report import drawing
 
-    spec, _r, reduced = aileron
+    _spec, _r, reduced = aileron
     d = reduced.mission.distribution
     args = (d.edges, d.fatigue, d.wear, reduced.position_unit)
     here = drawing.draw(F.damage_distribution, *args)
@@ -201,3 +201,25 @@ def test_workers_draw_the_same_bytes(aileron):
         assert not isinstance(future, bytes)  # handed to a worker, not drawn here
         there = drawing._result(future)
     assert there == here
+
+
+def test_load_spectrum(aileron):
+    from emaspec.report.document_figures import _spectra
+
+    _spec, _r, reduced = aileron
+    load, phases = _spectra(reduced, "load")
+    stroke, _ = _spectra(reduced, "stroke")
+    assert phases == len(reduced.profiles[0].phases) and load[0][0] == "life"
+    # a phase's spectrum over the life is its flight's times the profile's flights
+    n = reduced.profiles[0].provenance.count
+    assert load[1][2] == [x * n for x in reduced.profiles[0].phases[0].cycles.load.spectrum]
+    _check(lambda: F.load_spectrum(load, stroke, reduced.load_unit, reduced.position_unit), TALL)
+    # free text drawn literally: a "$" in a phase name is not mathtext (unbalanced, it would raise)
+    odd = [(f"cost $5 {label}", *rest) for label, *rest in load]
+    _check(lambda: F.load_spectrum(odd, stroke, reduced.load_unit, reduced.position_unit), TALL)
+
+
+def test_rainflow_matrix(aileron):
+    _spec, _r, reduced = aileron
+    c = reduced.mission.cycles.load
+    _check(lambda: F.rainflow_matrix(c.cells, c.range_edges, c.mean_edges, reduced.load_unit))

@@ -1,0 +1,165 @@
+"""The mission's figures a test bench and a screw catalogue work with, as document parts.
+
+From the reduced document (emaspec.output.reduced: DynamicLoad, CycleCount), nothing
+recomputed: the equivalent dynamic load F_RMC with the basic dynamic load rating the life
+needs (one normative requirement), and the rainflow counts (ASTM E1049-85) of the actuator
+load and stroke as load spectra over the life, with their bin edges stated.
+
+The rating: a rolling screw's catalogue states C_a, the axial load it carries for 10^6
+revolutions with 90 % reliability (ISO 3408-5, the Lundberg-Palmgren cube law): its life
+under a constant load F is L10 = (C_a / F)^3 10^6 revolutions. A variable load over a
+distance is the constant F_m that does the same damage, the cube mean weighted by
+revolutions (ISO 3408-5 eq for F_m), which is the reduced document's F_RMC weighted by
+distance (distance and revolutions are proportional through the lead). The life's
+revolutions L then need C_a >= F_RMC (L / 10^6)^(1/3): the reduced document's ``rating``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from emaspec.output.reduced import SIGNIFICANT
+from emaspec.reduction import bench
+from emaspec.report.display import _g, show, shown_unit
+from emaspec.report.model import Requirement, Table
+from emaspec.spec import ids
+
+
+def count(cycles: float) -> str:
+    """A rainflow count as written, to the digit: whole and half cycles (ASTM E1049-85 counts a
+    half cycle 0.5; over the life, times whole flight counts), thousands grouped."""
+    whole = math.floor(cycles)
+    rest = cycles - whole
+    if rest == 0.0:
+        return bench.grouped(int(whole))
+    if rest == 0.5:
+        return f"{bench.grouped(int(whole))}.5"
+    return _g(cycles, 6)  # not a multiple of a half cycle (a merged or rounded document)
+
+
+def width_text(width: float, unit: str) -> str:
+    """A bin width (a power of two in SI units) in the display unit and exactly, e.g. "0.9766 mm (2^-10 m)"."""
+    # the written reduced document rounds every number to SIGNIFICANT digits (2^-9 m is 0.00195312
+    # there): the power of two it was is the one that rounds to the same digits
+    exponent = round(math.log2(width))
+    si = unit.replace("*", "·")
+    same = f"{2.0**exponent:.{SIGNIFICANT}g}" == f"{width:.{SIGNIFICANT}g}"
+    exact = f"2^{exponent} {si}" if same else f"{width:.{SIGNIFICANT}g} {si}"
+    return f"{show(width, unit)} ({exact})"
+
+
+def dynamic_load_requirement(b, reduced, derived_from: tuple[str, ...]) -> Requirement | None:
+    """The screw's basic dynamic load rating over the life: at least F_RMC (L / 10^6)^(1/3), or None
+    where the reduced document gives no rating (rotary, or no screw lead to count turns)."""
+    dl = reduced.mission.dynamic_load
+    if dl is None or dl.rating is None or dl.revolutions is None:
+        return None
+    lu = reduced.load_unit
+    limit = show(dl.rating, lu)
+    turns = _g(dl.revolutions)
+    return b.req(
+        ids.dynamic_load_id(b.spec),
+        ("mission", "profiles"),
+        f"The rolling screw shall have a basic dynamic load rating C_a (the catalogue value for 10^6 "
+        f"revolutions at 90 % reliability, ISO 3408-5) of at least {limit}: the life's {turns} screw "
+        f"revolutions under the equivalent dynamic load F_RMC = {show(dl.f_rmc, lu)}.",
+        limit,
+        shown_unit(limit),
+        "at least",
+        "Rolling fatigue of the screw over the mission's life (L10 = (C_a / F_RMC)^3 10^6 revolutions); F_RMC "
+        f"is the root mean cube of the actuator load over the {distance(dl.distance, reduced.position_unit)} "
+        "travelled.",
+        "analysis",
+        "F_RMC = (integral |F|^3 |V| dt / integral |V| dt)^(1/3); C_a >= F_RMC (L / 10^6)^(1/3), ISO 3408-5",
+        acceptance="The screw's catalogue basic dynamic load rating C_a (ISO 3408-5) is at least the stated value.",
+        quantity="basic dynamic load rating",
+        si=dl.rating,
+        si_unit=lu,
+        severity=+1,
+        derived_from=derived_from,
+    )
+
+
+def distance(value: float, position_unit: str) -> str:
+    """A distance travelled: in m from 1 m (mm below), in degrees for a rotary actuator."""
+    if position_unit == "m" and value >= 1.0:
+        return f"{_g(value)} m"
+    return show(value, position_unit)
+
+
+def _dynamic_row(label: str, flights: str, dl, pu: str, lu: str) -> tuple[str, ...]:
+    return (
+        label,
+        flights,
+        distance(dl.distance, pu),
+        "—" if dl.revolutions is None else _g(dl.revolutions),
+        show(dl.f_rmc, lu),
+        "—" if dl.rating is None else show(dl.rating, lu),
+    )
+
+
+def dynamic_load_table(reduced) -> Table | None:
+    """F_RMC over the life, each profile (one flight) and each of its phases, with the rating each needs."""
+    m, pu, lu = reduced.mission, reduced.position_unit, reduced.load_unit
+    rows = []
+    if m.dynamic_load is not None:
+        rows.append(_dynamic_row("life", bench.grouped(m.life_count), m.dynamic_load, pu, lu))
+    for p in reduced.profiles:
+        if p.dynamic_load is not None:
+            rows.append(_dynamic_row(p.id, "1", p.dynamic_load, pu, lu))
+        for ph in p.phases:
+            if ph.dynamic_load is not None:
+                rows.append(_dynamic_row(f"{p.id}: {ph.phase}", "1", ph.dynamic_load, pu, lu))
+    if not rows:
+        return None
+    return Table(
+        "Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it needs",
+        ("over", "flights", "distance", "revolutions", "F_RMC", "C_a needed"),
+        tuple(rows),
+    )
+
+
+def spectrum_table(c, what: str, unit: str) -> Table | None:
+    """The rainflow count ``c`` (a CycleCount over the life) by range bin: the cycles in each bin that
+    holds some (over every mean) and the cycles of at least its lower edge (the load spectrum)."""
+    if c.width is None or not c.cells:
+        return None
+    by_range: dict[int, float] = {}
+    for i, _j, n in c.cells:
+        by_range[int(i)] = by_range.get(int(i), 0.0) + n
+    rows = tuple(
+        (
+            f"{show(c.range_edges[k], unit)} to {show(c.range_edges[k + 1], unit)}",
+            count(by_range[k]),
+            count(c.spectrum[k]),
+        )
+        for k in sorted(by_range)
+    )
+    return Table(
+        f"Rainflow count of the actuator {what} over the life by range (ASTM E1049-85; bins of "
+        f"{width_text(c.width, unit)})",
+        ("range", "cycles", "cycles of at least this range"),
+        rows,
+    )
+
+
+def cycles_paragraph(reduced) -> str | None:
+    """What the counts are and their bin edges, stated."""
+    cy = reduced.mission.cycles
+    if cy is None:
+        return None
+    parts = []
+    for what, c, unit in (("load", cy.load, reduced.load_unit), ("stroke", cy.stroke, reduced.position_unit)):
+        if c.width is None:
+            parts.append(f"the {what} has no cycle")
+            continue
+        parts.append(
+            f"the {what}'s ({count(c.cycles)} cycles) in range bins of width w = {width_text(c.width, unit)} "
+            f"(edges k w, k = 0 to {len(c.range_edges) - 1}) and mean bins of the same width (edges "
+            f"(k − {(len(c.mean_edges) - 1) // 2}) w)"
+        )
+    return (
+        "The actuator load and stroke are counted in cycles by the rainflow method (ASTM E1049-85, a half cycle "
+        "counting 0.5), each flight phase as one series in time order and each flight as one series, times "
+        f"its flights over the life: {'; '.join(parts)}. The full matrices are in the reduced document."
+    )
