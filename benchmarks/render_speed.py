@@ -109,7 +109,7 @@ def main() -> int:
     variants = [("this", {**os.environ, "PYTHONPATH": str(ROOT)})]
     if args.baseline is not None:
         variants.append(("baseline", {**os.environ, "PYTHONPATH": str(args.baseline.resolve())}))
-    for case in args.cases.split(","):
+    for case in args.cases.split(",") if args.runs > 0 else ():
         times: dict[str, list[float]] = {label: [] for label, _ in variants}
         for _label, env in variants:
             _time(case, env, False, args.python)  # warm-up
