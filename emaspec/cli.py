@@ -541,6 +541,15 @@ def render(
         ),
     ] = False,
     no_reduce: Annotated[bool, typer.Option("--no-reduce", help="Do not reduce the mission profiles.")] = False,
+    jobs: Annotated[
+        Optional[int],
+        typer.Option(
+            "--jobs",
+            min=1,
+            metavar="N",
+            help="Processes that draw the figures (default: one a core, at most 4; 1: this one). Same bytes.",
+        ),
+    ] = None,
     template_dir: Annotated[
         Optional[Path],
         typer.Option(
@@ -579,6 +588,7 @@ def render(
             template_dir=template_dir,
             use_config=not no_config,
             allow_outside=allow_outside,
+            jobs=jobs,
         )
         if run.failed:
             _emit(render_findings(Report(tuple(run.failed)), "text"), None)

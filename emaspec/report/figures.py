@@ -760,8 +760,10 @@ def van_de_straete(a, f, v, t_star: float, w_star: float, *, n_star=None) -> byt
 
 
 def _plain(text: str) -> str:
-    """Free text (a profile id, a phase name) as matplotlib shows it literally: ``$`` starts mathtext."""
-    return str(text).replace("$", r"\$")
+    """Free text (a profile id, a phase name) as matplotlib shows it literally, on one line: ``$``
+    starts mathtext, and a legend hides a label that starts with ``_`` (a zero-width space first)."""
+    text = " ".join(str(text).split()).replace("$", r"\$")
+    return "\u200b" + text if text.startswith("_") else text
 
 
 def load_spectrum(load, stroke, load_unit: str, position_unit: str) -> bytes:

@@ -217,6 +217,7 @@ def test_load_spectrum(aileron):
     # free text drawn literally: a "$" in a phase name is not mathtext (unbalanced, it would raise)
     odd = [(f"cost $5 {label}", *rest) for label, *rest in load]
     _check(lambda: F.load_spectrum(odd, stroke, reduced.load_unit, reduced.position_unit), TALL)
+    assert F._plain("_taxi\n$x") == "\u200b_taxi \\$x"  # shown in the legend, literally, on one line
 
 
 def test_rainflow_matrix(aileron):

@@ -170,3 +170,15 @@ def test_a_text_xml_cannot_carry_is_located_before_anything_is_written(cli, tmp_
     run = cli("render", str(spec), "-o", str(out), "-f", "md,reqif")
     assert run.code == 1 and "EMA-SPEC-030" in run.out and "bell.yaml:6:9:" in run.out
     assert not out.exists()
+
+
+def test_jobs_give_the_same_bytes(cli, tmp_path):
+    """--jobs 1 draws the figures in the command's process, --jobs 2 in two workers: the same files."""
+    written = {}
+    for jobs in ("1", "2"):
+        out = tmp_path / jobs
+        assert cli("render", str(SPECS / "tvc.yaml"), "-o", str(out), "-f", "md", "--jobs", jobs).code == 0
+        written[jobs] = {p.name: p.read_bytes() for p in sorted(out.iterdir())}
+    assert any(name.endswith(".png") for name in written["1"])
+    assert written["1"] == written["2"]
+    assert cli("render", str(SPECS / "tvc.yaml"), "-o", str(tmp_path / "0"), "--jobs", "0").code == 2
