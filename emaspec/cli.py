@@ -547,7 +547,7 @@ def render(
             "--jobs",
             min=1,
             metavar="N",
-            help="Processes that draw the figures (default: one a core, at most 4; 1: this one). Same bytes.",
+            help="Processes that draw the figures (default: one an idle core, at most 4; 1: this one). Same bytes.",
         ),
     ] = None,
     template_dir: Annotated[

@@ -196,9 +196,9 @@ def render_run(
 ) -> RenderRun:
     """Render every spec to every target as one transaction; a spec with errors means nothing is written.
 
-    The figures are drawn by ``jobs`` worker processes (default: one a core, at most 4; 1 draws
-    them in this process) while the next spec is checked, verified and reduced; the bytes are
-    the same either way.
+    The figures are drawn by ``jobs`` worker processes (default: one an idle core, at most 4,
+    emaspec.report.drawing.default_workers; 1 draws them in this process) while the next spec
+    is checked, verified and reduced; the bytes are the same either way.
 
     Raises UsageError (exit 2) before writing anything for: a bad option, a reduced document
     of another spec (unless ``reduced_mismatch_ok``), two outputs on one file, an output over

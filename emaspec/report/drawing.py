@@ -17,6 +17,7 @@ from __future__ import annotations
 import contextlib
 import contextvars
 import dataclasses
+import math
 import multiprocessing
 import os
 import signal
@@ -31,14 +32,26 @@ _POOL: contextvars.ContextVar[ProcessPoolExecutor | None] = contextvars.ContextV
 PRELOAD = ("matplotlib.figure", "matplotlib.backends.backend_agg", "emaspec.report.figures")
 
 
-def default_workers() -> int:
-    """Worker processes for the figures: one a core this process may use, at most 4 (a document
-    has about ten figures; more processes would cost more in start-up than they save)."""
+def default_workers(load: float | None = None) -> int:
+    """Worker processes for the figures: one a core this process may use that the last minute's
+    load average leaves idle, at most 4 (a document has about a dozen figures; more processes
+    would cost more in start-up than they save); 1 (drawn here) when none is idle.
+
+    The workers cost CPU of their own (a fork server importing matplotlib, each worker loading
+    the fonts: about 0.5 s), which pays where a core is free and is lost where none is: the
+    aileron's PDF on this 2-core machine at a load of 2, 4.9 s with one process, 5.6 s with two
+    (benchmarks/README.md). ``load``: the load average to use (default os.getloadavg's).
+    """
     try:
         cores = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):
         cores = os.cpu_count() or 1
-    return max(1, min(4, cores))
+    if load is None:
+        try:
+            load = os.getloadavg()[0]
+        except (AttributeError, OSError):  # not on this system: every core counted idle
+            load = 0.0
+    return max(1, min(4, cores, math.floor(cores - load + 0.5)))
 
 
 def draw(fn: Callable[..., bytes], *args, **kwargs) -> bytes | Future:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
@@ -182,3 +183,12 @@ def test_jobs_give_the_same_bytes(cli, tmp_path):
     assert any(name.endswith(".png") for name in written["1"])
     assert written["1"] == written["2"]
     assert cli("render", str(SPECS / "tvc.yaml"), "-o", str(tmp_path / "0"), "--jobs", "0").code == 2
+
+
+def test_default_workers_follow_the_idle_cores():
+    from emaspec.report.drawing import default_workers
+
+    cores = len(os.sched_getaffinity(0))
+    assert default_workers(load=0.0) == min(4, cores)
+    assert default_workers(load=float(cores)) == 1  # every core busy: drawn in process
+    assert default_workers(load=cores - 1.0) == 1
