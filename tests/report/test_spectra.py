@@ -135,3 +135,15 @@ def test_no_rating_without_revolutions(written):
     assert "AIL-01-TRN-DYNAMIC-LOAD" not in {r.id for r in doc.requirements()}
     row = _table(_section(doc, "Mission profiles"), "Equivalent dynamic load").rows[0]
     assert row[0] == "life" and row[3] == "—" and row[5] == "—"
+
+
+def test_a_given_id_may_not_take_the_ratings(cli, tmp_path):
+    """The derived identifier is one the duplicate check knows: a spec id equal to it is a located error."""
+    import shutil
+
+    shutil.copytree(SPECS / "profiles", tmp_path / "profiles")
+    text = (SPECS / "aileron.yaml").read_text()
+    text = text.replace("  equivalents:\n", "  equivalents:\n    sine_id: AIL-01-TRN-DYNAMIC-LOAD\n", 1)
+    (tmp_path / "aileron.yaml").write_text(text)
+    run = cli("check", str(tmp_path / "aileron.yaml"))
+    assert run.code == 1 and "EMA-SPEC-017" in run.out and "AIL-01-TRN-DYNAMIC-LOAD" in run.out
