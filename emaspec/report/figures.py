@@ -23,6 +23,7 @@ import numpy as np
 DPI = 150
 SIZE = (7.0, 3.6)  # [in]: 1050 x 540 px
 TALL = (7.0, 5.0)  # two stacked axes (Bode): 1050 x 750 px
+PAD = 4.0  # [pt] between what a figure carries and its edge
 MAX_CURVES = 50  # Van de Straete: at most this many point curves
 RPM = 60.0 / (2.0 * math.pi)  # rad/s -> rpm
 
@@ -60,12 +61,65 @@ def _figure(size: tuple[float, float] = SIZE):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=size, dpi=DPI, layout="constrained")
+    fig = Figure(figsize=size, dpi=DPI)
     FigureCanvasAgg(fig)
     return fig
 
 
+def _fit(fig) -> None:
+    """Margins that hold what the axes carry (tick labels, axis labels, titles, legends beside
+    them; a figure legend below them), measured once.
+
+    matplotlib's constrained layout does the same in two measuring passes before the drawing
+    pass, each laying out every tick label: about half of the figure's time. One pass with a
+    pad is enough here: the figures have one column of axes (and a colorbar), fixed sizes.
+    """
+    from matplotlib.ticker import NullLocator
+    from matplotlib.transforms import Bbox
+
+    renderer = fig.canvas.get_renderer()
+    width, height = fig.bbox.width, fig.bbox.height
+    pad = PAD * DPI / 72.0  # [px]
+    below = 0.0
+    for legend in fig.legends:  # below the axes, centred, a pad above the figure's edge
+        legend.set_loc("lower center")
+        legend.set_bbox_to_anchor((0.5, pad / height), transform=fig.transFigure)
+        legend.borderaxespad = 0.0
+        below = max(below, legend.get_window_extent(renderer).height + pad)
+    inner = Bbox.union([ax.bbox for ax in fig.axes])
+    # unlabelled minor ticks take no room: measured without them (most of a log axis's ticks)
+    quiet = [a for ax in fig.axes for a in (ax.xaxis, ax.yaxis) if not _labels_minor(a)]
+    saved = [(a.get_minor_locator(), a.isDefault_minloc) for a in quiet]
+    for a in quiet:
+        a.set_minor_locator(NullLocator())
+    outer = Bbox.union([ax.get_tightbbox(renderer) for ax in fig.axes])
+    for a, (locator, default) in zip(quiet, saved, strict=True):
+        a.set_minor_locator(locator)
+        a.isDefault_minloc = default
+    fig.subplots_adjust(
+        left=(inner.x0 - outer.x0 + pad) / width,
+        right=1.0 - (outer.x1 - inner.x1 + pad) / width,
+        bottom=(inner.y0 - outer.y0 + pad + below) / height,
+        top=1.0 - (outer.y1 - inner.y1 + pad) / height,
+    )
+
+
+def _labels_minor(axis) -> bool:
+    """Whether ``axis`` may label its minor ticks: a log axis's default formatter does so only
+    over at most ``minor_thresholds[0]`` decades (else too many labels)."""
+    from matplotlib.ticker import LogFormatter, NullFormatter, NullLocator
+
+    formatter = axis.get_minor_formatter()
+    if isinstance(formatter, NullFormatter) or isinstance(axis.get_minor_locator(), NullLocator):
+        return False
+    if isinstance(formatter, LogFormatter):
+        lo, hi = sorted(axis.get_view_interval())
+        return not (lo > 0 and math.isfinite(hi) and math.log10(hi / lo) > formatter.minor_thresholds[0])
+    return True
+
+
 def _png(fig) -> bytes:
+    _fit(fig)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
     return buf.getvalue()
@@ -374,7 +428,7 @@ def pass_region(m, position_unit: str) -> bytes:
         ax.set_xlabel(f"speed limit V [{unit}/s]")
         ax.set_ylabel(f"acceleration limit A [{unit}/s²]")
         ax.set_title("Pass region of the saturated model (paper fig 7)")
-        fig.legend(handles=handles, loc="outside lower center", ncols=2)
+        fig.legend(handles=handles, loc="lower center", ncols=2)
         return _png(fig)
 
 
@@ -442,7 +496,7 @@ def ratio_window(w) -> bytes:
         ax.set_xlabel("arm R [mm]")
         ax.set_ylabel(r"initial angle $\beta_i$ [deg]")
         ax.set_title("Reduction ratio operating window")
-        fig.legend(handles=handles, loc="outside lower center", ncols=len(handles))
+        fig.legend(handles=handles, loc="lower center", ncols=len(handles))
         return _png(fig)
 
 
@@ -699,4 +753,104 @@ def van_de_straete(a, f, v, t_star: float, w_star: float, *, n_star=None) -> byt
         ax.set_ylabel(r"normalised load $|T^*|$ [N·m/$\sqrt{\mathrm{kg\,m^2}}$]")
         ax.set_title("Van de Straete diagram")
         _outside_legend(ax)
+        return _png(fig)
+
+
+# ---- rainflow: load spectrum and matrix (ASTM E1049-85 counts of the reduced document) --------
+
+
+def _plain(text: str) -> str:
+    """Free text (a profile id, a phase name) as matplotlib shows it literally, on one line: ``$``
+    starts mathtext, and a legend hides a label that starts with ``_`` (a zero-width space first)."""
+    text = " ".join(str(text).split()).replace("$", r"\$")
+    return "\u200b" + text if text.startswith("_") else text
+
+
+def load_spectrum(load, stroke, load_unit: str, position_unit: str) -> bytes:
+    """Cumulative cycles (at least a range, log) against the range: load above, stroke below.
+
+    ``load``, ``stroke``: [(label, range_edges, spectrum, width)], the life first (drawn black,
+    thicker), then the phases; range_edges [N, N*m, m or rad] the 33 edges k w of the count,
+    spectrum[k] the cycles whose range is at least range_edges[k] (the reduced document's
+    CycleCount.spectrum, already times the flights over the life). Drawn as steps from each
+    edge: the count is known at the edges only (bin resolution). Bins without cycles are left
+    out (a log axis).
+    """
+    with _style():
+        fig = _figure(TALL)
+        ax_l, ax_s = fig.subplots(2, 1)
+        for ax, series, what in ((ax_l, load, "load"), (ax_s, stroke, "stroke")):
+            largest = max((float(e[-1]) for _, e, _, _ in series), default=0.0)
+            if what == "load":
+                factor, unit = _load_display(load_unit, largest)
+            else:
+                factor, unit = _position_display(position_unit, [largest])
+            top = 0.0
+            for i, (label, edges, spectrum, _w) in enumerate(series):
+                x = np.asarray(edges, dtype=float)[:-1] * factor
+                y = np.asarray(spectrum, dtype=float)
+                keep = y > 0
+                if not keep.any():
+                    continue
+                n = int(np.nonzero(keep)[0][-1]) + 1  # up to the largest range counted
+                xs = np.append(x[:n], x[n - 1] + (x[1] - x[0] if x.size > 1 else 0.0))
+                ys = np.append(y[:n], y[n - 1])
+                top = max(top, float(xs[-1]))
+                life = i == 0
+                ax.step(
+                    xs,
+                    ys,
+                    where="post",
+                    color="black" if life else f"C{(i - 1) % 10}",
+                    linewidth=2.0 if life else 1.0,
+                    label=_plain(label),
+                )
+            ax.set_yscale("log")
+            if top > 0:
+                ax.set_xlim(0.0, top)
+            ax.set_xlabel(f"{what} range [{unit}]")
+            ax.set_ylabel("cycles at least the range [-]")
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(loc="upper right")
+        ax_l.set_title("Load spectrum over the life (rainflow, ASTM E1049-85)")
+        return _png(fig)
+
+
+def rainflow_matrix(cells, range_edges, mean_edges, load_unit: str) -> bytes:
+    """The rainflow matrix over the life: cycles (log colour) by range and mean of the load.
+
+    ``cells``: [[range bin, mean bin, cycles]] (the reduced document's non-zero cells);
+    ``range_edges``, ``mean_edges``: the 33 bin edges of each axis [N or N*m]. The view spans
+    the bins that hold cycles (the edges are those of the document; empty bins white).
+    """
+    from matplotlib.colors import LogNorm
+
+    with _style():
+        fig = _figure()
+        ax = fig.subplots()
+        re_, me = np.asarray(range_edges, dtype=float), np.asarray(mean_edges, dtype=float)
+        factor, unit = _load_display(load_unit, max(float(re_[-1]), float(np.max(np.abs(me)))))
+        grid = np.full((re_.size - 1, me.size - 1), np.nan)
+        for i, j, n in cells:
+            grid[int(i), int(j)] = float(n)
+        held = np.argwhere(np.isfinite(grid))
+        if held.size:
+            r1 = int(held[:, 0].max()) + 1
+            m0, m1 = int(held[:, 1].min()), int(held[:, 1].max()) + 1
+            values = grid[np.isfinite(grid)]
+            mesh = ax.pcolormesh(
+                me * factor,
+                re_ * factor,
+                np.ma.masked_invalid(grid),
+                norm=LogNorm(vmin=float(values.min()), vmax=float(values.max())),
+                cmap="viridis",
+                edgecolors="face",
+                linewidth=0,
+            )
+            fig.colorbar(mesh, ax=ax, label="cycles over the life [-]", pad=0.01)
+            ax.set_xlim(float(me[m0] * factor), float(me[m1] * factor))
+            ax.set_ylim(0.0, float(re_[r1] * factor))
+        ax.set_xlabel(f"mean load [{unit}]")
+        ax.set_ylabel(f"load range [{unit}]")
+        ax.set_title("Rainflow matrix of the actuator load over the life (ASTM E1049-85)")
         return _png(fig)
