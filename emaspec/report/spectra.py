@@ -1,6 +1,6 @@
 """The mission's figures a test bench and a screw catalogue work with, as document parts.
 
-From the reduced document (emaspec.output.reduced: DynamicLoad, CycleCount), nothing
+From the reduced document (emaspec.reduced: DynamicLoad, CycleCount), nothing
 recomputed: the equivalent dynamic load F_RMC with the basic dynamic load rating the life
 needs (one normative requirement), and the rainflow counts (ASTM E1049-85) of the actuator
 load and stroke as load spectra over the life, with their bin edges stated.
@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 
-from emaspec.output.reduced import SIGNIFICANT
+from emaspec.reduced import SIGNIFICANT
 from emaspec.reduction import bench
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.model import Requirement, Table

@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 import emaspec
-from emaspec.output.reduced import to_yaml
+from emaspec.reduced import to_yaml
 from emaspec.reduction import reduce_spec
 from emaspec.render import build, load_reduced, outputs_for
 from emaspec.report import spectra
@@ -125,7 +125,7 @@ def test_count_is_exact():
 
 def test_no_rating_without_revolutions(written):
     """A rotary actuator or a linear one without a screw lead: F_RMC shown, no rating required."""
-    from emaspec.output.reduced import ReducedDocument
+    from emaspec.reduced import ReducedDocument
 
     data, _doc = written
     changed = {**data, "mission": {**data["mission"]}}
