@@ -4,7 +4,8 @@ A contract, versioned by its top-level ``emaspec_reduced: 1``. It holds no raw s
 extremes, RMS values, damage integrals, binned distributions (at most MAX_SERIES
 points), the equivalent profiles with their parameters and the proof that they
 reproduce the mission, and provenance. Values SI; numbers rounded to SIGNIFICANT digits
-so that the same inputs give byte-identical files.
+so that the same inputs give byte-identical files, except numbers k 2^n with |k| < 64
+(the rainflow bin widths and edges), kept exact.
 """
 
 from __future__ import annotations
@@ -450,6 +451,10 @@ def _round(value, digits: int = SIGNIFICANT):
     if isinstance(value, float):
         if not math.isfinite(value) or value == 0.0:
             return None if not math.isfinite(value) else 0.0
+        if (math.frexp(value)[0] * 64).is_integer():
+            # k 2^n with |k| < 64 (a rainflow bin width and its edges): kept exact, since six
+            # digits would turn 2^-9 m into 0.00195312 and the edges off their multiples
+            return value
         return float(f"{value:.{digits}g}")
     if isinstance(value, dict):
         return {k: _round(v, digits) for k, v in value.items()}

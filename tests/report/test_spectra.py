@@ -147,3 +147,16 @@ def test_a_given_id_may_not_take_the_ratings(cli, tmp_path):
     (tmp_path / "aileron.yaml").write_text(text)
     run = cli("check", str(tmp_path / "aileron.yaml"))
     assert run.code == 1 and "EMA-SPEC-017" in run.out and "AIL-01-TRN-DYNAMIC-LOAD" in run.out
+
+
+def test_bin_widths_and_edges_are_written_exactly():
+    # six digits made 2^-9 m "0.00195312": the edges k w were then off their multiples
+    from emaspec.reduced import _round
+
+    for n in (-40, -9, 0, 13):
+        w = 2.0**n
+        assert _round(w) == w
+        assert [_round(k * w) for k in range(33)] == [k * w for k in range(33)]
+        assert float(repr(_round(w))) == w  # what YAML and JSON write reads back the same
+    assert _round(0.1234567) == 0.123457  # other numbers keep six significant digits
+    assert _round(1 / 3) == 0.333333
