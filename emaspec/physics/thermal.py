@@ -68,6 +68,7 @@ Pure functions, SI units, numpy only, no I/O.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -486,6 +487,36 @@ def filter_block_means(
         peak_time=peak_time,
     )
     return y, new
+
+
+#: blocks filtered at a time by filter_block_means_segments: a record's temporaries stay
+#: at a few segments (8 MB each) instead of growing with its length
+SEGMENT = 1 << 20
+
+
+def filter_block_means_segments(
+    model: ThermalModel,
+    means: np.ndarray,
+    block: float,
+    state: FilterState,
+    last: float | None = None,
+    segment: int = SEGMENT,
+) -> Iterator[tuple[np.ndarray, FilterState]]:
+    """filter_block_means over ``segment`` blocks at a time, the state carried from one to the
+    next: yields each segment's F^2_filtered [N^2] at its block ends and the state after it
+    (the last one's is the record's, peak included).
+
+    The same recurrence, split at the segment ends: equal to the whole call to rounding
+    (the carried start enters each segment as it enters the whole call's next block).
+    """
+    n = np.asarray(means).size
+    if n == 0:
+        yield np.zeros(0), state
+        return
+    for lo in range(0, n, segment):
+        hi = min(lo + segment, n)
+        y, state = filter_block_means(model, means[lo:hi], block, state, last if hi == n else None)
+        yield y, state
 
 
 # ---- what the filter's peak means (paper eq 20, 4.5, 4.6.2) -------------------------------------

@@ -10,6 +10,7 @@ the severe points and the spec motor's feasible ratios over them (eq 19).
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -87,48 +88,106 @@ def thermal_start(spec: Spec) -> str:
     return "periodic" if th.rest_time is not None or th.rest_share is not None else "cold"
 
 
-def _thermal_peak(model, series, rest: float, periodic: bool = False) -> tuple[float, float, np.ndarray]:
-    """Peak filtered F^2 [N^2], its time [s], and the response at the block ends, of a flight then its rest.
+def _thermal_peak(model, series, rest: float, periodic: bool = False, sink=None) -> tuple[float, float]:
+    """Peak filtered F^2 [N^2] and its time [s] of a flight then its rest; ``sink`` is handed the
+    response at the block ends, a segment at a time, in order.
 
     ``series`` is (block means [N^2], block [s], last partial block [s] or None), filtered
-    exactly for held block means (emaspec.physics.thermal.filter_block_means); the rest is
-    one zero block of its own length, exact too. From cold, or (periodic) from the state
-    that repeated flights with their rest settle to, in closed form: the filter is linear
-    and modal (each mode s_i obeys s <- a s + (1 - a) u on its own), so one cycle of
-    length T (flight and rest) maps a start state x to x exp(-T/tau_i) + b_i, b_i the
-    cycle's end state from cold; its fixed point is x_i = b_i / (1 - exp(-T/tau_i)).
+    exactly for held block means (emaspec.physics.thermal.filter_block_means, a segment of
+    blocks at a time: the memory of a segment, not of the record); the rest is one zero
+    block of its own length, exact too. From cold, or (periodic) from the state that
+    repeated flights with their rest settle to, in closed form: the filter is linear and
+    modal (each mode s_i obeys s <- a s + (1 - a) u on its own), so one cycle of length T
+    (flight and rest) maps a start state x to x exp(-T/tau_i) + b_i, b_i the cycle's end
+    state from cold; its fixed point is x_i = b_i / (1 - exp(-T/tau_i)).
     """
     means, block, last = series
-    y, state = thermal.filter_block_means(model, means, block, thermal.initial_state(model), last)
+    cycling = periodic and means.size
+    state = _filtered(model, series, thermal.initial_state(model), None if cycling else sink)
     if rest > 0:
         _, state = thermal.filter_block_means(model, np.zeros(1), rest, state)
-    if periodic and means.size:
+    if cycling:
         cycle = block * (means.size - 1) + (last if last is not None else block) + max(rest, 0.0)
         start = tuple(b / -math.expm1(-cycle / tau) for b, tau in zip(state.x, model.time_constants, strict=True))
-        y, state = thermal.filter_block_means(model, means, block, thermal.FilterState(x=start), last)
+        state = _filtered(model, series, thermal.FilterState(x=start), sink)
         if rest > 0:
             _, state = thermal.filter_block_means(model, np.zeros(1), rest, state)
-    return max(state.peak, 0.0), state.peak_time, y
+    return max(state.peak, 0.0), state.peak_time
 
 
-def _block_ends(series) -> np.ndarray:
-    """The end time [s] of each block of a thermal series, from the record's start."""
+def _filtered(model, series, start, sink=None):
+    """The filter's state after a series of block means, the response handed to ``sink`` a segment at a time."""
     means, block, last = series
-    ends = block * np.arange(1, means.size + 1)
-    if last is not None and means.size:
-        ends[-1] = block * (means.size - 1) + last
-    return ends
+    state = start
+    for y, state in thermal.filter_block_means_segments(model, means, block, start, last):  # noqa: B007
+        if sink is not None:
+            sink(y)
+    return state
 
 
-def _decimate(t: np.ndarray, y: np.ndarray, cap: int = doc.MAX_SERIES) -> tuple[list, list]:
-    """At most ``cap`` points: block maxima (keeps the peak) at the block's first time."""
-    if y.size <= cap:
-        return t.tolist(), y.tolist()
-    size = math.ceil(y.size / cap)
-    n = math.ceil(y.size / size)
-    pad = np.full(n * size, -np.inf)
-    pad[: y.size] = y
-    return t[::size][:n].tolist(), pad.reshape(n, size).max(axis=1).tolist()
+class _BlockEnds:
+    """The end time [s] of each block of a thermal series from the record's start, as a sequence
+    (computed by index, never the whole record's array): block (i + 1), the last block's end
+    block (n - 1) + last when it is partial."""
+
+    def __init__(self, series) -> None:
+        means, self.block, self.last = series
+        self.n = means.size
+
+    def __len__(self) -> int:
+        return self.n
+
+    def __getitem__(self, i: int) -> float:
+        return float(self.at(np.array([i]))[0])
+
+    def at(self, i: np.ndarray) -> np.ndarray:
+        t = self.block * (i + 1)
+        if self.last is not None and self.n:
+            t = np.where(i == self.n - 1, self.block * (self.n - 1) + self.last, t)
+        return t
+
+
+class _Decimated:
+    """At most ``cap`` points of a series of ``n`` values fed in order, a segment at a time:
+    block maxima (they keep the peak) at each block's first time."""
+
+    def __init__(self, n: int, cap: int = doc.MAX_SERIES) -> None:
+        self.size = 1 if n <= cap else math.ceil(n / cap)
+        self.first = np.arange(0, n, self.size)  # the index of each block's first value
+        self._maxima: list[np.ndarray] = []
+        self._rest = np.zeros(0)
+
+    def add(self, y: np.ndarray) -> None:
+        if self._rest.size:
+            y = np.concatenate((self._rest, y))
+        whole = y.size // self.size * self.size
+        if whole:
+            self._maxima.append(y[:whole].reshape(-1, self.size).max(axis=1))
+        self._rest = y[whole:].copy()
+
+    def values(self) -> list:
+        parts = self._maxima + ([np.array([self._rest.max()])] if self._rest.size else [])
+        return np.concatenate(parts).tolist() if parts else []
+
+
+def _step_series(model, f_eq: float, duration: float, ends: _BlockEnds) -> tuple[list, list]:
+    """The stall step's filtered F^2 [N^2] in closed form (on for ``duration`` [s], then off, by
+    superposition) at the block ends and at the step's own end, decimated as the series is."""
+    n = len(ends)
+    p = bisect.bisect_left(ends, duration)
+    inserted = not (p < n and ends[p] == duration)
+    size = n + inserted
+    grid = _Decimated(size, THERMAL_POINTS)
+
+    def times(i: np.ndarray) -> np.ndarray:
+        if not inserted:
+            return ends.at(i)
+        return np.where(i < p, ends.at(i), np.where(i == p, duration, ends.at(i - 1)))
+
+    for lo in range(0, size, thermal.SEGMENT):
+        t = times(np.arange(lo, min(lo + thermal.SEGMENT, size)))
+        grid.add(f_eq * f_eq * (thermal.step_response(model, t) - thermal.step_response(model, t - duration)))
+    return times(grid.first).tolist(), grid.values()
 
 
 # ---- the document --------------------------------------------------------------------------
@@ -181,7 +240,7 @@ def file_thermal(spec: Spec, r: ProfileResult) -> FileThermal:
     series = r.heat.series()
     rest = rest_time(spec, r.duration)
     start = thermal_start(spec)
-    peaks = [(name, *_thermal_peak(m, series, rest, start == "periodic")[:2]) for name, m in models]
+    peaks = [(name, *_thermal_peak(m, series, rest, start == "periodic")) for name, m in models]
     eq = spec.mission.equivalents
     used = len(models) if spec.thermal is None or eq.thermal_model == "envelope" else 1
     duration, source = _step_duration(spec, r)
@@ -327,18 +386,14 @@ def reduced_document(
     if pick.worst is not None:
         _, i, who, heat = pick.worst
         s = heat.series()
-        _, _, y = _thermal_peak(models[i][1], s, 0.0)
-        ends = _block_ends(s)
-        t, yy = _decimate(ends, y, THERMAL_POINTS)
+        ends = _BlockEnds(s)
+        flight = _Decimated(len(ends), THERMAL_POINTS)
+        _thermal_peak(models[i][1], s, 0.0, sink=flight.add)
+        t, yy = ends.at(flight.first).tolist(), flight.values()
         extra = {}
         if governing is not None:
             f_eq, name, model, _, duration, _ = governing
-            # the step's response in closed form: on for its duration, then off (superposition)
-            grid = np.union1d(ends, [duration]) if ends.size else np.array([duration])
-            response = (
-                f_eq * f_eq * (thermal.step_response(model, grid) - thermal.step_response(model, grid - duration))
-            )
-            st, sy = _decimate(grid, response, THERMAL_POINTS)
+            st, sy = _step_series(model, f_eq, duration, ends)
             extra = {"step_model": name, "step_time": st, "step_filtered_square_load": sy}
         series = doc.ThermalSeries(id=who, model=models[i][0], time=t, filtered_square_load=yy, **extra)
     severe, vds = _severe_points(life, van_de_straete)

@@ -82,5 +82,5 @@ def test_the_periodic_state_in_closed_form_is_the_repeated_flights():
             if settled:
                 break
         _, repeated = thermal.filter_block_means(model, means, 1.0, start, 0.9)
-        peak, when, _ = _thermal_peak(model, (means, 1.0, 0.9), 2242.0, periodic=True)
+        peak, when = _thermal_peak(model, (means, 1.0, 0.9), 2242.0, periodic=True)
         assert peak == pytest.approx(repeated.peak, rel=1e-12) and when == repeated.peak_time

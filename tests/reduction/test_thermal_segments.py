@@ -1,0 +1,69 @@
+"""A long record's thermal figures a segment of blocks at a time (memory flat in its length).
+
+References: the whole-record computations they replace (filter_block_means over all the
+blocks at once, block maxima of the whole series, the step's closed-form response on the
+union of the block ends and the step's end), computed here directly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from emaspec.physics import thermal
+from emaspec.reduction.document import _BlockEnds, _Decimated, _step_series
+
+MODEL = thermal.two_body(900.0, 0.5, 0.25)
+
+
+def _means(n: int, seed: int = 3) -> np.ndarray:
+    rng = np.random.Generator(np.random.PCG64(seed))
+    return (1e3 * (1 + np.sin(np.arange(n) / 500.0)) + 200 * rng.standard_normal(n)) ** 2
+
+
+@pytest.mark.parametrize("last", [None, 0.37])
+def test_segments_give_the_whole_calls_response_and_peak(last):
+    means = _means(10_007)
+    whole, end = thermal.filter_block_means(MODEL, means, 0.5, thermal.initial_state(MODEL), last)
+    parts = list(thermal.filter_block_means_segments(MODEL, means, 0.5, thermal.initial_state(MODEL), last, 1000))
+    assert len(parts) == 11
+    y = np.concatenate([p for p, _ in parts])
+    state = parts[-1][1]
+    # the same recurrence split at the segment ends: rounding only (1e-12 of the response)
+    np.testing.assert_allclose(y, whole, rtol=1e-12)
+    assert state.x == pytest.approx(end.x, rel=1e-12)
+    assert state.peak == pytest.approx(end.peak, rel=1e-12)
+    assert state.peak_time == pytest.approx(end.peak_time, rel=1e-12)
+    assert state.origin == pytest.approx(end.origin, rel=1e-12)
+
+
+@pytest.mark.parametrize("n", [7, 500, 501, 10_007])
+def test_decimated_in_segments_is_the_block_maxima_of_the_whole(n):
+    y = _means(n)
+    d = _Decimated(n, 500)
+    for lo in range(0, n, 333):  # segments that do not fall on the blocks' edges
+        d.add(y[lo : lo + 333])
+    size = 1 if n <= 500 else math.ceil(n / 500)
+    blocks = [y[k : k + size].max() for k in range(0, n, size)]
+    assert d.values() == blocks  # maxima are exact
+    assert d.first.tolist() == list(range(0, n, size))
+
+
+@pytest.mark.parametrize(("last", "duration"), [(None, 1234.5), (0.25, 1000.0), (None, 1000.0), (None, 1e6)])
+def test_step_series_is_the_closed_form_on_the_union_of_the_grids(last, duration, monkeypatch):
+    monkeypatch.setattr(thermal, "SEGMENT", 1000)  # several segments, none on a block's edge
+    n = 4001
+    means = np.zeros(n)
+    ends = _BlockEnds((means, 0.5, last))
+    whole = 0.5 * np.arange(1, n + 1)
+    if last is not None:
+        whole[-1] = 0.5 * (n - 1) + last
+    assert ends.at(np.arange(n)).tolist() == whole.tolist()
+    grid = np.union1d(whole, [duration])
+    response = 9.0 * (thermal.step_response(MODEL, grid) - thermal.step_response(MODEL, grid - duration))
+    size = math.ceil(grid.size / 500)
+    t, y = _step_series(MODEL, 3.0, duration, ends)
+    assert t == grid[::size].tolist()
+    assert y == [response[k : k + size].max() for k in range(0, grid.size, size)]
