@@ -74,6 +74,7 @@ transmission:
   efficiency: 90 %
   preload: 0 N                  # non-preloaded, as the paper's fatigue illustration (4.4.2)
   rolling_static_load: 60 kN    # about 2x the max load against plastic deformation
+  dynamic_load_rating: 30 kN    # catalogue C_a (ISO 3408-5); the life needs about 16 kN (check --deep)
   buckling_load: 50 kN          # rod buckling at full extension
   rod_end_area: 300 mm^2        # 28 kN over it gives 93 MPa
   rod_end_max_pressure: 150 MPa

@@ -7,6 +7,7 @@ from collections.abc import Iterator
 from emaspec.analyses.constraints import path_text
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import CheckContext, Rule
+from emaspec.spec.shown import number
 
 _LOAD_WORDS = {
     "static_load": ("static load rating", "the rolling parts deform plastically"),
@@ -108,7 +109,7 @@ class RodEndPressure(Rule):
 
 
 class LinearPartOnRotary(Rule):
-    """A linear actuator's part limit (static load rating, buckling, rod end, screw lead) on a rotary actuator.
+    """A linear actuator's part limit (load ratings, buckling, rod end, screw lead) on a rotary actuator.
 
     Why: these limits are forces, areas and a lead of a screw-and-rod actuator; a rotary
     actuator's loads are torques, so nothing could compare them and they would be parsed
@@ -122,7 +123,14 @@ class LinearPartOnRotary(Rule):
 
     code, name, level = "EMA-TRN-004", "transmission.linear-part-on-rotary", "error"
 
-    KEYS = ("screw_pitch", "rolling_static_load", "buckling_load", "rod_end_area", "rod_end_max_pressure")
+    KEYS = (
+        "screw_pitch",
+        "rolling_static_load",
+        "dynamic_load_rating",
+        "buckling_load",
+        "rod_end_area",
+        "rod_end_max_pressure",
+    )
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         t = ctx.spec.transmission
@@ -136,3 +144,55 @@ class LinearPartOnRotary(Rule):
                     f"transmission.{key} is a linear actuator's; actuator.motion is rotary "
                     f"({ctx.where(('actuator', 'motion'))})",
                 )
+
+
+class DynamicLoadRating(Rule):
+    """The screw's basic dynamic load rating is below what the mission's life needs (``--deep``; ISO 3408-5).
+
+    Why: gradual degradation (paper section 2): a rolling screw's life in revolutions is
+    L10 = (C_a / F)^3 10^6 for a constant load F (the cube law of screw and bearing
+    catalogues); over a varying load the equivalent is F_RMC, the root mean cube of the
+    load over the distance travelled. The life's L revolutions then need
+    C_a >= F_RMC (L / 10^6)^(1/3), the figure the reduction gives (mission.dynamic_load).
+    A screw below it wears out (90 % reliability) before the stated life.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {travel: [-35 mm, 35 mm]}
+        transmission: {screw_pitch: 5 mm, dynamic_load_rating: 500 N}
+        endurance: {life_flights: 20000}
+        mission:
+          profiles:
+            - id: flight
+              file: profiles/aileron-flight.csv.gz
+              count: 20000
+              at: actuator
+              columns: {time: t, position: beta, load: moment}
+              units: {position: mm}
+              adapt: {dynamics: false}
+    """
+
+    code, name, level, stage = "EMA-TRN-005", "transmission.dynamic-load-rating", "error", "deep"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        t = ctx.spec.transmission
+        stated = t.dynamic_load_rating if t else None
+        reduced = ctx.reduction() if stated is not None else None
+        dl = reduced.mission.dynamic_load if reduced is not None else None
+        if dl is None or dl.rating is None or stated >= dl.rating:
+            return
+        path = ("transmission", "dynamic_load_rating")
+        life = (stated / dl.f_rmc) ** 3 * 1e6  # [revolutions] L10 at F_RMC
+        yield self.at(
+            ctx,
+            path,
+            f"{ctx.name(path)} {ctx.show(path, stated)} is below the {ctx.show(path, dl.rating)} the mission's "
+            f"life needs (F_RMC {ctx.show(path, dl.f_rmc)} over {number(dl.revolutions)} screw revolutions: "
+            f"C_a >= F_RMC (L / 10^6)^(1/3)); it lasts {number(life)} revolutions (L10, ISO 3408-5); "
+            f"margin {100 * (stated / dl.rating - 1):.1f} %",
+            value=stated,
+            limit=dl.rating,
+            unit="N",
+        )

@@ -57,6 +57,15 @@ def dynamic_load_requirement(b, reduced, derived_from: tuple[str, ...]) -> Requi
     lu = reduced.load_unit
     limit = show(dl.rating, lu)
     turns = _g(dl.revolutions)
+    t = b.spec.transmission
+    stated = ""
+    if t is not None and t.dynamic_load_rating is not None:
+        c = t.dynamic_load_rating
+        stated = (
+            f" The screw stated (transmission.dynamic_load_rating) has C_a = {show(c, lu)}: L10 = "
+            f"{_g((c / dl.f_rmc) ** 3 * 1e6)} revolutions, a margin of {100 * (c / dl.rating - 1):+.1f} % "
+            "on the rating."
+        )
     return b.req(
         ids.dynamic_load_id(b.spec),
         ("mission", "profiles"),
@@ -68,7 +77,7 @@ def dynamic_load_requirement(b, reduced, derived_from: tuple[str, ...]) -> Requi
         "at least",
         "Rolling fatigue of the screw over the mission's life (L10 = (C_a / F_RMC)^3 10^6 revolutions); F_RMC "
         f"is the root mean cube of the actuator load over the {distance(dl.distance, reduced.position_unit)} "
-        "travelled.",
+        f"travelled.{stated}",
         "analysis",
         "F_RMC = (integral |F|^3 |V| dt / integral |V| dt)^(1/3); C_a >= F_RMC (L / 10^6)^(1/3), ISO 3408-5",
         acceptance="The screw's catalogue basic dynamic load rating C_a (ISO 3408-5) is at least the stated value.",

@@ -357,6 +357,11 @@ class Transmission(_Section):
     rolling_static_load: PositiveForce | None = Field(
         None, description="Static load rating of the rolling parts (plastic deformation). [N]"
     )
+    dynamic_load_rating: PositiveForce | None = Field(
+        None,
+        description="Basic dynamic load rating C_a of the rolling screw (ISO 3408-5: 10^6 revolutions, 90 % "
+        "reliability), against the mission's F_RMC (L / 10^6)^(1/3) under check --deep. [N]",
+    )
     buckling_load: PositiveForce | None = Field(None, description="Rod buckling load. [N]")
     rod_end_area: quantity(u.AREA, gt=0) | None = Field(
         None, description="Projected bearing area of the rod end. [m^2]"

@@ -54,6 +54,10 @@ def test_rating_requirement_shows_the_reduced_value(written):
     assert f"at least {show(dl['rating'], 'N')}" in req.text
     assert f"F_RMC = {show(dl['f_rmc'], 'N')}" in req.text and f"{_g(dl['revolutions'])} screw revolutions" in req.text
     assert req.derived_from == ("AIL-01-LIFE-FLIGHTS",)
+    # the screw the spec states (transmission.dynamic_load_rating: 30 kN): its L10 and margin
+    life = (30e3 / dl["f_rmc"]) ** 3 * 1e6  # ISO 3408-5 at the equivalent load [revolutions]
+    assert f"has C_a = {show(30e3, 'N')}: L10 = {_g(life)} revolutions" in req.rationale
+    assert f"a margin of {100 * (30e3 / dl['rating'] - 1):+.1f} % on the rating" in req.rationale
     # its verification-matrix row and its traceability entry
     md = outputs_for(doc, "aileron", "markdown", None)["aileron.md"].decode()
     assert "| AIL-01-TRN-DYNAMIC-LOAD | analysis | — | The screw's catalogue basic dynamic load rating" in md
