@@ -519,6 +519,63 @@ def filter_block_means_segments(
         yield y, state
 
 
+def block_means_states(
+    models: list[ThermalModel], means: np.ndarray, block: float, states: list[FilterState], last: float | None = None
+) -> list[FilterState]:
+    """filter_block_means for several models over one series, keeping each one's state and peak only.
+
+    One compiled pass over the blocks for every mode of every model
+    (emaspec.physics.thermal_kernel), instead of a vectorised recurrence and an output series
+    a mode: the thermal envelope's 31 models over a long record. The states are those
+    filter_block_means gives (to rounding: the same recurrence, summed in order).
+    """
+    from emaspec.physics.thermal_kernel import modal_peaks
+
+    u = np.ascontiguousarray(means, dtype=float)
+    n = u.size
+    if n == 0:
+        return list(states)
+    _check_positive(block=block)
+    if last is not None:
+        _check_positive(last=last)
+    if not np.isfinite(u).all():
+        raise ValueError("means must be finite")
+    taus = [t for m in models for t in m.time_constants]
+    owner = np.array([i for i, m in enumerate(models) for _ in m.time_constants], dtype=np.int64)
+    a = np.array([math.exp(-block / t) for t in taus])
+    g = np.array([-math.expm1(-block / t) for t in taus])
+    c = np.array([-math.expm1(-last / t) for t in taus]) if last is not None else np.zeros(len(taus))
+    w = np.array([x for m in models for x in m.weights])
+    s = np.array([x for st in states for x in st.x], dtype=float)
+    peak = np.array([st.peak for st in states], dtype=float)
+    index = np.full(len(models), -1, dtype=np.int64)
+    whole = n - 1 if last is not None else n
+    modal_peaks(u, a, g, c, w, s, owner, len(models), whole, peak, index)
+    out, at = [], 0
+    for i, (m, st) in enumerate(zip(models, states, strict=True)):
+        x = tuple(float(v) for v in s[at : at + m.bodies])
+        at += m.bodies
+        end = st.origin + block * whole + last if last is not None else st.origin + block * n
+        k = int(index[i])
+        if k < 0:
+            found, when = st.peak, st.peak_time
+        else:
+            when = st.origin + block * (k + 1) if k < whole else end
+            found = float(peak[i])
+        out.append(
+            FilterState(
+                x=x,
+                last_input=float(u[-1]),
+                origin=float(end),
+                samples=st.samples + n,
+                dt=float(block),
+                peak=found,
+                peak_time=float(when),
+            )
+        )
+    return out
+
+
 # ---- what the filter's peak means (paper eq 20, 4.5, 4.6.2) -------------------------------------
 
 

@@ -89,30 +89,50 @@ def thermal_start(spec: Spec) -> str:
 
 
 def _thermal_peak(model, series, rest: float, periodic: bool = False, sink=None) -> tuple[float, float]:
-    """Peak filtered F^2 [N^2] and its time [s] of a flight then its rest; ``sink`` is handed the
-    response at the block ends, a segment at a time, in order.
+    """Peak filtered F^2 [N^2] and its time [s] of a flight then its rest (see _thermal_peaks); ``sink``
+    is handed the response at the block ends, a segment at a time, in order."""
+    return _thermal_peaks([model], series, rest, periodic, sink)[0]
+
+
+def _thermal_peaks(models, series, rest: float, periodic: bool = False, sink=None) -> list[tuple[float, float]]:
+    """Each model's peak filtered F^2 [N^2] and its time [s] of a flight then its rest.
 
     ``series`` is (block means [N^2], block [s], last partial block [s] or None), filtered
-    exactly for held block means (emaspec.physics.thermal.filter_block_means, a segment of
-    blocks at a time: the memory of a segment, not of the record); the rest is one zero
-    block of its own length, exact too. From cold, or (periodic) from the state that
-    repeated flights with their rest settle to, in closed form: the filter is linear and
-    modal (each mode s_i obeys s <- a s + (1 - a) u on its own), so one cycle of length T
-    (flight and rest) maps a start state x to x exp(-T/tau_i) + b_i, b_i the cycle's end
-    state from cold; its fixed point is x_i = b_i / (1 - exp(-T/tau_i)).
+    exactly for held block means (emaspec.physics.thermal.filter_block_means): every model in
+    one compiled pass (block_means_states), or, for the one model whose response ``sink``
+    takes, a segment of blocks at a time (the memory of a segment, not of the record). The
+    rest is one zero block of its own length, exact too. From cold, or (periodic) from the
+    state that repeated flights with their rest settle to, in closed form: the filter is
+    linear and modal (each mode s_i obeys s <- a s + (1 - a) u on its own), so one cycle of
+    length T (flight and rest) maps a start state x to x exp(-T/tau_i) + b_i, b_i the cycle's
+    end state from cold; its fixed point is x_i = b_i / (1 - exp(-T/tau_i)).
     """
     means, block, last = series
     cycling = periodic and means.size
-    state = _filtered(model, series, thermal.initial_state(model), None if cycling else sink)
-    if rest > 0:
-        _, state = thermal.filter_block_means(model, np.zeros(1), rest, state)
+
+    def flight(starts, out):
+        if out is None:
+            states = thermal.block_means_states(models, means, block, starts, last)
+        else:
+            (model,) = models
+            states = [_filtered(model, series, starts[0], out)]
+        if rest > 0:
+            states = [
+                thermal.filter_block_means(m, np.zeros(1), rest, st)[1] for m, st in zip(models, states, strict=True)
+            ]
+        return states
+
+    states = flight([thermal.initial_state(m) for m in models], None if cycling else sink)
     if cycling:
         cycle = block * (means.size - 1) + (last if last is not None else block) + max(rest, 0.0)
-        start = tuple(b / -math.expm1(-cycle / tau) for b, tau in zip(state.x, model.time_constants, strict=True))
-        state = _filtered(model, series, thermal.FilterState(x=start), sink)
-        if rest > 0:
-            _, state = thermal.filter_block_means(model, np.zeros(1), rest, state)
-    return max(state.peak, 0.0), state.peak_time
+        starts = [
+            thermal.FilterState(
+                x=tuple(b / -math.expm1(-cycle / tau) for b, tau in zip(st.x, m.time_constants, strict=True))
+            )
+            for m, st in zip(models, states, strict=True)
+        ]
+        states = flight(starts, sink)
+    return [(max(st.peak, 0.0), st.peak_time) for st in states]
 
 
 def _filtered(model, series, start, sink=None):
@@ -240,7 +260,8 @@ def file_thermal(spec: Spec, r: ProfileResult) -> FileThermal:
     series = r.heat.series()
     rest = rest_time(spec, r.duration)
     start = thermal_start(spec)
-    peaks = [(name, *_thermal_peak(m, series, rest, start == "periodic")) for name, m in models]
+    found = _thermal_peaks([m for _, m in models], series, rest, start == "periodic")
+    peaks = [(name, *p) for (name, _), p in zip(models, found, strict=True)]
     eq = spec.mission.equivalents
     used = len(models) if spec.thermal is None or eq.thermal_model == "envelope" else 1
     duration, source = _step_duration(spec, r)

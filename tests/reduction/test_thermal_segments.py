@@ -67,3 +67,25 @@ def test_step_series_is_the_closed_form_on_the_union_of_the_grids(last, duration
     t, y = _step_series(MODEL, 3.0, duration, ends)
     assert t == grid[::size].tolist()
     assert y == [response[k : k + size].max() for k in range(0, grid.size, size)]
+
+
+@pytest.mark.parametrize("last", [None, 0.37])
+def test_many_models_in_one_pass_give_each_ones_state_and_peak(last):
+    # reference: filter_block_means (vectorised, one model at a time) on the same series; the
+    # compiled pass sums the same recurrence in order, so they agree to rounding
+    means = _means(5_003)
+    models = [thermal.one_body(600.0), MODEL, thermal.two_body(1200.0, 2.0, 0.5), thermal.one_body(20.0)]
+    start = [thermal.initial_state(m) for m in models]
+    start[1] = thermal.FilterState(x=(3e5, 2e5), origin=10.0, samples=7, peak=4e6, peak_time=3.0)
+    states = thermal.block_means_states(models, means, 0.5, start, last)
+    for m, s0, got in zip(models, start, states, strict=True):
+        _, want = thermal.filter_block_means(m, means, 0.5, s0, last)
+        assert got.x == pytest.approx(want.x, rel=1e-12)
+        assert got.peak == pytest.approx(want.peak, rel=1e-12)
+        assert got.peak_time == want.peak_time  # the same block end (block ends are computed alike)
+        assert (got.origin, got.samples, got.dt, got.last_input) == (
+            want.origin,
+            want.samples,
+            want.dt,
+            want.last_input,
+        )
