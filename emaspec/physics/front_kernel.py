@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def candidates(x, y, bins):  # pragma: no cover - compiled
     n = x.shape[0]
     lo = x.min()

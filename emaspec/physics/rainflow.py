@@ -69,7 +69,7 @@ def _push(p, stack, size, out_r, out_m, out_c, k):  # pragma: no cover - compile
     return size, k
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _feed(values, stack, state, out_r, out_m, out_c):  # pragma: no cover - compiled
     """Samples into the count; the cycles counted go to out_* (their number is returned).
 
@@ -110,7 +110,7 @@ def _feed(values, stack, state, out_r, out_m, out_c):  # pragma: no cover - comp
     return k
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _finish(stack, state, out_r, out_m, out_c):  # pragma: no cover - compiled
     """The last sample as a reversal, then every range left as a half cycle."""
     k = 0

@@ -69,7 +69,7 @@ def _rk4(x, v, d0, dm, d4, h, kp, kv, vm, am):  # pragma: no cover - compiled
     return x + h6 * (v + 2.0 * v2 + 2.0 * v3 + v4), v + h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4), ask_v, ask_a
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, nogil=True)
 def _run(demand, prev, x, v, dt, sub, kp, kv, vm, am, out_x, out_v, out_a):  # pragma: no cover - compiled
     h = dt / sub
     d_prev = prev
@@ -157,7 +157,7 @@ def simulate_step(loop, x_from: float, x_to: float, duration: float, dt: float) 
     return out[0]
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, nogil=True)
 def _step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit, stop_on_fail):  # pragma: no cover
     """RK4 of a held step from rest; returns (last_out, e0, e1, peak, n, saturated, proven).
 
@@ -245,7 +245,7 @@ def step_response(
     return (last + frac) * dt, max(peak, 0.0), bool(saturated), bool(proven)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, nogil=True)
 def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am):  # pragma: no cover - compiled
     """RK4 under amplitude*sin(omega t) from (x, v) over n steps; first-harmonic sums over the last n_avg."""
     start = n - n_avg

@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def modal_peaks(u, a, g, c, w, s, owner, models, whole, peak, peak_index):  # pragma: no cover - compiled
     """Filter ``u`` [N^2] (n block means, the first ``whole`` of full length) through every mode.
 

@@ -112,7 +112,7 @@ def _split(out, row, ca, cb, ba, bb, edges, hdt, ra, rb, whole):  # pragma: no c
     out[row, bb] += whole
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def accumulate(  # pragma: no cover - compiled
     t,
     x,
@@ -254,7 +254,7 @@ def accumulate(  # pragma: no cover - compiled
     return nb
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def three_bar(beta, rate, acc, moment, arm, arm_angle, ax, ay, zero, out_x, out_v, out_a, out_f):  # pragma: no cover
     """Hinge -> actuator through the exact 3-bar (module docstring), in place into out_*.
 
@@ -279,7 +279,7 @@ def three_bar(beta, rate, acc, moment, arm, arm_angle, ax, ay, zero, out_x, out_
         out_f[i] = moment[i] / lam
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def change_sums(before_x, after_x, before_f, after_f, out):  # pragma: no cover - compiled
     """Into ``out`` (added in, maxima kept): sum dx^2, sum df^2, sum x^2, sum F^2, max |dx|, max |df|
     with dx = after_x - before_x, df = after_f - before_f (units of the record squared, then of it)."""

@@ -7,8 +7,11 @@ are in flight at a time (a sliding window): the client holds a bounded number of
 whatever the size of the fleet. A worker's failure names the file, cancels what is left
 and stops the run (emaspec.errors.UsageError, exit 2): nothing is written.
 
-``workers`` starts a LocalCluster of that many processes (one thread each: the compiled
-passes hold a core each); ``scheduler`` (or DASK_SCHEDULER_ADDRESS) is the address of a
+``workers`` starts a LocalCluster of that many worker threads in this process: the
+compiled passes release the GIL (numba ``nogil``), and a thread costs no start-up, where a
+spawned worker process imports numba and pyarrow and loads every compiled kernel again
+(2-3 s of CPU each: 20 flights of 1 M samples took 8.9 s on two processes against 8.8 s
+serially, 7.3 s on two threads); ``scheduler`` (or DASK_SCHEDULER_ADDRESS) is the address of a
 running cluster, whose workers must have emaspec installed and read the files at the same
 paths.
 """
@@ -39,7 +42,7 @@ def _client(workers: int | None, scheduler: str | None):
         except (OSError, TimeoutError) as exc:
             raise UsageError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
     cluster = LocalCluster(
-        n_workers=workers or 1, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=50
+        n_workers=workers or 1, threads_per_worker=1, processes=False, dashboard_address=None, silence_logs=50
     )
     return Client(cluster), cluster
 
