@@ -145,7 +145,7 @@ def _spectra(reduced, what: str) -> tuple[list, int]:
 
 
 def cycle_figures(reduced) -> list[Figure]:
-    """The load spectrum (life and phases) and the load's rainflow matrix over the life, where counted."""
+    """The load spectrum (life and phases) and the rainflow matrices of load and stroke over the life, where counted."""
     from emaspec.report import figures as fg
 
     cy = reduced.mission.cycles
@@ -156,7 +156,7 @@ def cycle_figures(reduced) -> list[Figure]:
     title = "Load spectrum: cycles of at least a range of the actuator load and stroke, over the life and by phase"
     if phases > MAX_SPECTRA:
         title += f" (the first {MAX_SPECTRA} of {phases} phases)"
-    return [
+    out = [
         figure("fig-load-spectrum", title, fg.load_spectrum, load, stroke, reduced.load_unit, reduced.position_unit),
         figure(
             "fig-rainflow-matrix",
@@ -168,6 +168,20 @@ def cycle_figures(reduced) -> list[Figure]:
             reduced.load_unit,
         ),
     ]
+    if cy.stroke.width is not None:
+        out.append(
+            figure(
+                "fig-stroke-rainflow-matrix",
+                "Rainflow matrix of the actuator stroke over the life, bins as stated in the text",
+                fg.rainflow_matrix,
+                cy.stroke.cells,
+                cy.stroke.range_edges,
+                cy.stroke.mean_edges,
+                reduced.position_unit,
+                "stroke",
+            )
+        )
+    return out
 
 
 def architecture_figures(spec, arch, reduced) -> list[Figure]:

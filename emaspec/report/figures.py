@@ -816,12 +816,13 @@ def load_spectrum(load, stroke, load_unit: str, position_unit: str) -> bytes:
         return _png(fig)
 
 
-def rainflow_matrix(cells, range_edges, mean_edges, load_unit: str) -> bytes:
-    """The rainflow matrix over the life: cycles (log colour) by range and mean of the load.
+def rainflow_matrix(cells, range_edges, mean_edges, unit_si: str, what: str = "load") -> bytes:
+    """The rainflow matrix over the life: cycles (log colour) by range and mean of the load or the stroke.
 
     ``cells``: [[range bin, mean bin, cycles]] (the reduced document's non-zero cells);
-    ``range_edges``, ``mean_edges``: the 33 bin edges of each axis [N or N*m]. The view spans
-    the bins that hold cycles (the edges are those of the document; empty bins white).
+    ``range_edges``, ``mean_edges``: the 33 bin edges of each axis [N or N*m for the load, m
+    or rad for the stroke: ``unit_si``]. The view spans the bins that hold cycles (the edges
+    are those of the document; empty bins white).
     """
     from matplotlib.colors import LogNorm
 
@@ -829,7 +830,11 @@ def rainflow_matrix(cells, range_edges, mean_edges, load_unit: str) -> bytes:
         fig = _figure()
         ax = fig.subplots()
         re_, me = np.asarray(range_edges, dtype=float), np.asarray(mean_edges, dtype=float)
-        factor, unit = _load_display(load_unit, max(float(re_[-1]), float(np.max(np.abs(me)))))
+        largest = max(float(re_[-1]), float(np.max(np.abs(me))))
+        if what == "load":
+            factor, unit = _load_display(unit_si, largest)
+        else:
+            factor, unit = _position_display(unit_si, [largest])
         grid = np.full((re_.size - 1, me.size - 1), np.nan)
         for i, j, n in cells:
             grid[int(i), int(j)] = float(n)
@@ -850,7 +855,8 @@ def rainflow_matrix(cells, range_edges, mean_edges, load_unit: str) -> bytes:
             fig.colorbar(mesh, ax=ax, label="cycles over the life [-]", pad=0.01)
             ax.set_xlim(float(me[m0] * factor), float(me[m1] * factor))
             ax.set_ylim(0.0, float(re_[r1] * factor))
-        ax.set_xlabel(f"mean load [{unit}]")
-        ax.set_ylabel(f"load range [{unit}]")
-        ax.set_title("Rainflow matrix of the actuator load over the life (ASTM E1049-85)")
+        mean = "mean load" if what == "load" else "mean position"
+        ax.set_xlabel(f"{mean} [{unit}]")
+        ax.set_ylabel(f"{what} range [{unit}]")
+        ax.set_title(f"Rainflow matrix of the actuator {what} over the life (ASTM E1049-85)")
         return _png(fig)

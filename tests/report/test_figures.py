@@ -224,3 +224,13 @@ def test_rainflow_matrix(aileron):
     _spec, _r, reduced = aileron
     c = reduced.mission.cycles.load
     _check(lambda: F.rainflow_matrix(c.cells, c.range_edges, c.mean_edges, reduced.load_unit))
+    s = reduced.mission.cycles.stroke  # the stroke's matrix too, its axes in the position's unit
+    _check(lambda: F.rainflow_matrix(s.cells, s.range_edges, s.mean_edges, reduced.position_unit, "stroke"))
+
+
+def test_both_rainflow_matrices_are_in_the_document(aileron):
+    from emaspec.report.document_figures import cycle_figures
+
+    _spec, _r, reduced = aileron
+    names = [f.id for f in cycle_figures(reduced)]
+    assert names == ["fig-load-spectrum", "fig-rainflow-matrix", "fig-stroke-rainflow-matrix"]
