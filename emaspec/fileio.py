@@ -45,7 +45,7 @@ def write_atomic_bytes(path: str | Path, data: bytes) -> None:
     tmp = None
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
-        os.chmod(tmp, _mode_for(target))  # mkstemp makes 0600; keep what a plain write would give
+        os.chmod(tmp, mode_for(target))  # mkstemp makes 0600; keep what a plain write would give
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
         os.replace(tmp, target)
@@ -83,7 +83,8 @@ def _resolved_link(path: Path) -> Path:
         raise UsageError(f"{path}: cannot write: {exc}") from None
 
 
-def _mode_for(path: Path) -> int:
+def mode_for(path: Path) -> int:
+    """The permission bits a file written at ``path`` gets: the current file's, else 0666 less the umask."""
     try:
         return path.stat().st_mode & 0o777
     except OSError:

@@ -29,6 +29,7 @@ import secrets
 from pathlib import Path
 
 from emaspec.errors import UsageError
+from emaspec.fileio import mode_for
 
 _JOURNAL = re.compile(r"\.emaspec-([0-9a-f]{16})\.journal")
 _LEFTOVER = re.compile(r"\..+\.emaspec-([0-9a-f]{16})\.(tmp|old)")
@@ -57,15 +58,6 @@ def _write_synced(path: Path, data: bytes, mode: int) -> None:
     except BaseException:
         path.unlink(missing_ok=True)
         raise
-
-
-def _mode_of(target: Path) -> int:
-    try:
-        return target.stat().st_mode & 0o777
-    except OSError:
-        umask = os.umask(0)
-        os.umask(umask)
-        return 0o666 & ~umask
 
 
 def _keep_old(target: Path, old: Path) -> bool:
@@ -136,7 +128,7 @@ def write_files(files: dict[Path, bytes]) -> list[Path]:
             old = target.parent / f".{target.name}.emaspec-{tx}.old"
             entry = {"tmp": str(tmp), "target": str(target), "old": None}
             entries.append(entry)
-            _write_synced(tmp, data, _mode_of(target))
+            _write_synced(tmp, data, mode_for(target))
             if _keep_old(target, old):
                 entry["old"] = str(old)
         journal = json.dumps(entries, indent=1).encode("utf-8")
