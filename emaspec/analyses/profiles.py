@@ -111,9 +111,9 @@ def _check_file(spec: Spec, folder: Path, f, chunk_rows: int, allow_outside: boo
             if frame is not None:
                 _limit_problems(i, ref, f.name, cols, frame, pos_unit, load_unit, row0, last, found, stream, shown)
             if gap is not None:
-                gap.add(cols)
-            if "phase" in cols:
-                labels.update(str(x) for x in np.unique(cols["phase"]))
+                gap.add(cols, stream.phases)
+            if "phase" in cols:  # label codes of the record's Phases
+                labels.update(stream.phases.word(int(code)) for code in np.unique(cols["phase"]))
             if first_t is None and cols["time"].size:
                 first_t = float(cols["time"][0])
             row0 += cols["time"].size
@@ -217,19 +217,20 @@ class _LoadGap:
     spec: Spec
     phases: dict = field(default_factory=dict)
 
-    def add(self, cols: dict) -> None:
+    def add(self, cols: dict, record) -> None:
+        """A chunk whose ``phase`` holds the codes of the ``record``'s labels (its ``word(code)``)."""
         from emaspec.analyses.load import phase_moment, phases
         from emaspec.physics.load import NormalEquations
 
         known = phases(self.spec)
         labels = cols["phase"]
-        for name in np.unique(labels):
-            if str(name) not in known:
+        for name, code in sorted((record.word(int(code)), code) for code in np.unique(labels)):
+            if name not in known:
                 continue
-            sel = labels == name
+            sel = labels == code
             q, alpha, beta, load = cols["q"][sel], cols["alpha"][sel], cols["position"][sel], cols["load"][sel]
-            gap = load - phase_moment(self.spec, str(name), q, alpha, beta)
-            p = self.phases.setdefault(str(name), _PhaseGap(fit=NormalEquations()))
+            gap = load - phase_moment(self.spec, name, q, alpha, beta)
+            p = self.phases.setdefault(name, _PhaseGap(fit=NormalEquations()))
             p.n += int(load.size)
             p.load_sq += float(np.dot(load, load))
             p.gap_sq += float(np.dot(gap, gap))

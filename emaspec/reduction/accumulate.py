@@ -239,25 +239,23 @@ class _Phases:
         self.names: list[str] = []
         self._index: dict[str, int] = {}
 
-    def codes(self, labels) -> np.ndarray:
-        """The code of each label (-1 for a chunk without labels), one dictionary look-up a run of equal labels."""
-        if labels is None:
-            return None
+    def codes(self, labels: np.ndarray, record) -> np.ndarray:
+        """These codes of each sample's label, from the codes of the ``record``'s Phases (its
+        ``word(code)`` the label): a look-up table, a new label coded at its first run."""
         labels = np.asarray(labels)
-        n = labels.size
-        out = np.empty(n, dtype=np.int64)
-        if n == 0:
-            return out
-        starts = np.flatnonzero(labels[1:] != labels[:-1]) + 1
-        bounds = np.concatenate(([0], starts, [n]))
-        for lo, hi in itertools.pairwise(bounds):
-            name = str(labels[lo])
-            code = self._index.get(name)
-            if code is None:
-                code = self._index[name] = len(self.names)
+        if labels.size == 0:
+            return np.empty(0, dtype=np.int64)
+        runs = labels[np.concatenate(([0], np.flatnonzero(labels[1:] != labels[:-1]) + 1))]
+        _, first = np.unique(runs, return_index=True)
+        table = np.full(len(record.words) + 1, -1, dtype=np.int64)  # the last entry: NO_LABEL (-1)
+        for code in runs[np.sort(first)]:  # each label once, in time order: first appearance decides
+            name = record.word(int(code))
+            index = self._index.get(name)
+            if index is None:
+                index = self._index[name] = len(self.names)
                 self.names.append(name)
-            out[lo:hi] = code
-        return out
+            table[code] = index
+        return table[labels]
 
 
 @dataclass
@@ -379,7 +377,7 @@ def accumulate_profile(
                 no_phase = np.full(c.t.size, -1, dtype=np.int64)
             codes = no_phase[: c.t.size]
         else:
-            codes = phases.codes(c.phase)
+            codes = phases.codes(c.phase, stream.phases)
         if len(phases.names) > phase_time.size:
             grow = len(phases.names) - phase_time.size
             phase_time = np.concatenate((phase_time, np.zeros(grow)))

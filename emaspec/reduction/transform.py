@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from emaspec.errors import UsageError
+from emaspec.profile.readers.validate import NO_LABEL
 from emaspec.reduction.filter import Differences, dynamic_filter
 from emaspec.reduction.read import raw_chunks
 from emaspec.spec.model import ProfileRef, Spec
@@ -35,7 +36,8 @@ class Chunk:
     """One chunk at the actuator: t [s], x [m or rad] about zero deflection, v, a, load F [N or N*m].
 
     ``beta`` [rad] is the hinge deflection where the record is at the hinge (else None);
-    ``phase`` the flight-phase labels (or None).
+    ``phase`` the flight-phase labels as codes (or None): ``phases.word(code)`` is the label of
+    the record's ``phases`` (emaspec.profile.readers.validate.Phases), ``ProfileStream.phases``.
     """
 
     t: np.ndarray
@@ -124,6 +126,11 @@ class ProfileStream:
     step: float = math.nan
     record: object | None = None  # the RecordStream read (emaspec.profile.readers.align): its stats, locate
 
+    @property
+    def phases(self):
+        """The record's phase labels (validate.Phases): a chunk's ``phase`` codes index its ``words``."""
+        return self.record.phases
+
     def __iter__(self) -> Iterator[Chunk]:
         spec, ref = self.spec, self.ref
         link = self.link if ref.at == "hinge" else None
@@ -156,7 +163,7 @@ class ProfileStream:
             else:
                 new_pos = pos
                 rate, acc = diff(pos, self.step, after)
-            new_load = _recomputed_load(self.model, cols, new_pos) if ref.adapt.load_model else load
+            new_load = _recomputed_load(self.model, cols, new_pos, chunks.phases) if ref.adapt.load_model else load
             self.change.add(pos, new_pos, load, new_load)
             phase = cols.get("phase")
             if link is not None:
@@ -197,14 +204,19 @@ def _to_actuator(link, zero: float, beta, rate, acc, moment):
     return link.output(beta) - zero, lam * rate, lam * acc + dlam * rate**2, moment / lam
 
 
-def _recomputed_load(model, cols: dict, beta: np.ndarray) -> np.ndarray:
-    """The hinge moment of the load model per phase; a phase the model lacks keeps the record's moment."""
+def _recomputed_load(model, cols: dict, beta: np.ndarray, phases) -> np.ndarray:
+    """The hinge moment of the load model per phase; a phase the model lacks keeps the record's moment.
+
+    ``cols["phase"]`` holds the record's label codes, ``phases.word(code)`` the label.
+    """
     out = np.zeros_like(beta)
     known = model.phases
-    for name in np.unique(cols["phase"]):
-        sel = cols["phase"] == name
-        if str(name) in known:
-            out[sel] = model.moment(str(name), cols["q"][sel], cols["alpha"][sel], beta[sel])
+    codes = cols["phase"]
+    for code in np.flatnonzero(np.bincount(codes - NO_LABEL)) + NO_LABEL:
+        sel = codes == code
+        name = phases.word(int(code))
+        if name in known:
+            out[sel] = model.moment(name, cols["q"][sel], cols["alpha"][sel], beta[sel])
         else:
             out[sel] = cols["load"][sel]
     return out

@@ -519,10 +519,15 @@ def test_chunked_read_equals_whole_read(tmp_path, name):
         _write_h5(path, table)
     scale = {"position": 1e-3}
     whole = read_profile(path, COLUMNS, scale)
-    chunks = list(iter_chunks(path, COLUMNS, scale, chunk_rows=1000))
+    stream = iter_chunks(path, COLUMNS, scale, chunk_rows=1000)
+    chunks = list(stream)
     assert [chunk["time"].size for chunk in chunks] == [1000] * 10
     for role in COLUMNS:
-        assert np.array_equal(np.concatenate([chunk[role] for chunk in chunks]), getattr(whole, role))
+        joined = np.concatenate([chunk[role] for chunk in chunks])
+        if role == "phase":  # a stream's labels are codes of its Phases
+            assert joined.dtype == np.int32
+            joined = stream.phases.strings(joined)
+        assert np.array_equal(joined, getattr(whole, role))
 
 
 @pytest.mark.parametrize("name", ["p.csv", "p.parquet"])

@@ -71,6 +71,19 @@ def test_a_conflicting_duplicate_is_one_error_naming_both_rows_and_the_column(tm
     assert f"({table['x'][101]:.9g} here, {table['x'][100]:.9g} there)" in exc.message
 
 
+@pytest.mark.parametrize("name", ["p.csv", "p.parquet"])
+def test_a_duplicate_with_another_phase_label_names_both_labels(tmp_path, name):
+    # a stream carries phase labels as codes (validate.Phases): the message still shows the words
+    whole = _record(np.arange(201) * 0.01)
+    rows = np.concatenate([np.arange(0, 101), np.arange(100, 201)])
+    table = {c: v[rows].copy() for c, v in whole.items()}
+    table["phase"] = np.array(["climb"] * 101 + ["cruise"] * 101)
+    (write_csv if name.endswith(".csv") else write_parquet)(tmp_path / name, table)
+    exc = _raises(tmp_path / name, {**BASIC, "phase": "phase"})
+    _at(exc, tmp_path / name, "t", 102)
+    assert "with another value in column 'phase' ('cruise' here, 'climb' there)" in exc.message
+
+
 # ---- several rates on one time column, resample and max_gap -----------------------------------
 
 

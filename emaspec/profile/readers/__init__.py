@@ -118,7 +118,7 @@ def read_profile(
         load=data["load"],
         q=data.get("q"),
         alpha=data.get("alpha"),
-        phase=data.get("phase"),
+        phase=None if "phase" not in data else v.frozen(stream.phases.strings(data["phase"])),
         step=float(stream.stats.step),
         resampled=sampling.resample is not None,
         stats=stream.stats,
@@ -142,7 +142,8 @@ def iter_chunks(
     boundaries, to the same results whatever the chunk size (the record's step is that of its
     first STEP_WINDOW steps either way); resampling streams too. Arguments are checked on the
     call, the data while iterating; the RecordStream's ``stats`` fill in as it goes. ``root``
-    and ``sampling`` as in read_profile.
+    and ``sampling`` as in read_profile. Phase labels stream as int32 codes of the stream's
+    ``phases`` (validate.Phases: ``phases.word(code)``, ``phases.strings(codes)``; -1 no label).
     """
     files, columns, factors, sampling = _arguments(path, columns, scale, sampling)
     if isinstance(chunk_rows, bool) or not isinstance(chunk_rows, int) or chunk_rows < 2:

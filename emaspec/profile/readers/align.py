@@ -28,13 +28,14 @@ from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from emaspec.profile.readers.base import GAP_FACTOR, MAX_RESAMPLED, ProfileError, Sampling
 from emaspec.profile.readers.clock import Clock, ClockStats, Part
+from emaspec.profile.readers.validate import Phases
 
 MAX_RUNS = 100_000  # runs of consecutive file rows ``locate`` keeps (a run ends at each dropped sample)
 _GRID_ROWS = 1 << 20  # grid samples a chunk of a whole (unchunked) resampled read
@@ -154,7 +155,8 @@ class RecordStream:
     """A record's chunks (role -> array) on its grid, checked as they stream (module docstring).
 
     ``files``: (name for messages, real path) of each file, segments in order; ``source(name,
-    real, columns, chunk_rows, missing)`` reads one clock's columns of one file in parts.
+    real, columns, chunk_rows, missing)`` reads one clock's columns of one file in parts. A
+    chunk's phase labels are codes into ``phases`` (validate.Phases: ``phases.words[code]``).
     Iterate it once; ``stats`` fills in as it goes (``step`` is set before the first chunk).
     """
 
@@ -174,6 +176,7 @@ class RecordStream:
             jitter_tolerance=float(sampling.jitter),
             duplicates=sampling.duplicates,
         )
+        self.phases = Phases()  # the phase channel's codes: ``phases.words[code]`` is the label
         self._runs: list[tuple[int, str, int]] = []  # (first sample, file, its row): consecutive rows
         self._chunks: Iterator[dict] | None = None
 
@@ -204,7 +207,8 @@ class RecordStream:
     def _stream(self) -> Iterator[dict[str, np.ndarray]]:
         groups = clock_groups(self.columns, self.sampling.multirate)
         clocks = [
-            Clock(cols, self.factors, self.sampling, self.chunk_rows, missing, hold) for cols, missing, hold in groups
+            Clock(cols, self.factors, self.sampling, self.chunk_rows, missing, hold, self.phases)
+            for cols, missing, hold in groups
         ]
         self.stats.clocks = [c.stats for c in clocks]
         streams = [
@@ -223,7 +227,14 @@ class RecordStream:
 
     def _segments(self, columns: dict, missing: bool):
         for name, real in self.files:
-            yield name, self.source(name, real, columns, self.chunk_rows, missing)
+            yield name, self._coded(self.source(name, real, columns, self.chunk_rows, missing))
+
+    def _coded(self, parts: Iterable[dict]) -> Iterator[dict]:
+        """A file's parts with their phase labels as the record's codes (from here on, labels are codes)."""
+        for part in parts:
+            if "phase" in part:
+                part = {**part, "phase": self.phases.coded(part["phase"])}
+            yield part
 
     def _finish(self, clocks: list[Clock]) -> None:
         s = self.stats

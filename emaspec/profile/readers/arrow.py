@@ -7,7 +7,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from emaspec.profile.readers.base import ProfileError
-from emaspec.profile.readers.validate import labels_from_codes, labels_from_dictionary
+from emaspec.profile.readers.validate import Labels, checked_words, labels_from_codes
 
 
 def load():
@@ -94,8 +94,9 @@ def _is_number(pa, kind) -> bool:
     return pa.types.is_integer(kind) or pa.types.is_floating(kind) or pa.types.is_decimal(kind)
 
 
-def labels(file: str, name: str, pa, column, offset: int, missing: bool = False) -> np.ndarray:
-    """Phase labels from a string or dictionary column: checked once per distinct label, then indexed."""
+def labels(file: str, name: str, pa, column, offset: int, missing: bool = False) -> Labels:
+    """Phase labels from a string or dictionary column: its dictionary, checked once per distinct label,
+    and the row codes (the stream codes them into its Phases, validate.Phases)."""
     kind = column.type
     if isinstance(column, pa.ChunkedArray):
         column = column.combine_chunks()
@@ -105,8 +106,7 @@ def labels(file: str, name: str, pa, column, offset: int, missing: bool = False)
         column = pa.compute.dictionary_encode(column)
     elif not (pa.types.is_string(kind.value_type) or pa.types.is_large_string(kind.value_type)):
         raise ProfileError(file, f"has type {kind}: phase labels must be strings or integer codes", name)
-    # labels repeat: the few distinct ones are checked and converted, then indexed (fast for
-    # millions of rows; the str array is as wide as the longest label that passed the check)
+    # labels repeat: the few distinct ones are checked, the rows stay codes (no string per row)
     words = column.dictionary.to_pylist()
     codes = to_numpy(pa, column.indices)
-    return labels_from_dictionary(file, name, words, codes, offset, missing)
+    return checked_words(file, name, words, codes, offset, missing)

@@ -42,7 +42,7 @@ from emaspec.profile.readers.base import (
     ProfileError,
     Sampling,
 )
-from emaspec.profile.readers.validate import check_values, rechunk, scaled
+from emaspec.profile.readers.validate import NO_LABEL, Phases, check_values, rechunk, scaled
 
 
 @dataclass
@@ -104,7 +104,8 @@ class Clock:
 
     ``columns``: role -> column name, "time" among them; ``factors``: role -> factor to SI;
     ``missing``: rows with every channel empty are padding (a multi-rate channel); ``hold``:
-    a clock of labels (events). ``stream(segments)`` yields checked Parts; ``stats`` fills in.
+    a clock of labels (events); ``phases``: the record's label codes (validate.Phases), for messages.
+    ``stream(segments)`` yields checked Parts; ``stats`` fills in.
     """
 
     def __init__(
@@ -115,6 +116,7 @@ class Clock:
         chunk_rows: int,
         missing: bool = False,
         hold: bool = False,
+        phases: Phases | None = None,
     ) -> None:
         self.columns = dict(columns)
         self.name = columns["time"]
@@ -123,6 +125,7 @@ class Clock:
         self.chunk_rows = chunk_rows
         self.missing = missing
         self.hold = hold
+        self.phases = phases or Phases()  # the record's phase labels (a phase channel's values are codes)
         self.stats = ClockStats(self.name, tuple(role for role in columns if role != "time"))
         self._last: _Sample | None = None
         self._steps = 0  # steps seen, after duplicates are dropped
@@ -303,13 +306,20 @@ class Clock:
             )
         else:
             name = self.columns[role]
-            here, then = _shown(part.data[role][k + lead]), _shown(self._value(part, k + lead - 1, role))
+            here, then = (
+                self._shown(role, x) for x in (part.data[role][k + lead], self._value(part, k + lead - 1, role))
+            )
             message = (
                 f"duplicate time {t_b:.9g} s (the same as {there}) with another value in column '{name}'"
                 f" ({here} here, {then} there): a repeated sample is dropped only when it repeats every value;"
                 " remove one of the two rows"
             )
         return ProfileError(part.file, message, self.name, row)
+
+    def _shown(self, role: str, value) -> str:
+        if role == "phase":
+            return repr(self.phases.word(int(value)))
+        return f"{value:.9g}"
 
     def _value(self, part: Part, i: int, role: str):
         return self._last.values[role] if i < 0 else part.data[role][i]
@@ -404,11 +414,7 @@ class Clock:
 def _present(values: np.ndarray) -> np.ndarray:
     if values.dtype.kind in "fc":
         return ~np.isnan(values)
-    return values != ""
-
-
-def _shown(value) -> str:
-    return f"{value:.9g}" if isinstance(value, float | np.floating) else repr(str(value))
+    return values != NO_LABEL  # phase codes (validate.Phases)
 
 
 def _seconds(step: float) -> str:

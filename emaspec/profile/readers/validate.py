@@ -13,6 +13,7 @@ import os
 import re
 from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -240,6 +241,8 @@ def check_values(file: str, columns: Mapping[str, str], data: dict[str, np.ndarr
         if role == "phase":
             continue
         values = data[role]
+        if values.size == 0 or (values.max() <= high and values.min() >= -high):
+            continue  # two reductions and no temporary: a NaN makes the max NaN, which compares False
         with np.errstate(invalid="ignore"):
             bad = ~(np.abs(values) <= high)  # NaN compares False: caught with inf and the too large
         if not bad.any():
@@ -285,11 +288,74 @@ def labels_from_dictionary(
     file: str, name: str, words: list[str], codes: np.ndarray, offset: int, missing: bool = False
 ) -> np.ndarray:
     """Labels given as distinct ``words`` and per-row ``codes`` into them, checked, as a str array."""
+    return checked_words(file, name, words, codes, offset, missing).strings()
+
+
+class Labels(NamedTuple):
+    """Phase labels as their distinct ``words`` and each row's code into them (a dictionary column's
+    form): what a reader hands to the stream, which codes them into its Phases."""
+
+    words: list[str]
+    codes: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return int(self.codes.size)
+
+    def strings(self) -> np.ndarray:
+        return np.array(self.words, dtype=str)[self.codes]
+
+
+def checked_words(
+    file: str, name: str, words: list[str], codes: np.ndarray, offset: int, missing: bool = False
+) -> Labels:
+    """``words`` checked (each a label; with ``missing``, an empty one is no label), the first bad row located."""
     bad = [k for k, word in enumerate(words) if label_problem(word) is not None and not (missing and word == "")]
     if bad:
         first = int(np.argmax(np.isin(codes, bad)))
         raise ProfileError(file, label_problem(words[int(codes[first])]), name, offset + first + 1)
-    return np.array(words, dtype=str)[codes]
+    return Labels(words, codes)
+
+
+NO_LABEL = -1  # the code of an empty label (a multi-rate channel's padding): no label
+
+
+class Phases:
+    """A record's phase labels as small integer codes (int32; NO_LABEL for none), a code a distinct
+    label in order of first reading. A stream carries codes, not strings: a chunk of a million
+    labels is 4 MB of codes instead of 4 bytes a character of its longest label, and comparing,
+    holding and joining them is integer work. ``words[code]`` is the label; the codes depend on
+    what was read first, so they never leave the record's reading (the reduction's own phase
+    index is kept in order of first appearance in time, emaspec.reduction.accumulate)."""
+
+    def __init__(self) -> None:
+        self.words: list[str] = []
+        self._index: dict[str, int] = {"": NO_LABEL}
+
+    def coded(self, values) -> np.ndarray:
+        """A reader's labels (Labels, or a str or object array of checked labels) as codes."""
+        if not isinstance(values, Labels):
+            values = np.asarray(values)
+            words, inverse = np.unique(values, return_inverse=True) if values.size else ([], np.zeros(0, np.intp))
+            values = Labels([str(w) for w in words], inverse.reshape(-1))
+        lookup = np.array([self._code(word) for word in values.words], dtype=np.int32)
+        if np.array_equal(lookup, np.arange(lookup.size)) and values.codes.dtype == np.int32:
+            return values.codes  # the file's dictionary is the record's so far: the codes as they are
+        return lookup[values.codes] if lookup.size else np.zeros(values.codes.size, dtype=np.int32)
+
+    def _code(self, word: str) -> int:
+        code = self._index.get(word)
+        if code is None:
+            code = self._index[word] = len(self.words)
+            self.words.append(word)
+        return code
+
+    def strings(self, codes: np.ndarray) -> np.ndarray:
+        """The labels of ``codes`` as a str array (NO_LABEL as an empty label)."""
+        return np.array([*self.words, ""], dtype=str)[codes]  # NO_LABEL = -1 takes the last, ""
+
+    def word(self, code: int) -> str:
+        return "" if code == NO_LABEL else self.words[code]
 
 
 def check_rows(file: str, rows: int) -> None:
@@ -360,7 +426,16 @@ def rechunk(parts: Iterable[dict[str, np.ndarray]], rows: int) -> Iterator[dict[
 def concatenated(parts: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
     if len(parts) == 1:
         return parts[0]
-    return {role: np.concatenate([part[role] for part in parts]) for role in parts[0]}
+    return {role: _joined([part[role] for part in parts]) for role in parts[0]}
+
+
+def _joined(values: list):
+    """Arrays end to end; a reader's labels (Labels, or str arrays beside them) as one Labels."""
+    if not any(isinstance(v, Labels) for v in values):
+        return np.concatenate(values)
+    phases = Phases()
+    codes = np.concatenate([phases.coded(v) for v in values])
+    return Labels([*phases.words, ""], codes)  # NO_LABEL (-1) indexes the last word, the empty label
 
 
 def vector(file: str, name: str, values: np.ndarray, what: str) -> np.ndarray:
