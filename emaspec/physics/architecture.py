@@ -269,9 +269,12 @@ def _front_max_max(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return order[keep]
 
 
+_PREFILTER_FROM = 100_000  # points: below, the exact sweep alone (and no numba import)
+
+
 def _prefilter(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Indices that may be on the (max x, max y) front; O(n) (emaspec.physics.front_kernel) for large inputs."""
-    if x.size <= 100_000:
+    if x.size <= _PREFILTER_FROM:
         return np.arange(x.size)
     from emaspec.physics.front_kernel import candidates
 
@@ -287,10 +290,12 @@ def front_indices(a, f) -> np.ndarray:
       with smallest |a| (|n* a - |F|/n*| is largest at one of their ends).
 
     With these points feasible_range equals its value on every point (tests). O(n) prefilter
-    then O(m log m) on the remainder.
+    (one compiled pass for all six fronts on a large input) then O(m log m) on the remainder.
     """
     a = np.asarray(a, dtype=float)
     f = np.asarray(f, dtype=float)
+    if a.size > _PREFILTER_FROM:
+        return _large_front_indices(a, f)
     out = []
     for sa in (1.0, -1.0):
         for sf in (1.0, -1.0):
@@ -307,6 +312,23 @@ def front_indices(a, f) -> np.ndarray:
                 cand = _prefilter(px, py)
                 keep = cand[_front_max_max(px[cand], py[cand])]
                 out.append(sel[keep])
+    if not out:
+        return np.zeros(0, dtype=np.int64)
+    return np.unique(np.concatenate(out))
+
+
+def _large_front_indices(a: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """front_indices of many points: the six fronts' prefilters in one compiled pass over the points
+    (front_kernel.quadrant_candidates, the same test as ``candidates`` on each quadrant, so the
+    same candidates), then each front's exact sweep on its few candidates."""
+    from emaspec.physics.front_kernel import _FIRST, _SIGNS, FRONTS, quadrant_candidates
+
+    index, bits = quadrant_candidates(np.ascontiguousarray(a), np.ascontiguousarray(f), 4096, _FIRST, _SIGNS)
+    out = []
+    for k, (_, _, sx, sy) in enumerate(FRONTS):
+        sel = index[(bits >> k) & 1 == 1]
+        if sel.size:
+            out.append(sel[_front_max_max(sx * np.abs(a[sel]), sy * np.abs(f[sel]))])
     if not out:
         return np.zeros(0, dtype=np.int64)
     return np.unique(np.concatenate(out))

@@ -46,3 +46,79 @@ def candidates(x, y, bins):  # pragma: no cover - compiled
         b = idx[i]
         keep[i] = y[i] >= above[b] and (x[i] > best_x[b] or (x[i] == best_x[b] and y[i] == best[b]))
     return keep
+
+
+# The six fronts of front_indices (emaspec.physics.architecture), each a max-max front of
+# (sx |a|, sy |F|) over one sign quadrant: (a >= 0?, F >= 0?, sx, sy). A quadrant's fronts are
+# consecutive: quadrant q = 2 [a < 0] + [F < 0] has fronts _FIRST[q] to _FIRST[q + 1] - 1.
+FRONTS = (
+    (True, True, 1.0, 1.0),  # q 0, same signs: largest |a| and largest |F|
+    (True, False, 1.0, -1.0),  # q 1, opposite signs: largest |a| with smallest |F| ...
+    (True, False, -1.0, 1.0),  # ... and largest |F| with smallest |a|
+    (False, True, 1.0, -1.0),  # q 2
+    (False, True, -1.0, 1.0),
+    (False, False, 1.0, 1.0),  # q 3
+)
+_FIRST = np.array([0, 1, 3, 5, 6, 6])  # q = 4: a NaN, in no quadrant (as the masks of front_indices)
+_SIGNS = np.array([[sx, sy] for _, _, sx, sy in FRONTS])
+
+
+@njit(cache=True, nogil=True)
+def quadrant_candidates(a, f, bins, first, signs):  # pragma: no cover - compiled
+    """The points that may lie on any of the six fronts, and for each a bit set of those fronts.
+
+    The prefilter of ``candidates`` for each front over its own quadrant, in three passes over
+    the points and no copy of them (the fronts' x ranges, each bin's best point, the test);
+    returns (indices, bits): bit k set where the point is kept for front k.
+    """
+    n = a.shape[0]
+    m = signs.shape[0]
+    lo = np.full(m, np.inf)
+    hi = np.full(m, -np.inf)
+    quadrant = np.empty(n, dtype=np.int8)
+    for i in range(n):
+        q = (2 if a[i] < 0.0 else 0) + (1 if f[i] < 0.0 else 0)
+        if a[i] != a[i] or f[i] != f[i]:
+            q = 4
+        quadrant[i] = q
+        for k in range(first[q], first[q + 1]):
+            x = signs[k, 0] * abs(a[i])
+            lo[k] = min(lo[k], x)
+            hi[k] = max(hi[k], x)
+    width = np.ones(m)
+    for k in range(m):
+        if hi[k] > lo[k]:
+            width[k] = (hi[k] - lo[k]) / bins
+    best = np.full((m, bins + 1), -np.inf)
+    best_x = np.full((m, bins + 1), -np.inf)
+    for i in range(n):
+        q = quadrant[i]
+        for k in range(first[q], first[q + 1]):
+            x, y = signs[k, 0] * abs(a[i]), signs[k, 1] * abs(f[i])
+            b = min(int((x - lo[k]) / width[k]), bins)
+            if y > best[k, b] or (y == best[k, b] and x > best_x[k, b]):
+                best[k, b] = y
+                best_x[k, b] = x
+    above = np.full((m, bins + 1), -np.inf)
+    for k in range(m):
+        run = -np.inf
+        for b in range(bins, -1, -1):
+            above[k, b] = run
+            if best[k, b] > run:
+                run = best[k, b]
+    index = np.empty(n, dtype=np.int64)
+    bits = np.empty(n, dtype=np.int64)
+    count = 0
+    for i in range(n):
+        q = quadrant[i]
+        mask = 0
+        for k in range(first[q], first[q + 1]):
+            x, y = signs[k, 0] * abs(a[i]), signs[k, 1] * abs(f[i])
+            b = min(int((x - lo[k]) / width[k]), bins)
+            if y >= above[k, b] and (x > best_x[k, b] or (x == best_x[k, b] and y == best[k, b])):
+                mask |= 1 << k
+        if mask:
+            index[count] = i
+            bits[count] = mask
+            count += 1
+    return index[:count].copy(), bits[:count].copy()

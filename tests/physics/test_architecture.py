@@ -132,3 +132,32 @@ def test_pinned_accelerations_keep_the_prefilter_small_and_the_front_exact():
     assert kept.size < 2000
     got = {(x[i], y[i]) for i in kept[ar._front_max_max(x[kept], y[kept])]}
     assert got == {(x[i], y[i]) for i in ar._front_max_max(x, y)}
+
+
+@pytest.mark.parametrize("case", ["gaussian", "pinned", "one quadrant", "zero a", "ties", "nan"])
+def test_large_fronts_in_one_pass_equal_the_quadrant_sweeps(case):
+    # issue 12: above 100 000 points the six fronts' prefilters run in one compiled pass; the
+    # fronts must be exactly those of the per-quadrant path (each quadrant's own prefilter, or
+    # the exact sweep on all its points), whatever the data: ties, one quadrant, a NaN
+    rng = np.random.default_rng(12)
+    n = 300_000
+    a, f = rng.standard_normal(n) * 0.2, rng.standard_normal(n) * 1e4 + 3e3
+    if case == "pinned":
+        a = np.where(rng.random(n) < 0.86, 0.08, rng.uniform(-0.08, 0.08, n))
+    elif case == "one quadrant":
+        a, f = np.abs(a), np.abs(f)
+    elif case == "zero a":
+        a = np.zeros(n)
+    elif case == "ties":
+        a, f = np.round(a, 1), np.round(f, -3)
+    elif case == "nan":
+        a[::1000] = np.nan
+    want = []
+    for sa in (1.0, -1.0):
+        for sf in (1.0, -1.0):
+            sel = np.flatnonzero(((a >= 0) if sa > 0 else (a < 0)) & ((f >= 0) if sf > 0 else (f < 0)))
+            x, y = np.abs(a[sel]), np.abs(f[sel])
+            for px, py in [(x, y)] if sa * sf > 0 else [(x, -y), (-x, y)]:
+                cand = ar._prefilter(px, py)
+                want.append(sel[cand[ar._front_max_max(px[cand], py[cand])]])
+    assert np.array_equal(ar.front_indices(a, f), np.unique(np.concatenate(want)))
