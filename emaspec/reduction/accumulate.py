@@ -353,6 +353,7 @@ def accumulate_profile(
     names = flight_names(ref, stream.folder) if given is None else (given,) if isinstance(given, str) else tuple(given)
     stream.name = names
     digests = [_Digest(stream.folder / n) for n in names]
+    behind = _Behind()  # the rainflow counts and severe points of a chunk, on a second thread
     for c in stream:
         if heat is None:
             heat = _Thermal(stream.step)
@@ -408,10 +409,10 @@ def accumulate_profile(
         rows += c.t.size
         if done:
             heat.blocks.append(blocks[:done].copy())
-        _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles)
-        severe.add(c.a, c.load, c.v)
+        behind.submit(_count_and_front, c, codes, load_cycles, stroke_cycles, phase_cycles, severe)
         if progress:
             progress(c.t.size)
+    behind.wait()
     if heat is None:
         raise UsageError(f"profile {ref.id}: no samples")
     heat.partial_sum, heat.partial_n = float(heat_state[1]), int(heat_state[2])
@@ -558,6 +559,44 @@ def _dynamic_filter(stream) -> doc.DynamicFilter | None:
         source=stream.limits.source,
         note=stream.limits.note,
     )
+
+
+class _Behind:
+    """A chunk's work that only adds to accumulators of its own (the rainflow counts and the severe
+    points), done on a second thread while this one reads, filters and transforms the next chunk
+    (the kernels release the GIL). One chunk at a time and in order, so every accumulator sees
+    the same calls in the same order as in a serial loop: the same results, byte for byte."""
+
+    def __init__(self) -> None:
+        self._thread = None
+        self._error: BaseException | None = None
+
+    def submit(self, work, *args) -> None:
+        """Run ``work(*args)`` once the previous work is done (its error raised here, if any)."""
+        import threading
+
+        self.wait()
+        self._thread = threading.Thread(target=self._run, args=(work, args), daemon=True)
+        self._thread.start()
+
+    def _run(self, work, args) -> None:
+        try:
+            work(*args)
+        except BaseException as exc:  # re-raised in the reading thread by wait()
+            self._error = exc
+
+    def wait(self) -> None:
+        if self._thread is not None:
+            self._thread.join()
+            self._thread = None
+        if self._error is not None:
+            error, self._error = self._error, None
+            raise error
+
+
+def _count_and_front(c, codes, load_cycles, stroke_cycles, phase_cycles, severe) -> None:
+    _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles)
+    severe.add(c.a, c.load, c.v)
 
 
 def _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles) -> None:
