@@ -49,6 +49,22 @@ def test_chunk_size_does_not_change_the_result(aileron, document):
     _close(document.model_dump(), other.model_dump(), 1e-12)
 
 
+def test_a_thermal_series_kept_on_disk_gives_the_same_document(aileron, document, monkeypatch):
+    # issue 12: a long record's thermal block means go to a temporary file past IN_MEMORY values
+    # (memory flat in the record's length); the figures read the same values back, so the
+    # document is the very same, byte for byte
+    from emaspec.reduction import blocks
+
+    spec, dynamics = aileron
+    monkeypatch.setattr(blocks, "IN_MEMORY", 1000)
+    spills = []
+    spill = blocks.BlockSeries._spill
+    monkeypatch.setattr(blocks.BlockSeries, "_spill", lambda self: (spills.append(self.size), spill(self)))
+    spilled = reduce_spec(spec, SPECS / "aileron.yaml", dynamics, chunk_rows=7777)
+    assert spills  # the series did go to the file
+    assert out.to_yaml(spilled) == out.to_yaml(document)
+
+
 def test_equivalent_sine_reproduces_the_damage_and_band(document):
     sine = document.mission.equivalent_sine
     # paper 4.4.2: the same damage within 1 % (the proof integrates one sampled cycle)

@@ -509,7 +509,7 @@ def filter_block_means_segments(
     The same recurrence, split at the segment ends: equal to the whole call to rounding
     (the carried start enters each segment as it enters the whole call's next block).
     """
-    n = np.asarray(means).size
+    n = len(means)  # an array, or any series read by slices (emaspec.reduction.blocks.BlockSeries)
     if n == 0:
         yield np.zeros(0), state
         return
@@ -531,15 +531,12 @@ def block_means_states(
     """
     from emaspec.physics.thermal_kernel import modal_peaks
 
-    u = np.ascontiguousarray(means, dtype=float)
-    n = u.size
+    n = len(means)  # an array, or any series read by slices (emaspec.reduction.blocks.BlockSeries)
     if n == 0:
         return list(states)
     _check_positive(block=block)
     if last is not None:
         _check_positive(last=last)
-    if not np.isfinite(u).all():
-        raise ValueError("means must be finite")
     taus = [t for m in models for t in m.time_constants]
     owner = np.array([i for i, m in enumerate(models) for _ in m.time_constants], dtype=np.int64)
     a = np.array([math.exp(-block / t) for t in taus])
@@ -550,7 +547,11 @@ def block_means_states(
     peak = np.array([st.peak for st in states], dtype=float)
     index = np.full(len(models), -1, dtype=np.int64)
     whole = n - 1 if last is not None else n
-    modal_peaks(u, a, g, c, w, s, owner, len(models), whole, peak, index)
+    for lo in range(0, n, SEGMENT):  # the states carried from segment to segment: the same recurrence
+        u = np.ascontiguousarray(means[lo : min(lo + SEGMENT, n)], dtype=float)
+        if not np.isfinite(u).all():
+            raise ValueError("means must be finite")
+        modal_peaks(u, a, g, c, w, s, owner, len(models), whole - lo, lo, peak, index)
     out, at = [], 0
     for i, (m, st) in enumerate(zip(models, states, strict=True)):
         x = tuple(float(v) for v in s[at : at + m.bodies])

@@ -14,12 +14,13 @@ from numba import njit
 
 
 @njit(cache=True, nogil=True)
-def modal_peaks(u, a, g, c, w, s, owner, models, whole, peak, peak_index):  # pragma: no cover - compiled
+def modal_peaks(u, a, g, c, w, s, owner, models, whole, offset, peak, peak_index):  # pragma: no cover - compiled
     """Filter ``u`` [N^2] (n block means, the first ``whole`` of full length) through every mode.
 
     a, g = 1 - a, c (the last block's gain), w [-]: per mode; s [N^2]: the modes' states, updated
     in place; owner: the model of each mode; peak [N^2], peak_index: per model, updated in
-    place where a block end's output is strictly above it (the first occurrence kept).
+    place where a block end's output is strictly above it (the first occurrence kept), the
+    index counted from ``offset`` (u a segment of a longer series, its states carried in s).
     """
     n = u.size
     m = a.size
@@ -39,4 +40,4 @@ def modal_peaks(u, a, g, c, w, s, owner, models, whole, peak, peak_index):  # pr
         for i in range(models):
             if y[i] > peak[i]:
                 peak[i] = y[i]
-                peak_index[i] = k
+                peak_index[i] = offset + k

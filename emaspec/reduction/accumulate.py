@@ -31,6 +31,7 @@ from emaspec.physics import fatigue, thermal
 from emaspec.physics.architecture import front_indices
 from emaspec.physics.rainflow import Rainflow
 from emaspec.profile.readers import ProfileError
+from emaspec.reduction.blocks import BlockSeries
 from emaspec.reduction.transform import Change, ProfileStream
 from emaspec.spec.model import ProfileRef, Spec
 
@@ -113,20 +114,23 @@ class _Thermal:
 
     step: float
     per_block: int = 1
-    blocks: list = field(default_factory=list)  # arrays of block means [N^2]
+    blocks: BlockSeries = field(default_factory=BlockSeries)  # block means [N^2], the partial one last
     partial_sum: float = 0.0
     partial_n: int = 0
     sum_sq: float = 0.0
     samples: int = 0
 
-    def series(self) -> tuple[np.ndarray, float, float | None]:
-        """The block means [N^2], the block length [s], and the last partial block's length [s] or None."""
-        blocks = list(self.blocks)
-        last = None
-        if self.partial_n:
-            blocks.append(np.array([self.partial_sum / self.partial_n]))
-            last = self.partial_n * self.step
-        return (np.concatenate(blocks) if blocks else np.zeros(0)), self.per_block * self.step, last
+    def finish(self, partial_sum: float, partial_n: int) -> None:
+        """The record's end: its last, partial block (``partial_n`` sampling intervals) joins the series."""
+        self.partial_sum, self.partial_n = partial_sum, partial_n
+        if partial_n:
+            self.blocks.append(np.array([partial_sum / partial_n]))
+
+    def series(self) -> tuple[BlockSeries, float, float | None]:
+        """The block means [N^2] (read by slices), the block length [s], and the last partial
+        block's length [s] or None."""
+        last = self.partial_n * self.step if self.partial_n else None
+        return self.blocks, self.per_block * self.step, last
 
 
 @dataclass(eq=False)
@@ -408,14 +412,14 @@ def accumulate_profile(
             raise _overflow(ref, c, laws, rows, stream)
         rows += c.t.size
         if done:
-            heat.blocks.append(blocks[:done].copy())
+            heat.blocks.append(blocks[:done])
         behind.submit(_count_and_front, c, codes, load_cycles, stroke_cycles, phase_cycles, severe)
         if progress:
             progress(c.t.size)
     behind.wait()
     if heat is None:
         raise UsageError(f"profile {ref.id}: no samples")
-    heat.partial_sum, heat.partial_n = float(heat_state[1]), int(heat_state[2])
+    heat.finish(float(heat_state[1]), int(heat_state[2]))
     heat.sum_sq, heat.samples = float(heat_state[3]), int(heat_state[4])
     for cycles in (load_cycles, stroke_cycles, *(x for pair in phase_cycles for x in pair)):
         cycles.finish()

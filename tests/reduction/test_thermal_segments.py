@@ -8,11 +8,14 @@ union of the block ends and the step's end), computed here directly.
 from __future__ import annotations
 
 import math
+import pickle
 
 import numpy as np
 import pytest
 
+from emaspec.errors import UsageError
 from emaspec.physics import thermal
+from emaspec.reduction.blocks import BlockSeries
 from emaspec.reduction.document import _BlockEnds, _Decimated, _step_series
 
 MODEL = thermal.two_body(900.0, 0.5, 0.25)
@@ -89,3 +92,60 @@ def test_many_models_in_one_pass_give_each_ones_state_and_peak(last):
             want.dt,
             want.last_input,
         )
+
+
+@pytest.mark.parametrize("last", [None, 0.37])
+def test_the_compiled_pass_in_segments_equals_it_in_one(last, monkeypatch):
+    # the segments carry the modes' states and index the peak from the series' start: the same
+    # operations in the same order as one call over the whole series, so equal to the bit
+    means = _means(5_003)
+    models = [thermal.one_body(600.0), MODEL, thermal.two_body(1200.0, 2.0, 0.5), thermal.one_body(20.0)]
+    start = [thermal.initial_state(m) for m in models]
+    whole = thermal.block_means_states(models, means, 0.5, start, last)
+    monkeypatch.setattr(thermal, "SEGMENT", 1000)
+    assert thermal.block_means_states(models, means, 0.5, start, last) == whole
+
+
+def test_a_block_series_kept_on_disk_reads_back_what_was_appended():
+    # issue 12: past its memory limit the series goes to a temporary file; every slice must
+    # give back the very float64 values appended (the filters read SEGMENT blocks at a time)
+    means = _means(10_007)
+    kept, spilled = BlockSeries(), BlockSeries(in_memory=3000)
+    for lo in range(0, means.size, 777):
+        kept.append(means[lo : lo + 777])
+        spilled.append(means[lo : lo + 777])
+    assert spilled._file is not None and kept._file is None
+    for s in (kept, spilled):
+        assert len(s) == s.size == means.size
+        for lo, hi in [(0, 10_007), (0, 1), (2999, 3001), (10_000, 20_000), (5, 5)]:
+            assert s[lo:hi].tobytes() == means[lo:hi].tobytes()
+        assert np.array(s).tobytes() == means.tobytes()
+        assert pickle.loads(pickle.dumps(s))[0:10_007].tobytes() == means.tobytes()  # a worker's result
+    with pytest.raises(TypeError):
+        spilled[3]
+    spilled.close()
+    assert spilled._file is None
+
+
+def test_the_filters_read_a_spilled_series_as_they_read_an_array(monkeypatch):
+    monkeypatch.setattr(thermal, "SEGMENT", 1000)
+    means = _means(4_321)
+    series = BlockSeries(in_memory=100)
+    series.append(means)
+    models = [thermal.one_body(600.0), MODEL]
+    start = [thermal.initial_state(m) for m in models]
+    assert thermal.block_means_states(models, series, 0.5, start, 0.2) == thermal.block_means_states(
+        models, means, 0.5, start, 0.2
+    )
+    a = list(thermal.filter_block_means_segments(MODEL, series, 0.5, start[1], 0.2))
+    b = list(thermal.filter_block_means_segments(MODEL, means, 0.5, start[1], 0.2))
+    assert [(y.tobytes(), s) for y, s in a] == [(y.tobytes(), s) for y, s in b]
+
+
+def test_no_room_for_the_temporary_file_is_a_usage_error(tmp_path, monkeypatch):
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "missing"))
+    series = BlockSeries(in_memory=10)
+    with pytest.raises(UsageError, match=r"temporary file in .*missing.*TMPDIR"):
+        series.append(np.zeros(11))
