@@ -2,7 +2,7 @@
 
 Not a test: run by hand from the repository root, inside the venv, on a quiet machine:
 
-    python benchmarks/reduce_speed.py [--runs 3] [--cases actuator,hinge,sizes,csv,fleet] [--dir DIR]
+    python benchmarks/reduce_speed.py [--runs 3] [--cases actuator,hinge,sizes,csv,fleet] [--dir DIR] [--baseline BIN]
 
 Every case runs as a fresh process (the command line a user types), timed by wall clock
 with its peak resident memory (GNU time's maximum RSS); each is run ``--runs`` times,
@@ -20,6 +20,8 @@ printed. numba's on-disk cache is warmed once first (a user's second run). Cases
   cluster), and 1 000 flights of 100 k samples (memory flat in the number of flights).
 
 The files are written once into ``--dir`` (default: a temporary folder, removed after).
+``--baseline BIN`` (another install's bin folder, e.g. a clone of main's venv) runs each
+emaspec command with that install too, interleaved: before and after in the same run.
 """
 
 from __future__ import annotations
@@ -107,8 +109,19 @@ def _python(script: str, *args: str) -> list[str]:
     return [sys.executable, str(ROOT / "benchmarks" / script), *args]
 
 
+BASELINE: Path | None = None  # --baseline: another install's bin folder, run beside this one's
+
+
 def _measure(rows: list, label: str, commands: dict[str, list[str]], runs: int) -> None:
-    """Each command ``runs`` times, interleaved; medians of wall and the largest RSS into ``rows``."""
+    """Each command ``runs`` times, interleaved; medians of wall and the largest RSS into ``rows``.
+
+    With --baseline, every emaspec command also runs with the baseline's emaspec (the same
+    arguments, the same files), interleaved with it: a before/after in one run."""
+    if BASELINE is not None:
+        commands = dict(commands)
+        for name, command in list(commands.items()):
+            if command[0] == str(BIN / "emaspec"):
+                commands[f"{name} [baseline]"] = [str(BASELINE / "emaspec"), *command[1:]]
     walls = {k: [] for k in commands}
     rss = dict.fromkeys(commands, 0.0)
     for _ in range(runs):
@@ -126,7 +139,10 @@ def main() -> int:
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--cases", default="actuator,hinge,sizes,csv,fleet")
     parser.add_argument("--dir", type=Path, default=None, help="keep the generated files here")
+    parser.add_argument("--baseline", type=Path, default=None, help="bin folder of another install to run beside")
     args = parser.parse_args()
+    global BASELINE
+    BASELINE = args.baseline
     cases = set(args.cases.split(","))
     folder = args.dir or Path(tempfile.mkdtemp(prefix="emaspec-bench-"))
     folder.mkdir(parents=True, exist_ok=True)
