@@ -347,7 +347,7 @@ def reduce(
     ] = None,
     chunk_rows: Annotated[
         int, typer.Option("--chunk-rows", min=1000, metavar="N", help="Rows read at a time (at least 1000).")
-    ] = 1_000_000,
+    ] = 120_000,  # emaspec.profile.readers.CHUNK_ROWS (tests/test_cli.py holds them equal)
     workers: Annotated[
         Optional[int],
         typer.Option(

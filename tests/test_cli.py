@@ -361,3 +361,16 @@ def test_drivers_of_a_spec_without_dynamics(cli, tmp_path):
 def test_deep_check_reports_the_model_factor(cli):
     run = cli("check", "--no-config", "--deep", GOOD)
     assert run.code == 0 and "EMA-DYN-006" in run.out
+
+
+def test_reduce_reads_the_readers_chunk_by_default():
+    # the CLI states its default literally (the readers stay off the check path's imports)
+    import inspect
+
+    from emaspec import cli
+    from emaspec.profile.readers import CHUNK_ROWS
+    from emaspec.reduction.heap import MMAP_THRESHOLD
+
+    assert inspect.signature(cli.reduce).parameters["chunk_rows"].default == CHUNK_ROWS
+    # a chunk's float64 column stays under the threshold at which malloc maps blocks on their own
+    assert 8 * (CHUNK_ROWS + 1) < MMAP_THRESHOLD

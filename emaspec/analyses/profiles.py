@@ -76,7 +76,9 @@ def _limits(spec: Spec, ref: ProfileRef):
     return frame, ("rad" if rotary else "m"), ("N*m" if rotary else "N")
 
 
-def check_profiles(spec: Spec, folder: Path, chunk_rows: int = 1_000_000, allow_outside: bool = False) -> ProfilesCheck:
+def check_profiles(
+    spec: Spec, folder: Path, chunk_rows: int | None = None, allow_outside: bool = False
+) -> ProfilesCheck:
     """Every profile read through once, chunk by chunk: the first problem of each kind, and what it holds.
 
     The data must come from inside ``folder`` (links and symlinks resolved) unless ``allow_outside``.

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from emaspec.profile.columns import column_map, column_scales
-from emaspec.profile.readers import RecordStream, Sampling, iter_chunks
+from emaspec.profile.readers import CHUNK_ROWS, RecordStream, Sampling, iter_chunks
 from emaspec.spec.model import ProfileRef, Spec
 
 
@@ -44,16 +44,17 @@ def record_stream(
     ref: ProfileRef,
     folder: Path,
     names: Sequence[str] | str | None = None,
-    chunk_rows: int = 1_000_000,
+    chunk_rows: int | None = None,
     allow_outside: bool = False,
 ) -> RecordStream:
     """One flight's record, scaled to SI and checked chunk by chunk (emaspec.profile.readers.iter_chunks).
 
     ``names``: the flight's file, or its segments in order, from ``folder`` (default the
-    profile's one flight). The data must come from inside ``folder`` (the spec's), links and
-    symlinks resolved, unless ``allow_outside``.
+    profile's one flight); ``chunk_rows`` default CHUNK_ROWS. The data must come from inside
+    ``folder`` (the spec's), links and symlinks resolved, unless ``allow_outside``.
     """
     names = flight_names(ref, folder) if names is None else (names,) if isinstance(names, str) else tuple(names)
     paths = [folder / name for name in names]
     root = None if allow_outside else folder
-    return iter_chunks(paths, column_map(ref), column_scales(spec, ref), chunk_rows, sampling_of(ref), root)
+    rows = CHUNK_ROWS if chunk_rows is None else chunk_rows
+    return iter_chunks(paths, column_map(ref), column_scales(spec, ref), rows, sampling_of(ref), root)

@@ -27,6 +27,7 @@ import numpy as np
 
 from emaspec import reduced as doc
 from emaspec.errors import UsageError
+from emaspec.profile.readers.base import CHUNK_ROWS
 from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
 from emaspec.reduction.bench import BENCH_FILES, test_profile_files, write_test_profiles
 from emaspec.reduction.document import (
@@ -73,7 +74,7 @@ def profile_stream(
     ref: ProfileRef,
     folder: Path,
     dynamics=None,
-    chunk_rows: int = 1_000_000,
+    chunk_rows: int = CHUNK_ROWS,
     limits=None,
     allow_outside: bool = False,
     name: str | None = None,
@@ -96,7 +97,7 @@ def reduce_file(
     name: str | tuple[str, ...],
     count: int,
     dynamics=None,
-    chunk_rows: int = 1_000_000,
+    chunk_rows: int = CHUNK_ROWS,
     limits=None,
     allow_outside: bool = False,
     progress: Callable[[int], None] | None = None,
@@ -123,7 +124,7 @@ def reduce_profile(
     ref: ProfileRef,
     folder: Path,
     dynamics=None,
-    chunk_rows: int = 1_000_000,
+    chunk_rows: int = CHUNK_ROWS,
     progress: Callable[[int], None] | None = None,
     limits=None,
     allow_outside: bool = False,
@@ -144,7 +145,7 @@ def reduce_spec(
     spec: Spec,
     spec_file: Path,
     dynamics=None,
-    chunk_rows: int = 1_000_000,
+    chunk_rows: int = CHUNK_ROWS,
     progress: Callable[[int], None] | None = None,
     limits=None,
     allow_outside: bool = False,

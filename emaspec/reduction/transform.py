@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from emaspec.errors import UsageError
+from emaspec.profile.readers.base import CHUNK_ROWS
 from emaspec.profile.readers.validate import NO_LABEL
 from emaspec.reduction.filter import Differences, dynamic_filter
 from emaspec.reduction.read import raw_chunks
@@ -112,7 +113,7 @@ class ProfileStream:
     spec: Spec
     ref: ProfileRef
     folder: Path
-    chunk_rows: int = 1_000_000
+    chunk_rows: int = CHUNK_ROWS
     dynamics: object | None = None
     link: object | None = None
     model: object | None = None

@@ -60,6 +60,7 @@ from emaspec.profile.readers import csvfile, hdf5, matlab, parquet
 from emaspec.profile.readers import validate as v
 from emaspec.profile.readers.align import RecordStats, RecordStream
 from emaspec.profile.readers.base import (
+    CHUNK_ROWS,
     DUPLICATES,
     EXTENSIONS,
     GAP_FACTOR,
@@ -129,7 +130,7 @@ def iter_chunks(
     path: str | os.PathLike | Sequence[str | os.PathLike],
     columns: Mapping[str, str],
     scale: Mapping[str, float] | None = None,
-    chunk_rows: int = 1_000_000,
+    chunk_rows: int = CHUNK_ROWS,
     sampling: Sampling | None = None,
     root: str | os.PathLike | None = None,
 ) -> RecordStream:
@@ -197,6 +198,7 @@ _SOURCES = {
 }
 
 __all__ = [
+    "CHUNK_ROWS",
     "DUPLICATES",
     "EXTENSIONS",
     "GAP_FACTOR",

@@ -24,6 +24,12 @@ EXTENSIONS = (".csv", ".csv.gz", ".parquet", ".mat", ".h5", ".hdf5")
 # within JITTER (the mean step of each further window of STEP_WINDOW steps against h).
 JITTER = 0.2  # default largest relative deviation of a step from the record's step [-]
 STEP_WINDOW = 65_536  # steps the record's step is the mean of, and the windows of the rate check [-]
+# rows a stream reads and hands on at a time: a chunk's float64 column (960 kB) and each
+# temporary of its size stay under the 1 MiB at which malloc maps a block on its own
+# (emaspec.reduction.heap.MMAP_THRESHOLD), so they are served from and freed to the heap:
+# no page fault on every page of every temporary (a million-row chunk spent a fifth of a
+# reduction's time in the kernel, faulting 8 MB blocks in), and a smaller working set
+CHUNK_ROWS = 120_000
 RATE_TOLERANCE = 1e-3  # largest relative change of the mean step from window to window [-]
 GAP_FACTOR = 1.5  # without resample: a step over 1.5 record steps is a gap (a lost sample at least) [-]
 # With resample: the longest step interpolated across, by default; half the period of the

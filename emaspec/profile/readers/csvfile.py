@@ -26,7 +26,9 @@ from emaspec.profile.readers.base import ProfileError
 from emaspec.profile.readers.validate import check_names, concatenated, distinct, label_problem, shown
 
 CAREFUL_ROWS = 65_536  # rows per chunk of the stdlib csv path
-CSV_BLOCK = 16 << 20  # bytes per block of the streaming pyarrow CSV reader
+# bytes per block of the streaming pyarrow CSV reader: its columns stay under the mmap threshold,
+# as a chunk's do (readers.base.CHUNK_ROWS; 16 MiB blocks cost 100-300 MB more peak RSS on 10 M rows)
+CSV_BLOCK = 1 << 20
 # what a damaged gzip stream or file raises while it is read
 _READ_ERRORS = (csv.Error, UnicodeDecodeError, OSError, EOFError, zlib.error)
 
