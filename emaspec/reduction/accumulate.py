@@ -21,7 +21,6 @@ import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -351,12 +350,13 @@ def accumulate_profile(
     no_phase = None
     t_first = t_last = math.nan
     rows = 0
+    from emaspec.fileio import sha256_of
     from emaspec.profile.record import flight_names
 
     given = name or stream.name
     names = flight_names(ref, stream.folder) if given is None else (given,) if isinstance(given, str) else tuple(given)
     stream.name = names
-    digests = [_Digest(stream.folder / n) for n in names]
+    digests = [_Background(sha256_of, stream.folder / n) for n in names]
     behind = _Behind()  # the rainflow counts and severe points of a chunk, on a second thread
     for c in stream:
         if heat is None:
@@ -524,26 +524,26 @@ def _overflow(ref: ProfileRef, c, laws, rows: int, stream) -> ProfileError:
     return ProfileError(where[0], message, name, where[1])
 
 
-class _Digest:
-    """The SHA-256 of a file, computed in a thread while the stream reads the same file (hashlib releases
-    the GIL on large blocks, and the pages are then in the system's cache for the reader)."""
+class _Background:
+    """``work(*args)`` on a thread of its own; ``result()`` waits for it and returns its value (its
+    error raised in the caller's thread). The file digest runs so while the stream reads the same
+    file (hashlib releases the GIL on large blocks, and the pages are then in the system's cache
+    for the reader)."""
 
-    def __init__(self, path: Path) -> None:
+    def __init__(self, work, *args) -> None:
         import threading
 
-        self._path, self._value, self._error = path, "", None
-        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._value, self._error = None, None
+        self._thread = threading.Thread(target=self._run, args=(work, args), daemon=True)
         self._thread.start()
 
-    def _run(self) -> None:
-        from emaspec.fileio import sha256_of
-
+    def _run(self, work, args) -> None:
         try:
-            self._value = sha256_of(self._path)
-        except Exception as exc:  # re-raised in the caller's thread by result()
+            self._value = work(*args)
+        except BaseException as exc:  # re-raised in the caller's thread by result()
             self._error = exc
 
-    def result(self) -> str:
+    def result(self):
         self._thread.join()
         if self._error is not None:
             raise self._error
@@ -572,30 +572,17 @@ class _Behind:
     the same calls in the same order as in a serial loop: the same results, byte for byte."""
 
     def __init__(self) -> None:
-        self._thread = None
-        self._error: BaseException | None = None
+        self._last: _Background | None = None
 
     def submit(self, work, *args) -> None:
         """Run ``work(*args)`` once the previous work is done (its error raised here, if any)."""
-        import threading
-
         self.wait()
-        self._thread = threading.Thread(target=self._run, args=(work, args), daemon=True)
-        self._thread.start()
-
-    def _run(self, work, args) -> None:
-        try:
-            work(*args)
-        except BaseException as exc:  # re-raised in the reading thread by wait()
-            self._error = exc
+        self._last = _Background(work, *args)
 
     def wait(self) -> None:
-        if self._thread is not None:
-            self._thread.join()
-            self._thread = None
-        if self._error is not None:
-            error, self._error = self._error, None
-            raise error
+        last, self._last = self._last, None
+        if last is not None:
+            last.result()
 
 
 def _count_and_front(c, codes, load_cycles, stroke_cycles, phase_cycles, severe) -> None:
