@@ -357,66 +357,66 @@ def accumulate_profile(
     names = flight_names(ref, stream.folder) if given is None else (given,) if isinstance(given, str) else tuple(given)
     stream.name = names
     digests = [_Background(sha256_of, stream.folder / n) for n in names]
-    behind = _Behind()  # the rainflow counts and severe points of a chunk, on a second thread
-    for c in stream:
-        if heat is None:
-            heat = _Thermal(stream.step)
-            heat.per_block = thermal.block_length((fastest,), stream.step, THERMAL_BLOCK, THERMAL_TOLERANCE)
-            heat_state[0] = heat.per_block
-            t_first = float(c.t[0])
-        t_last = float(c.t[-1])
-        need = max(1, math.ceil((t_last - t_first) / eq.time_interval))
-        if need > MAX_TIME_INTERVALS:
-            raise UsageError(
-                f"profile {ref.id}: mission.equivalents.time_interval {eq.time_interval:g} s cuts its"
-                f" {t_last - t_first:g} s into more than {MAX_TIME_INTERVALS} intervals; give a longer one"
+    with _Behind() as behind:  # the rainflow counts and severe points of a chunk, on a second thread
+        for c in stream:
+            if heat is None:
+                heat = _Thermal(stream.step)
+                heat.per_block = thermal.block_length((fastest,), stream.step, THERMAL_BLOCK, THERMAL_TOLERANCE)
+                heat_state[0] = heat.per_block
+                t_first = float(c.t[0])
+            t_last = float(c.t[-1])
+            need = max(1, math.ceil((t_last - t_first) / eq.time_interval))
+            if need > MAX_TIME_INTERVALS:
+                raise UsageError(
+                    f"profile {ref.id}: mission.equivalents.time_interval {eq.time_interval:g} s cuts its"
+                    f" {t_last - t_first:g} s into more than {MAX_TIME_INTERVALS} intervals; give a longer one"
+                )
+            if need > n_time:  # the record goes on: more time intervals (the edges k * interval keep their prefix)
+                grown = np.zeros((kernel.BINNED, need + 2))
+                grown[:, : n_time + 1] = by_time[:, :-1]
+                grown[:, -1] = by_time[:, -1]
+                by_time, n_time = grown, need
+                time_edges = np.arange(n_time + 1) * eq.time_interval
+            if c.phase is None:
+                if no_phase is None or no_phase.size < c.t.size:
+                    no_phase = np.full(c.t.size, -1, dtype=np.int64)
+                codes = no_phase[: c.t.size]
+            else:
+                codes = phases.codes(c.phase, stream.phases)
+            if len(phases.names) > phase_time.size:
+                grow = len(phases.names) - phase_time.size
+                phase_time = np.concatenate((phase_time, np.zeros(grow)))
+                phase_damage = np.concatenate((phase_damage, np.zeros((kernel.ROWS, grow))), axis=1)
+                phase_cycles += [(Rainflow(), Rainflow()) for _ in range(grow)]
+                phase_max = np.concatenate((phase_max, np.zeros((3, grow))), axis=1)
+            blocks = np.empty(c.t.size // heat.per_block + 1)
+            done = kernel.accumulate(
+                *(np.ascontiguousarray(v, dtype=np.float64) for v in (c.t, c.x, c.v, c.a, c.load)),
+                codes,
+                t_first,
+                law_array,
+                time_edges,
+                stroke_edges,
+                carry,
+                total,
+                by_time,
+                by_stroke,
+                phase_time,
+                phase_damage,
+                phase_max,
+                extremes,
+                heat_state,
+                blocks,
             )
-        if need > n_time:  # the record goes on: more time intervals (the edges k * interval keep their prefix)
-            grown = np.zeros((kernel.BINNED, need + 2))
-            grown[:, : n_time + 1] = by_time[:, :-1]
-            grown[:, -1] = by_time[:, -1]
-            by_time, n_time = grown, need
-            time_edges = np.arange(n_time + 1) * eq.time_interval
-        if c.phase is None:
-            if no_phase is None or no_phase.size < c.t.size:
-                no_phase = np.full(c.t.size, -1, dtype=np.int64)
-            codes = no_phase[: c.t.size]
-        else:
-            codes = phases.codes(c.phase, stream.phases)
-        if len(phases.names) > phase_time.size:
-            grow = len(phases.names) - phase_time.size
-            phase_time = np.concatenate((phase_time, np.zeros(grow)))
-            phase_damage = np.concatenate((phase_damage, np.zeros((kernel.ROWS, grow))), axis=1)
-            phase_cycles += [(Rainflow(), Rainflow()) for _ in range(grow)]
-            phase_max = np.concatenate((phase_max, np.zeros((3, grow))), axis=1)
-        blocks = np.empty(c.t.size // heat.per_block + 1)
-        done = kernel.accumulate(
-            *(np.ascontiguousarray(v, dtype=np.float64) for v in (c.t, c.x, c.v, c.a, c.load)),
-            codes,
-            t_first,
-            law_array,
-            time_edges,
-            stroke_edges,
-            carry,
-            total,
-            by_time,
-            by_stroke,
-            phase_time,
-            phase_damage,
-            phase_max,
-            extremes,
-            heat_state,
-            blocks,
-        )
-        if not (np.isfinite(total).all() and np.isfinite(heat_state[1:4]).all()):
-            raise _overflow(ref, c, laws, rows, stream)
-        rows += c.t.size
-        if done:
-            heat.blocks.append(blocks[:done])
-        behind.submit(_count_and_front, c, codes, load_cycles, stroke_cycles, phase_cycles, severe)
-        if progress:
-            progress(c.t.size)
-    behind.wait()
+            if not (np.isfinite(total).all() and np.isfinite(heat_state[1:4]).all()):
+                raise _overflow(ref, c, laws, rows, stream)
+            rows += c.t.size
+            if done:
+                heat.blocks.append(blocks[:done])
+            behind.submit(_count_and_front, c, codes, load_cycles, stroke_cycles, phase_cycles, severe)
+            if progress:
+                progress(c.t.size)
+        behind.wait()
     if heat is None:
         raise UsageError(f"profile {ref.id}: no samples")
     heat.finish(float(heat_state[1]), int(heat_state[2]))
@@ -568,21 +568,51 @@ def _dynamic_filter(stream) -> doc.DynamicFilter | None:
 class _Behind:
     """A chunk's work that only adds to accumulators of its own (the rainflow counts and the severe
     points), done on a second thread while this one reads, filters and transforms the next chunk
-    (the kernels release the GIL). One chunk at a time and in order, so every accumulator sees
-    the same calls in the same order as in a serial loop: the same results, byte for byte."""
+    (the kernels release the GIL). In order, on one thread, so every accumulator sees the same
+    calls in the same order as in a serial loop: the same results, byte for byte. At most one
+    chunk waits for it (memory: two chunks behind at most)."""
 
     def __init__(self) -> None:
-        self._last: _Background | None = None
+        import queue
+        import threading
+
+        self._queue: queue.Queue = queue.Queue(maxsize=1)
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while (item := self._queue.get()) is not None:
+            if self._error is None:
+                try:
+                    item[0](*item[1])
+                except BaseException as exc:  # re-raised in the reading thread by submit() or wait()
+                    self._error = exc
 
     def submit(self, work, *args) -> None:
-        """Run ``work(*args)`` once the previous work is done (its error raised here, if any)."""
-        self.wait()
-        self._last = _Background(work, *args)
+        """Queue ``work(*args)`` after the work before it (an error of that work raised here)."""
+        self._raise()
+        self._queue.put((work, args))
 
     def wait(self) -> None:
-        last, self._last = self._last, None
-        if last is not None:
-            last.result()
+        """All the queued work done (its error raised here); the thread ends."""
+        self.close()
+        self._raise()
+
+    def close(self) -> None:
+        if self._thread.is_alive():
+            self._queue.put(None)
+            self._thread.join()
+
+    def __enter__(self) -> _Behind:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()  # also when the stream fails: the thread never outlives the reduction
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            raise self._error
 
 
 def _count_and_front(c, codes, load_cycles, stroke_cycles, phase_cycles, severe) -> None:
