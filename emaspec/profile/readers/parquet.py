@@ -22,6 +22,16 @@ def _parquet_file(file: str, path: str, columns: Mapping[str, str]):
     except ProfileError:
         handle.close()
         raise
+    phase = columns.get("phase")
+    kind = handle.schema_arrow.field(phase).type if phase is not None else None
+    if kind is not None and (pa.types.is_string(kind) or pa.types.is_large_string(kind)):
+        # labels read as the file's dictionary and codes (Parquet stores text dictionary-encoded):
+        # no string a row decoded then hashed again to code it, which took five times as long
+        handle.close()
+        try:
+            handle = pa.parquet.ParquetFile(path, pre_buffer=False, read_dictionary=[phase])
+        except (pa.ArrowException, OSError) as exc:
+            raise ProfileError(file, f"not a readable Parquet file: {exc}") from None
     return pa, handle
 
 
