@@ -35,6 +35,7 @@ import numpy as np
 
 from emaspec.profile.readers.base import GAP_FACTOR, MAX_RESAMPLED, ProfileError, Sampling
 from emaspec.profile.readers.clock import Clock, ClockStats, Part
+from emaspec.profile.readers.prefetch import prefetched
 from emaspec.profile.readers.validate import Phases
 
 MAX_RUNS = 100_000  # runs of consecutive file rows ``locate`` keeps (a run ends at each dropped sample)
@@ -227,7 +228,10 @@ class RecordStream:
 
     def _segments(self, columns: dict, missing: bool):
         for name, real in self.files:
-            yield name, self._coded(self.source(name, real, columns, self.chunk_rows, missing))
+            parts = self.source(name, real, columns, self.chunk_rows, missing)
+            if self.chunk_rows is not None:  # streaming: the next part decoded while this one is used
+                parts = prefetched(parts)
+            yield name, self._coded(parts)
 
     def _coded(self, parts: Iterable[dict]) -> Iterator[dict]:
         """A file's parts with their phase labels as the record's codes (from here on, labels are codes)."""
