@@ -319,8 +319,8 @@ def front_indices(a, f) -> np.ndarray:
 
 def _large_front_indices(a: np.ndarray, f: np.ndarray) -> np.ndarray:
     """front_indices of many points: the six fronts' prefilters in one compiled pass over the points
-    (front_kernel.quadrant_candidates, the same test as ``candidates`` on each quadrant, so the
-    same candidates), then each front's exact sweep on its few candidates."""
+    (front_kernel.quadrant_candidates: the binned test of ``candidates`` on each quadrant, which
+    drops only dominated points), then each front's exact sweep on its few candidates."""
     from emaspec.physics.front_kernel import _FIRST, _SIGNS, FRONTS, quadrant_candidates
 
     index, bits = quadrant_candidates(np.ascontiguousarray(a), np.ascontiguousarray(f), 4096, _FIRST, _SIGNS)

@@ -67,35 +67,44 @@ _SIGNS = np.array([[sx, sy] for _, _, sx, sy in FRONTS])
 def quadrant_candidates(a, f, bins, first, signs):  # pragma: no cover - compiled
     """The points that may lie on any of the six fronts, and for each a bit set of those fronts.
 
-    The prefilter of ``candidates`` for each front over its own quadrant, in three passes over
-    the points and no copy of them (the fronts' x ranges, each bin's best point, the test);
-    returns (indices, bits): bit k set where the point is kept for front k.
+    The binned test of ``candidates`` for each front over its own quadrant, in three passes
+    over the points and no copy of them: the quadrants' |a| ranges (a front's x range is its
+    quadrant's, or its negation), each bin's best point, the test. Like ``candidates`` it
+    drops only points some other point dominates, so the exact sweep on what it keeps gives
+    each front whole; returns (indices, bits): bit k set where the point is kept for front k.
     """
     n = a.shape[0]
     m = signs.shape[0]
-    lo = np.full(m, np.inf)
-    hi = np.full(m, -np.inf)
     quadrant = np.empty(n, dtype=np.int8)
+    qlo = np.full(5, np.inf)
+    qhi = np.full(5, -np.inf)
     for i in range(n):
-        q = (2 if a[i] < 0.0 else 0) + (1 if f[i] < 0.0 else 0)
-        if a[i] != a[i] or f[i] != f[i]:
-            q = 4
+        ai = a[i]
+        fi = f[i]
+        q = (2 if ai < 0.0 else 0) + (1 if fi < 0.0 else 0)
+        if ai != ai or fi != fi:
+            q = 4  # a NaN: in no quadrant (as the masks of front_indices)
         quadrant[i] = q
+        x = abs(ai)
+        qlo[q] = min(qlo[q], x)
+        qhi[q] = max(qhi[q], x)
+    lo = np.zeros(m)
+    scale = np.zeros(m)  # bins per unit of x
+    for q in range(4):
         for k in range(first[q], first[q + 1]):
-            x = signs[k, 0] * abs(a[i])
-            lo[k] = min(lo[k], x)
-            hi[k] = max(hi[k], x)
-    width = np.ones(m)
-    for k in range(m):
-        if hi[k] > lo[k]:
-            width[k] = (hi[k] - lo[k]) / bins
+            lo[k] = qlo[q] if signs[k, 0] > 0.0 else -qhi[q]
+            if qhi[q] > qlo[q]:
+                scale[k] = bins / (qhi[q] - qlo[q])
     best = np.full((m, bins + 1), -np.inf)
     best_x = np.full((m, bins + 1), -np.inf)
     for i in range(n):
         q = quadrant[i]
+        ax = abs(a[i])
+        fy = abs(f[i])
         for k in range(first[q], first[q + 1]):
-            x, y = signs[k, 0] * abs(a[i]), signs[k, 1] * abs(f[i])
-            b = min(int((x - lo[k]) / width[k]), bins)
+            x = signs[k, 0] * ax
+            y = signs[k, 1] * fy
+            b = min(int((x - lo[k]) * scale[k]), bins)
             if y > best[k, b] or (y == best[k, b] and x > best_x[k, b]):
                 best[k, b] = y
                 best_x[k, b] = x
@@ -104,17 +113,19 @@ def quadrant_candidates(a, f, bins, first, signs):  # pragma: no cover - compile
         run = -np.inf
         for b in range(bins, -1, -1):
             above[k, b] = run
-            if best[k, b] > run:
-                run = best[k, b]
+            run = max(run, best[k, b])
     index = np.empty(n, dtype=np.int64)
     bits = np.empty(n, dtype=np.int64)
     count = 0
     for i in range(n):
         q = quadrant[i]
+        ax = abs(a[i])
+        fy = abs(f[i])
         mask = 0
         for k in range(first[q], first[q + 1]):
-            x, y = signs[k, 0] * abs(a[i]), signs[k, 1] * abs(f[i])
-            b = min(int((x - lo[k]) / width[k]), bins)
+            x = signs[k, 0] * ax
+            y = signs[k, 1] * fy
+            b = min(int((x - lo[k]) * scale[k]), bins)
             if y >= above[k, b] and (x > best_x[k, b] or (x == best_x[k, b] and y == best[k, b])):
                 mask |= 1 << k
         if mask:
