@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,7 +43,9 @@ LEVELS = 3  # halvings of the one-octave grid: 1/8 octave
 TOLERANCE = 1.0 / 256  # of the least pair's factors [octave]
 CRITERION = "least max(V/V_paper, A/A_paper), then each limit lowered alone"
 
-Evaluate = Callable[[float, float, bool], list]  # (V, A, fail_fast) -> [Check], quick step simulations
+# (V, A) -> (met, met with a limit reached) per requirement of requirement_paths, as Simulator.flags
+Flags = Callable[[float, float], tuple[np.ndarray, np.ndarray]]
+Missed = Callable[[float, float], "str | None"]  # (V, A) -> the first requirement missed, None if all met
 
 
 @dataclass(frozen=True)
@@ -178,10 +181,15 @@ def _octaves(floor: float, corner: float, paper: float) -> tuple[int, int]:
 
 
 class _Mapper:
-    """Simulates nodes of the fine grid (index j over A, i over V) and keeps their flags."""
+    """Simulates nodes of the fine grid (index j over A, i over V) and keeps their flags.
 
-    def __init__(self, evaluate: Evaluate, paths, vp, ap, u0, w0, nu, nw) -> None:
-        self.evaluate, self.index = evaluate, {p: r for r, p in enumerate(paths)}
+    The nodes of one refinement pass are independent: with a pool they are simulated on
+    its threads (the kernels release the GIL), each node's flags written to its own
+    cells, so the map is the same whatever the order they finish in.
+    """
+
+    def __init__(self, flags: Flags, pool, paths, vp, ap, u0, w0, nu, nw) -> None:
+        self.flags, self.pool, self.index = flags, pool, {p: r for r, p in enumerate(paths)}
         self.vp, self.ap, self.u0, self.w0 = vp, ap, u0, w0
         # refinement follows each step's boundary and the harmonic table's, not each band bound's
         groups = sorted({_group(p) for p in paths})
@@ -197,24 +205,23 @@ class _Mapper:
         step = 2.0**-LEVELS
         return 2.0 ** (self.u0 + i * step), 2.0 ** (self.w0 + j * step)
 
-    def run(self, j: int, i: int) -> None:
-        fu, fw = self.factors(j, i)
-        checks = self.evaluate(fu * self.vp, fw * self.ap, False)
-        self.count += 1
-        rows = np.fromiter((self.index[c.path] for c in checks), dtype=np.intp, count=len(checks))
-        missed = np.fromiter((not c.passed for c in checks), dtype=float, count=len(checks))
-        limited = np.fromiter((c.saturated for c in checks), dtype=float, count=len(checks))
-        n = len(self.index)
-        self.passes[:, j, i] = np.bincount(rows, weights=missed, minlength=n) == 0
-        self.saturated[:, j, i] = (np.bincount(rows, weights=limited, minlength=n) > 0) & self.passes[:, j, i]
-        self.known[j, i] = self.evaluated[j, i] = True
+    def _flags(self, node: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+        fu, fw = self.factors(*node)
+        return self.flags(fu * self.vp, fw * self.ap)
+
+    def run(self, nodes: list[tuple[int, int]]) -> None:
+        """Simulate every node of ``nodes`` (on the pool's threads where there is one)."""
+        results = self.pool.map(self._flags, nodes) if self.pool is not None else map(self._flags, nodes)
+        for (j, i), (met, limited) in zip(nodes, results, strict=True):
+            self.passes[:, j, i] = met
+            self.saturated[:, j, i] = limited
+            self.known[j, i] = self.evaluated[j, i] = True
+        self.count += len(nodes)
 
     def refine(self) -> None:
         nw, nu = self.known.shape
         s = 2**LEVELS
-        for j in range(0, nw, s):
-            for i in range(0, nu, s):
-                self.run(j, i)
+        self.run([(j, i) for j in range(0, nw, s) for i in range(0, nu, s)])
         while s > 1:
             half = s // 2
             todo, uniform = set(), []
@@ -229,9 +236,7 @@ class _Mapper:
                         todo.update(
                             ((j + half, i), (j, i + half), (j + half, i + half), (j + s, i + half), (j + half, i + s))
                         )
-            for j, i in sorted(todo):
-                if not self.known[j, i]:
-                    self.run(j, i)
+            self.run([(j, i) for j, i in sorted(todo) if not self.known[j, i]])
             for j, i in uniform:
                 for jj, ii in (
                     (j + half, i),
@@ -246,8 +251,12 @@ class _Mapper:
             s = half
 
 
-def map_region(spec: Spec, result: DynamicsResult, evaluate: Evaluate) -> PassRegion:
-    """The pass region of every requirement over (V, A), refined at its boundaries."""
+def map_region(spec: Spec, result: DynamicsResult, flags: Flags, workers: int = 1) -> PassRegion:
+    """The pass region of every requirement over (V, A), refined at its boundaries.
+
+    ``flags`` must be safe to call from ``workers`` threads at once; the region is the same
+    for any number of workers (each node is simulated alone, its flags kept in its cells).
+    """
     vp, ap = result.max_speed.value, result.max_acceleration.value
     fv, fa = floors(spec)
     cv, ca = linear_corner(spec, result)
@@ -255,8 +264,13 @@ def map_region(spec: Spec, result: DynamicsResult, evaluate: Evaluate) -> PassRe
     w0, w1 = _octaves(fa, ca * 1.01, ap)
     n = 2**LEVELS
     nu, nw = (u1 - u0) * n + 1, (w1 - w0) * n + 1
-    m = _Mapper(evaluate, requirement_paths(spec), vp, ap, u0, w0, nu, nw)
-    m.refine()
+    if workers > 1:
+        with ThreadPoolExecutor(workers, thread_name_prefix="emaspec-region") as pool:
+            m = _Mapper(flags, pool, requirement_paths(spec), vp, ap, u0, w0, nu, nw)
+            m.refine()
+    else:
+        m = _Mapper(flags, None, requirement_paths(spec), vp, ap, u0, w0, nu, nw)
+        m.refine()
     step = 2.0**-LEVELS
     return PassRegion(
         vp,
@@ -304,16 +318,15 @@ def _least(mask: np.ndarray, region: PassRegion) -> tuple[int, int]:
 class _Search:
     """The least pair's polish in log2 factors (u, w), every probe a fail-fast simulation."""
 
-    def __init__(self, evaluate: Evaluate, vp: float, ap: float, u_floor: float, w_floor: float) -> None:
-        self.evaluate, self.vp, self.ap = evaluate, vp, ap
+    def __init__(self, missed: Missed, vp: float, ap: float, u_floor: float, w_floor: float) -> None:
+        self.first_missed, self.vp, self.ap = missed, vp, ap
         self.floor = (u_floor, w_floor)
         self.count = 0
 
     def missed(self, u: float, w: float) -> str | None:
         """The first requirement missed at (u, w), or None where every one is met."""
         self.count += 1
-        checks = self.evaluate(2.0**u * self.vp, 2.0**w * self.ap, True)
-        return next((c.path for c in checks if not c.passed), None)
+        return self.first_missed(2.0**u * self.vp, 2.0**w * self.ap)
 
     def along_box(self, u: float, w: float, step: float) -> tuple[float, float]:
         """From a passing (u, w): the least c on (min(u, c), min(w, c)) above max(u, w) - step."""
@@ -351,7 +364,7 @@ class _Search:
         return hi, why
 
 
-def least_pair(region: PassRegion, evaluate: Evaluate) -> LeastPair | None:
+def least_pair(region: PassRegion, missed: Missed) -> LeastPair | None:
     """The least passing pair by CRITERION, simulated at the end; None where no node passes."""
     together = region.together & region.evaluated
     if not together.any():
@@ -360,7 +373,7 @@ def least_pair(region: PassRegion, evaluate: Evaluate) -> LeastPair | None:
     step = 2.0**-LEVELS
     u, w = math.log2(region.speed_factors[i]), math.log2(region.acceleration_factors[j])
     search = _Search(
-        evaluate,
+        missed,
         region.paper_speed,
         region.paper_acceleration,
         math.log2(region.speed_factors[0]),

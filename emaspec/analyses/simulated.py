@@ -17,6 +17,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from emaspec.analyses.constraints import path_text
 from emaspec.analyses.dynamics import DynamicsResult
 from emaspec.physics import dynamics as dyn
@@ -128,21 +130,24 @@ def step_duration(step, model: sat.Loop) -> float:
     return min(3.0 * step.response_time + 2.0 * traverse + 10.0 / (model.xi * model.wn), 120.0)
 
 
-def harmonic_response(model: sat.Loop, amplitude: float, omega: float, dt: float) -> tuple[float, float, str]:
+def harmonic_response(
+    model: sat.Loop, amplitude: float, omega: float, dt: float, memo: dict | None = None
+) -> tuple[float, float, str]:
     """Gain [-], phase [rad] and method of the saturated model under amplitude*sin(omega t).
 
     Starts from the linear steady state; if its speed demand and acceleration stay within
     the limits, the linear solution is the saturated model's own, so gain and phase are
     exact (method "linear"). Else it is simulated until the transient has gone (at least
     3 periods and 10 time constants 1/(xi wn)), and the first harmonic of 2 more periods
-    is measured (method "simulated": the model then saturates).
+    is measured (method "simulated": the model then saturates). ``memo``: the kernel's
+    memo of one run (kernel.sine_response), kept by the caller.
     """
     x0, v0, v_ref_peak, a_peak = sat.linear_steady_state(amplitude, omega, model.wn, model.xi)
     if v_ref_peak <= model.v_max and a_peak <= model.a_max:
         return dyn.gain(omega, model.wn, model.xi), dyn.phase(omega, model.wn, model.xi), "linear"
     period = 2 * math.pi / omega
     settle = max(3, math.ceil(10.0 / (model.xi * model.wn) / period))
-    gain, phase, _ = kernel.sine_response(model, amplitude, omega, settle + 2, dt, x0, v0, 2)
+    gain, phase, _ = kernel.sine_response(model, amplitude, omega, settle + 2, dt, x0, v0, 2, memo)
     return gain, phase, "simulated"
 
 
@@ -162,7 +167,10 @@ class Simulator:
 
     What does not depend on the limits is prepared once: the requirement paths, and the
     harmonic points' linear steady state, whose checks hold wherever V and A are at
-    least its peaks.
+    least its peaks. What it has simulated is kept in memory (the kernels' memo, never on
+    disk), so that a later pair under which no limit acts differently gets the earlier
+    simulation's answer, the same to the last bit (kernel.sine_response, step_response).
+    Safe to call from several threads at once (the kernels release the GIL).
     """
 
     def __init__(self, spec: Spec, result: DynamicsResult) -> None:
@@ -176,6 +184,8 @@ class Simulator:
         self.amplitude = h.amplitude if h else 0.0
         points = sorted(result.harmonic_points if h else (), key=lambda p: -p.omega)  # high first: fail fast
         self.points = tuple(self._point(h.bands[p.band], p.band, p.omega) for p in points)
+        self._memo: dict = {}  # the kernels' memo of this simulator's runs (kernel.sine_response, step_response)
+        self._rows: dict = {}  # flags' row layout by requirement order
 
     def _point(self, band, index: int, omega: float) -> _Point:
         bounds = []
@@ -209,7 +219,7 @@ class Simulator:
         for step, time_path, overshoot_path in self.steps:
             limits = (step.response_time, step.overshoot) if quick else None
             time, overshoot, saturated, _ = kernel.step_response(
-                model, step.from_, step.to, step_duration(step, model), dt, limits
+                model, step.from_, step.to, step_duration(step, model), dt, limits, self._memo
             )
             yield Check(
                 time_path,
@@ -238,7 +248,7 @@ class Simulator:
             if p.v_peak <= model.v_max and p.a_peak <= model.a_max:
                 yield from p.linear
                 continue
-            gain, phase, _ = harmonic_response(model, self.amplitude, p.omega, self.dt)
+            gain, phase, _ = harmonic_response(model, self.amplitude, p.omega, self.dt, self._memo)
             yield from self._checks(p.bounds, gain, phase, "simulated", p.omega)
 
     def checks(self, speed: float, acceleration: float, fail_fast: bool = False, quick: bool = False) -> list[Check]:
@@ -256,6 +266,45 @@ class Simulator:
                 if fail_fast and not check.passed:
                     return out
         return out
+
+    def flags(self, speed: float, acceleration: float, paths: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """Which requirements of ``paths`` are met at (V, A), and which are met with a limit reached.
+
+        The pass-region map's view of ``checks(speed, acceleration, quick=True)``: met[r]
+        where no check of paths[r] misses, saturated[r] where one of them reached a limit
+        and it is met. The harmonic points the linear steady state answers (their peaks
+        under both limits) are taken together from their prepared checks, not one by one.
+        """
+        rows = self._rows.get(paths)
+        if rows is None:
+            rows = self._rows[paths] = self._layout(paths)
+        index, v_peaks, a_peaks, linear_missed = rows
+        missed = np.zeros(len(paths), dtype=bool)
+        limited = np.zeros(len(paths), dtype=bool)
+        model = sat.Loop(self.wn, self.xi, speed, acceleration)
+        for c in self._step_checks(model, True):
+            missed[index[c.path]] |= not c.passed
+            limited[index[c.path]] |= c.saturated
+        linear = (v_peaks <= speed) & (a_peaks <= acceleration)
+        if linear.any():
+            missed |= linear_missed[linear].any(axis=0)  # linear checks never reach a limit
+        for k in np.flatnonzero(~linear):
+            p = self.points[k]
+            gain, phase, _ = harmonic_response(model, self.amplitude, p.omega, self.dt, self._memo)
+            for c in self._checks(p.bounds, gain, phase, "simulated", p.omega):
+                missed[index[c.path]] |= not c.passed
+                limited[index[c.path]] = True
+        return ~missed, limited & ~missed
+
+    def _layout(self, paths: tuple[str, ...]):
+        index = {p: r for r, p in enumerate(paths)}
+        linear_missed = np.zeros((len(self.points), len(paths)), dtype=bool)
+        for k, p in enumerate(self.points):
+            for c in p.linear:
+                linear_missed[k, index[c.path]] |= not c.passed
+        v_peaks = np.array([p.v_peak for p in self.points])
+        a_peaks = np.array([p.a_peak for p in self.points])
+        return index, v_peaks, a_peaks, linear_missed
 
 
 def run_checks(

@@ -16,12 +16,17 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from dataclasses import dataclass
 
 from emaspec.analyses import pass_region as pr
 from emaspec.analyses.dynamics import DynamicsResult
 from emaspec.analyses.simulated import Check, Simulator, Unresolved, resolution_problems, run_checks
 from emaspec.spec.model import Spec
+
+# threads that simulate the pass region's nodes (the kernels release the GIL): at most two,
+# as many as there are cores; the region is the same for any number
+WORKERS = min(2, os.cpu_count() or 1)
 
 __all__ = ["Check", "Unresolved", "VerificationResult", "run_checks", "verify_dynamics"]
 
@@ -129,15 +134,21 @@ def verify_dynamics(spec: Spec, result: DynamicsResult) -> VerificationResult | 
         return VerificationResult(tuple(sim.checks(math.inf, math.inf)))
     checks = tuple(sim.checks(result.max_speed.value, result.max_acceleration.value))
 
-    def evaluate(speed: float, acceleration: float, fail_fast: bool) -> list[Check]:
-        return sim.checks(speed, acceleration, fail_fast=fail_fast, quick=True)
+    paths = pr.requirement_paths(spec)
 
-    region = pr.map_region(spec, result, evaluate)
+    def flags(speed: float, acceleration: float):
+        return sim.flags(speed, acceleration, paths)
+
+    def missed(speed: float, acceleration: float) -> str | None:
+        checks = sim.checks(speed, acceleration, fail_fast=True, quick=True)
+        return next((c.path for c in checks if not c.passed), None)
+
+    region = pr.map_region(spec, result, flags, WORKERS)
     unsaturated = tuple(c for c in sim.checks(math.inf, math.inf) if not c.passed)
     linear = pr.linear_only(region, spec, result)
     pair = None
     if not unsaturated and not linear:
-        pair = pr.least_pair(region, evaluate)
+        pair = pr.least_pair(region, missed)
         if pair is not None:
             pair = dataclasses.replace(pair, checks=tuple(sim.checks(pair.speed, pair.acceleration)))
     stated = stated_limits(spec)

@@ -159,7 +159,7 @@ def simulate_step(loop, x_from: float, x_to: float, duration: float, dt: float) 
 
 @njit(cache=True, fastmath=False, nogil=True)
 def _step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit, stop_on_fail):  # pragma: no cover
-    """RK4 of a held step from rest; returns (last_out, e0, e1, peak, n, saturated, proven).
+    """RK4 of a held step from rest; returns (last_out, e0, e1, peak, n, saturated, proven) and a trace.
 
     last_out: the last sample index outside the 5 % band (-1: none), e0 and e1 the band
     distances there and at the next sample (for the interpolated crossing); peak the largest
@@ -175,6 +175,13 @@ def _step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit,
     With stop_on_fail, it stops once both requirements are known to be missed (a sample
     outside the band after t_limit + dt, and a peak above overshoot_limit + 1e-6, or no
     overshoot limit when overshoot_limit < 0): the metrics are then lower bounds.
+
+    The trace, for step_response's memo (what another run along the same trajectory would
+    do): peak_v and peak_a, the largest |v_ref| and |a| asked at a stage before the limits;
+    r_before, the least r at the samples before the last one at which the metrics changed
+    or a limit was reached, among those where r is below the band and below peak * |size|
+    (the stop's limit-free part; inf: none); r_all the same over every sample simulated;
+    r_end the r at the last one.
     """
     size = x_to - x_from
     band = 0.05 * abs(size)
@@ -185,31 +192,113 @@ def _step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit,
     e1 = 0.0
     peak = 0.0
     saturated = 0
+    peak_v = 0.0
+    peak_a = 0.0
+    r_least = math.inf
+    r_before = math.inf
+    reach = math.inf
     for i in range(1, n_max + 1):
         x, v, ask_v, ask_a = _rk4(x, v, x_to, x_to, x_to, dt, kp, kv, vm, am)
+        peak_v = max(peak_v, ask_v)
+        peak_a = max(peak_a, ask_a)
+        change = False
         if ask_v > vm or ask_a > am:
             saturated = 1
+            change = True
         err = x - x_to
         dist = abs(err) - band
         if last_out == i - 1:
             e1 = dist
+            change = True
         if dist > 0.0:
             last_out = i
             e0 = dist
+            change = True
         q = err / size
         if q > peak:
             peak = q
+            change = True
+        if change:
+            r_before = r_least
         reach = math.sqrt(err * err + (v / wn) ** 2) * (1.0 + 1e-9)
-        if reach < band and reach <= max(peak, 1e-9) * abs(size) and kp * reach <= vm and kv * (kp + wn) * reach <= am:
-            return last_out, e0, e1, peak, i, saturated, 1
+        if reach < band and reach <= max(peak, 1e-9) * abs(size):
+            r_least = min(r_least, reach)
+            if kp * reach <= vm and kv * (kp + wn) * reach <= am:
+                return last_out, e0, e1, peak, i, saturated, 1, peak_v, peak_a, r_before, r_least, reach
         if stop_on_fail and last_out == i and i * dt > t_limit + dt:
             if overshoot_limit < 0.0 or peak > overshoot_limit + 1e-6:
-                return last_out, e0, e1, peak, i, saturated, 0
-    return last_out, e0, e1, peak, n_max, saturated, 0
+                return last_out, e0, e1, peak, i, saturated, 0, peak_v, peak_a, r_before, r_least, reach
+    return last_out, e0, e1, peak, n_max, saturated, 0, peak_v, peak_a, r_before, r_least, reach
+
+
+def _reuse(run, n_max: int, kp: float, kva: float, vm: float, am: float):
+    """An earlier step run's answer where the kernel would give the same under (vm, am) and n_max, else None.
+
+    ``run``: (v1, a1, n_max1, answer, n, proven, peak_v, peak_a, r_before, r_all, r_end)
+    of a run under (v1, a1), ended at sample n (proven: by the stopping rule; else on the
+    misses or at n_max1). Where no limit acts differently (``_unchanged``), both runs are
+    the same trajectory up to where either stops, and at each sample their metrics and the
+    limit-free part of the stop agree; only where they stop differs. The stop's limit part,
+    kp r <= vm and kva r <= am (kva = kv (kp + wn), as the kernel computes it), grows with
+    r, so a run stops at some sample of a set iff it does at the set's least r. The other
+    run stops:
+    - on the stopping rule at or before n (proven): not before the last sample at which
+      the metrics changed or a limit was reached (r_before fails its limits) but by n
+      (r_end meets them, n_max >= n); from that sample on nothing the answer holds
+      changes, so the answer is the same;
+    - on the misses or at n_max1 (not proven): never on the stopping rule up to n (the
+      least r of all fails its limits), and at the same n (n_max >= n on the misses, the
+      same n_max otherwise).
+    """
+    v1, a1, n_max1, answer, n, proven, peak_v, peak_a, r_before, r_all, r_end = run
+    if not _unchanged(v1, a1, peak_v, peak_a, vm, am):
+        return None
+
+    def stops(r: float) -> bool:
+        return kp * r <= vm and kva * r <= am
+
+    if proven:
+        ok = n_max >= n and stops(r_end) and not stops(r_before)
+    else:
+        ok = (n_max == n_max1 if n == n_max1 else n_max >= n) and not stops(r_all)
+    return answer if ok else None  # the same limits act, at the same samples: the same saturated flag
+
+
+def _candidates(runs: dict, vm: float, am: float) -> list:
+    """The runs of ``runs`` that can be ``_unchanged`` under (vm, am), by how their limits acted.
+
+    A run in which the speed limit never acted is kept under its acceleration limit (only a
+    run under the same one, or one where that does not act either, can match), and the
+    other way round; one where neither acted under both; one where both did under the pair.
+    """
+    return [
+        *runs["free"],
+        *runs["speed_free"].get(am, ()),
+        *runs["acceleration_free"].get(vm, ()),
+        *runs["both"].get((vm, am), ()),
+    ]
+
+
+def _keep(runs: dict, run) -> None:
+    vm, am, peak_v, peak_a = run[0], run[1], run[6], run[7]
+    if peak_v <= vm and peak_a <= am:
+        runs["free"].append(run)
+    elif peak_v <= vm:  # only the acceleration limit acted
+        runs["speed_free"].setdefault(am, []).append(run)
+    elif peak_a <= am:  # only the speed limit acted
+        runs["acceleration_free"].setdefault(vm, []).append(run)
+    else:
+        runs["both"].setdefault((vm, am), []).append(run)
 
 
 def step_response(
-    loop, x_from: float, x_to: float, max_duration: float, dt: float, limits: tuple[float, float] | None = None
+    loop,
+    x_from: float,
+    x_to: float,
+    max_duration: float,
+    dt: float,
+    limits: tuple[float, float] | None = None,
+    memo: dict | None = None,
 ) -> tuple[float, float, bool, bool]:
     """Response time [s] and overshoot [-] of a step (as emaspec.physics.saturated.step_metrics).
 
@@ -219,81 +308,144 @@ def step_response(
     then. ``saturated``: whether the speed or acceleration limit was reached. With
     ``limits`` = (response time limit [s], overshoot limit [-] or None) it stops as soon
     as both are known to be missed: the returned metrics then only show the misses.
+
+    ``memo``: a dict the caller keeps for one run (never written to disk): a step with the
+    same positions, loop, step and limits of the requirement, under speed and acceleration
+    limits that act as in an earlier run, gets that run's answer where the kernel would
+    stop so as to give the same (``_reuse``), without simulating again.
     """
     n_max = max(1, round(max_duration / dt))
     t_lim, o_lim = limits if limits is not None else (math.inf, None)
     kp, kv = loop.wn / (2.0 * loop.xi), 2.0 * loop.xi * loop.wn
-    last, e0, e1, peak, n, saturated, proven = _step(
+    wn, vm, am = float(loop.wn), float(loop.v_max), float(loop.a_max)
+    key = ("step", float(x_from), float(x_to), float(dt), wn, kp, kv, limits)
+    empty = {"free": [], "speed_free": {}, "acceleration_free": {}, "both": {}}
+    runs = memo.setdefault(key, empty) if memo is not None else None
+    kva = kv * (kp + wn)
+    for run in _candidates(runs, vm, am) if runs is not None else ():
+        answer = _reuse(run, n_max, kp, kva, vm, am)
+        if answer is not None:
+            return answer
+    last, e0, e1, peak, n, saturated, proven, *trace = _step(
         float(x_from),
         float(x_to),
         float(dt),
         n_max,
-        float(loop.wn),
+        wn,
         kp,
         kv,
-        float(loop.v_max),
-        float(loop.a_max),
+        vm,
+        am,
         float(t_lim),
         -1.0 if o_lim is None else float(o_lim),
         limits is not None,
     )
     if last == n and not proven:
-        return math.inf, peak, bool(saturated), False
-    if last < 0:
-        return 0.0, peak, bool(saturated), bool(proven)
-    frac = e0 / (e0 - e1) if e0 != e1 else 0.0
-    return (last + frac) * dt, max(peak, 0.0), bool(saturated), bool(proven)
+        answer = (math.inf, peak, bool(saturated), False)
+    elif last < 0:
+        answer = (0.0, peak, bool(saturated), bool(proven))
+    else:
+        frac = e0 / (e0 - e1) if e0 != e1 else 0.0
+        answer = ((last + frac) * dt, max(peak, 0.0), bool(saturated), bool(proven))
+    if runs is not None:
+        _keep(runs, (vm, am, n_max, answer, n, proven, *trace))
+    return answer
 
 
 @njit(cache=True, fastmath=False, nogil=True)
-def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am):  # pragma: no cover - compiled
-    """RK4 under amplitude*sin(omega t) from (x, v) over n steps; first-harmonic sums over the last n_avg."""
+def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am, table, record):  # pragma: no cover - compiled
+    """RK4 under amplitude*sin(omega t) from (x, v) over n steps; first-harmonic sums over the last n_avg.
+
+    table[i] = (sin(omega t_i), sin(omega (t_i + dt/2)), sin(omega (t_i + dt)), cos(omega t_i)),
+    t_i = i dt [s]: the demand's sines, which depend neither on the state nor on the limits.
+    ``record``: computed and written into table; else read from it (a table written by an
+    earlier run at the same omega, n, n_avg and dt: the same values to the last bit, since
+    they come from the same expressions). Returns the sums and the largest |v_ref| and |a|
+    asked at a stage before the limits (a limit was reached where one is above its limit).
+    """
     start = n - n_avg
     s = 0.0
     c = 0.0
-    saturated = 0
+    peak_v = 0.0
+    peak_a = 0.0
     for i in range(n + 1):
         if i >= start:
             w = 0.5 if (i == start or i == n) else 1.0
-            t = i * dt
-            s += w * x * math.sin(omega * t)
-            c += w * x * math.cos(omega * t)
+            if record:
+                t = i * dt
+                table[i, 0] = math.sin(omega * t)
+                table[i, 3] = math.cos(omega * t)
+            s += w * x * table[i, 0]
+            c += w * x * table[i, 3]
         if i == n:
             break
-        t = i * dt
-        d1 = amplitude * math.sin(omega * t)
-        dm = amplitude * math.sin(omega * (t + dt / 2.0))
-        d4 = amplitude * math.sin(omega * (t + dt))
+        if record:
+            t = i * dt
+            table[i, 0] = math.sin(omega * t)
+            table[i, 1] = math.sin(omega * (t + dt / 2.0))
+            table[i, 2] = math.sin(omega * (t + dt))
+        d1 = amplitude * table[i, 0]
+        dm = amplitude * table[i, 1]
+        d4 = amplitude * table[i, 2]
         x, v, ask_v, ask_a = _rk4(x, v, d1, dm, d4, dt, kp, kv, vm, am)
-        if ask_v > vm or ask_a > am:
-            saturated = 1
-    return s, c, saturated
+        peak_v = max(peak_v, ask_v)
+        peak_a = max(peak_a, ask_a)
+    return s, c, peak_v, peak_a
+
+
+def _unchanged(v1: float, a1: float, peak_v: float, peak_a: float, v2: float, a2: float) -> bool:
+    """Whether no limit acts differently under (v2, a2) than under (v1, a1) on a run that asked at most the peaks.
+
+    A saturation leaves a value within its limit as it is (``r > vm`` is false), so at a
+    stage whose asks are within both runs' limits both compute the same numbers. Each
+    limit must be the same in both runs or above the largest value the run asked of it.
+    """
+    return (v1 == v2 or peak_v <= min(v1, v2)) and (a1 == a2 or peak_a <= min(a1, a2))
 
 
 def sine_response(
-    loop, amplitude: float, omega: float, periods: int, dt: float, x0: float, v0: float, measured: int
+    loop,
+    amplitude: float,
+    omega: float,
+    periods: int,
+    dt: float,
+    x0: float,
+    v0: float,
+    measured: int,
+    memo: dict | None = None,
 ) -> tuple[float, float, bool]:
     """Gain [-], phase [rad] and saturation of the first harmonic over the last ``measured`` periods.
 
     The compiled twin of emaspec.physics.saturated.simulate_sine followed by first_harmonic:
     ``periods`` periods of amplitude*sin(omega t) [m or rad, rad/s] from (x0, v0).
+
+    ``memo``: a dict the caller keeps for one run (never written to disk). The demand's sines
+    are computed once for each (omega, periods, dt, measured) and read by later calls; a run
+    with the same demand, start and loop whose limits act the same way (``_unchanged``: each
+    limit the same, or above the largest value the loop asked of it) is the earlier run to
+    the last bit, and its answer is returned without simulating again.
     """
     n = round(periods * 2.0 * math.pi / omega / dt)
     n_avg = round(measured * 2.0 * math.pi / omega / dt)
     kp, kv = loop.wn / (2.0 * loop.xi), 2.0 * loop.xi * loop.wn
-    s, c, saturated = _sine(
-        float(amplitude),
-        float(omega),
-        n,
-        n_avg,
-        float(dt),
-        float(x0),
-        float(v0),
-        kp,
-        kv,
-        float(loop.v_max),
-        float(loop.a_max),
+    vm, am = float(loop.v_max), float(loop.a_max)
+    demand = (float(omega), n, n_avg, float(dt))
+    key = ("sine", float(amplitude), *demand, float(x0), float(v0), kp, kv)
+    runs = memo.setdefault(key, []) if memo is not None else []
+    for v1, a1, peak_v, peak_a, answer in runs:
+        if _unchanged(v1, a1, peak_v, peak_a, vm, am):
+            return answer[0], answer[1], peak_v > vm or peak_a > am
+    table = memo.get(demand) if memo is not None else None
+    record = table is None
+    if record:
+        table = np.empty((n + 1, 4))
+    s, c, peak_v, peak_a = _sine(
+        float(amplitude), float(omega), n, n_avg, float(dt), float(x0), float(v0), kp, kv, vm, am, table, record
     )
+    if record and memo is not None:
+        memo[demand] = table  # published once complete: a concurrent caller records its own copy
     span = n_avg * dt
     a1, b1 = 2.0 * s * dt / span, 2.0 * c * dt / span
-    return math.hypot(a1, b1) / amplitude, math.atan2(b1, a1), bool(saturated)
+    answer = (math.hypot(a1, b1) / amplitude, math.atan2(b1, a1))
+    runs.append((vm, am, peak_v, peak_a, answer))
+    return answer[0], answer[1], peak_v > vm or peak_a > am
