@@ -87,7 +87,9 @@ def main() -> int:
         with tempfile.TemporaryDirectory() as tmp:
             parts += [
                 "## render -f markdown,json",
-                _run([*emaspec, "render", "--no-config", "-f", "markdown,json", "-o", tmp, name], env),
+                _run([*emaspec, "render", "--no-config", "-f", "markdown,json", "-o", tmp, name], env).replace(
+                    tmp, "OUT"
+                ),
             ]
             for out in sorted(Path(tmp).rglob("*")):
                 if out.is_file():

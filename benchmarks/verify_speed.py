@@ -1,12 +1,17 @@
-"""Benchmark: the time-domain verification (issue 10 item 3: the (V, A) pass region).
+"""Benchmark: the time-domain verification (issue 10 item 3: the (V, A) pass region; issue 12).
 
 Not a test: run by hand from the repository root, inside the venv:
-`python benchmarks/verify_speed.py [--runs N] [--baseline SRC]`. Times, as fresh
-processes, `emaspec drivers specs/tvc.yaml` (check, drivers, the pass region of the
-saturated model and its least pair) and `emaspec check --deep specs/` (every shipped spec
-with the time-domain verification and the profile checks), after one untimed warm-up run
-each (numba's on-disk cache), and prints the median, min and every run; then the CPU time
-of the verification alone (verify_dynamics, in process) on each shipped spec.
+`python benchmarks/verify_speed.py [--runs N] [--baseline SRC] [--in-process-only]`. Times,
+as fresh processes, `emaspec drivers specs/tvc.yaml` (check, drivers, the pass region of
+the saturated model and its least pair) and `emaspec check --deep specs/` (every shipped
+spec with the time-domain verification and the profile checks), after one untimed warm-up
+run each (numba's on-disk cache), and prints the median, min and every run; then the CPU
+time of the verification alone (verify_dynamics, in process) on each shipped spec; then
+(issue 12) the wall time in process of verify_dynamics and of mission_filter_limits (what
+`emaspec reduce` runs for the dynamic filter) on each shipped spec: ``--runs`` rounds, each
+a fresh process per variant in alternating order, timing each call 3 times after a warm-up
+call, and the median over every timed call. Variants: this tree on one thread and on
+verification.WORKERS threads (where this tree has it), and the baseline.
 
 ``--baseline SRC``: a source tree of another emaspec (e.g. ``git archive main | tar -x -C
 SRC``), run as ``python -m emaspec`` with PYTHONPATH=SRC on the same specs, interleaved
@@ -72,15 +77,66 @@ def _cpu(env: dict) -> dict[str, float]:
     return {line.split()[0]: float(line.split()[1]) for line in proc.stdout.splitlines()}
 
 
+# In process, wall time of verify_dynamics and mission_filter_limits; argv: workers (0: the
+# tree's default), then the specs. Prints "<spec> <function> <seconds>" per timed call.
+WALL = """
+import sys, time
+import emaspec
+from emaspec.analyses import verification
+from emaspec.analyses.dynamics import analyse_dynamics
+workers = int(sys.argv[1])
+if workers and hasattr(verification, "WORKERS"):
+    verification.WORKERS = workers
+for name in sys.argv[2:]:
+    spec = emaspec.load_spec(name).spec
+    result = analyse_dynamics(spec)
+    for function in ("verify_dynamics", "mission_filter_limits"):
+        call = getattr(verification, function)
+        call(spec, result)
+        for _ in range(3):
+            start = time.perf_counter()
+            call(spec, result)
+            print(name, function, time.perf_counter() - start)
+"""
+
+
+def _wall(variants: list[tuple[str, dict, int]], rounds: int) -> None:
+    specs = ["specs/tvc.yaml", "specs/aileron.yaml"]
+    times: dict[tuple[str, str, str], list[float]] = {}
+    for run in range(rounds):
+        for label, env, workers in variants if run % 2 == 0 else variants[::-1]:
+            proc = subprocess.run(
+                [sys.executable, "-c", WALL, str(workers), *specs],
+                cwd=ROOT,
+                capture_output=True,
+                text=True,
+                env=env,
+                check=True,
+            )
+            for line in proc.stdout.splitlines():
+                spec, function, seconds = line.split()
+                times.setdefault((function, spec, label), []).append(float(seconds))
+    for (function, spec, label), values in sorted(times.items()):
+        print(
+            f"{function:<22} {spec:<18} ({label:<10}) median {statistics.median(values):.3f} s,"
+            f" min {min(values):.3f} s, {len(values)} calls"
+        )
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--baseline", type=Path, help="source tree of the emaspec to compare with")
+    parser.add_argument("--in-process-only", action="store_true", help="only the in-process wall times")
     args = parser.parse_args()
     here = {**os.environ, "PYTHONPATH": str(ROOT)}
     variants = [("this", here)]
     if args.baseline is not None:
         variants.append(("baseline", {**os.environ, "PYTHONPATH": str(args.baseline.resolve())}))
+    wall = [("this, 1", here, 1), ("this", here, 0)] + [(label, env, 0) for label, env in variants[1:]]
+    if args.in_process_only:
+        _wall(wall, args.runs)
+        return 0
     for name, cmd in COMMANDS:
         times: dict[str, list[float]] = {v: [] for v, _ in variants}
         for _label, env in variants:
@@ -94,6 +150,7 @@ def main() -> int:
     for label, env in variants:
         for spec, seconds in _cpu(env).items():
             print(f"verify_dynamics {spec:<18} ({label}) {seconds:.3f} s CPU in process, mean of 3")
+    _wall(wall, args.runs)
     return 0
 
 

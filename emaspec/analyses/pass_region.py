@@ -219,36 +219,62 @@ class _Mapper:
         self.count += len(nodes)
 
     def refine(self) -> None:
+        """The coarse grid, then each halving (module docstring, step 2), cell by cell in arrays.
+
+        At a halving of cell size s a cell is uniform where its four corners agree on every
+        group (each step's requirements, the harmonic table's; at the last halving, all
+        together); the midpoints and centre of every other cell are simulated; then each
+        node still unknown takes the flags of the lower-left corner of the first uniform
+        cell that has it, in rows of cells from the lowest, each row from the left (so a
+        midpoint shared by two cells takes the left one's, or the lower one's).
+        """
         nw, nu = self.known.shape
         s = 2**LEVELS
         self.run([(j, i) for j in range(0, nw, s) for i in range(0, nu, s)])
+        passes, known = self.passes, self.known
         while s > 1:
-            half = s // 2
-            todo, uniform = set(), []
-            for j in range(0, nw - 1, s):
-                for i in range(0, nu - 1, s):
-                    corners = self.passes[:, (j, j, j + s, j + s), (i, i + s, i, i + s)]
-                    groups = self.groups if s > 2 else self.together  # the last halving: together only
-                    grouped = np.array([corners[g].all(axis=0) for g in groups])
-                    if (grouped == grouped[:, :1]).all():
-                        uniform.append((j, i))
-                    else:
-                        todo.update(
-                            ((j + half, i), (j, i + half), (j + half, i + half), (j + s, i + half), (j + half, i + s))
-                        )
-            self.run([(j, i) for j, i in sorted(todo) if not self.known[j, i]])
-            for j, i in uniform:
-                for jj, ii in (
-                    (j + half, i),
-                    (j, i + half),
-                    (j + half, i + half),
-                    (j + s, i + half),
-                    (j + half, i + s),
-                ):
-                    if not self.known[jj, ii]:
-                        self.passes[:, jj, ii] = self.passes[:, j, i]
-                        self.known[jj, ii] = True
-            s = half
+            h = s // 2
+            groups = self.groups if s > 2 else self.together  # the last halving: together only
+            met = np.stack([passes[g].all(axis=0) for g in groups])  # [group, j, i]
+            low = met[:, :-1:s, :-1:s]  # each cell's lower-left corner, [group, cell row, cell column]
+            uniform = ((low == met[:, :-1:s, s::s]) & (low == met[:, s::s, :-1:s]) & (low == met[:, s::s, s::s])).all(0)
+            split = ~uniform
+            need = np.zeros_like(known)
+            for rows, cols in (
+                (np.s_[h::s], np.s_[:-1:s]),  # (j + h, i)
+                (np.s_[:-1:s], np.s_[h::s]),  # (j, i + h)
+                (np.s_[h::s], np.s_[h::s]),  # (j + h, i + h)
+                (np.s_[s::s], np.s_[h::s]),  # (j + s, i + h)
+                (np.s_[h::s], np.s_[s::s]),  # (j + h, i + s)
+            ):
+                need[rows, cols] |= split
+            self.run([(int(j), int(i)) for j, i in np.argwhere(need & ~known)])
+            corner = passes[:, :-1:s, :-1:s]  # [requirement, cell row, cell column]
+            # centres: one cell each
+            self._fill(np.s_[h::s], np.s_[h::s], uniform, corner)
+            # midpoints of vertical edges (j + h, k s): the cell on the left first, then on the right
+            first, second = np.zeros((2, *uniform.shape[:1], uniform.shape[1] + 1), dtype=bool)
+            first[:, 1:], second[:, :-1] = uniform, uniform
+            value = np.zeros((passes.shape[0], *first.shape), dtype=bool)
+            value[:, :, :-1] = corner
+            value[:, :, 1:] = np.where(first[:, 1:], corner, value[:, :, 1:])
+            self._fill(np.s_[h::s], np.s_[::s], first | second, value)
+            # midpoints of horizontal edges (k s, i + h): the cell below first, then above
+            first, second = np.zeros((2, uniform.shape[0] + 1, uniform.shape[1]), dtype=bool)
+            first[1:], second[:-1] = uniform, uniform
+            value = np.zeros((passes.shape[0], *first.shape), dtype=bool)
+            value[:, :-1] = corner
+            value[:, 1:] = np.where(first[1:], corner, value[:, 1:])
+            self._fill(np.s_[::s], np.s_[h::s], first | second, value)
+            s = h
+
+    def _fill(self, rows, cols, claimed: np.ndarray, value: np.ndarray) -> None:
+        """Nodes [rows, cols] still unknown where claimed take value [requirement, row, column]."""
+        known = self.known[rows, cols]  # views: the assignments write the grid
+        passes = self.passes[:, rows, cols]
+        take = claimed & ~known
+        passes[:, take] = value[:, take]
+        known[take] = True
 
 
 def map_region(spec: Spec, result: DynamicsResult, flags: Flags, workers: int = 1) -> PassRegion:

@@ -170,10 +170,11 @@ class Simulator:
     least its peaks. What it has simulated is kept in memory (the kernels' memo, never on
     disk), so that a later pair under which no limit acts differently gets the earlier
     simulation's answer, the same to the last bit (kernel.sine_response, step_response).
-    Safe to call from several threads at once (the kernels release the GIL).
+    Safe to call from several threads at once (the kernels release the GIL). ``memo``
+    False: every pair simulated afresh (the reference the tests compare the memo with).
     """
 
-    def __init__(self, spec: Spec, result: DynamicsResult) -> None:
+    def __init__(self, spec: Spec, result: DynamicsResult, memo: bool = True) -> None:
         self.dt = 1.0 / spec.dynamics.verification.sample_rate
         self.wn, self.xi = result.natural_frequency.value, result.damping.value
         self.steps = tuple(
@@ -184,7 +185,7 @@ class Simulator:
         self.amplitude = h.amplitude if h else 0.0
         points = sorted(result.harmonic_points if h else (), key=lambda p: -p.omega)  # high first: fail fast
         self.points = tuple(self._point(h.bands[p.band], p.band, p.omega) for p in points)
-        self._memo: dict = {}  # the kernels' memo of this simulator's runs (kernel.sine_response, step_response)
+        self._memo: dict | None = {} if memo else None  # kernel.sine_response and step_response keep runs here
         self._rows: dict = {}  # flags' row layout by requirement order
 
     def _point(self, band, index: int, omega: float) -> _Point:
@@ -279,22 +280,20 @@ class Simulator:
         if rows is None:
             rows = self._rows[paths] = self._layout(paths)
         index, v_peaks, a_peaks, linear_missed = rows
-        missed = np.zeros(len(paths), dtype=bool)
-        limited = np.zeros(len(paths), dtype=bool)
+        missed, limited = [False] * len(paths), [False] * len(paths)
         model = sat.Loop(self.wn, self.xi, speed, acceleration)
         for c in self._step_checks(model, True):
-            missed[index[c.path]] |= not c.passed
-            limited[index[c.path]] |= c.saturated
+            r = index[c.path]
+            missed[r], limited[r] = missed[r] or not c.passed, limited[r] or c.saturated
         linear = (v_peaks <= speed) & (a_peaks <= acceleration)
-        if linear.any():
-            missed |= linear_missed[linear].any(axis=0)  # linear checks never reach a limit
         for k in np.flatnonzero(~linear):
             p = self.points[k]
             gain, phase, _ = harmonic_response(model, self.amplitude, p.omega, self.dt, self._memo)
             for c in self._checks(p.bounds, gain, phase, "simulated", p.omega):
-                missed[index[c.path]] |= not c.passed
-                limited[index[c.path]] = True
-        return ~missed, limited & ~missed
+                r = index[c.path]
+                missed[r], limited[r] = missed[r] or not c.passed, True
+        met = ~(np.array(missed) | linear_missed[linear].any(axis=0))  # linear checks never reach a limit
+        return met, np.array(limited) & met
 
     def _layout(self, paths: tuple[str, ...]):
         index = {p: r for r, p in enumerate(paths)}

@@ -9,6 +9,11 @@
   time-domain verification runs it at every point of the (V, A) pass region.
 - ``sine_response``: a sine demand simulated with its first harmonic taken on the fly.
 
+Both take a memo (a dict the caller keeps for one run, in memory only): a simulation
+under limits that act exactly as in an earlier one (each limit the same, or above all the
+loop asked of it there) is that simulation, to the last bit, so its answer is reused
+where the kernel would give the same; a sine's demand is computed once per frequency.
+
 The loop structure is that of emaspec.physics.saturated (position loop limited to +-V,
 speed loop to +-A); the step and sine kernels are its RK4 step for step (the tests compare
 them). The kernels are compiled by numba (cached on disk, so only the first run ever pays
@@ -319,8 +324,9 @@ def step_response(
     kp, kv = loop.wn / (2.0 * loop.xi), 2.0 * loop.xi * loop.wn
     wn, vm, am = float(loop.wn), float(loop.v_max), float(loop.a_max)
     key = ("step", float(x_from), float(x_to), float(dt), wn, kp, kv, limits)
-    empty = {"free": [], "speed_free": {}, "acceleration_free": {}, "both": {}}
-    runs = memo.setdefault(key, empty) if memo is not None else None
+    runs = memo.get(key) if memo is not None else None
+    if runs is None and memo is not None:
+        runs = memo.setdefault(key, {"free": [], "speed_free": {}, "acceleration_free": {}, "both": {}})
     kva = kv * (kp + wn)
     for run in _candidates(runs, vm, am) if runs is not None else ():
         answer = _reuse(run, n_max, kp, kva, vm, am)
