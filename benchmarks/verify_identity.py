@@ -21,6 +21,10 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+# -P: the working directory (ROOT, for the specs' relative paths) is not put first on
+# sys.path, so PYTHONPATH decides which emaspec runs (without it a --baseline run imports
+# this tree's emaspec from the working directory, not the baseline's)
+PYTHON = (sys.executable, "-P")
 
 # In process: every field of the verification, recursively; arrays as dtype, shape and bytes' sha256.
 DUMP = r"""
@@ -78,10 +82,10 @@ def main() -> int:
     args = parser.parse_args()
     env = {**os.environ, "PYTHONPATH": str(args.src.resolve())}
     args.out.mkdir(parents=True, exist_ok=True)
-    emaspec = [sys.executable, "-m", "emaspec"]
+    emaspec = [*PYTHON, "-m", "emaspec"]
     for spec in _specs():
         name = str(spec.relative_to(ROOT))
-        parts = [f"# {name}", "## in process", _run([sys.executable, "-c", DUMP, name], env)]
+        parts = [f"# {name}", "## in process", _run([*PYTHON, "-c", DUMP, name], env)]
         parts += ["## check --deep", _run([*emaspec, "check", "--no-config", "--deep", name], env)]
         parts += ["## drivers -f json", _run([*emaspec, "drivers", "--no-config", "-f", "json", name], env)]
         with tempfile.TemporaryDirectory() as tmp:

@@ -29,6 +29,10 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+# -P: the working directory (ROOT, for the specs' relative paths) is not put first on
+# sys.path, so PYTHONPATH decides which emaspec runs (without it a --baseline run imports
+# this tree's emaspec from the working directory, not the baseline's)
+PYTHON = (sys.executable, "-P")
 COMMANDS = (
     ("drivers specs/tvc.yaml", ["drivers", "--no-config", "specs/tvc.yaml"]),
     ("check --deep specs/", ["check", "--no-config", "--deep", "specs/"]),
@@ -71,9 +75,7 @@ for name in sys.argv[1:]:
 
 def _cpu(env: dict) -> dict[str, float]:
     specs = ["specs/tvc.yaml", "specs/aileron.yaml"]
-    proc = subprocess.run(
-        [sys.executable, "-c", CPU, *specs], cwd=ROOT, capture_output=True, text=True, env=env, check=True
-    )
+    proc = subprocess.run([*PYTHON, "-c", CPU, *specs], cwd=ROOT, capture_output=True, text=True, env=env, check=True)
     return {line.split()[0]: float(line.split()[1]) for line in proc.stdout.splitlines()}
 
 
@@ -84,6 +86,7 @@ import sys, time
 import emaspec
 from emaspec.analyses import verification
 from emaspec.analyses.dynamics import analyse_dynamics
+print("# emaspec from", emaspec.__file__)
 workers = int(sys.argv[1])
 if workers and hasattr(verification, "WORKERS"):
     verification.WORKERS = workers
@@ -103,10 +106,11 @@ for name in sys.argv[2:]:
 def _wall(variants: list[tuple[str, dict, int]], rounds: int) -> None:
     specs = ["specs/tvc.yaml", "specs/aileron.yaml"]
     times: dict[tuple[str, str, str], list[float]] = {}
+    sources: set[str] = set()
     for run in range(rounds):
         for label, env, workers in variants if run % 2 == 0 else variants[::-1]:
             proc = subprocess.run(
-                [sys.executable, "-c", WALL, str(workers), *specs],
+                [*PYTHON, "-c", WALL, str(workers), *specs],
                 cwd=ROOT,
                 capture_output=True,
                 text=True,
@@ -114,8 +118,12 @@ def _wall(variants: list[tuple[str, dict, int]], rounds: int) -> None:
                 check=True,
             )
             for line in proc.stdout.splitlines():
+                if line.startswith("#"):
+                    sources.add(f"{label}: {line[2:]}")
+                    continue
                 spec, function, seconds = line.split()
                 times.setdefault((function, spec, label), []).append(float(seconds))
+    print("\n".join(sorted(sources)))
     for (function, spec, label), values in sorted(times.items()):
         print(
             f"{function:<22} {spec:<18} ({label:<10}) median {statistics.median(values):.3f} s,"
@@ -140,11 +148,11 @@ def main() -> int:
     for name, cmd in COMMANDS:
         times: dict[str, list[float]] = {v: [] for v, _ in variants}
         for _label, env in variants:
-            _time([sys.executable, "-m", "emaspec", *cmd], env)  # warm-up: numba's cache, the OS file cache
+            _time([*PYTHON, "-m", "emaspec", *cmd], env)  # warm-up: numba's cache, the OS file cache
         for run in range(args.runs):
             order = variants if run % 2 == 0 else variants[::-1]
             for label, env in order:
-                times[label].append(_time([sys.executable, "-m", "emaspec", *cmd], env))
+                times[label].append(_time([*PYTHON, "-m", "emaspec", *cmd], env))
         for label, _ in variants:
             print(_line(f"emaspec {name} ({label})", times[label]))
     for label, env in variants:

@@ -215,31 +215,32 @@ class Simulator:
                 ok = value >= limit - tol if name == "min" else value <= limit + tol
             yield Check(path, part, value, limit, name, ok, method, f, simulated)
 
-    def _step_checks(self, model: sat.Loop, quick: bool):
+    def _step_outcomes(self, model: sat.Loop, quick: bool):
+        """Per step: (step, response time [s], met, overshoot [-], met or None without a limit, saturated)."""
         dt = self.dt
-        for step, time_path, overshoot_path in self.steps:
+        for step, _, _ in self.steps:
             limits = (step.response_time, step.overshoot) if quick else None
             time, overshoot, saturated, _ = kernel.step_response(
                 model, step.from_, step.to, step_duration(step, model), dt, limits, self._memo
             )
+            time_ok = time <= step.response_time + dt
+            overshoot_ok = None if step.overshoot is None else overshoot <= step.overshoot + OVERSHOOT_ATOL
+            yield time, time_ok, overshoot, overshoot_ok, saturated
+
+    def _step_checks(self, model: sat.Loop, quick: bool):
+        outcomes = zip(self.steps, self._step_outcomes(model, quick), strict=True)
+        for (step, time_path, overshoot_path), (time, time_ok, overshoot, overshoot_ok, saturated) in outcomes:
             yield Check(
-                time_path,
-                "response_time",
-                time,
-                step.response_time,
-                "max",
-                time <= step.response_time + dt,
-                "simulated",
-                saturated=saturated,
+                time_path, "response_time", time, step.response_time, "max", time_ok, "simulated", saturated=saturated
             )
-            if step.overshoot is not None:
+            if overshoot_ok is not None:
                 yield Check(
                     overshoot_path,
                     "overshoot",
                     overshoot,
                     step.overshoot,
                     "max",
-                    overshoot <= step.overshoot + OVERSHOOT_ATOL,
+                    overshoot_ok,
                     "simulated",
                     saturated=saturated,
                 )
@@ -279,12 +280,15 @@ class Simulator:
         rows = self._rows.get(paths)
         if rows is None:
             rows = self._rows[paths] = self._layout(paths)
-        index, v_peaks, a_peaks, linear_missed = rows
+        index, step_rows, v_peaks, a_peaks, linear_missed = rows
         missed, limited = [False] * len(paths), [False] * len(paths)
         model = sat.Loop(self.wn, self.xi, speed, acceleration)
-        for c in self._step_checks(model, True):
-            r = index[c.path]
-            missed[r], limited[r] = missed[r] or not c.passed, limited[r] or c.saturated
+        for (t, o), (_, time_ok, _, overshoot_ok, saturated) in zip(
+            step_rows, self._step_outcomes(model, True), strict=True
+        ):
+            missed[t], limited[t] = missed[t] or not time_ok, limited[t] or saturated
+            if overshoot_ok is not None:
+                missed[o], limited[o] = missed[o] or not overshoot_ok, limited[o] or saturated
         linear = (v_peaks <= speed) & (a_peaks <= acceleration)
         for k in np.flatnonzero(~linear):
             p = self.points[k]
@@ -301,9 +305,10 @@ class Simulator:
         for k, p in enumerate(self.points):
             for c in p.linear:
                 linear_missed[k, index[c.path]] |= not c.passed
+        step_rows = [(index[t], index.get(o)) for _, t, o in self.steps]
         v_peaks = np.array([p.v_peak for p in self.points])
         a_peaks = np.array([p.a_peak for p in self.points])
-        return index, v_peaks, a_peaks, linear_missed
+        return index, step_rows, v_peaks, a_peaks, linear_missed
 
 
 def run_checks(

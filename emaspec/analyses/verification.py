@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 from dataclasses import dataclass
 
 from emaspec.analyses import pass_region as pr
@@ -24,9 +23,11 @@ from emaspec.analyses.dynamics import DynamicsResult
 from emaspec.analyses.simulated import Check, Simulator, Unresolved, resolution_problems, run_checks
 from emaspec.spec.model import Spec
 
-# threads that simulate the pass region's nodes (the kernels release the GIL): at most two,
-# as many as there are cores; the region is the same for any number
-WORKERS = min(2, os.cpu_count() or 1)
+# threads that simulate the pass region's nodes (pass_region.map_region; the kernels release
+# the GIL); the region is the same for any number. One: with the memo, half of a node's time
+# is Python under the GIL and nodes simulated at once cannot reuse each other's runs, so two
+# threads were no faster on the 2 shared cores measured (benchmarks/README.md, verify_speed.py)
+WORKERS = 1
 
 __all__ = ["Check", "Unresolved", "VerificationResult", "run_checks", "verify_dynamics"]
 
