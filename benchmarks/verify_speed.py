@@ -10,8 +10,8 @@ time of the verification alone (verify_dynamics, in process) on each shipped spe
 (issue 12) the wall time in process of verify_dynamics and of mission_filter_limits (what
 `emaspec reduce` runs for the dynamic filter) on each shipped spec: ``--runs`` rounds, each
 a fresh process per variant in alternating order, timing each call 3 times after a warm-up
-call, and the median over every timed call. Variants: this tree on one thread and on
-verification.WORKERS threads (where this tree has it), and the baseline.
+call, and the median over every timed call. Variants: this tree as it is, this tree with
+the pass region on two threads (verification.WORKERS = 2), and the baseline.
 
 ``--baseline SRC``: a source tree of another emaspec (e.g. ``git archive main | tar -x -C
 SRC``), run as ``python -m emaspec`` with PYTHONPATH=SRC on the same specs, interleaved
@@ -126,7 +126,7 @@ def _wall(variants: list[tuple[str, dict, int]], rounds: int) -> None:
     print("\n".join(sorted(sources)))
     for (function, spec, label), values in sorted(times.items()):
         print(
-            f"{function:<22} {spec:<18} ({label:<10}) median {statistics.median(values):.3f} s,"
+            f"{function:<22} {spec:<18} ({label:<11}) median {statistics.median(values):.3f} s,"
             f" min {min(values):.3f} s, {len(values)} calls"
         )
 
@@ -141,7 +141,7 @@ def main() -> int:
     variants = [("this", here)]
     if args.baseline is not None:
         variants.append(("baseline", {**os.environ, "PYTHONPATH": str(args.baseline.resolve())}))
-    wall = [("this, 1", here, 1), ("this", here, 0)] + [(label, env, 0) for label, env in variants[1:]]
+    wall = [("this", here, 0), ("this, 2 thr", here, 2)] + [(label, env, 0) for label, env in variants[1:]]
     if args.in_process_only:
         _wall(wall, args.runs)
         return 0
