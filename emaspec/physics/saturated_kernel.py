@@ -359,15 +359,15 @@ def step_response(
 
 
 @njit(cache=True, fastmath=False, nogil=True)
-def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am, table, record):  # pragma: no cover - compiled
+def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am, table, mode):  # pragma: no cover - compiled
     """RK4 under amplitude*sin(omega t) from (x, v) over n steps; first-harmonic sums over the last n_avg.
 
-    table[i] = (sin(omega t_i), sin(omega (t_i + dt/2)), sin(omega (t_i + dt)), cos(omega t_i)),
-    t_i = i dt [s]: the demand's sines, which depend neither on the state nor on the limits.
-    ``record``: computed and written into table; else read from it (a table written by an
-    earlier run at the same omega, n, n_avg and dt: the same values to the last bit, since
-    they come from the same expressions). Returns the sums and the largest |v_ref| and |a|
-    asked at a stage before the limits (a limit was reached where one is above its limit).
+    The demand's sines, which depend neither on the state nor on the limits, at t_i = i dt [s]:
+    sin(omega t_i), sin(omega (t_i + dt/2)), sin(omega (t_i + dt)), cos(omega t_i). ``mode``
+    0: computed; 1: computed and written into table[i]; 2: read from a table written by an
+    earlier run at the same omega, n, n_avg and dt (the same values to the last bit: the same
+    expressions computed them). Returns the sums and the largest |v_ref| and |a| asked at a
+    stage before the limits (a limit was reached where one is above its limit).
     """
     start = n - n_avg
     s = 0.0
@@ -377,26 +377,40 @@ def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am, table, record): 
     for i in range(n + 1):
         if i >= start:
             w = 0.5 if (i == start or i == n) else 1.0
-            if record:
+            if mode == 2:
+                sin_t = table[i, 0]
+                cos_t = table[i, 3]
+            else:
                 t = i * dt
-                table[i, 0] = math.sin(omega * t)
-                table[i, 3] = math.cos(omega * t)
-            s += w * x * table[i, 0]
-            c += w * x * table[i, 3]
+                sin_t = math.sin(omega * t)
+                cos_t = math.cos(omega * t)
+                if mode == 1:
+                    table[i, 0] = sin_t
+                    table[i, 3] = cos_t
+            s += w * x * sin_t
+            c += w * x * cos_t
         if i == n:
             break
-        if record:
+        if mode == 2:
+            s1 = table[i, 0]
+            sm = table[i, 1]
+            s4 = table[i, 2]
+        else:
             t = i * dt
-            table[i, 0] = math.sin(omega * t)
-            table[i, 1] = math.sin(omega * (t + dt / 2.0))
-            table[i, 2] = math.sin(omega * (t + dt))
-        d1 = amplitude * table[i, 0]
-        dm = amplitude * table[i, 1]
-        d4 = amplitude * table[i, 2]
-        x, v, ask_v, ask_a = _rk4(x, v, d1, dm, d4, dt, kp, kv, vm, am)
+            s1 = math.sin(omega * t)
+            sm = math.sin(omega * (t + dt / 2.0))
+            s4 = math.sin(omega * (t + dt))
+            if mode == 1:
+                table[i, 0] = s1
+                table[i, 1] = sm
+                table[i, 2] = s4
+        x, v, ask_v, ask_a = _rk4(x, v, amplitude * s1, amplitude * sm, amplitude * s4, dt, kp, kv, vm, am)
         peak_v = max(peak_v, ask_v)
         peak_a = max(peak_a, ask_a)
     return s, c, peak_v, peak_a
+
+
+SINE_TABLE_BYTES = 64 * 2**20  # the demand sines one memo keeps, all frequencies together [byte]
 
 
 def _unchanged(v1: float, a1: float, peak_v: float, peak_a: float, v2: float, a2: float) -> bool:
@@ -426,7 +440,8 @@ def sine_response(
     ``periods`` periods of amplitude*sin(omega t) [m or rad, rad/s] from (x0, v0).
 
     ``memo``: a dict the caller keeps for one run (never written to disk). The demand's sines
-    are computed once for each (omega, periods, dt, measured) and read by later calls; a run
+    are computed once for each (omega, periods, dt, measured) and read by later calls (up to
+    SINE_TABLE_BYTES of them in one memo; beyond, computed each time); a run
     with the same demand, start and loop whose limits act the same way (``_unchanged``: each
     limit the same, or above the largest value the loop asked of it) is the earlier run to
     the last bit, and its answer is returned without simulating again.
@@ -442,14 +457,18 @@ def sine_response(
         if _unchanged(v1, a1, peak_v, peak_a, vm, am):
             return answer[0], answer[1], peak_v > vm or peak_a > am
     table = memo.get(demand) if memo is not None else None
-    record = table is None
-    if record:
-        table = np.empty((n + 1, 4))
+    mode = 2
+    if table is None:
+        size = (n + 1) * 4 * 8
+        used = memo.get("sine table bytes", 0) if memo is not None else 0
+        mode = 1 if memo is not None and used + size <= SINE_TABLE_BYTES else 0
+        table = np.empty((n + 1, 4) if mode else (1, 4))
     s, c, peak_v, peak_a = _sine(
-        float(amplitude), float(omega), n, n_avg, float(dt), float(x0), float(v0), kp, kv, vm, am, table, record
+        float(amplitude), float(omega), n, n_avg, float(dt), float(x0), float(v0), kp, kv, vm, am, table, mode
     )
-    if record and memo is not None:
-        memo[demand] = table  # published once complete: a concurrent caller records its own copy
+    if mode == 1:  # published once complete: a concurrent caller computes its own
+        memo[demand] = table
+        memo["sine table bytes"] = memo.get("sine table bytes", 0) + table.nbytes
     span = n_avg * dt
     a1, b1 = 2.0 * s * dt / span, 2.0 * c * dt / span
     answer = (math.hypot(a1, b1) / amplitude, math.atan2(b1, a1))

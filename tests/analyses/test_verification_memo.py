@@ -281,3 +281,17 @@ def _run(proven: bool, n: int = 100, n_max: int = 1000, r_before: float = 2.0, r
 )
 def test_step_reuse_rules(run, limits, n_max, reused):
     assert (kernel._reuse(run, n_max, 1.0, 1.0, *limits) is not None) == reused
+
+
+def test_sine_tables_stop_at_their_budget(monkeypatch):
+    # beyond SINE_TABLE_BYTES the sines are computed each time (no table kept): the same answers
+    w = 2 * math.pi * 4.0
+    x0, v0, _, _ = sat.linear_steady_state(0.01, w, 40.0, 0.6)
+    loops = [sat.Loop(40.0, 0.6, v, a) for v, a in ((0.1, 5.0), (0.07, 4.0), (0.05, 9.0))]
+    kept: dict = {}
+    answers = [kernel.sine_response(loop, 0.01, w, 6, DT, x0, v0, 2, kept) for loop in loops]
+    monkeypatch.setattr(kernel, "SINE_TABLE_BYTES", 0)
+    none: dict = {}
+    assert [kernel.sine_response(loop, 0.01, w, 6, DT, x0, v0, 2, none) for loop in loops] == answers
+    assert "sine table bytes" in kept and "sine table bytes" not in none
+    assert not any(isinstance(v, np.ndarray) for v in none.values())
