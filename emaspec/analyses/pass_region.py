@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -291,6 +290,8 @@ def map_region(spec: Spec, result: DynamicsResult, flags: Flags, workers: int = 
     n = 2**LEVELS
     nu, nw = (u1 - u0) * n + 1, (w1 - w0) * n + 1
     if workers > 1:
+        from concurrent.futures import ThreadPoolExecutor  # only here: its import costs ~50 ms
+
         with ThreadPoolExecutor(workers, thread_name_prefix="emaspec-region") as pool:
             m = _Mapper(flags, pool, requirement_paths(spec), vp, ap, u0, w0, nu, nw)
             m.refine()
