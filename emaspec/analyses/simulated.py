@@ -216,7 +216,7 @@ class Simulator:
             yield Check(path, part, value, limit, name, ok, method, f, simulated)
 
     def _step_outcomes(self, model: sat.Loop, quick: bool):
-        """Per step: (step, response time [s], met, overshoot [-], met or None without a limit, saturated)."""
+        """Per step, in order: (response time [s], met, overshoot [-], met or None without a limit, saturated)."""
         dt = self.dt
         for step, _, _ in self.steps:
             limits = (step.response_time, step.overshoot) if quick else None
