@@ -23,6 +23,12 @@ from emaspec.analyses.dynamics import DynamicsResult
 from emaspec.analyses.simulated import Check, Simulator, Unresolved, resolution_problems, run_checks
 from emaspec.spec.model import Spec
 
+# threads that simulate the pass region's nodes (pass_region.map_region; the kernels release
+# the GIL); the region is the same for any number. One: with the memo, half of a node's time
+# is Python under the GIL and nodes simulated at once cannot reuse each other's runs, so two
+# threads were no faster on the 2 shared cores measured (benchmarks/README.md, verify_speed.py)
+WORKERS = 1
+
 __all__ = ["Check", "Unresolved", "VerificationResult", "run_checks", "verify_dynamics"]
 
 
@@ -129,15 +135,21 @@ def verify_dynamics(spec: Spec, result: DynamicsResult) -> VerificationResult | 
         return VerificationResult(tuple(sim.checks(math.inf, math.inf)))
     checks = tuple(sim.checks(result.max_speed.value, result.max_acceleration.value))
 
-    def evaluate(speed: float, acceleration: float, fail_fast: bool) -> list[Check]:
-        return sim.checks(speed, acceleration, fail_fast=fail_fast, quick=True)
+    paths = pr.requirement_paths(spec)
 
-    region = pr.map_region(spec, result, evaluate)
+    def flags(speed: float, acceleration: float):
+        return sim.flags(speed, acceleration, paths)
+
+    def missed(speed: float, acceleration: float) -> str | None:
+        checks = sim.checks(speed, acceleration, fail_fast=True, quick=True)
+        return next((c.path for c in checks if not c.passed), None)
+
+    region = pr.map_region(spec, result, flags, WORKERS)
     unsaturated = tuple(c for c in sim.checks(math.inf, math.inf) if not c.passed)
     linear = pr.linear_only(region, spec, result)
     pair = None
     if not unsaturated and not linear:
-        pair = pr.least_pair(region, evaluate)
+        pair = pr.least_pair(region, missed)
         if pair is not None:
             pair = dataclasses.replace(pair, checks=tuple(sim.checks(pair.speed, pair.acceleration)))
     stated = stated_limits(spec)
