@@ -3,7 +3,7 @@
 Not a test: run by hand from the repository root, inside the venv:
 `python benchmarks/render_speed.py [--runs N] [--baseline SRC] [--cold] [--phases]`.
 
-Times as fresh processes (`python -m emaspec`, PYTHONPATH this tree):
+Times as fresh processes (`python -P -m emaspec`, PYTHONPATH this tree or the baseline's):
 
 - `main job`: `emaspec check specs/` then `emaspec render specs/ -o DIR -f pdf,markdown`, the
   first Quick start command after the install (target 3 s);
@@ -37,7 +37,11 @@ TARGETS = {"main job": 3.0, "aileron.pdf": 2.0, "tvc.pdf": 2.0}
 
 
 def _commands(case: str, out: Path, python: str) -> list[list[str]]:
-    emaspec = [python, "-m", "emaspec"]
+    # -P: the working directory (ROOT, for the specs' relative paths) is not put first on
+    # sys.path, so PYTHONPATH decides which emaspec runs (without it a --baseline run
+    # imported this tree from the working directory: before 2026-12-16 the baseline
+    # column compared this tree with itself)
+    emaspec = [python, "-P", "-m", "emaspec"]
     if case == "main job":
         return [
             [*emaspec, "check", "specs/"],
@@ -128,7 +132,7 @@ def main() -> int:
     if args.phases:
         for label, env in variants:
             proc = subprocess.run(
-                [args.python, "-c", PHASES, "specs/aileron.yaml", "specs/tvc.yaml"],
+                [args.python, "-P", "-c", PHASES, "specs/aileron.yaml", "specs/tvc.yaml"],
                 cwd=ROOT,
                 capture_output=True,
                 text=True,
