@@ -8,12 +8,16 @@ from emaspec.profile.readers import arrow
 from emaspec.profile.readers.base import MAX_CHUNK_BYTES, ProfileError
 from emaspec.profile.readers.validate import check_names, check_whole, distinct, size_text
 
+_READ = {"pre_buffer": False, "buffer_size": 1 << 20}
+
 
 def _parquet_file(file: str, path: str, columns: Mapping[str, str]):
     pa = arrow.required(file, "reading Parquet")
     try:
-        # no pre-buffering: it holds whole row groups of every column at once (23 bytes a sample more)
-        handle = pa.parquet.ParquetFile(path, pre_buffer=False)
+        # no pre-buffering: it holds whole row groups of every column at once (23 bytes a sample more);
+        # buffered reads: pages a MiB at a time instead of a column chunk read whole (a row group
+        # of a million rows held 47 MB more, and took longer)
+        handle = pa.parquet.ParquetFile(path, **_READ)
     except (pa.ArrowException, OSError) as exc:
         raise ProfileError(file, f"not a readable Parquet file: {exc}") from None
     try:
@@ -29,7 +33,7 @@ def _parquet_file(file: str, path: str, columns: Mapping[str, str]):
         # no string a row decoded then hashed again to code it, which took five times as long
         handle.close()
         try:
-            handle = pa.parquet.ParquetFile(path, pre_buffer=False, read_dictionary=[phase])
+            handle = pa.parquet.ParquetFile(path, read_dictionary=[phase], **_READ)
         except (pa.ArrowException, OSError) as exc:
             raise ProfileError(file, f"not a readable Parquet file: {exc}") from None
     return pa, handle
