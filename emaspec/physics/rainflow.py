@@ -163,9 +163,13 @@ class Rainflow:
         values = np.ascontiguousarray(values, dtype=np.float64)
         if values.size == 0:
             return
-        need = int(self._state[S_SIZE]) + values.size + 2
+        size = int(self._state[S_SIZE])
+        need = size + values.size + 2  # the most the stack can hold after these samples
         if self._stack.size < need:
-            self._stack = np.concatenate((self._stack, np.zeros(max(need, 2 * self._stack.size) - self._stack.size)))
+            # room for the worst case, but only the points pushed are written (and resident)
+            grown = np.empty(max(need, 2 * self._stack.size))
+            grown[:size] = self._stack[:size]
+            self._stack = grown
         out = (np.empty(values.size), np.empty(values.size), np.empty(values.size))
         k = _feed(values, self._stack, self._state, *out)
         self._bin(*(o[:k] for o in out))
