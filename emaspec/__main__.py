@@ -1,10 +1,12 @@
 """The program: ``python -m emaspec`` and the ``emaspec`` console script.
 
 The Ctrl-C handling (emaspec.interrupt, standard library only) is in place before the
-command line (typer, numpy) is imported.
+command line (typer, numpy) is imported. ``check`` runs without typer where its command
+line is of a common form (emaspec.commands.check_argv); every other one goes to emaspec.cli.
 """
 
 import os
+import sys
 
 # One BLAS thread unless the user says otherwise, set before numpy is imported: emaspec's
 # matrix products are small (the thermal filter's 64 x 64 blocks), where a second thread
@@ -18,6 +20,11 @@ def main() -> None:
     from emaspec import interrupt
 
     def program() -> int:
+        from emaspec import commands
+
+        args = commands.check_argv(sys.argv[1:])
+        if args is not None:
+            return commands.run_check(args)
         from emaspec.cli import run
 
         return run()

@@ -7,7 +7,6 @@ with --strict); 2 the tool could not do its job (no such file, bad option, inter
 
 from __future__ import annotations
 
-import os
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -16,7 +15,7 @@ from typing import Annotated, Optional
 import typer
 from typer.core import TyperCommand, TyperGroup
 
-from emaspec import __version__
+from emaspec import __version__, commands
 from emaspec.errors import EmaspecError, UsageError
 
 
@@ -84,23 +83,7 @@ AllowOutside = Annotated[
 ]
 
 
-def _options(no_config: bool, config: Path | None, **others):
-    """CheckOptions from the shared configuration options (--config and --no-config exclude each other)."""
-    from emaspec.runner import CheckOptions
-
-    if config is not None and no_config:
-        raise UsageError("--config and --no-config exclude each other")
-    return CheckOptions(use_config=not no_config, config=config, **others)
-
-
-class Format(StrEnum):
-    auto = "auto"
-    text = "text"
-    parsable = "parsable"
-    github = "github"
-    json = "json"
-    sarif = "sarif"
-    junit = "junit"
+Format = StrEnum("Format", [(name, name) for name in commands.CHECK_FORMATS])
 
 
 def _version(value: bool) -> None:
@@ -118,53 +101,8 @@ def _main(
     """Specification compiler for aircraft electromechanical actuators."""
 
 
-def _codes(values: list[str] | None) -> tuple[str, ...]:
-    from emaspec.checks.registry import known_pattern
-
-    codes = tuple(c.strip() for v in values or () for c in v.split(",") if c.strip())
-    for code in codes:
-        if not known_pattern(code):
-            raise UsageError(f"unknown rule code {code!r} (see `emaspec rules`)")
-    return codes
-
-
-def _emit(text: str, output: Path | None) -> None:
-    from emaspec import interrupt
-
-    interrupt.check()  # a Ctrl-C that a library swallowed: write nothing
-    if output is None:
-        sys.stdout.write(text)
-    else:
-        from emaspec.fileio import write_atomic
-
-        _make_folder(output.parent)
-        write_atomic(output, text)
-
-
-def _guard(outputs, reports, options, *extra) -> None:
-    """An output must not land on an input of the run (a spec, its profiles, its configuration): exit 2."""
-    from emaspec.fileio import refuse_overwriting
-    from emaspec.runner import inputs_of
-
-    outputs = [o for o in outputs if o is not None]
-    if outputs:
-        inputs = [p for r in reports for p in inputs_of(r, options)] + [e for e in extra if e is not None]
-        refuse_overwriting(outputs, inputs)
-
-
-def _make_folder(folder: Path) -> None:
-    """Create an output's missing folders, as render does for its output folder."""
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"{folder}: cannot create the output folder: {exc.strerror}") from None
-
-
 def _fail(exc: EmaspecError) -> typer.Exit:
-    from emaspec.output.formats import one_line
-
-    typer.echo(f"emaspec: {one_line(str(exc))}", err=True)
-    return typer.Exit(2)
+    return typer.Exit(commands.failed(exc))
 
 
 @app.command(cls=_Command)
@@ -220,37 +158,21 @@ def check(
       2    emaspec could not run: no such file, bad option or configuration, internal error
       130  interrupted (Ctrl-C); outputs already in place are left as they were
     """
-    from emaspec.output.formats import render
-    from emaspec.runner import check_paths, check_stdin
-
-    try:
-        options = _options(
-            no_config,
-            config,
-            select=_codes(select),
-            ignore=_codes(ignore),
-            strict=strict,
-            allow_outside=allow_outside,
-            deep=deep,
-            skip_non_specs=skip_non_specs,
-        )
-        paths = [str(p) for p in paths or ()]
-        if not paths and stdin_filename is None:
-            raise UsageError("give spec files or folders to check, or - to read a spec from standard input")
-        if paths in ([], ["-"]):
-            report = check_stdin(sys.stdin.buffer.read(), stdin_filename, options)
-        elif "-" in paths:
-            raise UsageError("- (standard input) cannot be mixed with files")
-        else:
-            report = check_paths(paths, options)
-        chosen = fmt.value
-        if chosen == "auto":
-            chosen = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
-        _guard([output], report.files, options)
-        _emit(render(report, chosen), output)
-    except EmaspecError as exc:
-        raise _fail(exc) from None
-    raise typer.Exit(report.exit_code)
+    code = commands.check(
+        list(paths or ()),
+        fmt.value,
+        output,
+        strict=strict,
+        select=select,
+        ignore=ignore,
+        allow_outside=allow_outside,
+        config=config,
+        no_config=no_config,
+        deep=deep,
+        stdin_filename=stdin_filename,
+        skip_non_specs=skip_non_specs,
+    )
+    raise typer.Exit(code)
 
 
 class DriversFormat(StrEnum):
@@ -297,12 +219,12 @@ def drivers(
         if figures is not None and no_verify:
             raise UsageError("--figures draws the time-domain verification: it cannot go with --no-verify")
         docs, failed, texts, checked = [], [], [], []
-        options = _options(no_config, config)
+        options = commands.options(no_config, config)
         for spec in specs:
             result = compute_drivers(spec, options, verify=not no_verify)
             checked.append(result.check)
             if figures is not None:
-                _guard([figures / f"{spec.stem}.pass-region.png"], [result.check], options)
+                commands.guard([figures / f"{spec.stem}.pass-region.png"], [result.check], options)
             if any(f.level == "error" for f in result.check.findings):
                 failed.append(result.check)
             elif not result.has_drivers:
@@ -316,14 +238,14 @@ def drivers(
                     )
                 )
                 if figures is not None:
-                    _make_folder(figures)
+                    commands.make_folder(figures)
                     out.write_pass_region(result, figures / f"{spec.stem}.pass-region.png")
         if failed:
             texts.append(render(Report(tuple(failed)), "json" if fmt is DriversFormat.json else "text"))
         if docs:
             texts.append({"text": out.to_text, "json": out.to_json, "yaml": out.to_yaml}[fmt.value](docs))
-        _guard([output], checked, options)
-        _emit("".join(texts), output)
+        commands.guard([output], checked, options)
+        commands.emit("".join(texts), output)
     except EmaspecError as exc:
         raise _fail(exc) from None
     raise typer.Exit(1 if failed else 0)
@@ -384,16 +306,16 @@ def reduce(
     from emaspec.runner import Report, compute_drivers
 
     try:
-        options = _options(no_config, config, allow_outside=allow_outside)
+        options = commands.options(no_config, config, allow_outside=allow_outside)
         checked = compute_drivers(spec, options, verify=False)
         if any(f.level == "error" for f in checked.check.findings):
-            _emit(render(Report((checked.check,)), "text"), None)
+            commands.emit(render(Report((checked.check,)), "text"), None)
             raise typer.Exit(1)
         from emaspec.profile.files import mission_files
         from emaspec.reduction import BENCH_FILES, reduce_spec, write_test_profiles
 
         bench = () if test_profiles is None else (test_profiles / n for n in BENCH_FILES)
-        _guard([output, *bench], [checked.check], options)
+        commands.guard([output, *bench], [checked.check], options)
 
         if workers is not None and scheduler is not None:
             raise UsageError("--workers starts a local cluster, --scheduler uses a running one: give one of them")
@@ -413,7 +335,7 @@ def reduce(
         text = out.to_json(document) if chosen == "json" else out.to_yaml(document)
         if test_profiles is not None:
             write_test_profiles(document, test_profiles, checked.check.loaded.spec)
-        _emit(text, output)
+        commands.emit(text, output)
     except EmaspecError as exc:
         raise _fail(exc) from None
 
@@ -453,12 +375,12 @@ def synth(
     from emaspec.runner import check_file
 
     try:
-        report = check_file(spec, _options(no_config, config))
+        report = check_file(spec, commands.options(no_config, config))
         if report.loaded.spec is None:
             from emaspec.output.formats import render
             from emaspec.runner import Report
 
-            _emit(render(Report((report,)), "text"), None)
+            commands.emit(render(Report((report,)), "text"), None)
             raise typer.Exit(1)
         from emaspec.fileio import refuse_overwriting
 
@@ -591,7 +513,7 @@ def render(
             jobs=jobs,
         )
         if run.failed:
-            _emit(render_findings(Report(tuple(run.failed)), "text"), None)
+            commands.emit(render_findings(Report(tuple(run.failed)), "text"), None)
             typer.echo("emaspec: nothing written (a spec has errors)", err=True)
         elif run.documents:
             typer.echo(f"wrote {', '.join(str(p) for p in run.documents)}", err=True)
@@ -641,12 +563,12 @@ def compare(
         cb = cmp.compile_spec(b, reduce=not no_reduce, use_config=not no_config)
         bad = [c.report for c in (ca, cb) if c.document is None]
         if bad:
-            _emit(render_findings(Report(tuple(bad)), "text"), None)
+            commands.emit(render_findings(Report(tuple(bad)), "text"), None)
             raise typer.Exit(1)
         changes = cmp.compare(ca, cb)
         writer = {"text": cmp.to_text, "markdown": cmp.to_markdown, "json": cmp.to_json}[fmt.value]
-        _guard([output], [ca.report, cb.report], _options(no_config, None))
-        _emit(writer(str(a), str(b), changes), output)
+        commands.guard([output], [ca.report, cb.report], commands.options(no_config, None))
+        commands.emit(writer(str(a), str(b), changes), output)
     except EmaspecError as exc:
         raise _fail(exc) from None
     worse = cmp.more_severe(changes)
@@ -706,14 +628,14 @@ def schema(
         if reduced:
             from emaspec.reduced import reduced_schema_text
 
-            _emit(reduced_schema_text(), output)
+            commands.emit(reduced_schema_text(), output)
             return
         if fmt is SchemaFormat.markdown:
             from emaspec.spec.reference import format_reference
 
-            _emit(format_reference(), output)
+            commands.emit(format_reference(), output)
             return
-        _emit(spec_schema_text(), output)
+        commands.emit(spec_schema_text(), output)
     except EmaspecError as exc:
         raise _fail(exc) from None
 
@@ -761,10 +683,7 @@ def run() -> int:
     except SystemExit as exc:
         return exc.code
     except Exception as exc:
-        if not interrupt.interrupted():  # else it is the interrupt's aftermath (numba: "no compiled object yet")
-            said = " ".join(str(exc).split())  # one line, whatever the exception's text holds
-            sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {said} (please report it)\n")
-        return 2
+        return commands.internal_error(exc)
 
 
 def main() -> None:

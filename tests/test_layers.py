@@ -25,6 +25,7 @@ LAYERS = (
     ("runner",),
     ("output", "report", "compare"),
     ("render",),
+    ("commands",),  # the commands' shared steps, and check without typer (the program's fast path)
     ("cli", "__main__"),
 )
 RANK = {name: rank for rank, names in enumerate(LAYERS) for name in names}
