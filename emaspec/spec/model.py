@@ -8,11 +8,12 @@ value "at the hinge" is always rotary (a control-surface deflection and its mome
 ``dynamics.at`` says which frame the dynamic requirements are written in.
 """
 
-from __future__ import annotations
-
+# No ``from __future__ import annotations`` here: pydantic would evaluate each of the
+# fields' ~200 annotations from its string (compile and eval) when the model is built,
+# 15 ms of every `emaspec check`; Python's own evaluation at class creation costs nothing.
 import datetime
 import re
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, Self
 
 from pydantic import (
     BaseModel,
@@ -337,7 +338,7 @@ class Motor(_Section):
     )
 
     @model_validator(mode="after")
-    def _one_temperature_limit(self) -> Motor:
+    def _one_temperature_limit(self) -> Self:
         if self.insulation_class is not None and self.max_winding_temperature is not None:
             raise PydanticCustomError("incomplete", "give insulation_class or max_winding_temperature, not both")
         return self
@@ -371,7 +372,7 @@ class Transmission(_Section):
     )
 
     @model_validator(mode="after")
-    def _rod_end_pair(self) -> Transmission:
+    def _rod_end_pair(self) -> Self:
         if (self.rod_end_area is None) != (self.rod_end_max_pressure is None):
             raise PydanticCustomError(
                 "incomplete", "give rod_end_area and rod_end_max_pressure together (the pressure is F / area)"
@@ -411,7 +412,7 @@ class Thermal(_Section):
     )
 
     @model_validator(mode="after")
-    def _parameters_complete(self) -> Thermal:
+    def _parameters_complete(self) -> Self:
         two_rc = (self.R1, self.R2, self.C1, self.C2)
         if self.model == "one_body":
             extra = [n for n in ("k_R", "k_C", "R1", "R2", "C1", "C2") if getattr(self, n) is not None]
@@ -485,7 +486,7 @@ class ThreeBar(_Section):
     )
 
     @model_validator(mode="after")
-    def _one_form(self) -> ThreeBar:
+    def _one_form(self) -> Self:
         cartesian = self.arm_angle is not None and self.actuator_pivot is not None
         paper = self.initial_length is not None and self.initial_angle is not None
         partial = any(
@@ -534,7 +535,7 @@ class Kinematics(_Section):
     )
 
     @model_validator(mode="after")
-    def _one_mechanism(self) -> Kinematics:
+    def _one_mechanism(self) -> Self:
         given = [n for n in ("three_bar", "four_bar", "fixed_ratio") if getattr(self, n) is not None]
         if len(given) != 1:
             raise PydanticCustomError(
@@ -566,7 +567,7 @@ class LoadPhase(_Section):
     )
 
     @model_validator(mode="after")
-    def _one_k_beta(self) -> LoadPhase:
+    def _one_k_beta(self) -> Self:
         if (self.k_beta is None) == (self.k_beta_table is None):
             raise PydanticCustomError("incomplete", "give k_beta or k_beta_table (not both)")
         return self
@@ -631,7 +632,7 @@ class FlightFile(_Section):
     count: int | None = Field(None, gt=0, description="Its occurrences over the life; default the profile's count. [-]")
 
     @model_validator(mode="after")
-    def _file_or_segments(self) -> FlightFile:
+    def _file_or_segments(self) -> Self:
         if (self.file is None) == (self.segments is None):
             raise PydanticCustomError("incomplete", "give file or segments (the files of one flight), not both")
         return self
@@ -719,7 +720,7 @@ class ProfileRef(_Section):
     adapt: Adaptation = Field(default_factory=Adaptation, description="Dynamic and load adaptation.")
 
     @model_validator(mode="after")
-    def _files_and_counts(self) -> ProfileRef:
+    def _files_and_counts(self) -> Self:
         given = [name for name in ("file", "files", "segments") if getattr(self, name) is not None]
         if len(given) != 1:
             raise PydanticCustomError(
@@ -732,7 +733,7 @@ class ProfileRef(_Section):
         return self
 
     @model_validator(mode="after")
-    def _sampling(self) -> ProfileRef:
+    def _sampling(self) -> Self:
         if self.max_gap is not None and self.resample is None:
             raise PydanticCustomError(
                 "incomplete", "max_gap is the longest hole resample interpolates across: give resample too"
@@ -908,7 +909,7 @@ class DocumentControl(_Section):
     revisions: list[Revision] = Field(default_factory=list, description="Revision history, oldest first.")
 
     @model_validator(mode="after")
-    def _history_ends_here(self) -> DocumentControl:
+    def _history_ends_here(self) -> Self:
         if self.revisions and self.revision is not None and self.revisions[-1].revision != self.revision:
             raise PydanticCustomError(
                 "incomplete",
