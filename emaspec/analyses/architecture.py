@@ -151,7 +151,9 @@ def _technology(ref, name, lo, hi, force, speed, accel, lead) -> Technology:
     load_torque = force * k
     motor_speed = speed / k
     motor_accel = accel / k
-    needed = np.array([arch.motor_torque_needed(ref, t, a) for t, a in zip(load_torque, motor_accel, strict=True)])
+    # Python floats, not numpy scalars, into the bisection: the same IEEE arithmetic, faster
+    pairs = zip(load_torque.tolist(), motor_accel.tolist(), strict=True)
+    needed = np.array([arch.motor_torque_needed(ref, t, a) for t, a in pairs])
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(needed) & (ref.speed_at(np.where(np.isfinite(needed), needed, 1.0)) >= motor_speed)
     mass = np.where(np.isfinite(needed), ref.mass_at(np.where(np.isfinite(needed), needed, 1.0)), np.inf)
