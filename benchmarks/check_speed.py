@@ -8,8 +8,16 @@ Runs, from the repository root, whole processes of
 
 interleaved run by run (the order alternates each run), so both see the same
 machine noise; prints median, min and interquartile range of the wall time of
-each, the ratio of the medians, and whether the emaspec median is under the
-target (0.8 s). This is a measurement to run by hand, not a test.
+each, the ratio of the medians (issue 12 asks at most 2), and whether the emaspec
+median is under the target (0.8 s). This is a measurement to run by hand, not a
+test.
+
+Both run as installed: with their bytecode cached. PYTHONDONTWRITEBYTECODE is left
+out of their environment, so the warm-ups write the __pycache__ of an editable
+emaspec (yamllint's was written by pip when it was installed); with it, as some
+shells and sandboxes set it, emaspec would compile its 9 000 lines of source at
+every run (about 0.09 s) and yamllint would not. --source keeps it (both as the
+environment has them).
 
 Exit status: 0 the emaspec median is under the target, 1 it is not, 2 no
 measurement (a command not found, no specs, or emaspec did not exit 0).
@@ -67,9 +75,9 @@ def _command(given: str | None, name: str) -> list[str]:
     return [found]
 
 
-def _time_once(argv: list[str]) -> tuple[float, int, str]:
+def _time_once(argv: list[str], env: dict[str, str]) -> tuple[float, int, str]:
     start = time.perf_counter()
-    proc = subprocess.run(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, check=False)
+    proc = subprocess.run(argv, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, check=False)
     wall = time.perf_counter() - start
     return wall, proc.returncode, proc.stdout.decode("utf-8", "replace")
 
@@ -94,6 +102,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--yamllint", metavar="CMD", help="yamllint command (default: the one next to sys.executable)")
     parser.add_argument("--target", type=float, default=TARGET_S, help=f"target median, seconds (default {TARGET_S})")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+    parser.add_argument(
+        "--source", action="store_true", help="keep PYTHONDONTWRITEBYTECODE from the environment (no bytecode cache)"
+    )
     args = parser.parse_args(argv)
     if args.runs < 2:
         parser.error("--runs must be at least 2")
@@ -109,6 +120,9 @@ def main(argv: list[str] | None = None) -> int:
         "yamllint": [*_command(args.yamllint, "yamllint"), "-d", "relaxed", *specs],
     }
 
+    env = dict(os.environ)
+    if not args.source:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
     load_before = os.getloadavg() if hasattr(os, "getloadavg") else None
     times: dict[str, list[float]] = {name: [] for name in commands}
     codes: dict[str, set[int]] = {name: set() for name in commands}
@@ -117,7 +131,7 @@ def main(argv: list[str] | None = None) -> int:
     for i in range(args.warmup + args.runs):
         for name in order if i % 2 == 0 else reversed(order):  # alternate who goes first
             try:
-                wall, code, out = _time_once(commands[name])
+                wall, code, out = _time_once(commands[name], env)
             except OSError as exc:
                 print(f"check_speed: cannot run {shlex.join(commands[name])}: {exc}", file=sys.stderr)
                 return 2
@@ -143,6 +157,7 @@ def main(argv: list[str] | None = None) -> int:
         "specs": specs,
         "runs": args.runs,
         "warmup": args.warmup,
+        "bytecode_cache": "PYTHONDONTWRITEBYTECODE" not in env,
         "commands": {name: shlex.join(argv) for name, argv in commands.items()},
         "exit_codes": {name: sorted(c) for name, c in codes.items()},
         "figures": figures,
@@ -158,13 +173,14 @@ def main(argv: list[str] | None = None) -> int:
         m = result["machine"]
         print(f"{len(specs)} spec(s): {' '.join(specs)}")
         print(f"{args.runs} interleaved runs each after {args.warmup} warm-up(s)", end="; ")
-        print(f"nproc {m['nproc']}, python {m['python']}")
+        print(f"nproc {m['nproc']}, python {m['python']}", end="; ")
+        print("bytecode cached" if result["bytecode_cache"] else "compiled from source (PYTHONDONTWRITEBYTECODE)")
         print(f"{'command':<10} {'median':>8} {'min':>8} {'IQR':>8}   exit")
         for name in commands:
             f = figures[name]
             exits = ",".join(map(str, sorted(codes[name])))
             print(f"{name:<10} {f['median_s']:7.3f}s {f['min_s']:7.3f}s {f['iqr_s']:7.3f}s   {exits}")
-        print(f"ratio of medians emaspec/yamllint: {ratio:.2f}")
+        print(f"ratio of medians emaspec/yamllint: {ratio:.2f} ({'within' if ratio <= 2 else 'NOT within'} 2x)")
         verdict = "under" if met else "NOT under"
         caveat = "" if emaspec_ok else " (but emaspec did not exit 0: no valid measurement)"
         print(f"emaspec median {figures['emaspec']['median_s']:.3f} s is {verdict} the {args.target} s target{caveat}")
