@@ -430,22 +430,34 @@ def _kind_unit(kind: Kind) -> tuple[Unit, Unit | None]:
     return parse_unit(kind.si.replace("**", "^"), table_unit, ONE), fill
 
 
-def _fast_si(number: float, unit: str, value: object, kind: Kind) -> float | None:
-    """``number`` ``unit`` in SI by the table, or None where a name is not in it (pint then decides)."""
+@lru_cache(maxsize=1024)
+def _table_form(unit: str) -> tuple[Unit, bool] | None:
+    """``unit`` in the table's algebra and whether it is a temperature scale alone (its offset
+    applies), or None where a name is not in the table or a scale sits inside an expression
+    (pint decides); _BadExpression as parse_unit. Cached: a spec writes a few units many times."""
     try:
         tokens = _tokens(unit)
         if len(tokens) == 1 and tokens[0][0] == "name":
             only = table_unit(tokens[0][1])
             if only.offset:
-                written, si = only, number * only.factor + only.offset
-            else:
-                written = parse_unit(unit, table_unit, ONE)
-                si = number * written.factor
-        else:
-            written = parse_unit(unit, table_unit, ONE)
-            if any(table_unit(text).offset for k, text in tokens if k == "name"):
-                return None  # a temperature scale inside an expression: pint says what it makes of it
-            si = number * written.factor
+                return only, True
+            return parse_unit(unit, table_unit, ONE), False
+        written = parse_unit(unit, table_unit, ONE)
+        if any(table_unit(text).offset for k, text in tokens if k == "name"):
+            return None  # a temperature scale inside an expression: pint says what it makes of it
+        return written, False
+    except _NotInTable:
+        return None
+
+
+def _fast_si(number: float, unit: str, value: object, kind: Kind) -> float | None:
+    """``number`` ``unit`` in SI by the table, or None where a name is not in it (pint then decides)."""
+    form = _table_form(unit)
+    if form is None:
+        return None
+    written, scale = form
+    si = number * written.factor + written.offset if scale else number * written.factor
+    try:
         target, fill = _kind_unit(kind)
     except _NotInTable:
         return None

@@ -21,6 +21,7 @@ import math
 import types
 import typing
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 from pydantic import BaseModel
 
@@ -177,6 +178,7 @@ def name(path: Path) -> str:
     return path_text(path)
 
 
+@lru_cache(maxsize=4096)  # the model does not change: a path's kind is looked up once a process
 def _kind_at(model: type[BaseModel], path: Path) -> Kind | MotionKind | None:
     annotation: object = model
     for part in path:
