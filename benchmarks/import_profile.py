@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import re
 import statistics
 import subprocess
@@ -40,10 +41,15 @@ _LINE = re.compile(r"^import time:\s+(\d+)\s+\|\s+(\d+)\s+\|( *)(\S+)\s*$")
 
 
 def profile_once(specs: list[str]) -> tuple[list[tuple[str, int, int, int]], int]:
-    """One run: [(module, self_us, cumulative_us, level)] in import order, and the exit code."""
+    """One run: [(module, self_us, cumulative_us, level)] in import order, and the exit code.
+
+    Without PYTHONDONTWRITEBYTECODE, as check_speed.py: the modules load from their cached
+    bytecode, as installed, not compiled from source at every run."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     proc = subprocess.run(
         [sys.executable, "-X", "importtime", "-m", "emaspec", "check", *specs],
         cwd=ROOT,
+        env=env,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         check=False,

@@ -684,10 +684,3 @@ def run() -> int:
         return exc.code
     except Exception as exc:
         return commands.internal_error(exc)
-
-
-def main() -> None:
-    """Console entry point (as emaspec.__main__.main): run() under the Ctrl-C handling, then exit."""
-    from emaspec import interrupt
-
-    interrupt.run(run)

@@ -15,10 +15,8 @@ JSON and SARIF escape through json.dumps.
 
 from __future__ import annotations
 
-import json
 import re
 from collections.abc import Callable
-from html import escape
 
 from emaspec import __version__
 from emaspec.checks import RULES
@@ -134,6 +132,8 @@ _SURROGATE = re.compile("[\ud800-\udfff]")
 
 
 def _dumps(doc: dict) -> str:
+    import json  # here: the text formats, the common ones, do without its import
+
     text = json.dumps(doc, indent=2, ensure_ascii=False)
     return _SURROGATE.sub(lambda m: f"\\u{ord(m.group()):04x}", text) + "\n"
 
@@ -180,6 +180,8 @@ def _sarif(report: Report) -> str:
 
 
 def _junit(report: Report) -> str:
+    from html import escape  # here: the other formats do without its import
+
     failures = sum(r.failed for r in report.files)
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
