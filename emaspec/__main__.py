@@ -24,6 +24,7 @@ def main() -> None:
 
         args = commands.check_argv(sys.argv[1:])
         if args is not None:
+            interrupt.exit_quickly()  # where the check left the teardown nothing to do (the shipped specs)
             return commands.run_check(args)
         from emaspec.cli import run
 

@@ -7,6 +7,7 @@ The library never installs it; only the program does.
 
 from __future__ import annotations
 
+import atexit
 import os
 import signal
 import sys
@@ -17,6 +18,7 @@ MESSAGE = "emaspec: interrupted\n"
 _REPEAT = 0.2  # [s] between KeyboardInterrupts raised again until one lands
 
 _interrupted = False
+_quick_exit = False
 
 
 def interrupted() -> bool:
@@ -28,6 +30,22 @@ def check() -> None:
     """Raise KeyboardInterrupt if Ctrl-C was pressed: call before writing anything."""
     if _interrupted:
         raise KeyboardInterrupt
+
+
+def exit_quickly() -> None:
+    """Let :func:`run` end the process as soon as the output is flushed, without the
+    interpreter's teardown of every module (0.06 s once numpy and pydantic are in, a sixth of
+    a `check`), where the run leaves that teardown nothing that shows: no atexit callback
+    (logging's, a finalizer's, numba's) and no thread to wait for. Else it exits as usual."""
+    global _quick_exit
+    _quick_exit = True
+
+
+def _nothing_at_exit() -> bool:
+    """No atexit callback and no thread but this one (CPython's atexit counts its callbacks)."""
+    callbacks = getattr(atexit, "_ncallbacks", None)
+    threading = sys.modules.get("threading")
+    return callbacks is not None and callbacks() == 0 and (threading is None or threading.active_count() == 1)
 
 
 def run(program: Callable[[], int | None]) -> None:
@@ -50,6 +68,14 @@ def run(program: Callable[[], int | None]) -> None:
                 pass
         os._exit(EXIT)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the run is over: a late Ctrl-C changes nothing
+    if _quick_exit and _nothing_at_exit():
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        except (OSError, ValueError):
+            pass  # a stream that cannot take its output: the usual exit says so, as it always has
+        else:
+            os._exit(code or 0)
     sys.exit(code or 0)
 
 

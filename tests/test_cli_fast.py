@@ -9,6 +9,7 @@ the fast path to importing neither typer, click nor rich.
 from __future__ import annotations
 
 import io
+import os
 import subprocess
 import sys
 
@@ -150,9 +151,12 @@ def test_an_unexpected_exception_is_one_line(capsys, monkeypatch):
 
 def test_the_program_checks_without_typer_or_heavy_modules():
     # issue 12 item 4: the program's check of the shipped specs imports neither the command-line
-    # framework (typer, click, rich) nor pint, scipy, numba or the renderers' libraries
+    # framework (typer, click, rich) nor pint, scipy, numba or the renderers' libraries, and ends
+    # by os._exit (here made to raise, to look at what it imported)
     code = (
-        "import sys; sys.argv = ['emaspec', 'check', '--no-config', 'specs/']\n"
+        "import os, sys; sys.argv = ['emaspec', 'check', '--no-config', 'specs/']\n"
+        "def quick(code):\n    print('quick exit', code)\n    raise SystemExit(code)\n"
+        "os._exit = quick\n"
         "from emaspec.__main__ import main\n"
         "try:\n    main()\n"
         "except SystemExit as e:\n    assert e.code == 0, e.code\n"
@@ -163,4 +167,49 @@ def test_the_program_checks_without_typer_or_heavy_modules():
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.strip().splitlines()[-1] == "heavy:"
+    assert proc.stdout.strip().splitlines()[-2:] == ["quick exit 0", "heavy:"]
+
+
+@pytest.mark.parametrize(("spec", "quick"), [(SPECS, True), (CASES, False)])
+def test_no_quick_exit_past_an_atexit_callback(spec, quick):
+    # the program ends a fast check by os._exit once its output is flushed (emaspec.interrupt
+    # .exit_quickly) only where the interpreter's teardown would do nothing: the spec cases reach
+    # pint for units outside the table, which brings logging and its atexit callback
+    code = (
+        "import os, sys; sys.argv = ['emaspec', 'check', '-f', 'json', sys.argv[1]]\n"
+        "def quick(code):\n    print('quick exit')\n    raise SystemExit(code)\n"
+        "os._exit = quick\n"
+        "from emaspec.__main__ import main\n"
+        "main()\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code, str(spec)], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode in (0, 1), proc.stderr
+    assert proc.stdout.endswith("}\nquick exit\n" if quick else "}\n")
+
+
+@pytest.mark.parametrize("unbuffered", ["1", ""])
+def test_a_reader_that_left_ends_both_entries_alike(unbuffered):
+    # stdout closed before the report is written: a write (unbuffered) or the exit's flush fails;
+    # the fast path (-f text) and typer's (-ftext, which it passes on) end with the same code and words
+    env = {**os.environ, "GITHUB_ACTIONS": "", "PYTHONUNBUFFERED": unbuffered}
+    ends = []
+    for fmt in (["-f", "text"], ["-ftext"]):
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "emaspec", "check", *fmt, str(SPECS), str(CASES / "wrong-dimension.yaml")],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            cwd=ROOT,
+            env=env,
+        )
+        proc.stdout.close()
+        err = proc.stderr.read()
+        proc.stderr.close()
+        ends.append((proc.wait(), err))
+    assert ends[0] == ends[1]
+
+
+@pytest.mark.parametrize(("args", "code"), [([str(SPECS)], 0), ([str(CASES / "wrong-dimension.yaml")], 1), (["x/"], 2)])
+def test_the_program_exits_with_the_checks_code(args, code):
+    proc = subprocess.run([sys.executable, "-m", "emaspec", "check", *args], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == code, proc.stderr
+    assert proc.stdout.endswith("\n") if code < 2 else proc.stderr == "emaspec: x: no such file or directory\n"
