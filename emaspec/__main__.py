@@ -5,6 +5,7 @@ command line (typer, numpy) is imported. ``check`` runs without typer where its 
 line is of a common form (emaspec.commands.check_argv); every other one goes to emaspec.cli.
 """
 
+import gc
 import os
 import sys
 
@@ -24,6 +25,11 @@ def main() -> None:
 
         args = commands.check_argv(sys.argv[1:])
         if args is not None:
+            if not args.get("deep"):
+                # the fast check leaves about 1 kB of cyclic garbage a spec (exceptions of specs
+                # with errors) while the collector's passes over what pydantic and numpy build at
+                # import cost 0.02 s: no collector; --deep (numba's compiler) keeps it
+                gc.disable()
             interrupt.exit_quickly()  # where the check left the teardown nothing to do (the shipped specs)
             return commands.run_check(args)
         from emaspec.cli import run

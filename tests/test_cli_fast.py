@@ -12,6 +12,7 @@ import io
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import typer.main
@@ -213,3 +214,27 @@ def test_the_program_exits_with_the_checks_code(args, code):
     proc = subprocess.run([sys.executable, "-m", "emaspec", "check", *args], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == code, proc.stderr
     assert proc.stdout.endswith("\n") if code < 2 else proc.stderr == "emaspec: x: no such file or directory\n"
+
+
+def test_the_fast_check_leaves_little_cyclic_garbage():
+    # the program runs a fast check with the cyclic garbage collector off (emaspec.__main__): right
+    # while a check leaves next to nothing for it; measured about 1 kB a spec over these 92 specs,
+    # most of them with errors (their exceptions' tracebacks); 4 kB a spec would still be 40 MB
+    # for 10 000 specs
+    code = (
+        "import contextlib, gc, io, sys\n"
+        "from emaspec import commands\n"
+        "argv = ['check', *sys.argv[1:]]\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    commands.run_check(commands.check_argv(argv))\n"  # the imports' own garbage first
+        "gc.collect(); gc.disable(); gc.set_debug(gc.DEBUG_SAVEALL)\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    commands.run_check(commands.check_argv(argv))\n"
+        "gc.collect()\n"
+        "print(sum(sys.getsizeof(o) for o in gc.garbage))"
+    )
+    folders = [str(SPECS), str(CASES), str(RULE_CASES), str(ROOT / "tests" / "spec_warnings")]
+    proc = subprocess.run([sys.executable, "-c", code, *folders], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    files = sum(1 for folder in folders for _ in Path(folder).rglob("*.y*ml"))
+    assert int(proc.stdout) < 4096 * files
