@@ -106,9 +106,13 @@ def motor_torque_needed(ref: ReferenceMotor, load_torque: float, motor_accel: fl
     while hi < t_peak and g(hi) < 0:
         hi = min(2.0 * hi, t_peak)
     lo = 0.0
+    # g(mid) >= 0 written out, the same operations in the same order: the architecture analysis
+    # bisects at every ratio of its grids on `check`'s fast path, where the call was a third
+    log, exp, inf = math.log, math.exp, math.inf
     for _ in range(200):
         mid = 0.5 * (lo + hi)
-        if g(mid) >= 0:
+        power = log_c + e * log(mid) if mid > 0 else -inf
+        if mid - (exp(power) if power < 700.0 else inf) - load_torque >= 0:
             hi = mid
         else:
             lo = mid
