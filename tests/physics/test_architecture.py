@@ -30,6 +30,44 @@ def test_motor_torque_needed_solves_its_equation():
     assert ar.motor_torque_needed(REF, 1.5, 1e9) == math.inf  # cannot even move its own rotor
 
 
+def _torque_needed_as_written_first(ref, load_torque, motor_accel):
+    """motor_torque_needed as it was first written, g a function (before issue 12 wrote it out)."""
+    if motor_accel <= 0:
+        return load_torque
+    c, e, t_peak = ar._rotor_law(ref, motor_accel)
+    if t_peak * (1.0 - 1.0 / e) < load_torque:
+        return math.inf
+    log_c = math.log(c)
+
+    def g(t):
+        power = log_c + e * math.log(t) if t > 0 else -math.inf
+        return t - (math.exp(power) if power < 700.0 else math.inf) - load_torque
+
+    hi = max(float(load_torque), 1e-300)
+    while hi < t_peak and g(hi) < 0:
+        hi = min(2.0 * hi, t_peak)
+    lo = 0.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if g(mid) >= 0:
+            hi = mid
+        else:
+            lo = mid
+        if hi - lo <= 1e-15 * hi:
+            break
+    return hi
+
+
+def test_motor_torque_needed_bit_for_bit_as_first_written():
+    # the fast check's bisection has g written out: the same floats, not merely close ones; over
+    # loads and accelerations of 12 decades each, zero load (the bracket halves to 0) included
+    rng = np.random.default_rng(12)
+    loads = [0.0, *(10.0 ** rng.uniform(-6, 6, 300)).tolist()]
+    accels = [0.0, 1e-300, *(10.0 ** rng.uniform(-3, 9, 300)).tolist()]
+    for load, accel in zip(loads * 2, accels + accels[::-1], strict=False):
+        assert ar.motor_torque_needed(REF, load, accel) == _torque_needed_as_written_first(REF, load, accel)
+
+
 def test_point_intervals_against_a_scan():
     rng = np.random.default_rng(1)
     a, f = rng.standard_normal(200), rng.standard_normal(200) * 5
