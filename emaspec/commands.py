@@ -2,7 +2,7 @@
 
 ``emaspec check`` is the command a pre-commit hook and an editor run on every save, so the
 program (emaspec.__main__) parses its common command lines here and runs it without
-importing typer, click or rich (about 0.1 s of a 0.3 s run): :func:`check_argv` accepts a
+importing typer, click or rich (0.04-0.05 s of a 0.3 s run): :func:`check_argv` accepts a
 command line only where it is sure to read it as typer would, and hands every other one
 (``--help``, an unknown or malformed option, another command) to emaspec.cli, so typer's
 messages, help and exit codes stay the only ones. Both entries run :func:`check`.
