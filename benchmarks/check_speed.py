@@ -16,8 +16,8 @@ Both run as installed: with their bytecode cached. PYTHONDONTWRITEBYTECODE is le
 out of their environment, so the warm-ups write the __pycache__ of an editable
 emaspec (yamllint's was written by pip when it was installed); with it, as some
 shells and sandboxes set it, emaspec would compile its 9 000 lines of source at
-every run (about 0.09 s) and yamllint would not. --source keeps it (both as the
-environment has them).
+every run (about 0.09 s) and yamllint would not. --source keeps it: a tree with no
+__pycache__ then compiles at every run (.pyc files already there are still read).
 
 Exit status: 0 the emaspec median is under the target, 1 it is not, 2 no
 measurement (a command not found, no specs, or emaspec did not exit 0).
@@ -103,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--target", type=float, default=TARGET_S, help=f"target median, seconds (default {TARGET_S})")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     parser.add_argument(
-        "--source", action="store_true", help="keep PYTHONDONTWRITEBYTECODE from the environment (no bytecode cache)"
+        "--source", action="store_true", help="keep PYTHONDONTWRITEBYTECODE as the environment has it (no new .pyc)"
     )
     args = parser.parse_args(argv)
     if args.runs < 2:
