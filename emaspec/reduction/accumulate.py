@@ -21,7 +21,6 @@ import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -31,6 +30,7 @@ from emaspec.physics import fatigue, thermal
 from emaspec.physics.architecture import front_indices
 from emaspec.physics.rainflow import Rainflow
 from emaspec.profile.readers import ProfileError
+from emaspec.reduction.blocks import BlockSeries
 from emaspec.reduction.transform import Change, ProfileStream
 from emaspec.spec.model import ProfileRef, Spec
 
@@ -113,20 +113,23 @@ class _Thermal:
 
     step: float
     per_block: int = 1
-    blocks: list = field(default_factory=list)  # arrays of block means [N^2]
+    blocks: BlockSeries = field(default_factory=BlockSeries)  # block means [N^2], the partial one last
     partial_sum: float = 0.0
     partial_n: int = 0
     sum_sq: float = 0.0
     samples: int = 0
 
-    def series(self) -> tuple[np.ndarray, float, float | None]:
-        """The block means [N^2], the block length [s], and the last partial block's length [s] or None."""
-        blocks = list(self.blocks)
-        last = None
-        if self.partial_n:
-            blocks.append(np.array([self.partial_sum / self.partial_n]))
-            last = self.partial_n * self.step
-        return (np.concatenate(blocks) if blocks else np.zeros(0)), self.per_block * self.step, last
+    def finish(self, partial_sum: float, partial_n: int) -> None:
+        """The record's end: its last, partial block (``partial_n`` sampling intervals) joins the series."""
+        self.partial_sum, self.partial_n = partial_sum, partial_n
+        if partial_n:
+            self.blocks.append(np.array([partial_sum / partial_n]))
+
+    def series(self) -> tuple[BlockSeries, float, float | None]:
+        """The block means [N^2] (read by slices), the block length [s], and the last partial
+        block's length [s] or None."""
+        last = self.partial_n * self.step if self.partial_n else None
+        return self.blocks, self.per_block * self.step, last
 
 
 @dataclass(eq=False)
@@ -239,25 +242,23 @@ class _Phases:
         self.names: list[str] = []
         self._index: dict[str, int] = {}
 
-    def codes(self, labels) -> np.ndarray:
-        """The code of each label (-1 for a chunk without labels), one dictionary look-up a run of equal labels."""
-        if labels is None:
-            return None
+    def codes(self, labels: np.ndarray, record) -> np.ndarray:
+        """These codes of each sample's label, from the codes of the ``record``'s Phases (its
+        ``word(code)`` the label): a look-up table, a new label coded at its first run."""
         labels = np.asarray(labels)
-        n = labels.size
-        out = np.empty(n, dtype=np.int64)
-        if n == 0:
-            return out
-        starts = np.flatnonzero(labels[1:] != labels[:-1]) + 1
-        bounds = np.concatenate(([0], starts, [n]))
-        for lo, hi in itertools.pairwise(bounds):
-            name = str(labels[lo])
-            code = self._index.get(name)
-            if code is None:
-                code = self._index[name] = len(self.names)
+        if labels.size == 0:
+            return np.empty(0, dtype=np.int64)
+        runs = labels[np.concatenate(([0], np.flatnonzero(labels[1:] != labels[:-1]) + 1))]
+        _, first = np.unique(runs, return_index=True)
+        table = np.full(len(record.words) + 1, -1, dtype=np.int64)  # the last entry: NO_LABEL (-1)
+        for code in runs[np.sort(first)]:  # each label once, in time order: first appearance decides
+            name = record.word(int(code))
+            index = self._index.get(name)
+            if index is None:
+                index = self._index[name] = len(self.names)
                 self.names.append(name)
-            out[lo:hi] = code
-        return out
+            table[code] = index
+        return table[labels]
 
 
 @dataclass
@@ -349,74 +350,76 @@ def accumulate_profile(
     no_phase = None
     t_first = t_last = math.nan
     rows = 0
+    from emaspec.fileio import sha256_of
     from emaspec.profile.record import flight_names
 
     given = name or stream.name
     names = flight_names(ref, stream.folder) if given is None else (given,) if isinstance(given, str) else tuple(given)
     stream.name = names
-    digests = [_Digest(stream.folder / n) for n in names]
-    for c in stream:
-        if heat is None:
-            heat = _Thermal(stream.step)
-            heat.per_block = thermal.block_length((fastest,), stream.step, THERMAL_BLOCK, THERMAL_TOLERANCE)
-            heat_state[0] = heat.per_block
-            t_first = float(c.t[0])
-        t_last = float(c.t[-1])
-        need = max(1, math.ceil((t_last - t_first) / eq.time_interval))
-        if need > MAX_TIME_INTERVALS:
-            raise UsageError(
-                f"profile {ref.id}: mission.equivalents.time_interval {eq.time_interval:g} s cuts its"
-                f" {t_last - t_first:g} s into more than {MAX_TIME_INTERVALS} intervals; give a longer one"
+    digests = [_Background(sha256_of, stream.folder / n) for n in names]
+    with _Behind() as behind:  # the rainflow counts and severe points of a chunk, on a second thread
+        for c in stream:
+            if heat is None:
+                heat = _Thermal(stream.step)
+                heat.per_block = thermal.block_length((fastest,), stream.step, THERMAL_BLOCK, THERMAL_TOLERANCE)
+                heat_state[0] = heat.per_block
+                t_first = float(c.t[0])
+            t_last = float(c.t[-1])
+            need = max(1, math.ceil((t_last - t_first) / eq.time_interval))
+            if need > MAX_TIME_INTERVALS:
+                raise UsageError(
+                    f"profile {ref.id}: mission.equivalents.time_interval {eq.time_interval:g} s cuts its"
+                    f" {t_last - t_first:g} s into more than {MAX_TIME_INTERVALS} intervals; give a longer one"
+                )
+            if need > n_time:  # the record goes on: more time intervals (the edges k * interval keep their prefix)
+                grown = np.zeros((kernel.BINNED, need + 2))
+                grown[:, : n_time + 1] = by_time[:, :-1]
+                grown[:, -1] = by_time[:, -1]
+                by_time, n_time = grown, need
+                time_edges = np.arange(n_time + 1) * eq.time_interval
+            if c.phase is None:
+                if no_phase is None or no_phase.size < c.t.size:
+                    no_phase = np.full(c.t.size, -1, dtype=np.int64)
+                codes = no_phase[: c.t.size]
+            else:
+                codes = phases.codes(c.phase, stream.phases)
+            if len(phases.names) > phase_time.size:
+                grow = len(phases.names) - phase_time.size
+                phase_time = np.concatenate((phase_time, np.zeros(grow)))
+                phase_damage = np.concatenate((phase_damage, np.zeros((kernel.ROWS, grow))), axis=1)
+                phase_cycles += [(Rainflow(), Rainflow()) for _ in range(grow)]
+                phase_max = np.concatenate((phase_max, np.zeros((3, grow))), axis=1)
+            blocks = np.empty(c.t.size // heat.per_block + 1)
+            done = kernel.accumulate(
+                *(np.ascontiguousarray(v, dtype=np.float64) for v in (c.t, c.x, c.v, c.a, c.load)),
+                codes,
+                t_first,
+                law_array,
+                time_edges,
+                stroke_edges,
+                carry,
+                total,
+                by_time,
+                by_stroke,
+                phase_time,
+                phase_damage,
+                phase_max,
+                extremes,
+                heat_state,
+                blocks,
             )
-        if need > n_time:  # the record goes on: more time intervals (the edges k * interval keep their prefix)
-            grown = np.zeros((kernel.BINNED, need + 2))
-            grown[:, : n_time + 1] = by_time[:, :-1]
-            grown[:, -1] = by_time[:, -1]
-            by_time, n_time = grown, need
-            time_edges = np.arange(n_time + 1) * eq.time_interval
-        if c.phase is None:
-            if no_phase is None or no_phase.size < c.t.size:
-                no_phase = np.full(c.t.size, -1, dtype=np.int64)
-            codes = no_phase[: c.t.size]
-        else:
-            codes = phases.codes(c.phase)
-        if len(phases.names) > phase_time.size:
-            grow = len(phases.names) - phase_time.size
-            phase_time = np.concatenate((phase_time, np.zeros(grow)))
-            phase_damage = np.concatenate((phase_damage, np.zeros((kernel.ROWS, grow))), axis=1)
-            phase_cycles += [(Rainflow(), Rainflow()) for _ in range(grow)]
-            phase_max = np.concatenate((phase_max, np.zeros((3, grow))), axis=1)
-        blocks = np.empty(c.t.size // heat.per_block + 1)
-        done = kernel.accumulate(
-            *(np.ascontiguousarray(v, dtype=np.float64) for v in (c.t, c.x, c.v, c.a, c.load)),
-            codes,
-            t_first,
-            law_array,
-            time_edges,
-            stroke_edges,
-            carry,
-            total,
-            by_time,
-            by_stroke,
-            phase_time,
-            phase_damage,
-            phase_max,
-            extremes,
-            heat_state,
-            blocks,
-        )
-        if not (np.isfinite(total).all() and np.isfinite(heat_state[1:4]).all()):
-            raise _overflow(ref, c, laws, rows, stream)
-        rows += c.t.size
-        if done:
-            heat.blocks.append(blocks[:done].copy())
-        _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles)
-        severe.add(c.a, c.load, c.v)
-        if progress:
-            progress(c.t.size)
+            if not (np.isfinite(total).all() and np.isfinite(heat_state[1:4]).all()):
+                raise _overflow(ref, c, laws, rows, stream)
+            rows += c.t.size
+            if done:
+                heat.blocks.append(blocks[:done])
+            behind.submit(_count_and_front, c, codes, load_cycles, stroke_cycles, phase_cycles, severe)
+            if progress:
+                progress(c.t.size)
+        behind.wait()
     if heat is None:
         raise UsageError(f"profile {ref.id}: no samples")
-    heat.partial_sum, heat.partial_n = float(heat_state[1]), int(heat_state[2])
+    heat.finish(float(heat_state[1]), int(heat_state[2]))
     heat.sum_sq, heat.samples = float(heat_state[3]), int(heat_state[4])
     for cycles in (load_cycles, stroke_cycles, *(x for pair in phase_cycles for x in pair)):
         cycles.finish()
@@ -521,26 +524,26 @@ def _overflow(ref: ProfileRef, c, laws, rows: int, stream) -> ProfileError:
     return ProfileError(where[0], message, name, where[1])
 
 
-class _Digest:
-    """The SHA-256 of a file, computed in a thread while the stream reads the same file (hashlib releases
-    the GIL on large blocks, and the pages are then in the system's cache for the reader)."""
+class _Background:
+    """``work(*args)`` on a thread of its own; ``result()`` waits for it and returns its value (its
+    error raised in the caller's thread). The file digest runs so while the stream reads the same
+    file (hashlib releases the GIL on large blocks, and the pages are then in the system's cache
+    for the reader)."""
 
-    def __init__(self, path: Path) -> None:
+    def __init__(self, work, *args) -> None:
         import threading
 
-        self._path, self._value, self._error = path, "", None
-        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._value, self._error = None, None
+        self._thread = threading.Thread(target=self._run, args=(work, args), daemon=True)
         self._thread.start()
 
-    def _run(self) -> None:
-        from emaspec.fileio import sha256_of
-
+    def _run(self, work, args) -> None:
         try:
-            self._value = sha256_of(self._path)
-        except Exception as exc:  # re-raised in the caller's thread by result()
+            self._value = work(*args)
+        except BaseException as exc:  # re-raised in the caller's thread by result()
             self._error = exc
 
-    def result(self) -> str:
+    def result(self):
         self._thread.join()
         if self._error is not None:
             raise self._error
@@ -560,6 +563,61 @@ def _dynamic_filter(stream) -> doc.DynamicFilter | None:
         source=stream.limits.source,
         note=stream.limits.note,
     )
+
+
+class _Behind:
+    """A chunk's work that only adds to accumulators of its own (the rainflow counts and the severe
+    points), done on a second thread while this one reads, filters and transforms the next chunk
+    (the kernels release the GIL). In order, on one thread, so every accumulator sees the same
+    calls in the same order as in a serial loop: the same results, byte for byte. At most one
+    chunk waits for it (memory: two chunks behind at most)."""
+
+    def __init__(self) -> None:
+        import queue
+        import threading
+
+        self._queue: queue.Queue = queue.Queue(maxsize=1)
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while (item := self._queue.get()) is not None:
+            if self._error is None:
+                try:
+                    item[0](*item[1])
+                except BaseException as exc:  # re-raised in the reading thread by submit() or wait()
+                    self._error = exc
+
+    def submit(self, work, *args) -> None:
+        """Queue ``work(*args)`` after the work before it (an error of that work raised here)."""
+        self._raise()
+        self._queue.put((work, args))
+
+    def wait(self) -> None:
+        """All the queued work done (its error raised here); the thread ends."""
+        self.close()
+        self._raise()
+
+    def close(self) -> None:
+        if self._thread.is_alive():
+            self._queue.put(None)
+            self._thread.join()
+
+    def __enter__(self) -> _Behind:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()  # also when the stream fails: the thread never outlives the reduction
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            raise self._error
+
+
+def _count_and_front(c, codes, load_cycles, stroke_cycles, phase_cycles, severe) -> None:
+    _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles)
+    severe.add(c.a, c.load, c.v)
 
 
 def _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles) -> None:

@@ -60,6 +60,7 @@ from emaspec.profile.readers import csvfile, hdf5, matlab, parquet
 from emaspec.profile.readers import validate as v
 from emaspec.profile.readers.align import RecordStats, RecordStream
 from emaspec.profile.readers.base import (
+    CHUNK_ROWS,
     DUPLICATES,
     EXTENSIONS,
     GAP_FACTOR,
@@ -118,7 +119,7 @@ def read_profile(
         load=data["load"],
         q=data.get("q"),
         alpha=data.get("alpha"),
-        phase=data.get("phase"),
+        phase=None if "phase" not in data else v.frozen(stream.phases.strings(data["phase"])),
         step=float(stream.stats.step),
         resampled=sampling.resample is not None,
         stats=stream.stats,
@@ -129,7 +130,7 @@ def iter_chunks(
     path: str | os.PathLike | Sequence[str | os.PathLike],
     columns: Mapping[str, str],
     scale: Mapping[str, float] | None = None,
-    chunk_rows: int = 1_000_000,
+    chunk_rows: int = CHUNK_ROWS,
     sampling: Sampling | None = None,
     root: str | os.PathLike | None = None,
 ) -> RecordStream:
@@ -142,7 +143,8 @@ def iter_chunks(
     boundaries, to the same results whatever the chunk size (the record's step is that of its
     first STEP_WINDOW steps either way); resampling streams too. Arguments are checked on the
     call, the data while iterating; the RecordStream's ``stats`` fill in as it goes. ``root``
-    and ``sampling`` as in read_profile.
+    and ``sampling`` as in read_profile. Phase labels stream as int32 codes of the stream's
+    ``phases`` (validate.Phases: ``phases.word(code)``, ``phases.strings(codes)``; -1 no label).
     """
     files, columns, factors, sampling = _arguments(path, columns, scale, sampling)
     if isinstance(chunk_rows, bool) or not isinstance(chunk_rows, int) or chunk_rows < 2:
@@ -196,6 +198,7 @@ _SOURCES = {
 }
 
 __all__ = [
+    "CHUNK_ROWS",
     "DUPLICATES",
     "EXTENSIONS",
     "GAP_FACTOR",
