@@ -279,18 +279,25 @@ def test_outputs_are_deterministic(cli, fmt):
 
 
 def test_check_path_keeps_heavy_modules_out():
-    # issues 2 and 12: the fast check path of the shipped specs imports neither pint (the units table
-    # holds their units), nor scipy, numba, matplotlib, pyarrow, jinja2, dask, typst or h5py
+    # issues 2 and 12: the program's fast check of the shipped specs imports neither pint (the units
+    # table holds their units), nor scipy, numba, matplotlib, pyarrow, jinja2, dask, typst or h5py, nor
+    # (issue 12 item 4) the command-line framework, typer, click and rich (emaspec.commands parses
+    # the command line); it ends by os._exit, made to raise here to look at what was imported
     code = (
-        "import sys; from emaspec.cli import app\n"
-        "try:\n    app(['check', '--no-config', 'specs/'])\n"
-        "except SystemExit as e:\n    assert e.code == 0\n"
-        "heavy = ('pint', 'scipy', 'numba', 'matplotlib', 'pyarrow', 'jinja2', 'dask', 'typst', 'h5py')\n"
-        "print('heavy:' + ','.join(m for m in heavy if m in sys.modules))"
+        "import os, sys; sys.argv = ['emaspec', 'check', '--no-config', 'specs/']\n"
+        "def quick(code):\n    print('quick exit', code)\n    raise SystemExit(code)\n"
+        "os._exit = quick\n"
+        "from emaspec.__main__ import main\n"
+        "try:\n    main()\n"
+        "except SystemExit as e:\n    assert e.code == 0, e.code\n"
+        "heavy = ('pint', 'scipy', 'numba', 'matplotlib', 'pyarrow', 'jinja2', 'dask', 'typst', 'h5py', 'typer',"
+        " 'click', 'rich')\n"
+        "print('heavy:' + ','.join(m for m in heavy if m in sys.modules or any(k.startswith(m + '.') for k in"
+        " sys.modules)))"
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.strip().splitlines()[-1] == "heavy:"
+    assert proc.stdout.strip().splitlines()[-2:] == ["quick exit 0", "heavy:"]
 
 
 def test_drivers_json_contract(cli):

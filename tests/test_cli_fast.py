@@ -2,8 +2,8 @@
 
 The program (emaspec.__main__) parses the common check command lines itself
 (emaspec.commands.check_argv) and hands every other one to typer; these tests hold the two
-entries to the same options, the same outputs byte for byte and the same exit codes, and
-the fast path to importing neither typer, click nor rich.
+entries to the same options, the same outputs byte for byte and the same exit codes
+(tests/test_cli.py holds the fast path to importing neither typer, click nor rich).
 """
 
 from __future__ import annotations
@@ -148,27 +148,6 @@ def test_an_unexpected_exception_is_one_line(capsys, monkeypatch):
     monkeypatch.setattr(commands, "check", boom)
     assert commands.run_check({"paths": ["x"]}) == 2
     assert capsys.readouterr().err == "emaspec: internal error: RuntimeError: two lines (please report it)\n"
-
-
-def test_the_program_checks_without_typer_or_heavy_modules():
-    # issue 12 item 4: the program's check of the shipped specs imports neither the command-line
-    # framework (typer, click, rich) nor pint, scipy, numba or the renderers' libraries, and ends
-    # by os._exit (here made to raise, to look at what it imported)
-    code = (
-        "import os, sys; sys.argv = ['emaspec', 'check', '--no-config', 'specs/']\n"
-        "def quick(code):\n    print('quick exit', code)\n    raise SystemExit(code)\n"
-        "os._exit = quick\n"
-        "from emaspec.__main__ import main\n"
-        "try:\n    main()\n"
-        "except SystemExit as e:\n    assert e.code == 0, e.code\n"
-        "heavy = ('typer', 'click', 'rich', 'pint', 'scipy', 'numba', 'matplotlib', 'pyarrow', 'jinja2', 'dask',"
-        " 'typst', 'h5py')\n"
-        "print('heavy:' + ','.join(m for m in heavy if m in sys.modules or any(k.startswith(m + '.') for k in"
-        " sys.modules)))"
-    )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.strip().splitlines()[-2:] == ["quick exit 0", "heavy:"]
 
 
 @pytest.mark.parametrize(("spec", "quick"), [(SPECS, True), (CASES, False)])

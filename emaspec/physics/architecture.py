@@ -107,7 +107,7 @@ def motor_torque_needed(ref: ReferenceMotor, load_torque: float, motor_accel: fl
         hi = min(2.0 * hi, t_peak)
     lo = 0.0
     # g(mid) >= 0 written out, the same operations in the same order: the architecture analysis
-    # bisects at every ratio of its grids on `check`'s fast path, where the call was a third
+    # bisects at every ratio of its grids on `check`'s fast path, where the call cost a sixth of it
     log, exp, inf = math.log, math.exp, math.inf
     for _ in range(200):
         mid = 0.5 * (lo + hi)
