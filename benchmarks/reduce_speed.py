@@ -27,6 +27,7 @@ emaspec command with that install too, interleaved: before and after in the same
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import statistics
 import subprocess
@@ -89,11 +90,16 @@ def _spec(folder: Path, name: str, profiles: list[tuple[str, str, int]]) -> Path
     return path
 
 
+# as installed: the bytecode cached (this machine's environment sets PYTHONDONTWRITEBYTECODE,
+# with which every run would compile emaspec's modules again, 0.1 s; check_speed.py does the same)
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def _timed(command: list[str]) -> tuple[float, float]:
     """(wall [s], peak RSS [MB]) of a fresh process (GNU time's maximum resident set size)."""
     start = time.perf_counter()
     proc = subprocess.run(
-        ["/usr/bin/time", "-f", "%M", *command], capture_output=True, text=True, cwd=ROOT, check=False
+        ["/usr/bin/time", "-f", "%M", *command], capture_output=True, text=True, cwd=ROOT, check=False, env=ENV
     )
     wall = time.perf_counter() - start
     if proc.returncode != 0:
@@ -152,7 +158,9 @@ def main() -> int:
         if not warm.exists():
             _write_actuator(warm, 20_000)
         warm_spec = _spec(folder, "warm.yaml", [("warm", "file: warm.parquet", 1)])
-        subprocess.run(_emaspec("reduce", str(warm_spec), "-o", str(folder / "warm.out.yaml")), check=True)
+        for bin_ in (BIN, BASELINE) if BASELINE is not None else (BIN,):  # numba's cache, the bytecode
+            warm_cmd = [str(bin_ / "emaspec"), "reduce", str(warm_spec), "-o", str(folder / "warm.out.yaml")]
+            subprocess.run(warm_cmd, check=True, env=ENV)
         out = str(folder / "out.yaml")
         if cases & {"actuator", "sizes", "csv"}:
             for n in (10, 30, 100) if "sizes" in cases else (10,):

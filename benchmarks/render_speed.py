@@ -110,9 +110,12 @@ def main() -> int:
     )
     parser.add_argument("--cases", default=",".join(TARGETS), help="comma-separated: " + ", ".join(TARGETS))
     args = parser.parse_args()
-    variants = [("this", {**os.environ, "PYTHONPATH": str(ROOT)})]
+    # as installed: the bytecode cached (this machine's environment sets PYTHONDONTWRITEBYTECODE,
+    # with which every run would compile the modules again; check_speed.py does the same)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    variants = [("this", {**env, "PYTHONPATH": str(ROOT)})]
     if args.baseline is not None:
-        variants.append(("baseline", {**os.environ, "PYTHONPATH": str(args.baseline.resolve())}))
+        variants.append(("baseline", {**env, "PYTHONPATH": str(args.baseline.resolve())}))
     for case in args.cases.split(",") if args.runs > 0 else ():
         times: dict[str, list[float]] = {label: [] for label, _ in variants}
         for _label, env in variants:
