@@ -26,9 +26,10 @@ from emaspec.profile.readers.base import ProfileError
 from emaspec.profile.readers.validate import check_names, concatenated, distinct, label_problem, shown
 
 CAREFUL_ROWS = 65_536  # rows per chunk of the stdlib csv path
-# bytes per block of the streaming pyarrow CSV reader: its columns stay under the mmap threshold,
-# as a chunk's do (readers.base.CHUNK_ROWS; 16 MiB blocks cost 100-300 MB more peak RSS on 10 M rows)
-CSV_BLOCK = 1 << 20
+# bytes per block of the streaming pyarrow CSV reader: the block and its columns stay under the
+# 1 MiB mmap threshold, as a chunk's do (readers.base.CHUNK_ROWS; 16 MiB blocks cost 100-300 MB
+# more peak RSS on 10 M rows, and a block of exactly 1 MiB was mapped afresh each time)
+CSV_BLOCK = 960 << 10
 # what a damaged gzip stream or file raises while it is read
 _READ_ERRORS = (csv.Error, UnicodeDecodeError, OSError, EOFError, zlib.error)
 
