@@ -5,6 +5,8 @@ This is the library behind ``emaspec check``; it never prints and never exits.
 
 from __future__ import annotations
 
+import copy
+import functools
 import re
 import tomllib
 from dataclasses import dataclass, field, replace
@@ -305,11 +307,20 @@ def _read_yaml_config(path: Path) -> dict:
 
 def _read_pyproject(path: Path) -> dict | None:
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        stat = path.stat()
+        section = _pyproject_section(str(path), stat.st_mtime_ns, stat.st_size)
     except (tomllib.TOMLDecodeError, OSError, UnicodeDecodeError) as exc:
         raise UsageError(f"{path}: cannot read configuration: {exc}") from None
-    section = data.get("tool", {}).get("emaspec")
-    return None if section is None else _settings(path, section)
+    return None if section is None else _settings(path, copy.deepcopy(section))
+
+
+@functools.lru_cache(maxsize=32)
+def _pyproject_section(path: str, mtime_ns: int, size: int) -> dict | None:
+    """The ``[tool.emaspec]`` table of a pyproject.toml, parsed once for each (file, modification
+    time, size): every spec of a folder finds the same file (a repository's pyproject is most of
+    the parse), and an edited file is read again."""
+    tool = tomllib.loads(Path(path).read_text(encoding="utf-8")).get("tool")
+    return tool.get("emaspec") if isinstance(tool, dict) else None
 
 
 def _settings(path: Path, data: object) -> dict:

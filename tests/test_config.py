@@ -59,3 +59,23 @@ def test_bad_config_is_exit_2(tree, cli, text, says):
         check_file(spec)
     run = cli("check", str(spec))
     assert run.code == 2 and says in run.err
+
+
+def test_an_edited_pyproject_is_read_again(tree):
+    # the [tool.emaspec] table is parsed once for each (file, mtime, size): a folder's specs share
+    # one parse, and an edit between two checks is seen
+    root, spec = tree
+    config = root / "pyproject.toml"
+    config.write_text('[tool.emaspec]\nignore = ["EMA-SPEC-004"]\n')
+    assert check_file(spec).findings == ()
+    config.write_text("[tool.emaspec]\nignore = []  # the rule back on\n")
+    assert check_file(spec).findings != ()
+    found = find_config(spec.parent)
+    found[1]["ignore"].append("EMA-SPEC-004")  # a caller's change does not reach the next one
+    assert find_config(spec.parent)[1]["ignore"] == []
+
+
+def test_a_pyproject_whose_tool_is_not_a_table_is_passed_over(tree):
+    root, spec = tree
+    (root / "pyproject.toml").write_text('tool = "not a table"\n')
+    assert find_config(spec.parent) is None or find_config(spec.parent)[0] != root / "pyproject.toml"
