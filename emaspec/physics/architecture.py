@@ -325,11 +325,11 @@ def _large_front_indices(a: np.ndarray, f: np.ndarray) -> np.ndarray:
     """front_indices of many points: the six fronts' prefilters in one compiled pass over the points
     (front_kernel.quadrant_candidates: the binned test of ``candidates`` on each quadrant, which
     drops only dominated points), then each front's exact sweep on its few candidates."""
-    from emaspec.physics.front_kernel import _FIRST, _SIGNS, FRONTS, quadrant_candidates
+    from emaspec.physics.front_kernel import FIRST, SIGNS, quadrant_candidates
 
-    index, bits = quadrant_candidates(np.ascontiguousarray(a), np.ascontiguousarray(f), 4096, _FIRST, _SIGNS)
+    index, bits = quadrant_candidates(np.ascontiguousarray(a), np.ascontiguousarray(f), 4096, FIRST, SIGNS)
     out = []
-    for k, (_, _, sx, sy) in enumerate(FRONTS):
+    for k, (sx, sy) in enumerate(SIGNS):
         sel = index[(bits >> k) & 1 == 1]
         if sel.size:
             out.append(sel[_front_max_max(sx * np.abs(a[sel]), sy * np.abs(f[sel]))])

@@ -49,18 +49,19 @@ def candidates(x, y, bins):  # pragma: no cover - compiled
 
 
 # The six fronts of front_indices (emaspec.physics.architecture), each a max-max front of
-# (sx |a|, sy |F|) over one sign quadrant: (a >= 0?, F >= 0?, sx, sy). A quadrant's fronts are
-# consecutive: quadrant q = 2 [a < 0] + [F < 0] has fronts _FIRST[q] to _FIRST[q + 1] - 1.
-FRONTS = (
-    (True, True, 1.0, 1.0),  # q 0, same signs: largest |a| and largest |F|
-    (True, False, 1.0, -1.0),  # q 1, opposite signs: largest |a| with smallest |F| ...
-    (True, False, -1.0, 1.0),  # ... and largest |F| with smallest |a|
-    (False, True, 1.0, -1.0),  # q 2
-    (False, True, -1.0, 1.0),
-    (False, False, 1.0, 1.0),  # q 3
+# (sx |a|, sy |F|) over one sign quadrant q = 2 [a < 0] + [F < 0], whose fronts are
+# SIGNS[FIRST[q]] to SIGNS[FIRST[q + 1] - 1]: (sx, sy) of each.
+SIGNS = np.array(
+    [
+        [1.0, 1.0],  # q 0 (a >= 0, F >= 0), same signs: largest |a| and largest |F|
+        [1.0, -1.0],  # q 1 (a >= 0, F < 0), opposite signs: largest |a| with smallest |F| ...
+        [-1.0, 1.0],  # ... and largest |F| with smallest |a|
+        [1.0, -1.0],  # q 2 (a < 0, F >= 0)
+        [-1.0, 1.0],
+        [1.0, 1.0],  # q 3 (a < 0, F < 0)
+    ]
 )
-_FIRST = np.array([0, 1, 3, 5, 6, 6])  # q = 4: a NaN, in no quadrant (as the masks of front_indices)
-_SIGNS = np.array([[sx, sy] for _, _, sx, sy in FRONTS])
+FIRST = np.array([0, 1, 3, 5, 6, 6])  # q = 4: a NaN, in no quadrant (as the masks of front_indices)
 
 
 @njit(cache=True, nogil=True)
