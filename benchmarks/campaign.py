@@ -5,7 +5,10 @@
 The inputs are those of tests/test_campaign.py (tests/mutations.py): mutated shipped specs
 (values, units, structure, text), damaged profiles (CSV, CSV.gz, Parquet, HDF5: truncated,
 wrong types, NaN, unclosed quotes, huge values) read by ``check --deep`` and ``reduce``,
-and specs with hostile free text checked in every output format.
+and specs with hostile free text checked in every output format; and the gate's attack
+surfaces of tests/attacks.py, each with its own judge: suppressions of a spec that did not
+load, configurations in the checked tree, committed journals in the output folder, template
+folders that reach out of themselves or never end, identifiers that blind ``compare``.
 
 Each run is a child forked from a warm parent (the imports done once), so 10 000 runs take
 minutes rather than hours; its exit status, stdout and stderr are kept, its wall time is
@@ -16,8 +19,9 @@ console entry point (``python -m emaspec``) instead, start-up and Ctrl-C handlin
 
 Counted: inputs tried, runs that broke the contract (exit code other than 0/1/2, a
 traceback, an internal error, a finding without file:line:col, an old output changed by a
-failed run), hangs, and runs over --memory-limit MB. Failures are grouped by what went
-wrong, each with a reproducer written under --keep (default build/campaign/).
+failed run), gate bypasses (an attack's judge), hangs, and runs over --memory-limit MB.
+Failures are grouped by what went wrong, each with a reproducer written under --keep
+(default build/campaign/).
 """
 
 from __future__ import annotations
@@ -39,7 +43,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from tests import mutations  # noqa: E402  (the generators the suite uses)
+from tests import attacks, mutations  # noqa: E402  (the generators the suite uses)
 
 OLD = b"the previous, complete output\n"
 FORMATS = ("text", "parsable", "github", "json", "sarif", "junit")
@@ -105,24 +109,28 @@ def run_one(argv: list[str], folder: Path, timeout: float, real: bool) -> dict:
     }
 
 
-def inputs(rng: random.Random, folder: Path) -> tuple[str, list[list[str]], list[Path]]:
-    """One generated input: its family, the command lines to run on it, the outputs to watch."""
-    family = rng.choices(["spec", "profile", "hostile"], weights=[70, 20, 10])[0]
+#: the share of each family among the inputs: the contract families of tests/mutations.py, then
+#: the gate's attack surfaces of tests/attacks.py (where a wrong answer is a bypass)
+FAMILIES = {"spec": 55, "profile": 16, "hostile": 8} | {surface: 4.2 for surface in attacks.SURFACES}
+
+
+def inputs(rng: random.Random, folder: Path, family: str) -> tuple[list[list[str]], list[Path]]:
+    """One generated input of a contract family: the command lines to run on it, the outputs to watch."""
     if family == "profile":
         spec = mutations.damaged_profile(rng, folder)
         commands = [
             ["check", "--no-config", "--deep", "-f", "json", "-o", "report.json", spec.name],
             ["reduce", "--no-config", "-o", "reduced.yaml", spec.name],
         ]
-        return family, commands, [Path("report.json"), Path("reduced.yaml")]
+        return commands, [Path("report.json"), Path("reduced.yaml")]
     spec = folder / "spec.yaml"
     shutil.copytree(mutations.SPECS / "profiles", folder / "profiles", dirs_exist_ok=True)
     if family == "hostile":
         spec.write_text(mutations.hostile_spec(rng), encoding="utf-8")
         fmt = rng.choice(FORMATS)
-        return family, [["check", "--no-config", "-f", fmt, "-o", f"report.{fmt}", spec.name]], [Path(f"report.{fmt}")]
+        return [["check", "--no-config", "-f", fmt, "-o", f"report.{fmt}", spec.name]], [Path(f"report.{fmt}")]
     spec.write_bytes(mutations.mutate_spec(rng).encode("utf-8", "surrogatepass"))
-    return family, [["check", "--no-config", "-f", "json", "-o", "report.json", spec.name]], [Path("report.json")]
+    return [["check", "--no-config", "-f", "json", "-o", "report.json", spec.name]], [Path("report.json")]
 
 
 def judge(argv: list[str], result: dict, folder: Path, output: Path, memory_limit: float) -> list[str]:
@@ -143,6 +151,14 @@ def judge(argv: list[str], result: dict, folder: Path, output: Path, memory_limi
     if result["rss_mb"] > memory_limit:
         breaches.append(f"memory peak over {memory_limit:.0f} MB")
     return breaches
+
+
+def _attack_breaches(attack_judge, result: dict, memory_limit: float) -> list[str]:
+    """An attack's run: a hang or a memory peak, else what its own judge (tests/attacks.py) finds."""
+    over = [f"memory peak over {memory_limit:.0f} MB"] if result["rss_mb"] > memory_limit else []
+    if result["hung"]:
+        return ["hang", *over]
+    return attack_judge(result["code"], result["stdout"], result["stderr"]) + over
 
 
 def signature(breach: str, result: dict) -> str:
@@ -194,21 +210,32 @@ def main() -> int:
     for n in range(args.inputs):
         with tempfile.TemporaryDirectory(prefix="campaign-") as tmp:
             folder = Path(tmp)
+            family = rng.choices(list(FAMILIES), weights=list(FAMILIES.values()))[0]
             try:
-                family, commands, outputs = inputs(rng, folder)
+                if family in attacks.SURFACES:
+                    attack = attacks.SURFACES[family](rng, folder)
+                    commands, judges = [list(c) for c in attack.commands], [attack.judge] * len(attack.commands)
+                else:
+                    commands, outputs = inputs(rng, folder, family)
+                    judges = [None] * len(commands)
             except Exception as exc:  # a defect of the generator, not of emaspec: counted, and go on
                 counts["generator errors"] += 1
                 print(f"generator error: {type(exc).__name__}: {exc}", file=sys.stderr)
                 continue
             families[family] += 1
             bad = []
-            for argv, output in zip(commands, outputs, strict=True):
-                (folder / output).write_bytes(OLD)
+            for i, (argv, attack_judge) in enumerate(zip(commands, judges, strict=True)):
+                if attack_judge is None:
+                    (folder / outputs[i]).write_bytes(OLD)
                 real = args.real_every > 0 and runs % args.real_every == 0
                 result = run_one(argv, folder, args.timeout, real)
                 runs += 1
                 peak, slowest = max(peak, result["rss_mb"]), max(slowest, result["seconds"])
-                for breach in judge(argv, result, folder, output, args.memory_limit):
+                if attack_judge is None:
+                    found = judge(argv, result, folder, outputs[i], args.memory_limit)
+                else:
+                    found = _attack_breaches(attack_judge, result, args.memory_limit)
+                for breach in found:
                     bad.append((breach, argv, result))
             for breach, argv, result in bad:
                 key = signature(breach, result)
@@ -235,6 +262,7 @@ def main() -> int:
         "bad_exit_codes": counts["exit code"],
         "unlocated_findings": counts["finding without a location"],
         "old_outputs_changed": counts["a failed run changed the old output"],
+        "gate_bypasses": counts["gate bypass"],
         "hangs": counts["hang"],
         "memory_peaks": counts[f"memory peak over {args.memory_limit:.0f} MB"],
         "peak_rss_mb": round(peak, 1),

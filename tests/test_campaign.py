@@ -118,3 +118,63 @@ def test_a_failed_render_leaves_the_old_document(rng):
             assert (out / "tvc.md").read_bytes() == OLD and (out / "tvc.json").read_bytes() == OLD
         else:
             assert (out / "tvc.md").read_bytes() != OLD
+
+
+# ---- the gate's attack surfaces (tests/attacks.py): a wrong answer there is a bypass -------
+
+
+def _attack(rng, surface: str, *, subprocess_timeout: float | None = None) -> None:
+    """Write one attack of ``surface`` into a fresh folder, run its command lines there, judge each."""
+    import contextlib
+    import os
+    import subprocess
+    import sys
+
+    from tests import attacks
+
+    with tempfile.TemporaryDirectory(prefix="emaspec-attack-") as folder:
+        attack = attacks.SURFACES[surface](rng, Path(folder))
+        for argv in attack.commands:
+            if subprocess_timeout is None:
+                with contextlib.chdir(folder):
+                    code, stdout, stderr = _run(*argv)
+            else:  # a run that may never end if the bound is missing: a process of its own, time-boxed
+                try:
+                    done = subprocess.run(
+                        [sys.executable, "-m", "emaspec", *argv], cwd=folder, capture_output=True, text=True,
+                        timeout=subprocess_timeout, env={**os.environ, "GITHUB_ACTIONS": ""},
+                    )  # fmt: skip
+                except subprocess.TimeoutExpired:
+                    raise AssertionError(f"{surface}: {argv} ran past {subprocess_timeout} s") from None
+                code, stdout, stderr = done.returncode, done.stdout, done.stderr
+            assert attack.judge(code, stdout, stderr) == [], (surface, argv, code, stdout[-2000:], stderr[-2000:])
+
+
+@campaign(25)
+@given(rng=st.randoms(use_true_random=False))
+def test_no_suppression_hides_a_spec_that_did_not_load(rng):
+    _attack(rng, "suppression")
+
+
+@campaign(25)
+@given(rng=st.randoms(use_true_random=False))
+def test_no_configuration_in_the_tree_talks_the_gate_past(rng):
+    _attack(rng, "configuration")
+
+
+@campaign(15)
+@given(rng=st.randoms(use_true_random=False))
+def test_no_committed_journal_moves_a_file_render_did_not_write(rng):
+    _attack(rng, "journal")
+
+
+@campaign(6)
+@given(rng=st.randoms(use_true_random=False))
+def test_no_template_reaches_out_of_its_folder_or_runs_unbounded(rng):
+    _attack(rng, "template", subprocess_timeout=120)
+
+
+@campaign(12)
+@given(rng=st.randoms(use_true_random=False))
+def test_no_identifier_blinds_compare(rng):
+    _attack(rng, "compare")
