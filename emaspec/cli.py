@@ -515,8 +515,11 @@ def render(
         if run.failed:
             commands.emit(render_findings(Report(tuple(run.failed)), "text"), None)
             typer.echo("emaspec: nothing written (a spec has errors)", err=True)
-        elif run.documents:
-            typer.echo(f"wrote {', '.join(str(p) for p in run.documents)}", err=True)
+        else:
+            for warning in run.warnings:  # a journal emaspec did not write: never obeyed (emaspec.transaction)
+                typer.echo(f"emaspec: warning: {warning}", err=True)
+            if run.documents:
+                typer.echo(f"wrote {', '.join(str(p) for p in run.documents)}", err=True)
     except EmaspecError as exc:
         raise _fail(exc) from None
     raise typer.Exit(1 if run.failed else 0)

@@ -44,7 +44,9 @@ def write_atomic_bytes(path: str | Path, data: bytes) -> None:
         raise UsageError(f"{path}: cannot create the folder {folder}: {exc.strerror}") from None
     tmp = None
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+        # mkstemp adds 8 random characters: the hidden name fits NAME_MAX whenever the output's name does
+        stem = short_name(target.name, len("..") + 8 + len(".tmp"))
+        fd, tmp = tempfile.mkstemp(prefix=f".{stem}.", suffix=".tmp", dir=folder)
         os.chmod(tmp, mode_for(target))  # mkstemp makes 0600; keep what a plain write would give
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
@@ -81,6 +83,28 @@ def _resolved_link(path: Path) -> Path:
         return real_path(path)
     except PathProblem as exc:
         raise UsageError(f"{path}: cannot write: {exc}") from None
+
+
+def short_name(name: str, room: int) -> str:
+    """``name``, or a shortened ``<start of name>~<8 hex of its SHA-256>``, so that ``room`` more bytes fit NAME_MAX.
+
+    A hidden temporary name (``.<name>.emaspec-<tx>.tmp``) is up to 30 bytes longer than its
+    output's: an output name of 226 to 255 bytes, which the system accepts, would fail with
+    "File name too long" on its temporary name. The shortened form keeps the name
+    recognisable, and is the same for the same name (a recovery finds it again); the digest
+    keeps two long names that start alike apart.
+    """
+    raw = os.fsencode(name)
+    if len(raw) + room <= _NAME_MAX:
+        return name
+    digest = hashlib.sha256(raw).hexdigest()[:8]
+    keep = max(_NAME_MAX - room - len(digest) - 1, 1)
+    start = raw[:keep]
+    while start and (start[-1] & 0xC0) == 0x80:  # no UTF-8 character cut in two
+        start = start[:-1]
+    if start and start[-1] >= 0xC0:
+        start = start[:-1]
+    return f"{os.fsdecode(start)}~{digest}"
 
 
 def mode_for(path: Path) -> int:

@@ -179,6 +179,7 @@ class RenderRun:
     failed: list = field(default_factory=list)  # FileReports of specs with error-level findings
     written: list[Path] = field(default_factory=list)
     documents: list[Path] = field(default_factory=list)  # the documents among them (no figures)
+    warnings: list[str] = field(default_factory=list)  # journals of other transactions refused, left alone
 
 
 def render_run(
@@ -231,8 +232,9 @@ def render_run(
             folder.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
-    transaction.write_files({shown[k]: data for k, (data, _) in files.items()})
+    written = transaction.write_files({shown[k]: data for k, (data, _) in files.items()})
     run.written = list(shown.values())
+    run.warnings = written.refused
     return run
 
 

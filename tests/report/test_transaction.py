@@ -110,7 +110,7 @@ def test_killed_between_two_renames_the_next_transaction_finishes_the_set(tmp_pa
     # a mix for now, and the journal that says how to finish it
     assert _visible(tmp_path)["a.md"] == b"new a" and _visible(tmp_path)["b.png"] == b"old b"
     assert any(n.endswith(".journal") for n in _hidden(tmp_path))
-    assert sorted(p.name for p in transaction.recover(tmp_path)) == ["b.png", "c.json"]
+    assert sorted(p.name for p in transaction.recover(tmp_path).done) == ["b.png", "c.json"]
     assert _visible(tmp_path) == {"a.md": b"new a", "b.png": b"new b", "c.json": b"new c"}
     assert _hidden(tmp_path) == []
 
