@@ -23,20 +23,24 @@ the instant between two journals' writes, the folders with a journal get the new
 
 **A journal is obeyed only when it proves this user's emaspec wrote it.** An output folder
 is often in a checked-out tree, where anyone with a commit can place a file named like a
-journal. A journal is obeyed only if it is a regular file (not a symlink, a FIFO, a folder),
-of at most 1 MiB, owned by the user, with one link, in the format below, with the
-transaction id of its own name; if every entry names a file of that folder by its bare name
-(no ``/``, no ``..``, no absolute path); and if every temporary file it would rename is a
-regular file of the user, of the transaction's own pattern and id, with the device, inode,
-change time (ns) and size the journal recorded when it was written. A change time cannot
-be set by hand and an inode is given at checkout, so a committed or copied journal never
-matches. Recovery then renames, in that folder only, those temporary files over their
-targets and removes the kept old files (whose device and inode the journal recorded too).
+journal. A journal is ``{"format": "emaspec-transaction-2", "tx": <tx>, "entries": [{"target":
+<name>, "tmp": [device, inode, ctime ns, size], "old": [device, inode] or null}, ...]}``. It
+is obeyed only if it is a regular file (not a symlink, a FIFO, a folder) of at most 1 MiB,
+owned by the user, with one link, of that form, with the id of its own name; if every
+target is a file of the journal's folder by its bare name (no ``/``, no ``..``, no absolute
+path) and a regular file or missing; and if every temporary and kept file it names (their
+names derived from the target and the id, never read from the journal) is a regular file of
+the user with the device, inode, change time and size recorded when it was written. A
+change time cannot be set by hand and an inode is given at checkout, so a committed or
+copied journal never matches. A journal none of whose files is left proves nothing and is
+refused too (a process killed in the instant after its last rename leaves one: delete it).
+Recovery then renames, in that folder only, those temporary files over their targets and
+removes the kept old files and the journal.
 
 Anything else is refused whole and left alone, journal and files: ``recover`` reports it
-(``Recovery.refused``, one line a journal) and ``render`` prints it as a warning and goes on,
-since the render then writes its own complete set with a fresh id (what the refused journal
-would have finished is overwritten, or kept as it is). A leftover of a transaction with no
+(``Recovery.refused``, one line a journal) and ``render`` prints it as a warning and goes on.
+Not an error: the render writes its own complete set under a fresh id, and a committed file
+must not be able to stop every later render into the folder. A leftover of a transaction with no
 journal is removed only when it is a regular file of the user with the transaction's
 pattern (one link for a ``.tmp``); a symlink, a folder or another user's file of that name
 is left alone, never followed.
@@ -182,7 +186,7 @@ def _read_journal(folder: Path, name: str, tx: str) -> list[dict]:
         data = handle.read(_JOURNAL_MAX + 1)
     try:
         journal = json.loads(data.decode("utf-8"))
-    except (UnicodeDecodeError, ValueError):
+    except (UnicodeDecodeError, ValueError, RecursionError):  # RecursionError: "[[[[..." nested deeper than Python
         raise _Refused("is not a journal (not JSON)") from None
     if not isinstance(journal, dict) or journal.get("format") != _FORMAT:
         raise _Refused(f"is not a journal (no format {_FORMAT!r})")
@@ -192,12 +196,15 @@ def _read_journal(folder: Path, name: str, tx: str) -> list[dict]:
     if not isinstance(entries, list) or not 0 < len(entries) <= _ENTRIES_MAX:
         raise _Refused(f"its entries are not a list of 1 to {_ENTRIES_MAX}")
     seen: set[str] = set()
+    proofs = 0
     for entry in entries:
         target = _entry_target(entry)
         if target in seen:
             raise _Refused(f"names {target!r} twice")
         seen.add(target)
-        _proves_itself(folder, tx, entry)
+        proofs += _proves_itself(folder, tx, entry)
+    if not proofs:
+        raise _Refused("names no file its transaction left (nothing proves emaspec wrote it)")
     return entries
 
 
@@ -227,8 +234,8 @@ def _ints(value, n: int) -> bool:
     return isinstance(value, list) and len(value) == n and all(type(x) is int and x >= 0 for x in value)
 
 
-def _proves_itself(folder: Path, tx: str, entry: dict) -> None:
-    """_Refused unless the entry's files are the ones its transaction wrote (or already renamed)."""
+def _proves_itself(folder: Path, tx: str, entry: dict) -> int:
+    """How many of the entry's files are there, each the one its transaction wrote; _Refused if one is not."""
     target = entry["target"]
     tmp = folder / hidden_name(target, tx, "tmp")
     try:
@@ -249,17 +256,20 @@ def _proves_itself(folder: Path, tx: str, entry: dict) -> None:
             raise _Refused(f"{target}: cannot be read ({exc.strerror})") from None
         if kind != stat.S_IFREG:
             raise _Refused(f"{target} is not a regular file (render replaces nothing else)")
+    proofs = status is not None
     if entry["old"] is not None:
         old = folder / hidden_name(target, tx, "old")
         try:
             kept = os.lstat(old)
         except FileNotFoundError:
-            return
+            return proofs
         except OSError as exc:
             raise _Refused(f"{old.name}: cannot be read ({exc.strerror})") from None
         _owned_regular_file(kept, old.name, one_link=False)
         if [kept.st_dev, kept.st_ino] != entry["old"]:
             raise _Refused(f"{old.name} is not the file its transaction kept (device, inode)")
+        proofs += 1
+    return proofs
 
 
 def _owned_regular_file(status: os.stat_result, what: str, one_link: bool = True) -> None:
