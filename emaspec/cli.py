@@ -79,7 +79,12 @@ ConfigFile = Annotated[
     ),
 ]
 AllowOutside = Annotated[
-    bool, typer.Option("--allow-outside", help="Let specs reference data files outside their own folder.")
+    bool,
+    typer.Option(
+        "--allow-outside",
+        help="Let specs reference data files outside their own folder, and outputs go through a symlink "
+        "that leads out of the working tree.",
+    ),
 ]
 
 
@@ -195,6 +200,7 @@ def drivers(
             "--figures", metavar="DIR", help="Write each spec's pass-region figure here, as <spec>.pass-region.png."
         ),
     ] = None,
+    allow_outside: AllowOutside = False,
     config: ConfigFile = None,
     no_config: NoConfig = False,
 ) -> None:
@@ -219,7 +225,12 @@ def drivers(
         if figures is not None and no_verify:
             raise UsageError("--figures draws the time-domain verification: it cannot go with --no-verify")
         docs, failed, texts, checked = [], [], [], []
-        options = commands.options(no_config, config)
+        options = commands.options(no_config, config, allow_outside=allow_outside)
+        plots = [] if figures is None else [figures / f"{spec.stem}.pass-region.png" for spec in specs]
+        from emaspec.fileio import refuse_leaving_tree
+
+        for path in [output, *plots]:  # before anything is computed or a folder made
+            refuse_leaving_tree(path, allow_outside)
         for spec in specs:
             result = compute_drivers(spec, options, verify=not no_verify)
             checked.append(result.check)
@@ -239,13 +250,13 @@ def drivers(
                 )
                 if figures is not None:
                     commands.make_folder(figures)
-                    out.write_pass_region(result, figures / f"{spec.stem}.pass-region.png")
+                    out.write_pass_region(result, figures / f"{spec.stem}.pass-region.png", allow_outside)
         if failed:
             texts.append(render(Report(tuple(failed)), "json" if fmt is DriversFormat.json else "text"))
         if docs:
             texts.append({"text": out.to_text, "json": out.to_json, "yaml": out.to_yaml}[fmt.value](docs))
         commands.guard([output], checked, options)
-        commands.emit("".join(texts), output)
+        commands.emit("".join(texts), output, allow_outside)
     except EmaspecError as exc:
         raise _fail(exc) from None
     raise typer.Exit(1 if failed else 0)
@@ -307,14 +318,19 @@ def reduce(
 
     try:
         options = commands.options(no_config, config, allow_outside=allow_outside)
+        from emaspec.fileio import refuse_leaving_tree
+        from emaspec.reduction import BENCH_FILES
+
+        bench = [] if test_profiles is None else [test_profiles / n for n in BENCH_FILES]
+        for path in [output, *bench]:  # before the long reduction
+            refuse_leaving_tree(path, allow_outside)
         checked = compute_drivers(spec, options, verify=False)
         if any(f.level == "error" for f in checked.check.findings):
             commands.emit(render(Report((checked.check,)), "text"), None)
             raise typer.Exit(1)
         from emaspec.profile.files import mission_files
-        from emaspec.reduction import BENCH_FILES, reduce_spec, write_test_profiles
+        from emaspec.reduction import reduce_spec, write_test_profiles
 
-        bench = () if test_profiles is None else (test_profiles / n for n in BENCH_FILES)
         commands.guard([output, *bench], [checked.check], options)
 
         if workers is not None and scheduler is not None:
@@ -334,8 +350,8 @@ def reduce(
         chosen = fmt.value if fmt else ("json" if output and output.suffix == ".json" else "yaml")
         text = out.to_json(document) if chosen == "json" else out.to_yaml(document)
         if test_profiles is not None:
-            write_test_profiles(document, test_profiles, checked.check.loaded.spec)
-        commands.emit(text, output)
+            write_test_profiles(document, test_profiles, checked.check.loaded.spec, allow_outside)
+        commands.emit(text, output, allow_outside)
     except EmaspecError as exc:
         raise _fail(exc) from None
 
@@ -382,8 +398,9 @@ def synth(
 
             commands.emit(render(Report((report,)), "text"), None)
             raise typer.Exit(1)
-        from emaspec.fileio import refuse_overwriting
+        from emaspec.fileio import refuse_leaving_tree, refuse_overwriting
 
+        refuse_leaving_tree(output)  # a committed symlink must not choose what synth overwrites
         refuse_overwriting([output], [spec])  # synth reads the spec alone (its profile it may write again)
         from emaspec.analyses.load import load_model
         from emaspec.profile.synth import missing_phases, write_flight

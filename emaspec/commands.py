@@ -138,7 +138,7 @@ def check(
         if fmt == "auto":
             fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
         guard([output], report.files, opts)
-        emit(render(report, fmt), output)
+        emit(render(report, fmt), output, allow_outside)
     except EmaspecError as exc:
         return failed(exc)
     return report.exit_code
@@ -207,18 +207,24 @@ def codes(values: list[str] | None) -> tuple[str, ...]:
     return found
 
 
-def emit(text: str, output: Path | None) -> None:
-    """``text`` to stdout, or atomically to ``output`` (its folders made)."""
+def emit(text: str, output: Path | None, allow_outside: bool | None = None) -> None:
+    """``text`` to stdout, or atomically to ``output`` (its folders made).
+
+    ``allow_outside``: whether ``output`` may lead out of the working tree through a symlink
+    (emaspec.fileio.refuse_leaving_tree; None: the command has no --allow-outside). Checked
+    before a folder is made, so a linked folder gets no new subfolder either.
+    """
     from emaspec import interrupt
 
     interrupt.check()  # a Ctrl-C that a library swallowed: write nothing
     if output is None:
         sys.stdout.write(text)
     else:
-        from emaspec.fileio import write_atomic
+        from emaspec.fileio import refuse_leaving_tree, write_atomic
 
+        refuse_leaving_tree(output, allow_outside)
         make_folder(output.parent)
-        write_atomic(output, text)
+        write_atomic(output, text, allow_outside)
 
 
 def guard(outputs, reports, opts, *extra) -> None:

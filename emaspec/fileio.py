@@ -12,21 +12,23 @@ from pathlib import Path
 from emaspec.errors import UsageError
 
 
-def write_atomic(path: str | Path, text: str) -> None:
+def write_atomic(path: str | Path, text: str, allow_outside: bool | None = None) -> None:
     """Write text (UTF-8, newlines as is) whole or not at all; see write_atomic_bytes."""
-    write_atomic_bytes(path, text.encode("utf-8"))
+    write_atomic_bytes(path, text.encode("utf-8"), allow_outside)
 
 
-def write_atomic_bytes(path: str | Path, data: bytes) -> None:
+def write_atomic_bytes(path: str | Path, data: bytes, allow_outside: bool | None = None) -> None:
     """Write ``data`` to ``path`` whole or not at all: a temporary file beside it, then a rename.
 
     A reader never sees a half-written file, and a failure leaves the old file in place.
     What is not a regular file is never replaced by one: a character device or a FIFO
     (``-o /dev/stdout``, a pipe) is written through; a symlink keeps pointing where it
     did, the file it names being replaced atomically; a folder, a socket or a block device
-    is refused. Missing parent folders are created.
+    is refused. Missing parent folders are created. A path in the working tree that a
+    symlink leads out of it is refused unless ``allow_outside`` (refuse_leaving_tree).
     """
     path = Path(path)
+    refuse_leaving_tree(path, allow_outside)
     try:
         status = os.stat(path)  # follows a symlink: what the path leads to
     except FileNotFoundError:
@@ -59,6 +61,35 @@ def write_atomic_bytes(path: str | Path, data: bytes) -> None:
         if tmp is not None:
             Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def refuse_leaving_tree(path: str | Path | None, allow_outside: bool | None = None) -> None:
+    """UsageError when ``path``, in the working tree as written, leads out of it through a symlink.
+
+    The working tree is the current folder's real path. A committed symlink
+    (``docs/report.sarif -> ../victim/bashrc``, or a linked ``docs/``) must not choose which
+    file outside the tree an output replaces: the path as written (made absolute, ``..``
+    taken lexically) is compared with the path resolved (real_path). A path written outside
+    the tree (``-o /tmp/report.sarif``, ``-o /dev/stdout``) is the user's own choice, and a
+    symlink that stays inside the tree may be followed. ``allow_outside`` True lets it
+    through (``--allow-outside``); None means the command has no such option (the message
+    then does not offer it). No path (stdout) is nothing to check.
+    """
+    if allow_outside or path is None:
+        return
+    try:
+        tree = real_path(os.getcwd())
+        real = real_path(path)
+    except (PathProblem, OSError):
+        return  # the writer reports what cannot be written
+    written = Path(os.path.normpath(os.path.join(tree, os.fspath(path))))
+    if not is_within(written, tree) or is_within(real, tree):
+        return
+    offer = ", or give --allow-outside" if allow_outside is False else ""
+    raise UsageError(
+        f"{path}: a symlink leads it out of the working tree {tree}, to {real}: refused (a link in the tree"
+        f" must not choose what emaspec overwrites); name {real} itself{offer}"
+    )
 
 
 def _write_through(path: Path, mode: int, data: bytes) -> None:

@@ -227,6 +227,10 @@ def render_run(
             return run  # all or nothing: a spec with errors writes nothing for any spec
         for path, doc in built:
             _collect(drawing.finished(doc), path, targets, template_dir, inputs, files, shown, run)
+    from emaspec.fileio import refuse_leaving_tree
+
+    for target in shown.values():  # a linked output folder must not take the outputs out of the tree
+        refuse_leaving_tree(target, allow_outside)
     for folder in sorted({p.parent for p in shown.values()}):
         try:
             folder.mkdir(parents=True, exist_ok=True)

@@ -168,8 +168,11 @@ def model_limits(drivers: dict, doc: dict, v: VerificationResult, unit: str) -> 
     }
 
 
-def write_pass_region(report, path) -> bool:
-    """Draw a spec's pass region (emaspec.report.figures.pass_region) to ``path``; False without one."""
+def write_pass_region(report, path, allow_outside: bool | None = None) -> bool:
+    """Draw a spec's pass region (emaspec.report.figures.pass_region) to ``path``; False without one.
+
+    ``allow_outside``: as emaspec.fileio.write_atomic_bytes (a symlink out of the working tree).
+    """
     from emaspec.analyses.dynamics_figures import pass_region_map
     from emaspec.analyses.verification import stated_limits
     from emaspec.fileio import write_atomic_bytes
@@ -180,7 +183,7 @@ def write_pass_region(report, path) -> bool:
     data = pass_region_map(report.verification, stated_limits(spec), note)
     if data is None:
         return False
-    write_atomic_bytes(path, pass_region(data, report.dynamics.position_unit))
+    write_atomic_bytes(path, pass_region(data, report.dynamics.position_unit), allow_outside)
     return True
 
 

@@ -164,8 +164,13 @@ def _sine_file(files, plan, name, frequency, centre, amplitude, load, cycles, re
     )
 
 
-def write_test_profiles(document: doc.ReducedDocument, folder: Path, spec=None) -> list[Path]:
-    """Write the test profiles of ``document`` in ``folder`` (created if needed), each whole."""
+def write_test_profiles(
+    document: doc.ReducedDocument, folder: Path, spec=None, allow_outside: bool | None = None
+) -> list[Path]:
+    """Write the test profiles of ``document`` in ``folder`` (created if needed), each whole.
+
+    ``allow_outside``: as emaspec.fileio.write_atomic_bytes (a symlink out of the working tree).
+    """
     from emaspec.fileio import write_atomic_bytes
 
     folder = Path(folder)
@@ -175,6 +180,6 @@ def write_test_profiles(document: doc.ReducedDocument, folder: Path, spec=None) 
         raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
     written = []
     for name, data in test_profile_files(document, "", spec).items():
-        write_atomic_bytes(folder / name, data)
+        write_atomic_bytes(folder / name, data, allow_outside)
         written.append(folder / name)
     return written
