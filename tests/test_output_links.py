@@ -132,3 +132,11 @@ def test_the_library_writer_refuses_by_default(tree):
     assert _victim(tree) == before
     refuse_leaving_tree("docs/report.sarif", True)  # allowed: no error
     refuse_leaving_tree("docs/absent-and-plain.txt")
+
+
+def test_init_onto_a_link_out_of_the_tree_is_refused(cli, tree):
+    before = _victim(tree)
+    _assert_refused(cli("init", "tvc", "-o", "docs/report.sarif", "--force"), tree, before, "docs/report.sarif")
+    (tree / "repo" / "docs" / "new.yaml").symlink_to("../../victim/new.yaml")  # dangling: init's own check passes
+    _assert_refused(cli("init", "tvc", "-o", "docs/new.yaml"), tree, before, "docs/new.yaml")
+    assert not (tree / "victim" / "new.yaml").exists()
