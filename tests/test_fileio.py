@@ -114,3 +114,16 @@ def test_render_does_not_write_over_its_reduced_document(cli, copied, tmp_path):
     run = cli("render", str(copied / "aileron.yaml"), "--reduced", str(reduced), "-o", str(reduced))
     assert run.code == 2 and "is an input of this run" in run.err
     assert reduced.read_bytes() == before
+
+
+@pytest.mark.parametrize("name", ["r" * 249 + ".sarif", "é" * 124 + ".sarif", "x" * 255])
+def test_an_output_name_that_fits_is_written_though_its_temporary_name_is_longer(tmp_path, name):
+    # issue 19: mkstemp's ".<name>.XXXXXXXX.tmp" is 14 bytes longer than the output's name
+    from emaspec.fileio import short_name, write_atomic_bytes
+
+    assert len(os.fsencode(name)) <= 255
+    write_atomic_bytes(tmp_path / name, b"first")
+    write_atomic_bytes(tmp_path / name, b"second")
+    assert [p.name for p in tmp_path.iterdir()] == [name] and (tmp_path / name).read_bytes() == b"second"
+    assert len(os.fsencode(short_name(name, 14))) + 14 <= 255
+    assert short_name("short.sarif", 14) == "short.sarif"

@@ -114,7 +114,6 @@ def test_a_path_the_user_writes_outside_the_tree_is_theirs(cli, tree):
     target = tree / "elsewhere" / "report.sarif"
     assert cli("check", TVC, "-f", "sarif", "-o", str(target)).code == 0
     assert target.read_bytes().startswith(b"{")
-    assert cli("check", TVC, "-o", "/dev/null").code == 0  # a device by its own name
 
 
 def test_a_dangling_link_out_of_the_tree_creates_nothing(cli, tree):

@@ -157,3 +157,59 @@ def test_a_render_killed_at_random_points_leaves_the_old_set_or_the_new(tmp_path
         transaction.recover(out)
         assert _visible(out) in (reference["old"], reference["new"]), f"kill {i}: a mix after recovery"
         assert _hidden(out) == []
+
+
+# ---- names near NAME_MAX (issue 19: "File name too long" on the temporary name) -------------
+
+LONG = ["a" * 252 + ".md", "é" * 125 + ".md", "t" * 222 + ".pass-region.png", "x" * 255]
+
+
+@pytest.mark.parametrize("name", LONG, ids=["255-ascii", "253-utf8", "238-figure", "255-bare"])
+def test_a_target_name_that_fits_gets_a_temporary_name_that_fits(tmp_path, name):
+    assert len(os.fsencode(name)) <= 255
+    (tmp_path / name).write_bytes(b"old")
+    transaction.write_files({tmp_path / name: b"new", tmp_path / "short.md": b"short"})
+    assert _visible(tmp_path) == {name: b"new", "short.md": b"short"}
+    assert _hidden(tmp_path) == []
+    for kind in ("tmp", "old"):
+        hidden = transaction.hidden_name(name, "0123456789abcdef", kind)
+        assert len(os.fsencode(hidden)) <= 255 and hidden.endswith(f".emaspec-0123456789abcdef.{kind}")
+        assert hidden == transaction.hidden_name(name, "0123456789abcdef", kind)  # recovery derives the same
+
+
+def test_two_long_names_alike_get_two_temporary_names():
+    a, b = "a" * 250 + "1.md", "a" * 250 + "2.md"
+    assert transaction.hidden_name(a, "0" * 16, "tmp") != transaction.hidden_name(b, "0" * 16, "tmp")
+
+
+def test_a_kill_with_long_names_is_finished_by_the_next_transaction(tmp_path, monkeypatch):
+    names = ["a" * 250 + "1.md", "a" * 250 + "2.md", "é" * 125 + ".md"]
+    for name in names:
+        (tmp_path / name).write_text("old")
+    real = os.replace
+
+    def killed(src, dst):
+        if str(dst).endswith("2.md"):
+            raise SystemExit("killed")  # after the commit; no rollback, as after a SIGKILL
+        return real(src, dst)
+
+    monkeypatch.setattr(transaction.os, "replace", killed)
+    monkeypatch.setattr(transaction, "_roll_back", lambda *a: None)
+    with pytest.raises(SystemExit):
+        transaction.write_files({tmp_path / n: b"new" for n in names})
+    monkeypatch.undo()
+    recovery = transaction.recover(tmp_path)
+    assert recovery.refused == [] and {p.name for p in recovery.done} == set(names[1:])
+    assert _visible(tmp_path) == dict.fromkeys(names, b"new")
+    assert _hidden(tmp_path) == []
+
+
+def test_render_of_a_spec_with_a_222_character_name(cli, tmp_path):
+    spec = tmp_path / ("t" * 222 + ".yaml")
+    shutil.copy(SPECS / "tvc.yaml", spec)
+    run = cli("render", str(spec), "-o", str(tmp_path / "out"), "-f", "md,json", "--jobs", "1")
+    assert run.code == 0, run.err
+    written = _visible(tmp_path / "out")
+    assert f"{spec.stem}.md" in written and f"{spec.stem}.json" in written
+    assert max(len(n) for n in written) > 255 - 30  # the pattern's 30 bytes would not have fit
+    assert _hidden(tmp_path / "out") == []
