@@ -106,20 +106,33 @@ def typst_source(doc: Document, stem: str, template_dir: Path | None = None) -> 
 
 
 def pdf(doc: Document, template_dir: Path | None = None) -> bytes:
-    """The PDF, compiled by Typst in a temporary folder (its figures beside the source)."""
+    """The PDF, compiled by Typst in a temporary folder (its figures beside the source).
+
+    The folder is the system's (``TMPDIR``): one that cannot be made or written (full,
+    read-only, missing) is a UsageError that says so. ``render`` makes every output before it
+    writes one, so the old outputs are then kept whole. A folder that cannot be removed
+    afterwards does not cost the PDF made in it.
+    """
     import typst
 
     source, files = typst_source(doc, "document", template_dir)
-    with tempfile.TemporaryDirectory(prefix="emaspec-typst-") as tmp:
-        folder = Path(tmp)
-        (folder / "document.typ").write_text(source, encoding="utf-8")
-        for name, data in files.items():
-            (folder / name).write_bytes(data)
-        try:
-            return typst.compile(str(folder / "document.typ"), root=str(folder))
-        except Exception as exc:
-            first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-            raise UsageError(f"typst could not compile the document: {first}") from None
+    try:
+        with tempfile.TemporaryDirectory(prefix="emaspec-typst-", ignore_cleanup_errors=True) as tmp:
+            folder = Path(tmp)
+            (folder / "document.typ").write_text(source, encoding="utf-8")
+            for name, data in files.items():
+                (folder / name).write_bytes(data)
+            try:
+                return typst.compile(str(folder / "document.typ"), root=str(folder))
+            except Exception as exc:
+                first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+                raise UsageError(f"typst could not compile the document: {first}") from None
+    except OSError as exc:
+        where = exc.filename or tempfile.gettempdir()
+        raise UsageError(
+            f"cannot make the PDF: its temporary folder (TMPDIR) failed: {where}: {exc.strerror or exc};"
+            " nothing written, the old outputs were kept"
+        ) from None
 
 
 def document_json(doc: Document) -> str:

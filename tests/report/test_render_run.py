@@ -192,3 +192,39 @@ def test_default_workers_follow_the_idle_cores():
     assert default_workers(load=0.0) == min(4, cores)
     assert default_workers(load=float(cores)) == 1  # every core busy: drawn in process
     assert default_workers(load=cores - 1.0) == 1
+
+
+# ---- the PDF's temporary folder (issue 19: a full TMPDIR was a traceback) -----------------------
+
+
+def _no_space(*args, **kwargs):
+    raise OSError(28, "No space left on device", str(Path(kwargs.get("dir") or "/tmp") / "emaspec-typst-x"))
+
+
+@pytest.mark.parametrize("where", ["mkdtemp", "write"])
+def test_a_full_tmpdir_during_a_pdf_is_one_line_and_keeps_the_old_outputs(cli, tmp_path, monkeypatch, where):
+    out = tmp_path / "out"
+    assert cli("render", str(SPECS / "tvc.yaml"), "-o", str(out), "-f", "md,pdf", "--jobs", "1").code == 0
+    before = _snapshot(out)
+    if where == "mkdtemp":  # the folder cannot be made
+        monkeypatch.setattr("tempfile.mkdtemp", _no_space)
+    else:  # made, but a figure cannot be written into it
+        real = Path.write_bytes
+        monkeypatch.setattr(Path, "write_bytes", lambda p, d: _no_space() if "emaspec-typst-" in str(p) else real(p, d))
+    run = cli("render", str(SPECS / "tvc.yaml"), "-o", str(out), "-f", "md,pdf", "--jobs", "1")
+    assert run.code == 2
+    assert run.err.count("\n") == 1 and "Traceback" not in run.err
+    assert run.err.startswith("emaspec: cannot make the PDF: its temporary folder (TMPDIR) failed: ")
+    assert "No space left on device; nothing written, the old outputs were kept" in run.err
+    assert _snapshot(out) == before
+
+
+def test_an_unusable_tmpdir_during_a_pdf_is_one_line(cli, tmp_path, monkeypatch):
+    # TMPDIR a file, not a folder: tempfile falls back to /tmp unless told where; tell it
+    (tmp_path / "not-a-folder").write_text("x")
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path / "not-a-folder"))
+    out = tmp_path / "out"
+    run = cli("render", str(SPECS / "tvc.yaml"), "-o", str(out), "-f", "pdf", "--jobs", "1")
+    assert run.code == 2 and run.err.count("\n") == 1
+    assert f"its temporary folder (TMPDIR) failed: {tmp_path / 'not-a-folder'}" in run.err
+    assert not out.exists() or list(out.iterdir()) == []
