@@ -64,32 +64,51 @@ def write_atomic_bytes(path: str | Path, data: bytes, allow_outside: bool | None
 
 
 def refuse_leaving_tree(path: str | Path | None, allow_outside: bool | None = None) -> None:
-    """UsageError when ``path``, in the working tree as written, leads out of it through a symlink.
+    """UsageError when a symlink in the working tree leads ``path`` out of it.
 
     The working tree is the current folder's real path. A committed symlink
     (``docs/report.sarif -> ../victim/bashrc``, or a linked ``docs/``) must not choose which
-    file outside the tree an output replaces: the path as written (made absolute, ``..``
-    taken lexically) is compared with the path resolved (real_path). A path written outside
-    the tree (``-o /tmp/report.sarif``, ``-o /dev/stdout``) is the user's own choice, and a
-    symlink that stays inside the tree may be followed. ``allow_outside`` True lets it
-    through (``--allow-outside``); None means the command has no such option (the message
-    then does not offer it). No path (stdout) is nothing to check.
+    file outside the tree an output replaces: the path is walked a part at a time, each
+    symlink met resolved, and one that lies in the tree and leads out of it is refused,
+    however the path is written (relative, absolute, through a link to the tree itself). A
+    link that stays in the tree is followed; a path outside the tree without such a link
+    (``-o /tmp/report.sarif``, ``-o /dev/stdout``) is the user's own choice. ``allow_outside``
+    True lets it through (``--allow-outside``); None means the command has no such option (the
+    message then does not offer it). No path (stdout) is nothing to check.
     """
     if allow_outside or path is None:
         return
     try:
         tree = real_path(os.getcwd())
+        link = _link_out_of(Path(os.getcwd()) / path, tree)  # not normalised: a link before a .. counts
+        if link is None:
+            return
         real = real_path(path)
     except (PathProblem, OSError):
         return  # the writer reports what cannot be written
-    written = Path(os.path.normpath(os.path.join(tree, os.fspath(path))))
-    if not is_within(written, tree) or is_within(real, tree):
-        return
     offer = ", or give --allow-outside" if allow_outside is False else ""
     raise UsageError(
-        f"{path}: a symlink leads it out of the working tree {tree}, to {real}: refused (a link in the tree"
-        f" must not choose what emaspec overwrites); name {real} itself{offer}"
+        f"{path}: a symlink leads it out of the working tree {tree} ({link[0]} -> {link[1]}): refused (a link"
+        f" in the tree must not choose what emaspec overwrites); name {real} itself{offer}"
     )
+
+
+def _link_out_of(path: Path, tree: Path) -> tuple[Path, Path] | None:
+    """The first symlink along ``path`` (absolute) that lies in ``tree`` and leads out of it, with where it leads."""
+    current = Path(path.anchor)
+    for part in path.parts[1:]:
+        if part == "..":
+            current = current.parent  # current is resolved: ".." as the system takes it
+            continue
+        step = current / part
+        if not os.path.islink(step):
+            current = step
+            continue
+        target = real_path(step)
+        if is_within(current, tree) and not is_within(target, tree):
+            return step, target
+        current = target
+    return None
 
 
 def _write_through(path: Path, mode: int, data: bytes) -> None:

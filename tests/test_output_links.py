@@ -139,3 +139,20 @@ def test_init_onto_a_link_out_of_the_tree_is_refused(cli, tree):
     (tree / "repo" / "docs" / "new.yaml").symlink_to("../../victim/new.yaml")  # dangling: init's own check passes
     _assert_refused(cli("init", "tvc", "-o", "docs/new.yaml"), tree, before, "docs/new.yaml")
     assert not (tree / "victim" / "new.yaml").exists()
+
+
+def test_a_link_before_a_dotdot_counts_as_the_system_takes_it(cli, tree):
+    # linked/../x is tmp_path/x for the system (the link first, then its parent), not repo/x
+    before = _victim(tree)
+    _assert_refused(cli("check", TVC, "-o", "linked/../x.sarif"), tree, before, "linked/../x.sarif")
+    assert not (tree / "x.sarif").exists()
+
+
+def test_a_link_in_the_tree_is_refused_however_the_path_is_written(cli, tree):
+    # the tree reached through a link to it, and the output named absolute through that link
+    (tree / "alias").symlink_to("repo", target_is_directory=True)
+    before = _victim(tree)
+    path = str(tree / "alias" / "docs" / "report.sarif")
+    _assert_refused(cli("check", TVC, "-o", path), tree, before, path)
+    path = str(tree / "repo" / "linked" / "report.sarif")
+    _assert_refused(cli("check", TVC, "-o", path), tree, before, path)
