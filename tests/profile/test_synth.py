@@ -30,3 +30,11 @@ def test_synth_warns_of_the_phases_the_load_model_lacks(cli, tmp_path):
     assert "no phase taxi, approach" in warning and warning.startswith(f"{spec}:")
     assert missing_phases(load_model(load_spec(spec).spec)) == ("taxi", "approach")
     assert missing_phases(None) == tuple(p.name for p in PHASES)
+
+
+def test_a_profile_name_that_fits_is_written_though_its_temporary_name_is_longer(cli, tmp_path):
+    # issue 19: the hidden ".<name>.<32 hex>.tmp" is 38 bytes longer than the profile's name
+    target = tmp_path / ("f" * 251 + ".csv")
+    run = cli("synth", str(SPECS / "aileron.yaml"), "-o", str(target))
+    assert run.code == 0, run.err
+    assert [p.name for p in tmp_path.iterdir()] == [target.name] and target.stat().st_size > 0

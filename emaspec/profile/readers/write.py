@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from emaspec.fileio import short_name
 from emaspec.profile.readers import arrow
 from emaspec.profile.readers.base import ProfileError
 
@@ -81,7 +82,8 @@ def _columns_to_write(file: str, profile_columns: Mapping[str, np.ndarray]) -> d
 def _replacing(file: str):
     """A temporary path in the file's folder, renamed onto ``file`` when the block succeeds."""
     target = Path(file)
-    tmp = target.with_name(f".{target.name}.{uuid.uuid4().hex}.tmp")
+    # fits NAME_MAX whenever the profile's own name does (38 bytes more: shortened, as fileio does)
+    tmp = target.with_name(f".{short_name(target.name, 2 + 32 + 4)}.{uuid.uuid4().hex}.tmp")
     try:
         # 0o666 through the umask, as a plain write would create it; an existing file keeps its mode
         os.close(os.open(tmp, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
