@@ -12,21 +12,23 @@ from pathlib import Path
 from emaspec.errors import UsageError
 
 
-def write_atomic(path: str | Path, text: str) -> None:
+def write_atomic(path: str | Path, text: str, allow_outside: bool | None = None) -> None:
     """Write text (UTF-8, newlines as is) whole or not at all; see write_atomic_bytes."""
-    write_atomic_bytes(path, text.encode("utf-8"))
+    write_atomic_bytes(path, text.encode("utf-8"), allow_outside)
 
 
-def write_atomic_bytes(path: str | Path, data: bytes) -> None:
+def write_atomic_bytes(path: str | Path, data: bytes, allow_outside: bool | None = None) -> None:
     """Write ``data`` to ``path`` whole or not at all: a temporary file beside it, then a rename.
 
     A reader never sees a half-written file, and a failure leaves the old file in place.
     What is not a regular file is never replaced by one: a character device or a FIFO
     (``-o /dev/stdout``, a pipe) is written through; a symlink keeps pointing where it
     did, the file it names being replaced atomically; a folder, a socket or a block device
-    is refused. Missing parent folders are created.
+    is refused. Missing parent folders are created. A path in the working tree that a
+    symlink leads out of it is refused unless ``allow_outside`` (refuse_leaving_tree).
     """
     path = Path(path)
+    refuse_leaving_tree(path, allow_outside)
     try:
         status = os.stat(path)  # follows a symlink: what the path leads to
     except FileNotFoundError:
@@ -44,7 +46,9 @@ def write_atomic_bytes(path: str | Path, data: bytes) -> None:
         raise UsageError(f"{path}: cannot create the folder {folder}: {exc.strerror}") from None
     tmp = None
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+        # mkstemp adds 8 random characters: the hidden name fits NAME_MAX whenever the output's name does
+        stem = short_name(target.name, len("..") + 8 + len(".tmp"))
+        fd, tmp = tempfile.mkstemp(prefix=f".{stem}.", suffix=".tmp", dir=folder)
         os.chmod(tmp, mode_for(target))  # mkstemp makes 0600; keep what a plain write would give
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
@@ -57,6 +61,54 @@ def write_atomic_bytes(path: str | Path, data: bytes) -> None:
         if tmp is not None:
             Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def refuse_leaving_tree(path: str | Path | None, allow_outside: bool | None = None) -> None:
+    """UsageError when a symlink in the working tree leads ``path`` out of it.
+
+    The working tree is the current folder's real path. A committed symlink
+    (``docs/report.sarif -> ../victim/bashrc``, or a linked ``docs/``) must not choose which
+    file outside the tree an output replaces: the path is walked a part at a time, each
+    symlink met resolved, and one that lies in the tree and leads out of it is refused,
+    however the path is written (relative, absolute, through a link to the tree itself). A
+    link that stays in the tree is followed; a path outside the tree without such a link
+    (``-o /tmp/report.sarif``, ``-o /dev/stdout``) is the user's own choice. ``allow_outside``
+    True lets it through (``--allow-outside``); None means the command has no such option (the
+    message then does not offer it). No path (stdout) is nothing to check.
+    """
+    if allow_outside or path is None:
+        return
+    try:
+        tree = real_path(os.getcwd())
+        link = _link_out_of(Path(os.getcwd()) / path, tree)  # not normalised: a link before a .. counts
+        if link is None:
+            return
+        real = real_path(path)
+    except (PathProblem, OSError):
+        return  # the writer reports what cannot be written
+    offer = ", or give --allow-outside" if allow_outside is False else ""
+    raise UsageError(
+        f"{path}: a symlink leads it out of the working tree {tree} ({link[0]} -> {link[1]}): refused (a link"
+        f" in the tree must not choose what emaspec overwrites); name {real} itself{offer}"
+    )
+
+
+def _link_out_of(path: Path, tree: Path) -> tuple[Path, Path] | None:
+    """The first symlink along ``path`` (absolute) that lies in ``tree`` and leads out of it, with where it leads."""
+    current = Path(path.anchor)
+    for part in path.parts[1:]:
+        if part == "..":
+            current = current.parent  # current is resolved: ".." as the system takes it
+            continue
+        step = current / part
+        if not os.path.islink(step):
+            current = step
+            continue
+        target = real_path(step)
+        if is_within(current, tree) and not is_within(target, tree):
+            return step, target
+        current = target
+    return None
 
 
 def _write_through(path: Path, mode: int, data: bytes) -> None:
@@ -81,6 +133,28 @@ def _resolved_link(path: Path) -> Path:
         return real_path(path)
     except PathProblem as exc:
         raise UsageError(f"{path}: cannot write: {exc}") from None
+
+
+def short_name(name: str, room: int) -> str:
+    """``name``, or a shortened ``<start of name>~<8 hex of its SHA-256>``, so that ``room`` more bytes fit NAME_MAX.
+
+    A hidden temporary name (``.<name>.emaspec-<tx>.tmp``) is up to 30 bytes longer than its
+    output's: an output name of 226 to 255 bytes, which the system accepts, would fail with
+    "File name too long" on its temporary name. The shortened form keeps the name
+    recognisable, and is the same for the same name (a recovery finds it again); the digest
+    keeps two long names that start alike apart.
+    """
+    raw = os.fsencode(name)
+    if len(raw) + room <= _NAME_MAX:
+        return name
+    digest = hashlib.sha256(raw).hexdigest()[:8]
+    keep = max(_NAME_MAX - room - len(digest) - 1, 1)
+    start = raw[:keep]
+    while start and (start[-1] & 0xC0) == 0x80:  # no UTF-8 character cut in two
+        start = start[:-1]
+    if start and start[-1] >= 0xC0:
+        start = start[:-1]
+    return f"{os.fsdecode(start)}~{digest}"
 
 
 def mode_for(path: Path) -> int:

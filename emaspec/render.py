@@ -179,6 +179,7 @@ class RenderRun:
     failed: list = field(default_factory=list)  # FileReports of specs with error-level findings
     written: list[Path] = field(default_factory=list)
     documents: list[Path] = field(default_factory=list)  # the documents among them (no figures)
+    warnings: list[str] = field(default_factory=list)  # journals of other transactions refused, left alone
 
 
 def render_run(
@@ -226,13 +227,18 @@ def render_run(
             return run  # all or nothing: a spec with errors writes nothing for any spec
         for path, doc in built:
             _collect(drawing.finished(doc), path, targets, template_dir, inputs, files, shown, run)
+    from emaspec.fileio import refuse_leaving_tree
+
+    for target in shown.values():  # a linked output folder must not take the outputs out of the tree
+        refuse_leaving_tree(target, allow_outside)
     for folder in sorted({p.parent for p in shown.values()}):
         try:
             folder.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
-    transaction.write_files({shown[k]: data for k, (data, _) in files.items()})
+    written = transaction.write_files({shown[k]: data for k, (data, _) in files.items()})
     run.written = list(shown.values())
+    run.warnings = written.refused
     return run
 
 
