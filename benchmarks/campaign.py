@@ -179,7 +179,11 @@ def main() -> int:
     parser.add_argument("--real-every", type=int, default=50, help="one run in N through python -m emaspec")
     parser.add_argument("--keep", type=Path, default=ROOT / "build" / "campaign", help="reproducers of failures")
     parser.add_argument("--json", type=Path, help="write the figures here")
+    parser.add_argument("--only", help="these families alone, comma-separated (" + ", ".join(FAMILIES) + ")")
     args = parser.parse_args()
+    weights = {f: w for f, w in FAMILIES.items() if not args.only or f in args.only.split(",")}
+    if not weights:
+        parser.error(f"--only names no family of {', '.join(FAMILIES)}")
 
     import emaspec.cli  # noqa: F401  warm the parent: every child starts with the imports done
     from emaspec.cli import run
@@ -210,7 +214,7 @@ def main() -> int:
     for n in range(args.inputs):
         with tempfile.TemporaryDirectory(prefix="campaign-") as tmp:
             folder = Path(tmp)
-            family = rng.choices(list(FAMILIES), weights=list(FAMILIES.values()))[0]
+            family = rng.choices(list(weights), weights=list(weights.values()))[0]
             try:
                 if family in attacks.SURFACES:
                     attack = attacks.SURFACES[family](rng, folder)
@@ -254,6 +258,7 @@ def main() -> int:
         "runs": runs,
         "families": dict(families),
         "seed": args.seed,
+        "only": args.only,
         "seconds": round(time.monotonic() - started, 1),
         "generator_errors": counts["generator errors"],
         "inputs_failing": counts["inputs with a failure"],
