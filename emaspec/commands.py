@@ -130,7 +130,7 @@ def check(
         if not paths and stdin_filename is None:
             raise UsageError("give spec files or folders to check, or - to read a spec from standard input")
         if paths in ([], ["-"]):
-            report = check_stdin(sys.stdin.buffer.read(), stdin_filename, opts)
+            report = check_stdin(read_stdin(stdin_filename), stdin_filename, opts)
         elif "-" in paths:
             raise UsageError("- (standard input) cannot be mixed with files")
         else:
@@ -142,6 +142,19 @@ def check(
     except EmaspecError as exc:
         return failed(exc)
     return report.exit_code
+
+
+def read_stdin(name: str | None) -> bytes:
+    """The spec on standard input, at most emaspec.spec.load.MAX_SPEC_BYTES (UsageError past it, or
+    when standard input is closed or cannot be read)."""
+    from emaspec.spec.load import read_spec_stream
+
+    shown = name or "<stdin>"
+    stream = getattr(sys.stdin, "buffer", None) if sys.stdin is not None else None
+    try:
+        return read_spec_stream(stream, f"{shown} (standard input)")
+    except OSError as exc:
+        raise UsageError(f"{shown} (standard input): cannot read: {exc.strerror or exc}") from None
 
 
 def run_check(args: dict) -> int:

@@ -56,17 +56,51 @@ class ParsedSpec:
         return self.spec is not None
 
 
+#: The most bytes a spec may hold, read from a file or from standard input: a spec is text a
+#: person writes (the shipped ones are under 10 kB), and the YAML loader stops at 200 000
+#: nodes anyway (emaspec.spec.yamlsource.MAX_NODES, about this many bytes of flow-style
+#: items); past it the input is no spec (``check - < /dev/zero`` would read until memory
+#: runs out), so at most this many bytes and one more are ever read.
+MAX_SPEC_BYTES = 1 << 20  # 1 MiB
+
+
 def read_spec_bytes(path: str | Path) -> bytes:
-    """The bytes of the spec at ``path``; UsageError if it cannot be read (the tool cannot run)."""
+    """The bytes of the spec at ``path``; UsageError if it cannot be read (the tool cannot run),
+    or holds more than MAX_SPEC_BYTES."""
     path = Path(path)
     try:
-        return path.read_bytes()
+        with path.open("rb") as stream:
+            return read_spec_stream(stream, str(path))
     except FileNotFoundError:
         raise UsageError(f"{path}: no such file") from None
     except IsADirectoryError:
         raise UsageError(f"{path}: is a directory") from None
     except OSError as exc:
         raise UsageError(f"{path}: cannot read: {exc.strerror}") from None
+
+
+def read_spec_stream(stream, name: str) -> bytes:
+    """A spec's bytes from a binary ``stream`` (a file, standard input's buffer), ``name`` in messages.
+
+    At most MAX_SPEC_BYTES + 1 bytes are read, never the whole input first: one byte more is
+    a UsageError that gives the limit. ``stream`` None is standard input closed (fd 0 shut,
+    ``emaspec check - <&-``: Python then has no sys.stdin).
+    """
+    if stream is None:
+        raise UsageError(f"{name}: standard input is closed: there is no spec to read (give a file, or pipe one in)")
+    chunks, size = [], 0
+    while size <= MAX_SPEC_BYTES:  # a pipe or a terminal hands over what it has: read until the limit or EOF
+        chunk = stream.read(MAX_SPEC_BYTES + 1 - size)
+        if not chunk:
+            break
+        chunks.append(chunk)
+        size += len(chunk)
+    if size > MAX_SPEC_BYTES:
+        raise UsageError(
+            f"{name}: more than {MAX_SPEC_BYTES} bytes ({MAX_SPEC_BYTES >> 20} MiB), the most a spec may hold;"
+            " not read further"
+        )
+    return b"".join(chunks)
 
 
 def parse_spec(path: str | Path) -> ParsedSpec:
