@@ -301,6 +301,11 @@ def _van_de_straete(spec, force, speed, accel, lead, points) -> VanDeStraete | N
     if math.isnan(lo):
         return VanDeStraete(None, None, None, None, a_arr.size)
     n_lo, n_hi = lo / math.sqrt(j), hi / math.sqrt(j)
+    if not math.isfinite(n_hi):
+        # no point moves (a record whose position stays put: no speed, no acceleration): every
+        # ratio above lo holds the loads, and the torque F/N only falls as N grows, so there is
+        # no least-torque ratio to give (a search would evaluate inf * 0)
+        return VanDeStraete((lo, hi), (n_lo, n_hi), None, None, a_arr.size)
     best, torque = arch.min_peak_torque_ratio(a_arr * per, f_arr / per, j, max(n_lo, 1e-9), n_hi)
     return VanDeStraete((lo, hi), (n_lo, n_hi), best, torque, a_arr.size)
 

@@ -155,3 +155,65 @@ class PhasesNotInLoadModel(Rule):
                 limit=p.limit,
                 unit=p.unit,
             )
+
+
+class TooManyTimeIntervals(Rule):
+    """A record cut into more intervals of ``mission.equivalents.time_interval`` than the reduction holds (``--deep``).
+
+    Why: the reduction sums the damage integrals (eq 17-18) over time intervals of that
+    length, four sums an interval, for the damage over time of each profile; past
+    1 000 000 intervals in one record (emaspec.reduction.accumulate.MAX_TIME_INTERVALS)
+    ``reduce`` and ``render`` refuse it. A 16 h flight at the default 60 s is 960: only a
+    time_interval far below the record's length reaches it, or a time column in another
+    unit than ``units.time`` says (a 10^6 s sample step). The message gives the record's
+    duration and the interval the limit allows.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        kinematics:
+          three_bar: {hinge_range: [-25 deg, 20 deg], arm: 80 mm, arm_angle: 90 deg, actuator_pivot: [-350 mm, 40 mm]}
+        mission:
+          profiles:
+            - id: flight
+              file: profiles/aileron-flight.csv.gz
+              count: 1
+              columns: {time: t, position: beta, load: moment}
+              units: {position: deg}
+              adapt: {dynamics: false}
+          equivalents: {time_interval: 1 ms}
+    """
+
+    code, name, level, stage = "EMA-MIS-005", "mission.time-intervals", "error", "deep"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        import math
+
+        from emaspec.analyses.profiles import check_profiles
+        from emaspec.profile.files import mission_files
+        from emaspec.reduction.accumulate import MAX_TIME_INTERVALS
+
+        if ctx.spec.mission is None:
+            return
+        found = ctx.analysis("profiles", lambda: check_profiles(ctx.spec, ctx.folder, allow_outside=ctx.allow_outside))
+        interval = ctx.spec.mission.equivalents.time_interval
+        stated = ("mission", "equivalents", "time_interval")
+        paths = {(f.index, f.name): f.path for f in mission_files(ctx.spec, ctx.folder)}
+        for s in found.summaries:
+            need = max(1, math.ceil(s.duration / interval))  # as emaspec.reduction.accumulate counts them
+            if need <= MAX_TIME_INTERVALS:
+                continue
+            ref = ctx.spec.mission.profiles[s.index]
+            yield self.at(
+                ctx,
+                stated
+                if stated in ctx.source.values
+                else paths.get((s.index, s.name), ("mission", "profiles", s.index)),
+                f"profile {ref.id} {s.name}: mission.equivalents.time_interval {ctx.show(stated, interval)} cuts its "
+                f"{ctx.show(None, s.duration, 's')} into {need} intervals, more than the {MAX_TIME_INTERVALS} "
+                f"the reduction holds; give at least {ctx.show(None, s.duration / MAX_TIME_INTERVALS, 's')} "
+                "(or check the time column's unit)",
+                value=float(need),
+                limit=float(MAX_TIME_INTERVALS),
+                unit="-",
+            )

@@ -254,7 +254,9 @@ class NominalTorque(Rule):
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         d = ctx.motor_duty()
-        if d is None or d.nominal_torque is None or d.torque_margin >= -1e-9:
+        # no margin where the mission needs no torque (a hinge moment all zero, or so small that its
+        # square underflows): any nominal torque holds it
+        if d is None or d.nominal_torque is None or d.torque_margin is None or d.torque_margin >= -1e-9:
             return
         nominal = ("motor", "nominal_torque")
         load = "N*m" if ctx.spec.actuator.motion == "rotary" else "N"

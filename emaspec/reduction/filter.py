@@ -64,10 +64,17 @@ class Differences:
         v = np.gradient(ext, dt, edge_order=2 if ext.size >= 3 else 1)
         a = np.zeros(ext.size)
         if ext.size >= 3:
+            # the ends' one-sided formulas as sums of differences from the end sample (the same
+            # weights): a position that stays put then gives exactly zero there, as the central
+            # formulas do inside (-3 x0 + 4 x1 - x2 rounds to ~1e-18 for x = 0.002, and eq 19's
+            # ratio range then reached 5.8e17 on a record that never moves)
+            d = ext[1:3] - ext[0], ext[-2:-4:-1] - ext[-1]
+            v[0] = (4.0 * d[0][0] - d[0][1]) / (2.0 * dt)
+            v[-1] = (d[1][1] - 4.0 * d[1][0]) / (2.0 * dt)
             a[1:-1] = (ext[2:] - 2.0 * ext[1:-1] + ext[:-2]) / (dt * dt)
             if ext.size >= 4:
-                a[0] = (2.0 * ext[0] - 5.0 * ext[1] + 4.0 * ext[2] - ext[3]) / (dt * dt)
-                a[-1] = (2.0 * ext[-1] - 5.0 * ext[-2] + 4.0 * ext[-3] - ext[-4]) / (dt * dt)
+                a[0] = (-5.0 * (ext[1] - ext[0]) + 4.0 * (ext[2] - ext[0]) - (ext[3] - ext[0])) / (dt * dt)
+                a[-1] = (-5.0 * (ext[-2] - ext[-1]) + 4.0 * (ext[-3] - ext[-1]) - (ext[-4] - ext[-1])) / (dt * dt)
             else:
                 a[0], a[-1] = a[1], a[1]
         return v[lo : lo + n], a[lo : lo + n]
