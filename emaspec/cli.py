@@ -273,7 +273,11 @@ def reduce(
     workers: Annotated[
         Optional[int],
         typer.Option(
-            "--workers", min=1, max=1024, metavar="N", help="Reduce the files in parallel on a local Dask cluster of N."
+            "--workers",
+            min=1,
+            max=1024,
+            metavar="N",
+            help="Reduce the files in parallel on a local Dask cluster of N (at most one a file and one a core).",
         ),
     ] = None,
     scheduler: Annotated[
@@ -282,7 +286,8 @@ def reduce(
             "--scheduler",
             metavar="ADDRESS",
             envvar="DASK_SCHEDULER_ADDRESS",
-            help="Reduce the files on the Dask cluster at ADDRESS (its workers must read the same paths).",
+            help="Reduce the files on the Dask cluster at ADDRESS, tcp://HOST:PORT (its workers must read the same "
+            "paths).",
         ),
     ] = None,
     allow_outside: AllowOutside = False,
@@ -320,6 +325,12 @@ def reduce(
         if workers is not None and scheduler is not None:
             raise UsageError("--workers starts a local cluster, --scheduler uses a running one: give one of them")
         files = len(mission_files(checked.check.loaded.spec, spec.parent))
+        if workers is not None:
+            from emaspec.reduction.parallel import workers_note
+
+            note = workers_note(workers, files)
+            if note:
+                typer.echo(f"emaspec: {note}", err=True)
         with _progress("reducing", files) as advance:
             document = reduce_spec(
                 checked.check.loaded.spec,

@@ -157,8 +157,9 @@ def reduce_spec(
     ``dynamics``: the DynamicsResult whose model filters the positions; ``limits``: its
     FilterLimits (emaspec.analyses.verification.filter_limits), else found here by the
     time-domain verification. Every profile's data must come from the spec's folder unless
-    ``allow_outside``. ``workers`` (a local Dask cluster of that many processes) or
-    ``scheduler`` (the address of a running one) reduce the files in parallel; the document
+    ``allow_outside``. ``workers`` (a local Dask cluster of that many threads) or
+    ``scheduler`` (the address of a running one: emaspec.reduction.parallel.check_address) reduce the
+    files in parallel, at most one local worker a file and one a core; the document
     is the same, byte for byte, as the serial one. ``progress(samples, files)`` is told of
     what is done.
     """
@@ -167,6 +168,10 @@ def reduce_spec(
     from emaspec.analyses.architecture import severe_points_van_de_straete
     from emaspec.profile.files import mission_files
 
+    if scheduler is not None and workers is None:  # a bad address is refused before the verification runs
+        from emaspec.reduction.parallel import check_address
+
+        check_address(scheduler)
     folder = spec_file.parent
     limits = filter_limits(spec, dynamics, limits)
     files = mission_files(spec, folder)
