@@ -118,3 +118,61 @@ class LoadModelWithoutInputs(Rule):
                     ("mission", "profiles", i, "adapt", "load_model"),
                     f"profile {ref.id}: adapt.load_model needs {', '.join(lacks)} (paper eq 12)",
                 )
+
+
+class ResampleTooFine(Rule):
+    """A profile's ``resample`` step finer than a record is read at (error), or than its flight holds (warning).
+
+    Why: resampling interpolates every channel onto a grid of that step, and the reduction
+    then runs on every grid sample: ``resample: 1 ns`` on a 300 s record never finished
+    (``1 us`` took 107 s). A step under 10 us (100 kHz, the highest rate ``emaspec synth``
+    writes, past any flight record's actuator channels) is refused here; the one the record
+    allows, 1/100 of its finest clock's step, ``reduce`` and ``check --deep`` refuse before
+    the grid is made (EMA-MIS-001). With ``endurance.flight_duration``, a typical flight on
+    the grid past the 500 000 000 samples the reduction resamples is a warning (a record of
+    that length would be refused).
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {travel: [-10 mm, 10 mm]}
+        mission:
+          profiles:
+            - {id: nominal, file: flight.csv, count: 1, at: actuator, resample: 1 ns}
+    """
+
+    code, name, level = "EMA-SPEC-043", "mission.resample-too-fine", "error"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        from emaspec.profile.readers.base import MAX_RESAMPLED, MIN_RESAMPLE
+
+        duration = ctx.spec.endurance.flight_duration if ctx.spec.endurance else None
+        for i, ref in _profiles(ctx):
+            if ref.resample is None:
+                continue
+            path = ("mission", "profiles", i, "resample")
+            if ref.resample < MIN_RESAMPLE * (1 - 1e-9):  # "10 us" is 9.999999999999999e-06 s
+                yield self.at(
+                    ctx,
+                    path,
+                    f"profile {ref.id}: resample {ctx.show(path, ref.resample)} is finer than "
+                    f"{ctx.show(path, MIN_RESAMPLE)}, the step of 100 kHz, the highest rate a record is read at "
+                    "(and emaspec synth writes); give a longer step",
+                    value=ref.resample,
+                    limit=MIN_RESAMPLE,
+                    unit="s",
+                )
+            elif duration is not None and duration / ref.resample > MAX_RESAMPLED:
+                f = self.at(
+                    ctx,
+                    path,
+                    f"profile {ref.id}: a {ctx.show(('endurance', 'flight_duration'), duration)} flight "
+                    f"(endurance.flight_duration {ctx.where(('endurance', 'flight_duration'))}) at resample "
+                    f"{ctx.show(path, ref.resample)} is {duration / ref.resample:.3g} samples, past the "
+                    f"{MAX_RESAMPLED} the reduction resamples: a record that long would be refused",
+                    value=duration / ref.resample,
+                    limit=float(MAX_RESAMPLED),
+                    unit="-",
+                )
+                yield Finding(**{**f.__dict__, "level": "warning"})

@@ -688,7 +688,8 @@ class ProfileRef(_Section):
     resample: quantity(u.TIME, gt=0) | None = Field(
         None,
         description="Interpolate every channel onto a uniform grid of this step (a record sampled at several "
-        "rates, or with holes up to max_gap); without it, the record must be uniformly sampled. [s]",
+        "rates, or with holes up to max_gap); without it, the record must be uniformly sampled. At least 10 us "
+        "(100 kHz) and 1/100 of the record's finest step. [s]",
     )
     max_gap: quantity(u.TIME, gt=0) | None = Field(
         None,

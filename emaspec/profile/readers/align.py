@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from emaspec.profile.readers.base import GAP_FACTOR, MAX_RESAMPLED, ProfileError, Sampling
+from emaspec.profile.readers.base import GAP_FACTOR, MAX_RESAMPLED, MAX_UPSAMPLING, ProfileError, Sampling
 from emaspec.profile.readers.clock import Clock, ClockStats, Part
 from emaspec.profile.readers.prefetch import prefetched
 from emaspec.profile.readers.validate import Phases
@@ -352,6 +352,22 @@ class RecordStream:
         )
         raise ProfileError(self.files[0][0], message, name)
 
+    def _finest(self, step: float, feeds: list[Feed]) -> None:
+        """Refuse a resample step finer than the record's finest clock allows (MAX_UPSAMPLING), before
+        the grid is made: each clock's median step is known once its first part is read."""
+        steps = [(f.clock.stats.median, f) for f in feeds if math.isfinite(f.clock.stats.median)]
+        if not steps:
+            return
+        finest, feed = min(steps, key=lambda x: x[0])
+        if step * MAX_UPSAMPLING >= finest:
+            return
+        message = (
+            f"resample {step:.6g} s is {finest / step:.3g} times finer than the record's finest step ({finest:.6g} s,"
+            f" the median of this column's first steps), past the {MAX_UPSAMPLING} times a grid may be (finer adds"
+            f" no content, only work); give at least {finest / MAX_UPSAMPLING:.6g} s"
+        )
+        raise ProfileError(self.files[0][0], message, feed.clock.name)
+
     def _resampled(self, clocks: list[Clock], streams: list[Iterator[Part]]) -> Iterator[dict]:
         """Every clock interpolated onto t0 + k resample over their common span."""
         step = float(self.sampling.resample)
@@ -359,6 +375,7 @@ class RecordStream:
         slack = 1e-9 * step  # a grid point that rounding puts a hair past a clock's last sample is at it
         feeds = [Feed(c, s, slack) for c, s in zip(clocks, streams, strict=True)]
         starts = [(f.start(), f) for f in feeds]
+        self._finest(step, [f for f in feeds if not f.clock.hold])
         numeric = [(t, f) for t, f in starts if not f.clock.hold] or starts
         start, _ = max(numeric, key=lambda x: x[0])
         for t0, f in starts:

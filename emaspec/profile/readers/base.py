@@ -39,6 +39,14 @@ GAP_FACTOR = 1.5  # without resample: a step over 1.5 record steps is a gap (a l
 MAX_GAP = 0.05  # [s]
 DUPLICATES = ("drop-exact", "error")  # policies for a sample repeating the time of the one before
 MAX_RESAMPLED = 500_000_000  # samples; beyond this a resampled grid would not fit in memory
+# The finest resample grid. Absolutely: the step of 100 kHz, the highest rate emaspec synth
+# writes (emaspec.profile.synth.RATE_RANGE; a test holds them equal) and past any flight
+# record's actuator channels; finer, a 300 s record is 3e8 samples and more (1 us took 107 s,
+# 1 ns never ended). Against the record: its finest clock's median step over MAX_UPSAMPLING:
+# interpolation adds no content, and a grid two decades finer than the record's own samples
+# already gives the dynamic filter a hundred steps a sample; finer only multiplies the work.
+MIN_RESAMPLE = 1e-5  # [s]
+MAX_UPSAMPLING = 100  # [-] record step / resample
 
 # A phase label is a name, not text: it is matched against load.phases and printed in the
 # reduced document, which carries no raw data. Letters, digits and _ . + -, 1 to 64 of them

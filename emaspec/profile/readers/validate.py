@@ -24,6 +24,7 @@ from emaspec.profile.readers.base import (
     LABEL_PATTERN,
     MAX_LABEL,
     MAX_WHOLE_BYTES,
+    MIN_RESAMPLE,
     NUMERIC_ROLES,
     REQUIRED_ROLES,
     ROLES,
@@ -84,6 +85,12 @@ def check_sampling(file: str, columns: Mapping[str, str], sampling: Sampling | N
             raise ProfileError(file, f"{name} must be a positive number of seconds, not {value!r}")
     if s.max_gap is not None and s.resample is None:
         raise ProfileError(file, "max_gap is the longest hole resample interpolates across: give resample too")
+    if s.resample is not None and s.resample < MIN_RESAMPLE * (1 - 1e-9):  # "10 us" parses a hair under
+        raise ProfileError(
+            file,
+            f"resample {s.resample:.6g} s is finer than {MIN_RESAMPLE:g} s, the step of 100 kHz (the highest rate"
+            " a record is read at): give a longer one",
+        )
     for role, time in s.multirate:
         if role not in columns or role == "time":
             raise ProfileError(file, f"multirate: {role!r} is not a mapped channel ({', '.join(columns)})")
