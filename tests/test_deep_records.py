@@ -116,3 +116,17 @@ def test_a_sample_step_of_a_million_seconds_fails_check_deep_as_reduce(tmp_path)
     spec.write_text(stated.replace("90 s", "100 s"))
     assert _run("check", "--deep", "--no-config", str(spec), cwd=tmp_path).returncode == 0
     assert _run("reduce", "--no-config", str(spec), "-o", str(tmp_path / "r.yaml"), cwd=tmp_path).returncode == 0
+
+
+def test_a_zero_load_renders_with_a_stated_dynamic_load_rating(tmp_path):
+    # was: ZeroDivisionError in the screw's rating requirement (L10 = (C_a / F_RMC)^3) at render and compare
+    rated = SPEC.replace("efficiency: 90 %}", "efficiency: 90 %, dynamic_load_rating: 30 kN}")
+    spec = _case(tmp_path, T, MOVING, np.zeros(T.size), rated)
+    out = tmp_path / "doc.md"
+    run = _run("render", "--no-config", str(spec), "-o", str(out), cwd=tmp_path)
+    assert run.returncode == 0 and run.stderr == f"wrote {out}\n"
+    assert "of at least 0 N" in out.read_text()
+    (tmp_path / "b").mkdir()
+    other = _case(tmp_path / "b", T, MOVING, 1000.0 * np.sin(3 * T), rated)
+    diff = _run("compare", "--no-config", str(spec), str(other), cwd=tmp_path)
+    assert diff.returncode == 0 and diff.stderr == ""

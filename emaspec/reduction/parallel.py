@@ -60,7 +60,7 @@ def worker_count(requested: int, files: int) -> int:
 def workers_note(requested: int, files: int) -> str | None:
     """What ``--workers`` became when capped (worker_count), in one line; None when it was not."""
     used = worker_count(requested, files)
-    if used >= requested:
+    if used >= requested or files == 0:  # no file: the reduction refuses the mission, nothing to cap
         return None
     return (
         f"--workers {requested}: {used} worker{'s' if used > 1 else ''} started, at most one a file"

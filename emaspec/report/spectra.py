@@ -59,7 +59,13 @@ def dynamic_load_requirement(b, reduced, derived_from: tuple[str, ...]) -> Requi
     turns = _g(dl.revolutions)
     t = b.spec.transmission
     stated = ""
-    if t is not None and t.dynamic_load_rating is not None:
+    if t is not None and t.dynamic_load_rating is not None and not dl.f_rmc > 0:
+        # a mission whose load is zero (or underflows): no rolling fatigue, L10 has no bound
+        stated = (
+            f" The screw stated (transmission.dynamic_load_rating) has C_a = {show(t.dynamic_load_rating, lu)}:"
+            " the mission loads it with no force, so its L10 life has no bound."
+        )
+    elif t is not None and t.dynamic_load_rating is not None:
         c = t.dynamic_load_rating
         stated = (
             f" The screw stated (transmission.dynamic_load_rating) has C_a = {show(c, lu)}: L10 = "
