@@ -51,15 +51,24 @@ MOVING = 0.01 * np.sin(T)
 
 
 @pytest.mark.parametrize(
-    "load", [np.zeros(T.size), np.full(T.size, 5e-324), np.full(T.size, -1e-310)], ids=["zero", "subnormal", "tiny"]
+    ("load", "said"),
+    [
+        (np.zeros(T.size), "(profile flight carries no load)"),
+        (np.full(T.size, 5e-324), "(profile flight carries at most 4.941e-324 N, whose damage rounds to zero)"),
+        (np.full(T.size, -1e-310), None),  # |F| |V| is a subnormal, not zero: a damage, however small
+    ],
+    ids=["zero", "subnormal", "tiny"],
 )
-def test_a_hinge_moment_all_zero_or_subnormal(tmp_path, load):
+def test_a_hinge_moment_all_zero_or_subnormal(tmp_path, load, said):
     # was: TypeError at motor_rules.py (EMA-MOT-006 compared a None margin) under check --deep,
     # while reduce and render succeeded; a load that needs no torque has no margin to fall short of
     spec = _case(tmp_path, T, MOVING, load)
     check = _run("check", "--deep", "--no-config", "-f", "json", str(spec), cwd=tmp_path)
     assert check.returncode == 0, check.stderr
     assert check.stderr == "" and "EMA-MOT-006" not in check.stdout
+    # no load, no damage: said (a warning), with no word of eq 19, which the moving points still bound
+    assert ("EMA-MIS-006" in check.stdout) == (said is not None) and (said is None or said in check.stdout)
+    assert "least-torque" not in check.stdout
     reduce = _run("reduce", "--no-config", str(spec), "-o", str(tmp_path / "r.yaml"), cwd=tmp_path)
     assert reduce.returncode == 0 and reduce.stderr == ""
     assert "torque_margin: null" in (tmp_path / "r.yaml").read_text()
@@ -71,6 +80,13 @@ def test_a_position_that_never_moves_warns_nothing_on_stderr(tmp_path):
     spec = _case(tmp_path, T, np.full(T.size, 0.002), 1000.0 * np.sin(3 * T))
     check = _run("check", "--deep", "--no-config", str(spec), cwd=tmp_path)
     assert check.returncode == 0 and check.stderr == ""
+    # what is undefined for it is said, located on the mission's profiles
+    assert check.stdout.startswith(
+        f"{spec}:10:5: [warning] EMA-MIS-006 the mission's fatigue and wear damage are zero (profile flight never"
+        " moves): the reduction gives no equivalent sine nor two-level profile, and no least-torque ratio over the"
+        " severe points (eq 19: "
+    )
+    assert _run("check", "--deep", "--strict", "--no-config", str(spec), cwd=tmp_path).returncode == 1
     out = tmp_path / "r.yaml"
     reduce = _run("reduce", "--no-config", str(spec), "-o", str(out), cwd=tmp_path)
     assert reduce.returncode == 0 and reduce.stderr == ""
@@ -130,3 +146,9 @@ def test_a_zero_load_renders_with_a_stated_dynamic_load_rating(tmp_path):
     other = _case(tmp_path / "b", T, MOVING, 1000.0 * np.sin(3 * T), rated)
     diff = _run("compare", "--no-config", str(spec), str(other), cwd=tmp_path)
     assert diff.returncode == 0 and diff.stderr == ""
+
+
+def test_a_loaded_moving_record_has_damage_and_no_such_warning(tmp_path):
+    spec = _case(tmp_path, T, MOVING, 1000.0 * np.sin(3 * T))
+    check = _run("check", "--deep", "--no-config", str(spec), cwd=tmp_path)
+    assert check.returncode == 0 and check.stderr == "" and "EMA-MIS-006" not in check.stdout

@@ -217,3 +217,76 @@ class TooManyTimeIntervals(Rule):
                 limit=float(MAX_TIME_INTERVALS),
                 unit="-",
             )
+
+
+class MissionWithoutDamage(Rule):
+    """A mission whose damage is zero: no profile both moves and carries a load (``--deep``).
+
+    Why: the damage integrals of eq 17-18 sum |F|^j |V|^k over time: a record whose position
+    never moves (no speed), or whose load is zero throughout, adds nothing to them. A mission
+    of such records has no damage to match, so the reduced document has no equivalent sine
+    or two-level profile (paper 4.4.2); with a position that never moves, the severe points
+    have no speed and no acceleration either, and eq 19 no least-torque ratio (the torque
+    F/N falls without end as the ratio grows). Usually a column is the wrong one, or a load
+    model's coefficients are zero. The message names each profile and what it lacks.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        kinematics:
+          three_bar: {hinge_range: [-25 deg, 20 deg], arm: 80 mm, arm_angle: 90 deg, actuator_pivot: [-350 mm, 40 mm]}
+        load:
+          phases:
+            - {name: taxi, k_c: 0 N*m/Pa, k_alpha: 0 N*m/Pa/rad, k_beta: 0 N*m/Pa/rad}
+            - {name: take-off, k_c: 0 N*m/Pa, k_alpha: 0 N*m/Pa/rad, k_beta: 0 N*m/Pa/rad}
+            - {name: climb, k_c: 0 N*m/Pa, k_alpha: 0 N*m/Pa/rad, k_beta: 0 N*m/Pa/rad}
+            - {name: cruise, k_c: 0 N*m/Pa, k_alpha: 0 N*m/Pa/rad, k_beta: 0 N*m/Pa/rad}
+            - {name: descent, k_c: 0 N*m/Pa, k_alpha: 0 N*m/Pa/rad, k_beta: 0 N*m/Pa/rad}
+            - {name: approach, k_c: 0 N*m/Pa, k_alpha: 0 N*m/Pa/rad, k_beta: 0 N*m/Pa/rad}
+            - {name: landing, k_c: 0 N*m/Pa, k_alpha: 0 N*m/Pa/rad, k_beta: 0 N*m/Pa/rad}
+        mission:
+          profiles:
+            - id: flight
+              file: profiles/aileron-flight.csv.gz
+              count: 1
+              columns: {time: t, position: beta, load: moment, q: q, alpha: alpha, phase: phase}
+              units: {position: deg, alpha: deg}
+              adapt: {dynamics: false, load_model: true}
+    """
+
+    code, name, level, stage = "EMA-MIS-006", "mission.no-damage", "warning", "deep"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        reduced = ctx.reduction() if ctx.spec.mission is not None else None
+        if reduced is None or not reduced.profiles:
+            return
+        m = reduced.mission
+        if any(d.q_plus > 0 or d.q_minus > 0 for d in (m.fatigue, m.wear)):
+            return
+        load = "N*m" if reduced.load_unit != "N" else "N"
+        lacks = []
+        for p in reduced.profiles:
+            still = p.extremes.stroke_used == 0 and p.extremes.max_speed.value == 0
+            unloaded = p.extremes.max_force.value == 0
+            what = " and ".join(w for w, yes in (("never moves", still), ("carries no load", unloaded)) if yes)
+            # else its load is so small that |F|^j |V|^k underflows (a subnormal moment)
+            small = f"carries at most {ctx.show(None, p.extremes.max_force.value, load)}, whose damage rounds to zero"
+            lacks.append(f"profile {p.id} {what or small}")
+        still = all(
+            p.extremes.max_speed.value == 0 and p.extremes.max_acceleration.value == 0 for p in reduced.profiles
+        )
+        undefined = "no equivalent sine nor two-level profile" + (
+            ", and no least-torque ratio over the severe points (eq 19: with no speed nor acceleration the torque "
+            "F/N only falls as the ratio grows)"
+            if still
+            else ""
+        )
+        yield self.at(
+            ctx,
+            ("mission", "profiles"),
+            f"the mission's fatigue and wear damage are zero ({'; '.join(lacks)}): the reduction gives {undefined};"
+            " check the position and load columns",
+            value=0.0,
+            limit=0.0,
+            unit="-",
+        )
