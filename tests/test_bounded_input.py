@@ -93,13 +93,16 @@ def test_closed_standard_input_is_said_in_one_line(command):
     assert "Traceback" not in proc.stderr and len(proc.stderr.splitlines()) == 1
 
 
-def test_closed_standard_input_through_typer(cli, monkeypatch):
-    # the typer entry (an option the fast parser hands on) reads standard input the same way
+def test_closed_standard_input_in_process(capsys, monkeypatch):
+    # what both entries (the fast parser and typer) call: sys.stdin is None when fd 0 is closed
     from emaspec import commands
 
     monkeypatch.setattr(sys, "stdin", None)
-    code = commands.check(["-"], "text", no_config=True)
-    assert code == 2
+    assert commands.check(["-"], "text", no_config=True) == 2
+    assert capsys.readouterr().err == (
+        "emaspec: <stdin> (standard input): standard input is closed: there is no spec to read"
+        " (give a file, or pipe one in)\n"
+    )
 
 
 def test_a_spec_within_the_limit_still_reads_from_standard_input(cli):
