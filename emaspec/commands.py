@@ -119,8 +119,8 @@ def check(
         opts = options(
             no_config,
             config,
-            select=codes(select),
-            ignore=codes(ignore),
+            select=codes(select, "--select"),
+            ignore=codes(ignore, "--ignore"),
             strict=strict,
             allow_outside=allow_outside,
             deep=deep,
@@ -196,15 +196,12 @@ def options(no_config: bool, config: Path | None, **others):
     return CheckOptions(use_config=not no_config, config=config, **others)
 
 
-def codes(values: list[str] | None) -> tuple[str, ...]:
-    """The rule codes of --select or --ignore (repeatable, comma-separated); an unknown one is a UsageError."""
-    from emaspec.checks.registry import known_pattern
+def codes(values: list[str] | None, option: str) -> tuple[str, ...]:
+    """The rule codes of --select or --ignore (repeatable, comma-separated); an unknown one, or too
+    many, is a UsageError (emaspec.checks.registry.valid_codes, which the configuration files share)."""
+    from emaspec.checks.registry import valid_codes
 
-    found = tuple(c.strip() for v in values or () for c in v.split(",") if c.strip())
-    for code in found:
-        if not known_pattern(code):
-            raise UsageError(f"unknown rule code {code!r} (see `emaspec rules`)")
-    return found
+    return valid_codes((c.strip() for v in values or () for c in v.split(",") if c.strip()), option)
 
 
 def emit(text: str, output: Path | None) -> None:

@@ -6,21 +6,28 @@ This is the library behind ``emaspec check``; it never prints and never exits.
 from __future__ import annotations
 
 import copy
+import difflib
 import functools
 import re
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-import yaml
-
 from emaspec.checks import RULES
 from emaspec.checks.findings import Finding
 from emaspec.checks.loading import LoadedSpec, load_spec_bytes
-from emaspec.checks.registry import CheckContext, known_pattern, matches, run_checks, stages_run
-from emaspec.errors import UsageError
+from emaspec.checks.registry import (
+    CheckContext,
+    CodeSet,
+    known_pattern,
+    matches,
+    run_checks,
+    stages_run,
+    valid_codes,
+)
+from emaspec.errors import SourceError, UsageError
 from emaspec.spec.load import read_spec_bytes
-from emaspec.spec.yamlsource import Mark
+from emaspec.spec.yamlsource import MAX_CODES, Mark, load_yaml, path_text
 
 SPEC_SUFFIXES = (".yaml", ".yml")
 STDIN = "-"
@@ -57,9 +64,11 @@ class FileReport:
 
     @property
     def failed(self) -> bool:
-        """An error-level finding, or a warning when strict."""
+        """An error-level finding, or a warning when strict; always a spec that did not load (its
+        findings cannot be suppressed, so this is belt and braces: nothing passes unloaded)."""
         failing = ("error", "warning") if self.strict else ("error",)
-        return any(f.level in failing for f in self.findings)
+        unloaded = self.loaded is not None and self.loaded.spec is None
+        return unloaded or any(f.level in failing for f in self.findings)
 
 
 @dataclass(frozen=True)
@@ -107,7 +116,23 @@ def check_paths(paths: list[str | Path], options: CheckOptions = CheckOptions())
     files = spec_files(paths)
     if not files:
         raise UsageError(f"no spec files (*.yaml, *.yml) in {', '.join(map(str, paths))}")
-    return Report(tuple(check_file(f, options) for f in files))
+    # a generator into tuple(), not a list comprehension: a finding's exception keeps the frames above
+    # it alive (its traceback's f_back chain), and a comprehension's frame holds the reports made
+    reports = tuple(check_file(f, options) for f in files)
+    return Report(_config_notes_once(reports))
+
+
+def _config_notes_once(reports: tuple[FileReport, ...]) -> tuple[FileReport, ...]:
+    """A folder's specs share their configuration: its warning (EMA-SPEC-032) once, on the first."""
+    seen: set[str] = set()
+    out = []
+    for r in reports:
+        notes = {f.location for f in r.findings if f.code == "EMA-SPEC-032"}
+        if notes & seen:
+            r = replace(r, findings=tuple(f for f in r.findings if f.code != "EMA-SPEC-032" or f.location not in seen))
+        seen |= notes
+        out.append(r)
+    return tuple(out)
 
 
 def check_stdin(data: bytes, name: str | None, options: CheckOptions = CheckOptions()) -> Report:
@@ -119,7 +144,7 @@ def check_stdin(data: bytes, name: str | None, options: CheckOptions = CheckOpti
 def check_file(path: str | Path, options: CheckOptions = CheckOptions(), data: bytes | None = None) -> FileReport:
     """Load, validate and cross-check one spec file (``data``: its bytes, when not read from ``path``)."""
     path = Path(path)
-    options = _configured(options, path)
+    options, notes = _configured(options, path)
     if data is None:
         data = read_spec_bytes(path)
     if options.skip_non_specs and not _SPEC_MARKER.search(data):
@@ -128,38 +153,61 @@ def check_file(path: str | Path, options: CheckOptions = CheckOptions(), data: b
         )
         return FileReport(str(path), (passed,), strict=options.strict)
     loaded = load_spec_bytes(data, str(path))
-    findings = list(loaded.findings)
+    findings = list(loaded.findings) + notes
     ctx = None
     if loaded.spec is not None:
         ctx = CheckContext(loaded.spec, loaded.source, loaded.file, path.parent, options.allow_outside, options.deep)
         findings.extend(run_checks(ctx))
     findings.extend(_unknown_inline_codes(loaded))
     findings.extend(_unused_inline_codes(loaded, findings, stages_run(ctx)))
-    inline = _inline_suppressed(loaded)
-    kept = [f for f in findings if _selected(f.code, options, loaded.ignore) and not inline(f)]
+    kept = _kept(findings, options, loaded)
     kept.sort(key=Finding.sort_key)
-    return FileReport(loaded.file, tuple(kept), len(findings) - len(kept), options.strict, loaded, ctx)
+    suppressed = sum(1 for f in findings if RULES[f.code].suppressible) - sum(
+        1 for f in kept if RULES[f.code].suppressible
+    )
+    return FileReport(loaded.file, tuple(kept), suppressed, options.strict, loaded, ctx)
 
 
-def _configured(options: CheckOptions, path: Path) -> CheckOptions:
+def _kept(findings: list[Finding], options: CheckOptions, loaded: LoadedSpec) -> list[Finding]:
+    """The findings that selection and suppression leave. A finding of a rule that cannot be
+    suppressed (the spec did not load) stays whatever they say, with a note when one named it."""
+    select = CodeSet.of(options.select)
+    ignore = CodeSet.of(options.ignore, loaded.ignore)
+    inline = _inline_suppressed(loaded)
+    kept = []
+    for f in findings:
+        hidden = (select and f.code not in select) or f.code in ignore or inline(f)
+        if not hidden:
+            kept.append(f)
+        elif not RULES[f.code].suppressible:
+            note = f"; {f.code} cannot be ignored: the spec did not load (see `emaspec rules {f.code}`)"
+            kept.append(replace(f, message=f.message + note))
+    return kept
+
+
+def _configured(options: CheckOptions, path: Path) -> tuple[CheckOptions, list[Finding]]:
+    """The options with the configuration's settings, and its warnings (a setting not obeyed)."""
     if options.config is not None:
-        return merge_config(options, (options.config, read_config(options.config)))
+        return merge_config(options, (options.config, read_config(options.config)), given=True), []
     if options.use_config:
-        return merge_config(options, find_config(path.resolve().parent))
-    return options
+        found = find_config(path.resolve().parent)
+        return merge_config(options, found), config_notes(found, options)
+    return options, []
 
 
 def _inline_suppressed(loaded: LoadedSpec):
     """Whether a finding is suppressed by a ``# emaspec: ignore[...]`` comment on its line, or
     on the line of the key that names its value (for a value on the lines below its key)."""
-    by_line: dict[int, tuple[str, ...]] = {}
+    lines: dict[int, list[str]] = {}
     for comment in loaded.inline:
-        by_line[comment.mark.line] = by_line.get(comment.mark.line, ()) + comment.codes
-    if not by_line:
+        lines.setdefault(comment.mark.line, []).extend(comment.codes)
+    if not lines:
         return lambda finding: False
+    by_line = {line: CodeSet.of(codes) for line, codes in lines.items()}
+    nothing = CodeSet()
 
     def suppressed(f: Finding) -> bool:
-        return any(matches(f.code, by_line.get(line, ())) for line in _comment_lines(loaded, f))
+        return any(f.code in by_line.get(line, nothing) for line in _comment_lines(loaded, f))
 
     return suppressed
 
@@ -200,8 +248,19 @@ def _unused_inline_codes(loaded: LoadedSpec, findings: list[Finding], ran: tuple
 
 
 def _unknown_inline_codes(loaded: LoadedSpec) -> list[Finding]:
+    """EMA-SPEC-015 for each code of a comment that no rule has, and for a comment refused whole
+    for naming more than MAX_CODES codes (it suppresses nothing)."""
     rule = RULES["EMA-SPEC-015"]
-    return [
+    found = [
+        rule.finding(
+            loaded.file,
+            comment.mark,
+            f"# emaspec: ignore[...] names {comment.refused} codes, at most {MAX_CODES}: it suppresses nothing",
+        )
+        for comment in loaded.inline
+        if comment.refused
+    ]
+    return found + [
         rule.finding(
             loaded.file,
             comment.mark,
@@ -258,15 +317,10 @@ def inputs_of(report: FileReport, options: CheckOptions = CheckOptions()) -> lis
     return files
 
 
-def _selected(code: str, options: CheckOptions, spec_ignore: tuple[str, ...]) -> bool:
-    if options.select and not matches(code, options.select):
-        return False
-    return not matches(code, options.ignore + spec_ignore)
-
-
 # ---- configuration: [tool.emaspec] in pyproject.toml, or .emaspec.yaml ---------------------
 
 CONFIG_KEYS = {"select", "ignore", "strict", "allow_outside"}
+_NESTING = re.compile(r"[\[{]")
 
 
 def find_config(folder: Path) -> tuple[Path, dict] | None:
@@ -296,13 +350,26 @@ def read_config(path: Path) -> dict:
 
 
 def _read_yaml_config(path: Path) -> dict:
+    """Parsed as a spec is (emaspec.spec.yamlsource): safe, duplicate keys and tags refused, nesting
+    bounded, every problem at its line and column."""
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-    except (yaml.YAMLError, OSError, UnicodeDecodeError) as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
-        raise UsageError(f"{path}{where}: cannot read configuration: {exc}".splitlines()[0]) from None
-    return _settings(path, data)
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise UsageError(f"{path}: cannot read configuration: {exc}".splitlines()[0]) from None
+    try:
+        data, source = load_yaml(text)
+    except SourceError as exc:
+        if exc.code == "EMA-SPEC-002":  # empty, or comments only: no setting
+            return {}
+        raise UsageError(
+            f"{path}:{exc.mark.line}:{exc.mark.column}: cannot read configuration: {exc.message}"
+        ) from None
+
+    def at(*key) -> str:
+        mark = source.value(key)
+        return f"{path}:{mark.line}:{mark.column}: {path_text(key)}"
+
+    return _settings(path, data, at)
 
 
 def _read_pyproject(path: Path) -> dict | None:
@@ -311,7 +378,27 @@ def _read_pyproject(path: Path) -> dict | None:
         section = _pyproject_section(str(path), stat.st_mtime_ns, stat.st_size)
     except (tomllib.TOMLDecodeError, OSError, UnicodeDecodeError) as exc:
         raise UsageError(f"{path}: cannot read configuration: {exc}") from None
-    return None if section is None else _settings(path, copy.deepcopy(section))
+    except RecursionError:  # tomllib reads nested arrays and tables recursively
+        raise UsageError(f"{path}:{_deepest(path)}: cannot read configuration: nested too deep") from None
+    if section is None:
+        return None
+    return _settings(path, copy.deepcopy(section), lambda *key: f"{path}: [tool.emaspec] {path_text(key)}")
+
+
+def _deepest(path: Path, depth: int = 64) -> str:
+    """``line:col`` where brackets first nest ``depth`` deep (strings not told apart: a close guess
+    for a message, the parser having given up), or ``1:1``."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return "1:1"
+    level = 0
+    for match in re.finditer(r"[\[\]{}]", text):
+        level += 1 if match.group() in "[{" else -1
+        if level >= depth:
+            line = text.count("\n", 0, match.start()) + 1
+            return f"{line}:{match.start() - (text.rfind(chr(10), 0, match.start()) + 1) + 1}"
+    return "1:1"
 
 
 @functools.lru_cache(maxsize=32)
@@ -323,24 +410,33 @@ def _pyproject_section(path: str, mtime_ns: int, size: int) -> dict | None:
     return tool.get("emaspec") if isinstance(tool, dict) else None
 
 
-def _settings(path: Path, data: object) -> dict:
+def _settings(path: Path, data: object, at) -> dict:
+    """The settings, each checked as the command line checks its options (``at(key, ...)``: where a
+    key stands, for the message): a code no rule has is exit 2 here as it is for ``--select``."""
     if not isinstance(data, dict):
         raise UsageError(f"{path}: the emaspec configuration must be a mapping")
     unknown = sorted(set(data) - CONFIG_KEYS)
     if unknown:
-        raise UsageError(f"{path}: unknown configuration key {unknown[0]!r}; known: {', '.join(sorted(CONFIG_KEYS))}")
+        near = difflib.get_close_matches(unknown[0], sorted(CONFIG_KEYS), n=1, cutoff=0.6)
+        hint = f'did you mean "{near[0]}"?' if near else f"known: {', '.join(sorted(CONFIG_KEYS))}"
+        raise UsageError(f"{at(unknown[0])}: unknown configuration key; {hint}")
     for key in ("select", "ignore"):
         value = data.get(key, [])
         if not (isinstance(value, list) and all(isinstance(c, str) for c in value)):
-            raise UsageError(f"{path}: {key} must be a list of rule codes")
+            raise UsageError(f"{at(key)}: must be a list of rule codes")
+        valid_codes(value, lambda i, key=key: at(key, i) if i is not None else at(key))
     for key in ("strict", "allow_outside"):
         if not isinstance(data.get(key, False), bool):
-            raise UsageError(f"{path}: {key} must be true or false")
+            raise UsageError(f"{at(key)}: must be true or false")
     return data
 
 
-def merge_config(options: CheckOptions, found: tuple[Path, dict] | None) -> CheckOptions:
-    """Command-line options over configuration: select replaces, ignore adds up, flags or."""
+def merge_config(options: CheckOptions, found: tuple[Path, dict] | None, given: bool = False) -> CheckOptions:
+    """Command-line options over configuration: select replaces, ignore adds up, flags or.
+
+    ``allow_outside`` is obeyed only from a file given by name (``given``: ``--config``): one found
+    by the search upward may be the checked tree's own, and a pull request must not let its
+    spec read data outside its folder (:func:`config_notes` says so instead)."""
     if not found:
         return options
     _, settings = found
@@ -349,5 +445,27 @@ def merge_config(options: CheckOptions, found: tuple[Path, dict] | None) -> Chec
         select=options.select or tuple(settings.get("select", ())),
         ignore=options.ignore + tuple(settings.get("ignore", ())),
         strict=options.strict or settings.get("strict", False),
-        allow_outside=options.allow_outside or settings.get("allow_outside", False),
+        allow_outside=options.allow_outside or (given and settings.get("allow_outside", False)),
     )
+
+
+def config_notes(found: tuple[Path, dict] | None, options: CheckOptions) -> list[Finding]:
+    """A warning for a found configuration's ``allow_outside: true``, which is not obeyed (see
+    :func:`merge_config`), unless the command line allows it anyway."""
+    if not found or found[1].get("allow_outside") is not True or options.allow_outside:
+        return []
+    path = found[0]
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        text = ""
+    at = text.find("allow_outside")
+    mark = Mark(text.count("\n", 0, at) + 1, at - (text.rfind("\n", 0, at) + 1) + 1) if at >= 0 else Mark(1, 1)
+    return [
+        RULES["EMA-SPEC-032"].finding(
+            str(path),
+            mark,
+            "allow_outside: true is not obeyed from a configuration found beside the specs (it may be the "
+            "checked tree's own); give --allow-outside, or this file with --config",
+        )
+    ]

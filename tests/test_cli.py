@@ -150,20 +150,32 @@ def test_strict_fails_on_warnings(cli):
     assert cli("check", "--no-config", "--strict", warn).code == 1
 
 
-def test_select_and_ignore(cli):
-    several = str(CASES / "several.yaml")
-    only = cli("check", "--no-config", "--format", "json", "--select", "EMA-SPEC-004", several)
-    assert [f["code"] for f in json.loads(only.out)["findings"]] == ["EMA-SPEC-004"]
-    rest = cli("check", "--no-config", "--format", "json", "--ignore", "EMA-SPEC-004,EMA-SPEC-005", several)
-    assert [f["code"] for f in json.loads(rest.out)["findings"]] == ["EMA-SPEC-009"]
-    none = cli("check", "--no-config", "--ignore", "EMA-SPEC", several)
+THREE = (
+    "emaspec: 1\nactuator: {id: A, name: Aileron, motion: linear}\nlimits:\n  actuator:\n    travel: [40 mm, -40 mm]\n"
+    "dynamics:\n  harmonic:\n    amplitude: 1 mm\n    bands:\n      - {from: 0 Hz, to: 2 Hz}\n"
+)  # EMA-SPEC-014 and -019 (errors), EMA-SPEC-018 (a warning): cross-checks on a spec that loads
+
+
+def test_select_and_ignore(cli, tmp_path):
+    several = tmp_path / "three.yaml"
+    several.write_text(THREE)
+    only = cli("check", "--no-config", "--format", "json", "--select", "EMA-SPEC-014", str(several))
+    assert [f["code"] for f in json.loads(only.out)["findings"]] == ["EMA-SPEC-014"]
+    rest = cli("check", "--no-config", "--format", "json", "--ignore", "EMA-SPEC-014,EMA-SPEC-019", str(several))
+    assert [f["code"] for f in json.loads(rest.out)["findings"]] == ["EMA-SPEC-018"]
+    none = cli("check", "--no-config", "--ignore", "EMA-SPEC", str(several))
     assert none.code == 0  # a prefix selects a whole family
+    # a finding that leaves no model is never selected away (tests/test_unsuppressible.py)
+    broken = cli("check", "--no-config", "--select", "EMA-SPEC-004", str(CASES / "several.yaml"))
+    assert broken.code == 1 and "EMA-SPEC-005" in broken.out and "EMA-SPEC-009" in broken.out
 
 
 def test_ignore_in_the_spec(cli, tmp_path):
     spec = tmp_path / "s.yaml"
-    spec.write_text((CASES / "wrong-dimension.yaml").read_text() + "ignore: [EMA-SPEC-004]\n")
+    spec.write_text(THREE + "ignore: [EMA-SPEC-014, EMA-SPEC-019]\n")
     assert cli("check", "--no-config", str(spec)).code == 0
+    spec.write_text((CASES / "wrong-dimension.yaml").read_text() + "ignore: [EMA-SPEC-004]\n")
+    assert cli("check", "--no-config", str(spec)).code == 1  # the spec did not load: cannot be ignored
 
 
 def test_rules_lists_every_rule(cli):
@@ -246,17 +258,20 @@ def test_not_utf8_on_stdin_is_a_finding(cli):
 
 def test_config_file_by_name(cli, tmp_path):
     conf = tmp_path / "ci.yaml"
-    conf.write_text("ignore: [EMA-SPEC-004]\n")
-    assert cli("check", "--config", str(conf), BAD).code == 0
+    conf.write_text("ignore: [EMA-SPEC-014, EMA-SPEC-019]\n")
+    three = tmp_path / "three.yaml"
+    three.write_text(THREE)
+    assert cli("check", "--config", str(conf), str(three)).code == 0
     toml = tmp_path / "settings.toml"
-    toml.write_text('[tool.emaspec]\nselect = ["EMA-SPEC-004"]\n')
-    assert cli("check", "--config", str(toml), BAD).code == 1
+    toml.write_text('[tool.emaspec]\nselect = ["EMA-SPEC-014"]\n')
+    assert cli("check", "--config", str(toml), str(three)).code == 1
     toml.write_text("[tool.other]\nx = 1\n")
     assert "no [tool.emaspec] table" in cli("check", "--config", str(toml), BAD).err
     assert cli("check", "--config", str(tmp_path / "none.yaml"), BAD).code == 2
     both = cli("check", "--config", str(conf), "--no-config", BAD)
     assert both.code == 2 and "exclude each other" in both.err
-    assert cli("drivers", "--config", str(conf), BAD).code == 0
+    assert cli("drivers", "--config", str(conf), str(three)).code == 0
+    assert cli("drivers", "--config", str(conf), BAD).code == 1  # BAD did not load: its error stands
 
 
 def test_console_script_never_shows_a_traceback(tmp_path):

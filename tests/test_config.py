@@ -15,13 +15,13 @@ from tests.conftest import CASES
 def tree(tmp_path):
     sub = tmp_path / "specs" / "deep"
     sub.mkdir(parents=True)
-    shutil.copy(CASES / "wrong-dimension.yaml", sub / "s.yaml")
+    shutil.copy(CASES.parent / "spec_warnings" / "empty-band.yaml", sub / "s.yaml")  # EMA-SPEC-018
     return tmp_path, sub / "s.yaml"
 
 
 def test_pyproject_ignore_found_upward(tree):
     root, spec = tree
-    (root / "pyproject.toml").write_text('[project]\nname = "x"\n[tool.emaspec]\nignore = ["EMA-SPEC-004"]\n')
+    (root / "pyproject.toml").write_text('[project]\nname = "x"\n[tool.emaspec]\nignore = ["EMA-SPEC-018"]\n')
     report = check_file(spec)
     assert report.findings == () and report.suppressed == 1
     assert check_file(spec, CheckOptions(use_config=False)).findings != ()
@@ -30,7 +30,7 @@ def test_pyproject_ignore_found_upward(tree):
 def test_pyproject_without_our_section_is_passed_over(tree):
     root, spec = tree
     (root / "specs" / "pyproject.toml").write_text('[project]\nname = "x"\n')
-    (root / ".emaspec.yaml").write_text("ignore: [EMA-SPEC-004]\n")
+    (root / ".emaspec.yaml").write_text("ignore: [EMA-SPEC-018]\n")
     assert find_config(spec.parent)[0] == root / ".emaspec.yaml"
     assert check_file(spec).findings == ()
 
@@ -46,7 +46,7 @@ def test_strict_from_config(tree, cli):
 @pytest.mark.parametrize(
     "text, says",
     [
-        ("ignore: EMA-SPEC-004\n", "list of rule codes"),
+        ("ignore: EMA-SPEC-018\n", "list of rule codes"),
         ("strickt: true\n", "unknown configuration key"),
         ("ignore: [\n", "cannot read"),
         ("strict: maybe\n", "true or false"),
@@ -66,12 +66,12 @@ def test_an_edited_pyproject_is_read_again(tree):
     # one parse, and an edit between two checks is seen
     root, spec = tree
     config = root / "pyproject.toml"
-    config.write_text('[tool.emaspec]\nignore = ["EMA-SPEC-004"]\n')
+    config.write_text('[tool.emaspec]\nignore = ["EMA-SPEC-018"]\n')
     assert check_file(spec).findings == ()
     config.write_text("[tool.emaspec]\nignore = []  # the rule back on\n")
     assert check_file(spec).findings != ()
     found = find_config(spec.parent)
-    found[1]["ignore"].append("EMA-SPEC-004")  # a caller's change does not reach the next one
+    found[1]["ignore"].append("EMA-SPEC-018")  # a caller's change does not reach the next one
     assert find_config(spec.parent)[1]["ignore"] == []
 
 

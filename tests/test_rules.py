@@ -35,6 +35,8 @@ def test_failing_example_fires_its_rule(code, tmp_path):
         shutil.copytree(SPECS / "profiles", tmp_path / "profiles")
     spec = tmp_path / "example.yaml"
     spec.write_text(RULES[code].failing_example(), encoding="utf-8")
-    options = CheckOptions(use_config=False, deep=RULES[code].stage == "deep", **RULES[code].example_options)
+    if RULES[code].example_config:  # a rule about the configuration found beside the spec
+        (tmp_path / ".emaspec.yaml").write_text(RULES[code].example_config, encoding="utf-8")
+    options = CheckOptions(**{"use_config": False, "deep": RULES[code].stage == "deep", **RULES[code].example_options})
     report = check_file(spec, options)
     assert code in {f.code for f in report.findings}, [f"{f.code} {f.message}" for f in report.findings]

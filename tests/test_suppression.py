@@ -89,9 +89,10 @@ def test_an_unknown_code_in_a_comment_is_reported_where_it_stands(tmp_path):
     assert codes == [("EMA-SPEC-015", 7, 33)]
 
 
-def test_comments_work_on_a_spec_that_fails_to_validate(tmp_path):
+def test_a_comment_cannot_hide_a_finding_that_stops_the_spec_loading(tmp_path):
+    # the spec has no model: reported whatever the comment says, with a note (tests/test_unsuppressible.py)
     text = HEAD.replace("motion: linear}", "motion: linear, colour: red}  # emaspec: ignore[EMA-SPEC-005]")
-    assert _codes(tmp_path, text) == []
+    assert _codes(tmp_path, text) == [("EMA-SPEC-005", 2, 50)]
 
 
 def test_a_prefix_in_the_file_level_ignore_is_no_unknown_code(tmp_path):

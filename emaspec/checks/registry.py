@@ -10,15 +10,17 @@ Each docstring says what the rule checks, why, and gives a failing example after
 
 from __future__ import annotations
 
+import difflib
 import inspect
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, ClassVar
 
 from emaspec.checks.findings import Finding, Level
+from emaspec.errors import UsageError
 from emaspec.spec.shown import Shown
-from emaspec.spec.yamlsource import path_text
+from emaspec.spec.yamlsource import MAX_CODES, path_text
 
 if TYPE_CHECKING:
     from emaspec.spec.model import Spec
@@ -163,6 +165,14 @@ class Rule:
     #: the check options (emaspec.runner.CheckOptions fields) under which the rule can fire
     #: at all, for its failing example: ``{"skip_non_specs": True}``
     example_options: ClassVar[dict] = {}
+    #: the text of a ``.emaspec.yaml`` written beside the failing example (found by the search
+    #: upward, so ``example_options`` should keep ``use_config``), for a rule about configuration
+    example_config: ClassVar[str] = ""
+    #: False for a rule whose finding means the spec did not load (syntax, structure, units,
+    #: values): no ``ignore:``, ``# emaspec: ignore[...]``, ``--ignore``, ``--select`` or
+    #: configuration hides it, as ruff never lets a noqa comment hide a syntax error. A spec without its
+    #: model cannot pass: every command would run on nothing.
+    suppressible: ClassVar[bool] = True
 
     def __init_subclass__(cls, **kwargs) -> None:
         super().__init_subclass__(**kwargs)
@@ -176,7 +186,16 @@ class Rule:
 
     @classmethod
     def doc(cls) -> str:
-        return inspect.getdoc(cls)
+        """The docstring; for a rule that cannot be suppressed, a paragraph that says so, before its example."""
+        doc = inspect.getdoc(cls)
+        if cls.suppressible:
+            return doc
+        head, marker, example = doc.partition("Failing example:\n")
+        note = (
+            "Cannot be ignored: a spec with this finding did not load (or cannot be used), so no "
+            "``ignore:``, ``# emaspec: ignore[...]``, --ignore, --select or configuration hides it."
+        )
+        return f"{head.rstrip()}\n\n{note}\n\n{marker}{example}" if marker else f"{doc}\n\n{note}"
 
     @classmethod
     def failing_example(cls) -> str:
@@ -213,9 +232,68 @@ def matches(code: str, patterns: tuple[str, ...]) -> bool:
     return any(code == p or code.startswith(p.rstrip("-") + "-") for p in patterns)
 
 
+@dataclass(frozen=True)
+class CodeSet:
+    """Codes and prefixes matched through sets, as :func:`matches` says: a finding is judged in the
+    time of its code's few prefixes, not of the list's length (10 000 codes against each finding
+    took 31 s)."""
+
+    exact: frozenset[str] = frozenset()
+    prefixes: frozenset[str] = frozenset()
+
+    @classmethod
+    def of(cls, *lists: Iterable[str]) -> CodeSet:
+        codes = frozenset(c for codes in lists for c in codes)
+        return cls(codes, frozenset(c.rstrip("-") for c in codes))
+
+    def __contains__(self, code: str) -> bool:
+        # p matches when code == p, or when p less its trailing "-" is code's part before one of its "-"
+        return code in self.exact or any(code[:i] in self.prefixes for i, ch in enumerate(code) if ch == "-")
+
+    def __bool__(self) -> bool:
+        return bool(self.exact)
+
+
+def _names() -> tuple[frozenset[str], tuple[str, ...]]:
+    """The prefixes of the codes (``EMA``, ``EMA-SPEC``), and every code and prefix, the suggestions for a typo."""
+    key = len(RULES)  # rules register on import: a late one makes the cache stale
+    if _NAMES.get("key") != key:
+        prefixes = {c[:i] for c in RULES for i, ch in enumerate(c) if ch == "-"}
+        _NAMES.update(key=key, prefixes=frozenset(prefixes), near=tuple(sorted(RULES) + sorted(prefixes)))
+    return _NAMES["prefixes"], _NAMES["near"]
+
+
+_NAMES: dict = {}
+
+
 def known_pattern(pattern: str) -> bool:
-    """Whether a code or prefix (of --select, --ignore, ``ignore:``, ``# emaspec: ignore[...]``) names a rule."""
-    return any(matches(code, (pattern,)) for code in RULES)
+    """Whether a code or prefix (of --select, --ignore, ``ignore:``, ``# emaspec: ignore[...]``) names a
+    rule: whether :func:`matches` holds for some code, through sets."""
+    return pattern in RULES or pattern.rstrip("-") in _names()[0]
+
+
+def _padded(code: str) -> str:
+    """``EMA-SPEC-4`` -> ``EMA-SPEC-004``: a number written short is the likeliest typo."""
+    family, _, number = code.upper().rpartition("-")
+    return f"{family}-{number.zfill(3)}" if number.isdigit() and len(number) < 3 else code
+
+
+def valid_codes(values: Iterable[str], where) -> tuple[str, ...]:
+    """The codes of a list given to emaspec (``--select``, a configuration's ``ignore``), each checked:
+    an unknown one, or more than MAX_CODES, is a UsageError that says where (``where``: the option,
+    or ``where(i)`` the place of item i, ``where(None)`` of the list) and the nearest code. The
+    command line and the configuration files share it, so both refuse the same lists alike."""
+    place = where if callable(where) else (lambda i: where)
+    codes = tuple(values)
+    if len(codes) > MAX_CODES:
+        raise UsageError(f"{place(None)}: {len(codes)} codes, at most {MAX_CODES} (there are {len(RULES)} rules)")
+    for i, code in enumerate(codes):
+        if not known_pattern(code):
+            near = [padded] if (padded := _padded(code)) in RULES else []
+            near = near or sorted(difflib.get_close_matches(code.upper(), _names()[1], n=2, cutoff=0.6))
+            hint = f"; did you mean {' or '.join(map(repr, near))}?" if near else ""
+            raise UsageError(f"{place(i)}: unknown rule code {code!r}{hint} (see `emaspec rules`)")
+    return codes
 
 
 def run_checks(ctx: CheckContext) -> list[Finding]:

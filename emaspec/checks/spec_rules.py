@@ -16,6 +16,8 @@ from emaspec.fileio import PathProblem, is_within, real_path
 from emaspec.spec.ids import RequirementId, requirement_ids
 
 # ---- emitted by the loader (emaspec.spec.load) --------------------------------------------
+# Each of these but EMA-SPEC-022 leaves no model (ParsedSpec.spec None): none can be suppressed
+# (Rule.suppressible), so no suppression in the checked tree makes a spec that did not load pass.
 
 
 class YamlSyntax(Rule):
@@ -30,6 +32,7 @@ class YamlSyntax(Rule):
     """
 
     code, name, level = "EMA-SPEC-001", "spec.yaml-syntax", "error"
+    suppressible: ClassVar[bool] = False  # the spec did not load
 
 
 class NotAMapping(Rule):
@@ -43,6 +46,7 @@ class NotAMapping(Rule):
     """
 
     code, name, level = "EMA-SPEC-002", "spec.not-a-mapping", "error"
+    suppressible: ClassVar[bool] = False  # the spec did not load
 
 
 class DuplicateKey(Rule):
@@ -57,6 +61,7 @@ class DuplicateKey(Rule):
     """
 
     code, name, level = "EMA-SPEC-003", "spec.duplicate-key", "error"
+    suppressible: ClassVar[bool] = False  # the spec did not load
 
 
 class Quantity(Rule):
@@ -77,6 +82,7 @@ class Quantity(Rule):
     """
 
     code, name, level = "EMA-SPEC-004", "spec.quantity", "error"
+    suppressible: ClassVar[bool] = False  # the spec did not load
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         """The profiles' column units, which the loader keeps as text: each a unit of its column's kind."""
@@ -116,6 +122,7 @@ class UnknownKey(Rule):
     """
 
     code, name, level = "EMA-SPEC-005", "spec.unknown-key", "error"
+    suppressible: ClassVar[bool] = False  # the spec did not load
 
 
 class MissingKey(Rule):
@@ -129,6 +136,7 @@ class MissingKey(Rule):
     """
 
     code, name, level = "EMA-SPEC-006", "spec.missing-key", "error"
+    suppressible: ClassVar[bool] = False  # the spec did not load
 
 
 class InvalidValue(Rule):
@@ -143,6 +151,7 @@ class InvalidValue(Rule):
     """
 
     code, name, level = "EMA-SPEC-007", "spec.invalid-value", "error"
+    suppressible: ClassVar[bool] = False  # the spec did not load
 
 
 class NonFinite(Rule):
@@ -157,6 +166,7 @@ class NonFinite(Rule):
     """
 
     code, name, level = "EMA-SPEC-008", "spec.non-finite", "error"
+    suppressible: ClassVar[bool] = False  # the spec did not load
 
 
 class OutOfRange(Rule):
@@ -173,6 +183,7 @@ class OutOfRange(Rule):
     """
 
     code, name, level = "EMA-SPEC-009", "spec.out-of-range", "error"
+    suppressible: ClassVar[bool] = False  # the spec did not load
 
 
 class Version(Rule):
@@ -186,6 +197,7 @@ class Version(Rule):
     """
 
     code, name, level = "EMA-SPEC-013", "spec.version", "error"
+    suppressible: ClassVar[bool] = False  # the spec did not load
 
 
 class NotASpec(Rule):
@@ -399,10 +411,12 @@ class BoundsOrder(Rule):
 
 class UnknownCode(Rule):
     """A suppression names a code that no rule has: the spec's ``ignore`` list or a
-    ``# emaspec: ignore[...]`` comment.
+    ``# emaspec: ignore[...]`` comment (or a comment names more than 1000 codes).
 
     Why: a misspelt code suppresses nothing, and the finding it was meant for still fails.
-    A prefix (``EMA-SPEC``) is fine where it names at least one rule.
+    A prefix (``EMA-SPEC``) is fine where it names at least one rule. A comment of more codes
+    than a list may hold (emaspec.spec.yamlsource.MAX_CODES; the spec's ``ignore`` list of as
+    many is EMA-SPEC-009) is refused whole: it suppresses nothing.
 
     Failing example:
         emaspec: 1
@@ -435,6 +449,25 @@ class UnusedSuppression(Rule):
     """
 
     code, name, level = "EMA-SPEC-031", "spec.unused-suppression", "info"
+
+
+class ConfigNotObeyed(Rule):
+    """A configuration found beside the specs sets ``allow_outside: true``, which is not obeyed.
+
+    Why: the configuration found by the search upward from a spec (``.emaspec.yaml``, or
+    ``[tool.emaspec]`` in a pyproject.toml) may be the checked tree's own: a pull request could
+    let its spec read data files outside its folder, which only the user may allow. It is
+    obeyed from ``--allow-outside``, or from a file given with ``--config``; found, it is this
+    warning, at the configuration's line.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+    """
+
+    code, name, level = "EMA-SPEC-032", "spec.config-not-obeyed", "warning"
+    example_options: ClassVar[dict] = {"use_config": True}
+    example_config: ClassVar[str] = "allow_outside: true\n"
 
 
 class ZeroStep(Rule):

@@ -19,7 +19,7 @@ from pydantic import BaseModel, ValidationError
 
 from emaspec.errors import SourceError, UsageError
 from emaspec.spec.model import FORMAT_VERSION, LIST_BOUNDS, Spec
-from emaspec.spec.yamlsource import InlineIgnore, Mark, SourceMap, inline_ignores, load_yaml, path_text
+from emaspec.spec.yamlsource import MAX_CODES, InlineIgnore, Mark, SourceMap, inline_ignores, load_yaml, path_text
 
 # pydantic error type -> finding code
 _CODES = {
@@ -123,8 +123,11 @@ def _failed(file: str, exc: SourceError) -> ParsedSpec:
 
 
 def _ignore_list(data: dict) -> tuple[str, ...]:
+    """The spec's ``ignore:`` codes; none from a list longer than MAX_CODES (refused: EMA-SPEC-009)."""
     ignore = data.get("ignore")
-    return tuple(c for c in ignore if isinstance(c, str)) if isinstance(ignore, list) else ()
+    if not isinstance(ignore, list) or len(ignore) > MAX_CODES:
+        return ()
+    return tuple(c for c in ignore if isinstance(c, str))
 
 
 def _frames(data: dict) -> dict[str, str]:

@@ -29,6 +29,7 @@ from pydantic_core import PydanticCustomError
 
 from emaspec import units as u
 from emaspec.spec.quantity import Gain, motion_quantity, quantity
+from emaspec.spec.yamlsource import MAX_CODES
 
 FORMAT_VERSION = 1
 
@@ -113,6 +114,8 @@ MAX_STEP_DURATION = 864_000.0  # [s]
 # near a second.
 MAX_BANDS = MAX_STEPS = 200
 LIST_BOUNDS = {
+    "ignore": f"there are under a hundred rules, and a list of codes is matched against every finding "
+    f"(--select, --ignore and a configuration's lists hold {MAX_CODES} too)",
     "bands": "a Bode table has tens of bands at most (the paper's has 4); each one more slows the fast check",
     "steps": "a step table has a handful of steps (the paper's has 4); each one more slows the fast check",
 }
@@ -937,7 +940,9 @@ class Spec(_Section):
 
     emaspec: Literal[1] = Field(description="Format version of the spec; this emaspec reads version 1.")
     ignore: list[str] = Field(
-        default_factory=list, description="Finding codes suppressed for this spec, e.g. EMA-SPEC-015."
+        default_factory=list,
+        max_length=MAX_CODES,
+        description="Finding codes suppressed for this spec, e.g. EMA-SPEC-015.",
     )
     actuator: Actuator
     document: DocumentControl | None = Field(

@@ -107,6 +107,12 @@ def parse_path(text: str) -> Path:
 
 # ---- inline suppression: "# emaspec: ignore[EMA-SPEC-018, EMA-DYN-004]" ------------------
 
+#: the most codes one list may hold: ``--select``, ``--ignore``, a configuration's ``select`` or
+#: ``ignore`` (emaspec.checks.registry.valid_codes), a spec's ``ignore:`` (emaspec.spec.model), one
+#: ``# emaspec: ignore[...]`` comment. There are under a hundred rules: a longer list repeats itself,
+#: and each code is matched against each finding.
+MAX_CODES = 1000
+
 _INLINE_RE = re.compile(r"(?:^|(?<=\s))#\s*emaspec:\s*ignore\[([^\]\n]*)\]")
 
 
@@ -116,6 +122,8 @@ class InlineIgnore:
 
     mark: Mark
     codes: tuple[str, ...]
+    #: the number of codes of a comment that names more than MAX_CODES: refused whole (``codes`` empty)
+    refused: int = 0
 
 
 def inline_ignores(text: str, smap: SourceMap | None = None) -> tuple[InlineIgnore, ...]:
@@ -129,7 +137,10 @@ def inline_ignores(text: str, smap: SourceMap | None = None) -> tuple[InlineIgno
             if smap is not None and smap.in_quoted(mark):
                 continue
             codes = tuple(c.strip() for c in match.group(1).split(",") if c.strip())
-            found.append(InlineIgnore(mark, codes))
+            if len(codes) > MAX_CODES:
+                found.append(InlineIgnore(mark, (), refused=len(codes)))
+            else:
+                found.append(InlineIgnore(mark, codes))
     return tuple(found)
 
 
