@@ -362,11 +362,12 @@ def _read_yaml_config(path: Path) -> dict:
         if exc.code == "EMA-SPEC-002":  # empty, or comments only: no setting
             return {}
         raise UsageError(
-            f"{path}:{exc.mark.line}:{exc.mark.column}: cannot read configuration: {exc.message}"
+            f"{path}:{exc.mark.line}:{exc.mark.column}: cannot read configuration: "
+            + exc.message.replace(" in a spec", "").replace(" to be a spec", "")  # the spec's own words
         ) from None
 
-    def at(*key) -> str:
-        mark = source.value(key)
+    def at(*key, name: bool = False) -> str:
+        mark = source.key(key) if name else source.value(key)
         return f"{path}:{mark.line}:{mark.column}: {path_text(key)}"
 
     return _settings(path, data, at)
@@ -382,7 +383,7 @@ def _read_pyproject(path: Path) -> dict | None:
         raise UsageError(f"{path}:{_deepest(path)}: cannot read configuration: nested too deep") from None
     if section is None:
         return None
-    return _settings(path, copy.deepcopy(section), lambda *key: f"{path}: [tool.emaspec] {path_text(key)}")
+    return _settings(path, copy.deepcopy(section), lambda *key, name=False: f"{path}: [tool.emaspec] {path_text(key)}")
 
 
 def _deepest(path: Path, depth: int = 64) -> str:
@@ -412,14 +413,15 @@ def _pyproject_section(path: str, mtime_ns: int, size: int) -> dict | None:
 
 def _settings(path: Path, data: object, at) -> dict:
     """The settings, each checked as the command line checks its options (``at(key, ...)``: where a
-    key stands, for the message): a code no rule has is exit 2 here as it is for ``--select``."""
+    value stands, ``name=True`` its key, for the message): a code no rule has is exit 2 here as it
+    is for ``--select``."""
     if not isinstance(data, dict):
         raise UsageError(f"{path}: the emaspec configuration must be a mapping")
     unknown = sorted(set(data) - CONFIG_KEYS)
     if unknown:
         near = difflib.get_close_matches(unknown[0], sorted(CONFIG_KEYS), n=1, cutoff=0.6)
         hint = f'did you mean "{near[0]}"?' if near else f"known: {', '.join(sorted(CONFIG_KEYS))}"
-        raise UsageError(f"{at(unknown[0])}: unknown configuration key; {hint}")
+        raise UsageError(f"{at(unknown[0], name=True)}: unknown configuration key; {hint}")
     for key in ("select", "ignore"):
         value = data.get(key, [])
         if not (isinstance(value, list) and all(isinstance(c, str) for c in value)):

@@ -135,3 +135,57 @@ def test_the_pre_commit_hook_does_not_block_a_workflow(cli, tmp_path):
     # pre-commit appends the staged files to the entry
     assert cli(command, *flags, "--no-config", str(workflow)).code == 0
     assert cli(command, *flags, "--no-config", str(workflow), str(spec)).code == 1
+
+
+# ---- lists of codes: matched through sets, bounded (issue 19, item 8) --------------------------
+
+
+@pytest.mark.parametrize(
+    "pattern",
+    ["EMA", "EMA-", "EMA-SPEC", "EMA-SPEC-", "EMA-SPEC--", "EMA-SPEC-004", "EMA-SPEC-004-", "EMA-SP", "", "-", "NOPE"],
+)
+def test_codes_match_through_sets_as_one_by_one(pattern):
+    # CodeSet and known_pattern answer as registry.matches does, code by code, for every rule
+    from emaspec.checks import RULES
+    from emaspec.checks.registry import CodeSet, known_pattern, matches
+
+    assert known_pattern(pattern) == any(matches(code, (pattern,)) for code in RULES)
+    codes = CodeSet.of([pattern], ["EMA-DYN-001"])
+    assert {c for c in RULES if c in codes} == {c for c in RULES if matches(c, (pattern, "EMA-DYN-001"))}
+
+
+def test_a_spec_ignore_list_is_bounded(tmp_path):
+    # 1000 codes are obeyed; 30 000 (quadratic before: never finished) are refused with the figure,
+    # and the spec does not load: its finding cannot be ignored
+    codes = ["EMA-SPEC-018"] + ["EMA-DYN-001"] * 999
+    assert _codes(tmp_path, EMPTY_BAND.replace("@C@", "") + f"ignore: [{', '.join(codes)}]\n") == []
+    many = EMPTY_BAND.replace("@C@", "") + f"ignore: [{', '.join(['EMA-SPEC-018'] * 30_000)}]\n"
+    spec = tmp_path / "s.yaml"
+    spec.write_text(many)
+    report = check_file(spec, OPTIONS)
+    assert [(f.code, f.line) for f in report.findings] == [("EMA-SPEC-009", 8)] and report.failed
+    assert "ignore holds 30000 items, at most 1000" in report.findings[0].message
+
+
+def test_a_comment_of_too_many_codes_suppresses_nothing(tmp_path):
+    codes = ", ".join(["EMA-SPEC-018"] * 1001)
+    assert _codes(tmp_path, EMPTY_BAND.replace("@C@", f"  # emaspec: ignore[{codes}]")) == [
+        ("EMA-SPEC-018", 7, 9),
+        ("EMA-SPEC-015", 7, 33),
+    ]
+    spec = tmp_path / "s.yaml"
+    assert "names 1001 codes, at most 1000: it suppresses nothing" in check_file(spec, OPTIONS).findings[1].message
+    fine = ", ".join(["EMA-SPEC-018"] * 1000)
+    assert _codes(tmp_path, EMPTY_BAND.replace("@C@", f"  # emaspec: ignore[{fine}]")) == []
+
+
+def test_the_command_lines_lists_are_bounded(cli, tmp_path):
+    spec = tmp_path / "s.yaml"
+    spec.write_text(EMPTY_BAND.replace("@C@", ""))
+    for option in ("--select", "--ignore"):
+        run = cli("check", "--no-config", option, ",".join(["EMA-SPEC"] * 1001), str(spec))
+        assert run.code == 2 and run.err.startswith(f"emaspec: {option}: 1001 codes, at most 1000 (there are ")
+    # repeated options add up to one list
+    run = cli("check", "--no-config", *["--ignore=EMA-SPEC"] * 1001, str(spec))
+    assert run.code == 2 and "1001 codes, at most 1000" in run.err
+    assert cli("check", "--no-config", "--ignore", ",".join(["EMA-SPEC"] * 1000), str(spec)).code == 0
