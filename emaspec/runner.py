@@ -15,7 +15,7 @@ from pathlib import Path
 
 from emaspec.checks import RULES
 from emaspec.checks.findings import Finding
-from emaspec.checks.loading import LoadedSpec, load_spec_bytes
+from emaspec.checks.loading import LoadedSpec, load_if_spec, load_spec_bytes
 from emaspec.checks.registry import (
     CheckContext,
     CodeSet,
@@ -31,8 +31,6 @@ from emaspec.spec.yamlsource import MAX_CODES, Mark, load_yaml, path_text
 
 SPEC_SUFFIXES = (".yaml", ".yml")
 STDIN = "-"
-#: a spec's top level holds ``emaspec:`` on a line of its own (block or flow style)
-_SPEC_MARKER = re.compile(rb"^(?:\{\s*)?[\"']?emaspec[\"']?[ \t]*:", re.MULTILINE)
 
 
 @dataclass(frozen=True)
@@ -147,12 +145,12 @@ def check_file(path: str | Path, options: CheckOptions = CheckOptions(), data: b
     options, notes = _configured(options, path)
     if data is None:
         data = read_spec_bytes(path)
-    if options.skip_non_specs and not _SPEC_MARKER.search(data):
+    loaded = load_if_spec(data, str(path)) if options.skip_non_specs else load_spec_bytes(data, str(path))
+    if loaded is None:
         passed = RULES["EMA-SPEC-022"].finding(
             str(path), Mark(1, 1), "no top-level 'emaspec:' key: not a spec, passed over (--skip-non-specs)"
         )
         return FileReport(str(path), (passed,), strict=options.strict)
-    loaded = load_spec_bytes(data, str(path))
     findings = list(loaded.findings) + notes
     ctx = None
     if loaded.spec is not None:
@@ -320,7 +318,6 @@ def inputs_of(report: FileReport, options: CheckOptions = CheckOptions()) -> lis
 # ---- configuration: [tool.emaspec] in pyproject.toml, or .emaspec.yaml ---------------------
 
 CONFIG_KEYS = {"select", "ignore", "strict", "allow_outside"}
-_NESTING = re.compile(r"[\[{]")
 
 
 def find_config(folder: Path) -> tuple[Path, dict] | None:

@@ -189,3 +189,100 @@ def test_the_command_lines_lists_are_bounded(cli, tmp_path):
     run = cli("check", "--no-config", *["--ignore=EMA-SPEC"] * 1001, str(spec))
     assert run.code == 2 and "1001 codes, at most 1000" in run.err
     assert cli("check", "--no-config", "--ignore", ",".join(["EMA-SPEC"] * 1000), str(spec)).code == 0
+
+
+# ---- --skip-non-specs decides on the parse, not on the bytes (issue 19, item 5) ----------------
+
+NAN = "emaspec: 1\nactuator: {id: A, name: Aileron, motion: linear}\ndynamics: {damping: .nan}\n"
+SKIP = CheckOptions(use_config=False, skip_non_specs=True)
+
+
+@pytest.mark.parametrize(
+    "data",
+    [
+        ("\ufeff" + NAN).encode(),  # a UTF-8 BOM, as Windows editors write
+        NAN.replace("\n", "\r").encode(),  # CR-only line breaks
+        NAN.replace("\n", "\x85").encode(),  # NEL
+        NAN.replace("\n", "\u2028").encode(),  # LS
+        NAN.replace("emaspec: 1", '"em\\x61spec": 1').encode(),  # an escape
+        NAN.replace("emaspec: 1", '"em\\u0061spec": 1').encode(),
+        NAN.replace("emaspec: 1", "? emaspec\n: 1").encode(),  # an explicit key
+        NAN.replace("emaspec: 1", "!!str emaspec: 1").encode(),  # a tag
+        NAN.replace("emaspec: 1", "<<: {emaspec: 1}").encode(),  # a merge key
+        "".join(f"  {line}\n" for line in NAN.splitlines()).encode(),  # an indented document
+        (b"actuator: {id: A, name: Aileron, motion: linear}\nemaspec: 1\ndynamics: {damping: .nan}\n"),
+        b"{emaspec: 1, actuator: {id: A, name: Aileron, motion: linear},\n dynamics: {damping: .nan}}\n",
+    ],
+    ids=[
+        "bom",
+        "cr",
+        "nel",
+        "ls",
+        "x-escape",
+        "u-escape",
+        "explicit-key",
+        "tag",
+        "merge",
+        "indented",
+        "second",
+        "flow",
+    ],
+)
+def test_a_broken_spec_is_no_non_spec_however_it_is_written(tmp_path, data):
+    # what the plain check calls an error in a mapping with an emaspec key is an error here too
+    spec = tmp_path / "s.yaml"
+    spec.write_bytes(data)
+    plain = check_file(spec, OPTIONS)
+    skipping = check_file(spec, SKIP)
+    assert [f.code for f in plain.findings] != ["EMA-SPEC-022"] and plain.failed
+    assert skipping.findings == plain.findings and skipping.failed
+
+
+@pytest.mark.parametrize(
+    "text, code",
+    [
+        ("emaspec: 1\nactuator: [\n", "EMA-SPEC-001"),  # the key read before the syntax error
+        ('"em\\x61spec": 1\nactuator: [\n', "EMA-SPEC-001"),
+        ("x: &b {emaspec: 1}\n<<: *b\nactuator: [\n", "EMA-SPEC-001"),  # through an alias
+        ("actuator: {id: A}\nactuator: {id: B}\nemaspec: 1\n", "EMA-SPEC-003"),  # refused before the key
+        ("emaspec: 1\n---\nactuator: {}\n", "EMA-SPEC-001"),  # a spec with a second document
+        ("kind: Pod\n---\nemaspec: 1\n", "EMA-SPEC-001"),
+        ("emaspec: 1\nx: !!python/object/apply:os.system [id]\n", "EMA-SPEC-001"),
+        ("run: emaspec check\njobs: [\n", "EMA-SPEC-001"),  # not YAML: cannot tell, so reported
+    ],
+)
+def test_a_file_that_yaml_refuses_is_reported_where_it_could_be_a_spec(tmp_path, text, code):
+    spec = tmp_path / "s.yaml"
+    spec.write_text(text)
+    report = check_file(spec, SKIP)
+    assert report.findings[0].code == code and report.failed
+
+
+@pytest.mark.parametrize(
+    "data",
+    [
+        b"",  # empty
+        b"# only a comment\n",
+        b"kind: Pod\n---\nkind: Service\n",  # Kubernetes manifests
+        b"- name: install\n  apt: {name: emaspec}\n",  # an Ansible list, the word in a value
+        b"- emaspec: 1\n",  # a list is not a spec (the plain check: EMA-SPEC-002)
+        b"name: CI\njobs:\n  t: {steps: [{run: 'emaspec check specs\\\\'}]}\n",  # the word and a backslash
+        b"apiVersion: {{ .Values.x }}\nkind: [\n",  # a Helm template: not YAML, never names the key
+        "name: caf\xe9\n".encode("latin-1"),  # not UTF-8, never names the key
+        b"ref: !vault |\n  abc\nemaspec_version: 1\n",  # a longer key
+    ],
+)
+def test_what_is_not_a_spec_is_still_passed_over(tmp_path, data):
+    spec = tmp_path / "x.yaml"
+    spec.write_bytes(data)
+    report = check_file(spec, SKIP)
+    assert [f.code for f in report.findings] == ["EMA-SPEC-022"] and not report.failed
+
+
+def test_the_pre_commit_hook_blocks_a_spec_with_a_bom(cli, tmp_path):
+    (hook,) = yaml.safe_load((ROOT / ".pre-commit-hooks.yaml").read_text())
+    _, command, *flags = shlex.split(hook["entry"])
+    spec = tmp_path / "bad.yaml"
+    spec.write_bytes(("\ufeff" + NAN).encode())
+    run = cli(command, *flags, "--no-config", str(spec))
+    assert run.code == 1 and "EMA-SPEC-008" in run.out

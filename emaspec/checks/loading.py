@@ -11,7 +11,7 @@ from pathlib import Path
 
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import RULES
-from emaspec.spec.load import ParsedSpec, parse_spec, parse_spec_bytes, parse_spec_text
+from emaspec.spec.load import ParsedSpec, parse_if_spec, parse_spec, parse_spec_bytes, parse_spec_text
 from emaspec.spec.model import Spec
 from emaspec.spec.yamlsource import InlineIgnore, SourceMap
 
@@ -50,3 +50,10 @@ def load_spec_bytes(data: bytes, file: str) -> LoadedSpec:
 def load_spec_text(text: str, file: str = "<string>") -> LoadedSpec:
     """Validate spec ``text``; ``file`` is the name findings carry."""
     return _loaded(parse_spec_text(text, file))
+
+
+def load_if_spec(data: bytes, file: str) -> LoadedSpec | None:
+    """Validate a file that may not be a spec (``check --skip-non-specs``); None when it is none
+    (emaspec.spec.load.parse_if_spec says which is which)."""
+    parsed = parse_if_spec(data, file)
+    return None if parsed is None else _loaded(parsed)

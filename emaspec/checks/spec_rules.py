@@ -207,6 +207,10 @@ class NotASpec(Rule):
     compose files); those are not specs and must not block a commit. Under
     ``--skip-non-specs`` (the hook's default) such a file gets this info and nothing else;
     without it, a file given to ``check`` is a spec, and a missing version is EMA-SPEC-013.
+    A spec is told on the parse, not the bytes: a mapping with an ``emaspec`` key however
+    written (a BOM, CR or NEL line breaks, an escape, a tag, a ``? `` or merge key, indented)
+    is checked as ``check`` checks it; a file YAML cannot read that spells ``emaspec`` is
+    reported (EMA-SPEC-001), as a linter reports what it cannot parse.
 
     Failing example:
         name: CI

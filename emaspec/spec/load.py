@@ -9,6 +9,7 @@ never imports the checks). Only a file that cannot be read at all raises UsageEr
 
 from __future__ import annotations
 
+import codecs
 import difflib
 import types
 import typing
@@ -19,7 +20,16 @@ from pydantic import BaseModel, ValidationError
 
 from emaspec.errors import SourceError, UsageError
 from emaspec.spec.model import FORMAT_VERSION, LIST_BOUNDS, Spec
-from emaspec.spec.yamlsource import MAX_CODES, InlineIgnore, Mark, SourceMap, inline_ignores, load_yaml, path_text
+from emaspec.spec.yamlsource import (
+    MAX_CODES,
+    InlineIgnore,
+    Mark,
+    SourceMap,
+    inline_ignores,
+    load_yaml,
+    path_text,
+    top_level_keys,
+)
 
 # pydantic error type -> finding code
 _CODES = {
@@ -50,6 +60,8 @@ class ParsedSpec:
     ignore: tuple[str, ...] = field(default=())
     #: the ``# emaspec: ignore[...]`` comments of the text
     inline: tuple[InlineIgnore, ...] = field(default=())
+    #: the text parsed as a mapping with an ``emaspec`` key (a spec, broken or not, for --skip-non-specs)
+    declared: bool = False
 
     @property
     def ok(self) -> bool:
@@ -109,13 +121,60 @@ def parse_spec_text(text: str, file: str = "<string>") -> ParsedSpec:
             if "emaspec" in data
             else f"the spec must start with 'emaspec: {FORMAT_VERSION}' (its format version)"
         )
-        return ParsedSpec(file, None, source, (SourceError("EMA-SPEC-013", message, mark),), ignore, inline)
+        problem = SourceError("EMA-SPEC-013", message, mark)
+        return ParsedSpec(file, None, source, (problem,), ignore, inline, declared="emaspec" in data)
     try:
         spec = Spec.model_validate(data, context=_frames(data))
     except ValidationError as exc:
         problems = tuple(_problem(source, err) for err in _one_error_a_typo(exc.errors(include_url=False)))
-        return ParsedSpec(file, None, source, problems, ignore, inline)
-    return ParsedSpec(file, spec, source, (), ignore, inline)
+        return ParsedSpec(file, None, source, problems, ignore, inline, declared=True)
+    return ParsedSpec(file, spec, source, (), ignore, inline, declared=True)
+
+
+def parse_if_spec(data: bytes, file: str) -> ParsedSpec | None:
+    """The parse of a file that may not be a spec (``check --skip-non-specs``, the pre-commit hook's
+    mode), as :func:`parse_spec_bytes` gives it, or None when the file is no spec.
+
+    A spec is what YAML reads as a mapping with an ``emaspec`` key, decided on the parse, never on
+    the bytes: after the BOM, CR, NEL or LS line breaks, escapes (``"em\\x61spec"``), tags, ``? ``
+    keys, merge keys and indentation, so that whatever ``check`` calls an error in such a file it
+    is here too. A file that does not parse as YAML (a syntax error, not UTF-8) and spells the key
+    is reported, as a linter reports what it cannot read rather than guess it is none of its
+    business (yamllint, pre-commit's check-yaml). Cheap: a text that holds neither ``emaspec`` nor a
+    backslash (the only way an escape could spell it) cannot name the key and is not parsed at all;
+    any other is parsed once, as a spec is, and read again event by event only when that parse fails.
+    """
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        return parse_spec_bytes(data, file) if _may_name_the_key(_decoded_anyhow(data)) else None
+    if not _may_name_the_key(text):
+        return None
+    parsed = parse_spec_text(text, file)
+    if parsed.source is not None:  # YAML read it whole: decided on its top level
+        return parsed if parsed.declared else None
+    if parsed.problems[0].code == "EMA-SPEC-002":  # empty: nothing declares anything
+        return None
+    keys, unreadable = top_level_keys(text)
+    return parsed if "emaspec" in keys or unreadable else None
+
+
+def _may_name_the_key(text: str) -> bool:
+    return "emaspec" in text or "\\" in text
+
+
+def _decoded_anyhow(data: bytes) -> str:
+    """Text to look for the key in, from bytes that are not UTF-8 (UTF-16 or -32 by their BOM, as YAML
+    reads them; else each bad byte replaced)."""
+    for bom, codec in (
+        (codecs.BOM_UTF32_LE, "utf-32"),
+        (codecs.BOM_UTF32_BE, "utf-32"),
+        (codecs.BOM_UTF16_LE, "utf-16"),
+        (codecs.BOM_UTF16_BE, "utf-16"),
+    ):
+        if data.startswith(bom):
+            return data.decode(codec, "replace")
+    return data.decode("utf-8", "replace")
 
 
 def _failed(file: str, exc: SourceError) -> ParsedSpec:

@@ -144,6 +144,69 @@ def inline_ignores(text: str, smap: SourceMap | None = None) -> tuple[InlineIgno
     return tuple(found)
 
 
+def top_level_keys(text: str) -> tuple[set[str], bool]:
+    """The keys of the top-level mapping of each document of ``text``, as far as YAML reads it, and
+    whether it stopped at an error (a syntax error, a character YAML refuses: the rest unread).
+
+    For a file :func:`load_yaml` refuses, to tell whether it means to be a spec
+    (``check --skip-non-specs``): read event by event, so the keys before a syntax error count,
+    with escapes, tags and ``? `` keys as YAML gives them, merge keys (``<<``) and their aliases
+    resolved, and no node built (no alias expanded, no nesting bound reached).
+    """
+    names: set[str] = set()
+    anchors: dict[str, set[str]] = {}
+    stack: list[_Frame] = []
+
+    def done(keys: set[str], is_map: bool, scalar: str | None = None, merge: bool = False) -> None:
+        if not stack:  # a document's root: only a mapping has top-level keys
+            names.update(keys if is_map else ())
+            return
+        frame = stack[-1]
+        if not frame.is_map:  # a list of mappings is a merge value's (``<<: [*a, *b]``)
+            frame.keys |= keys if is_map else set()
+        elif frame.expect_key:
+            frame.merge = merge
+            if scalar is not None and not merge:
+                frame.keys.add(scalar)
+            frame.expect_key = False
+        else:
+            if frame.merge:
+                frame.keys |= keys
+            frame.expect_key = True
+
+    try:
+        for event in yaml.parse(text, Loader=_LOADER):
+            if isinstance(event, yaml.ScalarEvent):
+                if event.anchor:
+                    anchors[event.anchor] = set()
+                plain_merge = event.tag is None and event.style is None
+                merge = event.value == "<<" and (plain_merge or event.tag == "tag:yaml.org,2002:merge")
+                done(set(), False, event.value, merge)
+            elif isinstance(event, yaml.AliasEvent):
+                done(anchors.get(event.anchor, set()), True)
+            elif isinstance(event, yaml.CollectionStartEvent):
+                stack.append(_Frame(isinstance(event, yaml.MappingStartEvent), event.anchor))
+            elif isinstance(event, yaml.CollectionEndEvent):
+                frame = stack.pop()
+                if frame.anchor:
+                    anchors[frame.anchor] = frame.keys
+                done(frame.keys, frame.is_map or bool(frame.keys))
+    except (yaml.YAMLError, RecursionError):
+        return names, True
+    return names, False
+
+
+@dataclass
+class _Frame:
+    """An open mapping or list of :func:`top_level_keys`."""
+
+    is_map: bool
+    anchor: str | None
+    keys: set[str] = field(default_factory=set)
+    expect_key: bool = True
+    merge: bool = False
+
+
 def _mark(node_or_mark) -> Mark:
     m = getattr(node_or_mark, "start_mark", node_or_mark)
     return Mark(m.line + 1, m.column + 1)
