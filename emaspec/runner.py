@@ -172,13 +172,14 @@ def _kept(findings: list[Finding], options: CheckOptions, loaded: LoadedSpec) ->
     select = CodeSet.of(options.select)
     ignore = CodeSet.of(options.ignore, loaded.ignore)
     inline = _inline_suppressed(loaded)
+    why = ": the spec did not load" if loaded.spec is None else ""  # else a profile's unit (EMA-SPEC-004)
     kept = []
     for f in findings:
         hidden = (select and f.code not in select) or f.code in ignore or inline(f)
         if not hidden:
             kept.append(f)
         elif not RULES[f.code].suppressible:
-            note = f"; {f.code} cannot be ignored: the spec did not load (see `emaspec rules {f.code}`)"
+            note = f"; {f.code} cannot be ignored{why} (see `emaspec rules {f.code}`)"
             kept.append(replace(f, message=f.message + note))
     return kept
 

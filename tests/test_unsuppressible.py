@@ -153,3 +153,15 @@ def test_rules_documents_it(cli):
     assert "Cannot be ignored" not in cli("rules", "EMA-SPEC-018").out
     # the example still follows the note: the tests of failing examples read it
     assert RULES["EMA-SPEC-005"].failing_example().startswith("emaspec: 1\n")
+
+
+def test_a_profiles_column_unit_stays_too(tmp_path):
+    # EMA-SPEC-004 is also the check of a profile's column units (kept as text by the loader): the
+    # spec loads, but reduce could not read the record; the rule's property holds for both
+    from tests.conftest import CASES
+
+    spec = tmp_path / "column-unit.yaml"
+    spec.write_text((CASES / "column-unit.yaml").read_text())
+    report = check_file(spec, CheckOptions(use_config=False, ignore=("EMA-SPEC-004",)))
+    assert report.loaded.spec is not None and [f.code for f in report.findings] == ["EMA-SPEC-004"]
+    assert report.findings[0].message.endswith("; EMA-SPEC-004 cannot be ignored (see `emaspec rules EMA-SPEC-004`)")
