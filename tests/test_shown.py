@@ -88,7 +88,9 @@ def _example_findings(tmp_path, code):
         shutil.copytree(SPECS / "profiles", tmp_path / "profiles", dirs_exist_ok=True)
     spec = tmp_path / "example.yaml"
     spec.write_text(example)
-    options = CheckOptions(use_config=False, deep=RULES[code].stage == "deep", **RULES[code].example_options)
+    if RULES[code].example_config:  # a rule about the configuration found beside the spec (tests/test_rules.py)
+        (tmp_path / ".emaspec.yaml").write_text(RULES[code].example_config)
+    options = CheckOptions(**{"use_config": False, "deep": RULES[code].stage == "deep", **RULES[code].example_options})
     return check_file(spec, options).findings
 
 
