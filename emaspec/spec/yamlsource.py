@@ -107,6 +107,12 @@ def parse_path(text: str) -> Path:
 
 # ---- inline suppression: "# emaspec: ignore[EMA-SPEC-018, EMA-DYN-004]" ------------------
 
+#: the most codes one list may hold: ``--select``, ``--ignore``, a configuration's ``select`` or
+#: ``ignore`` (emaspec.checks.registry.valid_codes), a spec's ``ignore:`` (emaspec.spec.model), one
+#: ``# emaspec: ignore[...]`` comment. There are under a hundred rules: a longer list repeats itself,
+#: and each code is matched against each finding.
+MAX_CODES = 1000
+
 _INLINE_RE = re.compile(r"(?:^|(?<=\s))#\s*emaspec:\s*ignore\[([^\]\n]*)\]")
 
 
@@ -116,6 +122,8 @@ class InlineIgnore:
 
     mark: Mark
     codes: tuple[str, ...]
+    #: the number of codes of a comment that names more than MAX_CODES: refused whole (``codes`` empty)
+    refused: int = 0
 
 
 def inline_ignores(text: str, smap: SourceMap | None = None) -> tuple[InlineIgnore, ...]:
@@ -129,8 +137,74 @@ def inline_ignores(text: str, smap: SourceMap | None = None) -> tuple[InlineIgno
             if smap is not None and smap.in_quoted(mark):
                 continue
             codes = tuple(c.strip() for c in match.group(1).split(",") if c.strip())
-            found.append(InlineIgnore(mark, codes))
+            if len(codes) > MAX_CODES:
+                found.append(InlineIgnore(mark, (), refused=len(codes)))
+            else:
+                found.append(InlineIgnore(mark, codes))
     return tuple(found)
+
+
+def top_level_keys(text: str) -> tuple[set[str], bool]:
+    """The keys of the top-level mapping of each document of ``text``, as far as YAML reads it, and
+    whether it stopped at an error (a syntax error, a character YAML refuses: the rest unread).
+
+    For a file :func:`load_yaml` refuses, to tell whether it means to be a spec
+    (``check --skip-non-specs``): read event by event, so the keys before a syntax error count,
+    with escapes, tags and ``? `` keys as YAML gives them, merge keys (``<<``) and their aliases
+    resolved, and no node built (no alias expanded, no nesting bound reached).
+    """
+    names: set[str] = set()
+    anchors: dict[str, set[str]] = {}
+    stack: list[_Frame] = []
+
+    def done(keys: set[str], is_map: bool, scalar: str | None = None, merge: bool = False) -> None:
+        if not stack:  # a document's root: only a mapping has top-level keys
+            names.update(keys if is_map else ())
+            return
+        frame = stack[-1]
+        if not frame.is_map:  # a list of mappings is a merge value's (``<<: [*a, *b]``)
+            frame.keys |= keys if is_map else set()
+        elif frame.expect_key:
+            frame.merge = merge
+            if scalar is not None and not merge:
+                frame.keys.add(scalar)
+            frame.expect_key = False
+        else:
+            if frame.merge:
+                frame.keys |= keys
+            frame.expect_key = True
+
+    try:
+        for event in yaml.parse(text, Loader=_LOADER):
+            if isinstance(event, yaml.ScalarEvent):
+                if event.anchor:
+                    anchors[event.anchor] = set()
+                plain_merge = event.tag is None and event.style is None
+                merge = event.value == "<<" and (plain_merge or event.tag == "tag:yaml.org,2002:merge")
+                done(set(), False, event.value, merge)
+            elif isinstance(event, yaml.AliasEvent):
+                done(anchors.get(event.anchor, set()), True)
+            elif isinstance(event, yaml.CollectionStartEvent):
+                stack.append(_Frame(isinstance(event, yaml.MappingStartEvent), event.anchor))
+            elif isinstance(event, yaml.CollectionEndEvent):
+                frame = stack.pop()
+                if frame.anchor:
+                    anchors[frame.anchor] = frame.keys
+                done(frame.keys, frame.is_map or bool(frame.keys))
+    except (yaml.YAMLError, RecursionError):
+        return names, True
+    return names, False
+
+
+@dataclass
+class _Frame:
+    """An open mapping or list of :func:`top_level_keys`."""
+
+    is_map: bool
+    anchor: str | None
+    keys: set[str] = field(default_factory=set)
+    expect_key: bool = True
+    merge: bool = False
 
 
 def _mark(node_or_mark) -> Mark:
