@@ -16,6 +16,17 @@ TABLE below, a factor to SI and the exponents of the base dimensions, and the sa
 combines those; pint is imported only for a name outside it (a plural, an unusual form).
 A test holds every entry equal to pint's own conversion. ``emaspec check`` of specs written
 with the format's usual units then never imports pint (nor numpy through it).
+
+Temperature scales (degC, degF, their offset from the kelvin) follow one rule on both paths:
+a scale written alone ("155 degC") is a temperature, its offset applied; inside an expression
+("0.5 degC/W", the datasheet spelling of a thermal resistance) it is a temperature
+*difference*, its degree (delta_degC: 1 K, delta_degF: 5/9 K), as an engineer reads it. An
+expression that comes out a temperature ("20 % degC", "(degC)") is refused: a difference
+there would be taken for a temperature hundreds of kelvin off.
+
+Every failure of a written value is a QuantityError, whatever the string: the pint path's
+own exceptions (and an arithmetic overflow of a power: "1 um**-99") are turned into one.
+A test fuzzes the parser with strings built from names, prefixes, operators and numbers.
 """
 
 from __future__ import annotations
@@ -140,9 +151,30 @@ def to_si(value: object, kind: Kind) -> float:
     except _BadExpression as exc:
         raise QuantityError(f'"{unit}" is not a unit expression ({exc}) in "{value}"') from None
     if fast is not None:
-        return _in_window(fast, value, kind)
+        return _in_window(_not_flushed(fast, number, value, kind), value, kind)
     try:
-        parsed = parse_unit(unit)
+        si = _pint_si(number, unit, value, kind)
+    except QuantityError:
+        raise
+    except Exception as exc:  # pint's own errors on a spelling it takes apart: a finding, never a traceback
+        raise QuantityError(f'"{unit}" is not a unit of {kind.name} ({type(exc).__name__}) in "{value}"') from None
+    return _in_window(_not_flushed(si, number, value, kind), value, kind)
+
+
+def _not_flushed(si: float, number: float, written: object, kind: Kind) -> float:
+    """``si``, unless a written non-zero value came out 0 (a factor that underflowed: "1 (um/m)^99")."""
+    if si == 0.0 and number != 0.0:
+        low, high = MAGNITUDE
+        raise OutOfRange(f'must be 0 or of a magnitude from {low:g} to {high:g} (no actuator\'s), got "{written}"')
+    return si
+
+
+def _pint_si(number: float, unit: str, value: object, kind: Kind) -> float:
+    """``number`` ``unit`` in SI by pint, for a name outside the table; QuantityError as to_si."""
+    try:
+        tokens = _tokens(unit)
+        alone = len(tokens) == 1 and tokens[0][0] == "name"
+        parsed = parse_unit(unit, None if alone else _difference)
     except _UnknownName as exc:
         raise QuantityError(f'unknown unit "{exc}" in "{value}"') from None
     except _BadExpression as exc:
@@ -156,10 +188,49 @@ def to_si(value: object, kind: Kind) -> float:
         have = written.dimensionality
     if have != want:
         raise QuantityError(f'must be {kind.name} (e.g. "{kind.example}"), got "{value}"')
+    if not alone and _is_temperature(want) and any(_is_scale(text) for k, text in tokens if k == "name"):
+        raise _scale_in_expression(value, kind)
     si = float(written.to(target).magnitude)
     if not math.isfinite(si):
         raise QuantityError(f"must be a finite number, got {value!r} (beyond the float range in {kind.unit_label})")
-    return _in_window(si, value, kind)
+    return si
+
+
+def _is_temperature(dims) -> bool:
+    """Whether pint dimensions ``dims`` are a temperature alone (K^1)."""
+    return dict(dims) == {"[temperature]": 1}
+
+
+def _scale_in_expression(value: object, kind: Kind) -> QuantityError:
+    return QuantityError(
+        f'must be {kind.name} (e.g. "{kind.example}"), got "{value}": a temperature scale (degC, degF) inside '
+        'an expression is a temperature difference; write a temperature with its scale alone ("155 degC") or in K'
+    )
+
+
+def _is_scale(name: str) -> bool:
+    """Whether ``name`` is a temperature scale with an offset (degC, degF), in the table or in pint."""
+    try:
+        return bool(table_unit(name).offset)
+    except _NotInTable:
+        pass
+    try:
+        return any(not registry()._is_multiplicative(n) for n in _unit(name)._units)
+    except Exception:  # not a name pint knows: not a scale
+        return False
+
+
+@lru_cache(maxsize=1024)
+def _difference(name: str):
+    """One unit name as a pint Unit inside an expression: a temperature scale as its difference
+    (degC -> delta_degC), so that "0.5 degC/W" is 0.5 K/W and never an offset times a watt."""
+    unit = _unit(name)
+    if not any(not registry()._is_multiplicative(n) for n in unit._units):
+        return unit
+    try:
+        return registry().parse_units("delta_" + str(next(iter(unit._units))))
+    except Exception:  # a prefixed or combined scale ("kdegC"): no difference of it
+        raise _UnknownName(name) from None
 
 
 def _in_window(si: float, written: object, kind: Kind) -> float:
@@ -334,13 +405,28 @@ class Unit:
     offset: float = 0.0
 
     def __mul__(self, other: Unit) -> Unit:
-        return Unit(self.factor * other.factor, tuple(a + b for a, b in zip(self.dims, other.dims, strict=True)))
+        return Unit(
+            _factor(self.factor * other.factor), tuple(a + b for a, b in zip(self.dims, other.dims, strict=True))
+        )
 
     def __truediv__(self, other: Unit) -> Unit:
-        return Unit(self.factor / other.factor, tuple(a - b for a, b in zip(self.dims, other.dims, strict=True)))
+        dims = tuple(a - b for a, b in zip(self.dims, other.dims, strict=True))
+        return Unit(_factor(self.factor / other.factor if other.factor else math.inf), dims)
 
     def __pow__(self, exponent: float) -> Unit:
-        return Unit(self.factor**exponent, tuple(a * exponent for a in self.dims))
+        try:
+            factor = self.factor**exponent
+        except (OverflowError, ZeroDivisionError):  # "1 um**-99": 1e594 is beyond the float range
+            factor = math.inf
+        return Unit(_factor(factor), tuple(a * exponent for a in self.dims))
+
+
+def _factor(factor: float) -> float:
+    """A unit's factor to SI, which must stay a positive float: "pA**99" (1e-1188) flushes to 0,
+    "um**-99" overflows; both are refused here rather than divided by or carried as inf."""
+    if not 0.0 < factor < math.inf:
+        raise _BadExpression("a factor beyond the float range (an exponent too large for its prefix)")
+    return factor
 
 
 def _base(*exponents: float, factor: float = 1.0, offset: float = 0.0) -> Unit:
@@ -364,7 +450,14 @@ TABLE: dict[str, Unit] = {
     **dict.fromkeys(("gram", "g"), Unit(1e-3, _M.dims)),
     **dict.fromkeys(("ampere", "A", "amp"), _I),
     **dict.fromkeys(("kelvin", "K"), _K),
-    **dict.fromkeys(("degree_Celsius", "degC", "celsius", "degreeC"), Unit(1.0, _K.dims, 273.15)),
+    **dict.fromkeys(("degree_Celsius", "degC", "celsius", "degreeC", "°C"), Unit(1.0, _K.dims, 273.15)),
+    **dict.fromkeys(
+        ("degree_Fahrenheit", "degF", "fahrenheit", "degreeF", "°F"), Unit(5 / 9, _K.dims, 233.15 + 200 / 9)
+    ),
+    **dict.fromkeys(("delta_degree_Celsius", "delta_degC", "delta_celsius", "delta_degreeC"), _K),
+    **dict.fromkeys(
+        ("delta_degree_Fahrenheit", "delta_degF", "delta_fahrenheit", "delta_degreeF"), Unit(5 / 9, _K.dims)
+    ),
     **dict.fromkeys(("radian", "rad"), _A),
     **dict.fromkeys(("pi", "π"), Unit(_PI, ONE.dims)),
     **dict.fromkeys(("degree", "deg", "°"), Unit(_PI / 180, _A.dims)),
@@ -431,21 +524,20 @@ def _kind_unit(kind: Kind) -> tuple[Unit, Unit | None]:
 
 
 @lru_cache(maxsize=1024)
-def _table_form(unit: str) -> tuple[Unit, bool] | None:
-    """``unit`` in the table's algebra and whether it is a temperature scale alone (its offset
-    applies), or None where a name is not in the table or a scale sits inside an expression
-    (pint decides); _BadExpression as parse_unit. Cached: a spec writes a few units many times."""
+def _table_form(unit: str) -> tuple[Unit, bool, bool] | None:
+    """``unit`` in the table's algebra, whether it is a temperature scale alone (its offset
+    applies) and whether a scale sits inside the expression (there its difference: Unit's
+    products drop the offset), or None where a name is not in the table (pint decides);
+    _BadExpression as parse_unit. Cached: a spec writes a few units many times."""
     try:
         tokens = _tokens(unit)
         if len(tokens) == 1 and tokens[0][0] == "name":
             only = table_unit(tokens[0][1])
             if only.offset:
-                return only, True
-            return parse_unit(unit, table_unit, ONE), False
+                return only, True, False
+            return parse_unit(unit, table_unit, ONE), False, False
         written = parse_unit(unit, table_unit, ONE)
-        if any(table_unit(text).offset for k, text in tokens if k == "name"):
-            return None  # a temperature scale inside an expression: pint says what it makes of it
-        return written, False
+        return written, False, any(table_unit(text).offset for k, text in tokens if k == "name")
     except _NotInTable:
         return None
 
@@ -455,7 +547,7 @@ def _fast_si(number: float, unit: str, value: object, kind: Kind) -> float | Non
     form = _table_form(unit)
     if form is None:
         return None
-    written, scale = form
+    written, scale, inner_scale = form
     si = number * written.factor + written.offset if scale else number * written.factor
     try:
         target, fill = _kind_unit(kind)
@@ -468,6 +560,8 @@ def _fast_si(number: float, unit: str, value: object, kind: Kind) -> float | Non
         si *= fill.factor**missing
     if have != target.dims:
         raise QuantityError(f'must be {kind.name} (e.g. "{kind.example}"), got "{value}"')
+    if inner_scale and target.dims == _K.dims:
+        raise _scale_in_expression(value, kind)
     si /= target.factor
     if not math.isfinite(si):
         raise QuantityError(f"must be a finite number, got {value!r} (beyond the float range in {kind.unit_label})")
