@@ -1,7 +1,9 @@
 """The program: ``python -m emaspec`` and the ``emaspec`` console script.
 
 The Ctrl-C handling (emaspec.interrupt, standard library only) is in place before the
-command line (typer, numpy) is imported. ``check`` runs without typer where its command
+command line (typer, numpy) is imported, and the environment those imports read is checked
+first: a SOURCE_DATE_EPOCH numpy cannot read (emaspec.sourcedate) is refused in one line,
+exit 2, before numpy crashes on it. ``check`` runs without typer where its command
 line is of a common form (emaspec.commands.check_argv); every other one goes to emaspec.cli.
 """
 
@@ -21,6 +23,14 @@ def main() -> None:
     from emaspec import interrupt
 
     def program() -> int:
+        from emaspec import sourcedate
+        from emaspec.errors import UsageError
+
+        try:
+            sourcedate.source_date()
+        except UsageError as exc:
+            sys.stderr.write(f"emaspec: {exc}\n")
+            return 2
         from emaspec import commands
 
         args = commands.check_argv(sys.argv[1:])

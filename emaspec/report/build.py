@@ -18,7 +18,6 @@ from __future__ import annotations
 import dataclasses
 import datetime
 import math
-import os
 import re
 
 from emaspec import __version__
@@ -41,6 +40,7 @@ from emaspec.report.model import (
     Strong,
     Table,
 )
+from emaspec.sourcedate import source_date
 from emaspec.spec import ids
 from emaspec.spec.model import Spec
 
@@ -139,16 +139,17 @@ class _Builder:
 
 
 def document_date(spec: Spec | None = None) -> str:
-    """The document's date: the document section's, else SOURCE_DATE_EPOCH's (reproducible builds), else today."""
+    """The document's date: the document section's, else SOURCE_DATE_EPOCH's (reproducible builds), else today.
+
+    Raises UsageError where SOURCE_DATE_EPOCH is set to what is not a date (see emaspec.sourcedate).
+    """
     given = spec.document.current_date if spec is not None and spec.document is not None else None
     if given is not None:
         return given.isoformat()
-    epoch = os.environ.get("SOURCE_DATE_EPOCH")
-    if epoch:
-        try:
-            return datetime.datetime.fromtimestamp(int(epoch), datetime.UTC).date().isoformat()
-        except (ValueError, OverflowError, OSError):
-            pass
+    # a value it does not take is a UsageError (emaspec.sourcedate), never today's date instead
+    epoch = source_date()
+    if epoch is not None:
+        return epoch.isoformat()
     return datetime.datetime.now(datetime.UTC).date().isoformat()
 
 
