@@ -102,10 +102,11 @@ def parse_spec_text(text: str, file: str = "<string>") -> ParsedSpec:
         return ParsedSpec(file, None, source, (problem,), inline=inline)
     ignore = _ignore_list(data)
     version = data.get("emaspec")
-    if version != FORMAT_VERSION:
+    if type(version) is not int or version != FORMAT_VERSION:  # true and 1.0 equal 1 in Python, not in the format
         mark = source.value(("emaspec",)) if "emaspec" in data else Mark(1, 1)
         message = (
-            f"unsupported format version {version!r}; this emaspec reads 'emaspec: {FORMAT_VERSION}'"
+            f"unsupported format version {str(version).lower() if isinstance(version, bool) else repr(version)}; "
+            f"this emaspec reads 'emaspec: {FORMAT_VERSION}'"
             if "emaspec" in data
             else f"the spec must start with 'emaspec: {FORMAT_VERSION}' (its format version)"
         )

@@ -12,6 +12,7 @@ value "at the hinge" is always rotary (a control-surface deflection and its mome
 # fields' ~200 annotations from its string (compile and eval) when the model is built,
 # 15 ms of every `emaspec check`; Python's own evaluation at class creation costs nothing.
 import datetime
+import math
 import re
 from typing import Annotated, Any, Literal, Self
 
@@ -101,6 +102,87 @@ class _IdJsonSchema:
 def identifiable(field_type):
     """``field_type``, also accepted as ``{value: ..., id: ...}`` (the requirement's own identifier)."""
     return Annotated[field_type, WrapValidator(_accept_id), _IdJsonSchema()]
+
+
+# ---- counts and dates: strict, as pydantic's strict mode, with a message that says what to write ----
+#
+# pydantic's lax int took ``true`` as 1, ``2.0`` as 2 and ``"20000"`` as 20000, and had no upper
+# bound (2**63 flights passed); its lax date took a number as seconds since 1970 (``date: 0`` was
+# 1970-01-01). Counts are held to the magnitude window of every value (units.MAGNITUDE).
+MAX_COUNT = int(u.MAGNITUDE[1])
+
+
+def _shown_value(value: Any) -> str:
+    """A written value as messages show it: YAML's true/false, a string in double quotes."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, datetime.datetime):
+        return f"{value.isoformat()} (a date and a time)"
+    return f'"{value}"' if isinstance(value, str) else repr(value)
+
+
+def _strict_count(value: Any) -> Any:
+    """A count as written: an integer (a float without a fraction: ``2.0e+4``), never a boolean
+    or a string; at most MAX_COUNT. The field's own bounds (pydantic's gt/ge/le) follow."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        hint = ""
+        if isinstance(value, str):
+            try:
+                number, unit = u.split_number(value)
+            except u.QuantityError:
+                number, unit = None, None
+            if unit:
+                hint = " (a count takes no unit)"
+            elif number is not None and number.is_integer() and abs(number) <= MAX_COUNT:
+                # YAML 1.1 reads 2e4 as a string: it takes a dot and a signed exponent (2.0e+4) to be a number
+                hint = f" (a string: write the integer {int(number)})"
+            elif number is not None:
+                hint = " (a string; a count is a whole number of at most 1e15)"
+        raise PydanticCustomError(
+            "count_type",
+            "must be a whole number, e.g. 20000, got {shown}{hint}",
+            {"shown": _shown_value(value), "hint": hint},
+        )
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise PydanticCustomError("non_finite", "must be a finite number, got {shown}", {"shown": repr(value)})
+        if not value.is_integer():
+            raise PydanticCustomError(
+                "count_type", "must be a whole number, got {shown} (a fraction)", {"shown": repr(value)}
+            )
+        value = int(value)
+    if abs(value) > MAX_COUNT:
+        shown = repr(value) if len(str(value)) <= 24 else f"a number of {len(str(abs(value)))} digits"
+        raise PydanticCustomError(
+            "out_of_range",
+            "must be at most {most} (the magnitude window of every value: no actuator's count comes near it), "
+            "got {shown}",
+            {"most": "1e15", "shown": shown},
+        )
+    return value
+
+
+def whole(*, gt: int | None = None, ge: int | None = None, le: int = MAX_COUNT):
+    """A field type: a strict integer (see _strict_count), ``gt``/``ge`` and ``le`` bounds. [-]"""
+    bounds = {name: bound for name, bound in (("gt", gt), ("ge", ge), ("le", le)) if bound is not None}
+    return Annotated[int, Field(strict=True, **bounds), BeforeValidator(_strict_count)]
+
+
+_ISO_DATE = re.compile(r"\d{4}-\d{2}-\d{2}")
+
+
+def _strict_date(value: Any) -> Any:
+    """A date as written: a YAML date or an ISO 8601 string (2026-05-04), never a number."""
+    if isinstance(value, datetime.date) and not isinstance(value, datetime.datetime):
+        return value
+    if isinstance(value, str) and _ISO_DATE.fullmatch(value.strip()):
+        return value.strip()
+    raise PydanticCustomError(
+        "date_type", "must be a date, ISO 8601 (e.g. 2026-05-04), got {shown}", {"shown": _shown_value(value)}
+    )
+
+
+Date = Annotated[datetime.date, BeforeValidator(_strict_date)]
 
 
 # The equivalent stall step is a bench test (written at 1 s a sample by --test-profiles): 10
@@ -230,7 +312,7 @@ class Verification(_Section):
     lowest_frequency: quantity(u.FREQUENCY, gt=0) = Field(
         0.1, description="Where a band that starts at 0 Hz is first simulated. [Hz]"
     )
-    points_per_band: int = Field(5, ge=2, le=50, description="Log-spaced points per band, edges included. [-]")
+    points_per_band: whole(ge=2, le=50) = Field(5, description="Log-spaced points per band, edges included. [-]")
 
 
 class Dynamics(_Section):
@@ -446,9 +528,7 @@ class Exponents(_Section):
 class Endurance(_Identified):
     """Life and the damage laws it is counted with (paper section 4.4)."""
 
-    life_flights: identifiable(Annotated[int, Field(gt=0)]) | None = Field(
-        None, description="Life in flights. [-]" + _ID_NOTE
-    )
+    life_flights: identifiable(whole(gt=0)) | None = Field(None, description="Life in flights. [-]" + _ID_NOTE)
     life_hours: identifiable(Duration) | None = Field(None, description="Life in operating time. [s]" + _ID_NOTE)
     flight_duration: Duration | None = Field(None, description="Duration of a typical flight. [s]")
     fatigue: Exponents = Field(
@@ -629,7 +709,9 @@ class FlightFile(_Section):
         description="Or the files of this one flight, joined in order into one record (names or glob patterns, "
         "a pattern's matches in name order).",
     )
-    count: int | None = Field(None, gt=0, description="Its occurrences over the life; default the profile's count. [-]")
+    count: whole(gt=0) | None = Field(
+        None, description="Its occurrences over the life; default the profile's count. [-]"
+    )
 
     @model_validator(mode="after")
     def _file_or_segments(self) -> Self:
@@ -676,9 +758,8 @@ class ProfileRef(_Section):
         min_length=1,
         description="Several flights instead of one file: names or glob patterns, or {file, count} each.",
     )
-    count: int | None = Field(
+    count: whole(gt=0) | None = Field(
         None,
-        gt=0,
         description="How many times the profile (each of its files) occurs over the life, e.g. flights. [-]",
     )
     description: str | None = Field(None, description="What the profile records.")
@@ -774,7 +855,7 @@ class Equivalents(_Section):
         quantity(u.TIME, ge=0, le=MAX_STEP_DURATION, hint="; a stall step longer than 10 days is no bench test") | None
     ) = Field(None, description="Or a stated step duration, at most 10 days. [s]")
     time_interval: Duration = Field(60.0, description="Length of the time intervals of the damage integrals. [s]")
-    stroke_bins: int = Field(100, ge=4, le=2000, description="Bins of the damage distribution over the stroke. [-]")
+    stroke_bins: whole(ge=4, le=2000) = Field(100, description="Bins of the damage distribution over the stroke. [-]")
     thermal_model: Literal["spec", "envelope"] = Field(
         "spec",
         description="Model the equivalent stall step is computed with: the spec's own (thermal), or the "
@@ -877,7 +958,7 @@ class Revision(_Section):
     """One entry of the revision history."""
 
     revision: str = Field(min_length=1, max_length=20, description="Revision or issue, e.g. A, B, 2.")
-    date: datetime.date = Field(description="Date of the revision, ISO 8601 (2026-05-01).")
+    date: Date = Field(description="Date of the revision, ISO 8601 (2026-05-01).")
     description: str = Field(min_length=1, max_length=2000, description="What changed.")
     author: str | None = Field(None, max_length=200, description="Who made the change.")
 
@@ -894,7 +975,7 @@ class DocumentControl(_Section):
     revision: str | None = Field(
         None, max_length=20, description="Revision or issue; default: the last entry of the revision history."
     )
-    date: datetime.date | None = Field(None, description="Date of this revision, ISO 8601 (2026-05-01).")
+    date: Date | None = Field(None, description="Date of this revision, ISO 8601 (2026-05-01).")
     status: Literal["draft", "in review", "approved", "released", "superseded"] = Field(
         "draft", description="Status of this revision."
     )
