@@ -654,11 +654,12 @@ def init(
     from emaspec.fileio import write_atomic
     from emaspec.spec.starter import file_name, starter_text
 
-    target = output or Path(file_name(name))
     try:
+        text = starter_text(name)  # a name it cannot make a valid starter of is refused first
+        target = output or Path(file_name(name))
         if target.exists() and not force:
             raise UsageError(f"{target}: exists already; use --force to overwrite")
-        write_atomic(target, starter_text(name))
+        write_atomic(target, text)
     except EmaspecError as exc:
         raise _fail(exc) from None
     typer.echo(f"wrote {target}; next: emaspec check {target}")
