@@ -6,14 +6,29 @@ points), the equivalent profiles with their parameters and the proof that they
 reproduce the mission, and provenance. Values SI; numbers rounded to SIGNIFICANT digits
 so that the same inputs give byte-identical files, except numbers k 2^n with |k| < 64
 (the rainflow bin widths and edges), kept exact.
+
+Its last key, ``content_sha256``, is the SHA-256 of the rest of its content (canonical JSON:
+keys sorted, no spaces; the same for the YAML and the JSON form), written by ``reduce`` and
+checked by :func:`read_reduced` (``render --reduced``): a reduced document is the record of
+a reduction, not a file to edit; a figure changed by hand is refused, as one without its
+digest. Its numbers are checked too, each refusal at its line and column: finite, of the
+sign their quantity has (a duration, a damage, an RMS value, a count: never negative) and
+the totals that must agree (the life's count and the profiles', the damage and its
+distribution over the stroke, the extremes and the profiles', a proof's ratio, a stroke
+used and its ends).
 """
 
 from __future__ import annotations
 
+import hashlib
+import itertools
 import json
 import math
+from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from emaspec.errors import SourceError, UsageError
 
 SIGNIFICANT = 6
 MAX_SERIES = 2000
@@ -445,6 +460,11 @@ class ReducedDocument(_Doc):
     settings: dict = Field(description="The equivalents' settings and the thermal model used.")
     profiles: list[ProfileReduction]
     mission: MissionReduction
+    content_sha256: str | None = Field(
+        None,
+        description="SHA-256 of the rest of the document (canonical JSON: keys sorted, no spaces), written by "
+        "reduce and checked by render --reduced: the document is not edited by hand.",
+    )
 
 
 def _round(value, digits: int = SIGNIFICANT):
@@ -463,9 +483,22 @@ def _round(value, digits: int = SIGNIFICANT):
     return value
 
 
+DIGEST_KEY = "content_sha256"
+
+
+def content_digest(data: dict) -> str:
+    """The SHA-256 of a reduced document's content as plain data, its own digest left out."""
+    content = {k: v for k, v in data.items() if k != DIGEST_KEY}
+    text = json.dumps(content, sort_keys=True, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
 def as_data(doc: ReducedDocument) -> dict:
-    """The document as plain data, numbers rounded to SIGNIFICANT digits."""
-    return _round(doc.model_dump(mode="json"))
+    """The document as plain data, numbers rounded to SIGNIFICANT digits, its content's digest last."""
+    data = _round(doc.model_dump(mode="json"))
+    data.pop(DIGEST_KEY, None)
+    data[DIGEST_KEY] = content_digest(data)
+    return data
 
 
 def to_yaml(doc: ReducedDocument) -> str:
@@ -481,3 +514,210 @@ def to_json(doc: ReducedDocument) -> str:
 def reduced_schema_text() -> str:
     schema = ReducedDocument.model_json_schema()
     return json.dumps({"$schema": "https://json-schema.org/draft/2020-12/schema", **schema}, indent=2) + "\n"
+
+
+# ---- reading one back: render --reduced -----------------------------------------------------
+
+
+def read_reduced(path: Path) -> ReducedDocument:
+    """The reduced document at ``path`` (YAML or JSON, as reduce wrote it), validated; UsageError
+    naming the file (and the line and column of a value) for one that is not as reduce wrote it."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        said = exc.strerror if isinstance(exc, OSError) else "not UTF-8 text"
+        raise UsageError(f"{path}: cannot read the reduced document: {said}") from None
+    return parse_reduced(text, str(path))
+
+
+def parse_reduced(text: str, file: str) -> ReducedDocument:
+    """A reduced document's text (see read_reduced); ``file`` is the name messages carry."""
+    from emaspec.spec.yamlsource import load_yaml
+
+    if not text.strip():
+        raise UsageError(f"{file}: not a reduced document (emaspec_reduced: {VERSION}): the file is empty")
+    try:
+        data, source = load_yaml(text)
+    except SourceError as exc:
+        raise UsageError(f"{file}:{exc.mark.line}:{exc.mark.column}: {exc.message}") from None
+    version = data.get("emaspec_reduced") if isinstance(data, dict) else None
+    if type(version) is not int or version != VERSION:
+        raise UsageError(f"{file}: not a reduced document (emaspec_reduced: {VERSION})")
+
+    def refuse(path: tuple, message: str) -> UsageError:
+        mark = source.value(path)
+        where = ".".join(str(p) for p in path) or "the document"
+        return UsageError(f"{file}:{mark.line}:{mark.column}: {where}: {message}")
+
+    bad = next(_non_finite(data, ()), None)
+    if bad is not None:
+        raise refuse(bad, "must be a finite number (reduce writes no NaN or infinity)")
+    try:
+        # strict: true is not 1, "5" is not 5
+        doc = ReducedDocument.model_validate(data, strict=True)
+    except ValidationError as exc:
+        first = exc.errors(include_url=False)[0]
+        raise refuse(tuple(first["loc"]), first["msg"].replace("Input should be", "must be")) from None
+    problem = next(_content_problems(doc), None)
+    if problem is not None:
+        raise refuse(*problem)
+    written = data.get(DIGEST_KEY)
+    if written is None:
+        raise UsageError(
+            f"{file}: has no {DIGEST_KEY} (the digest reduce writes of its content): not written by this "
+            "emaspec's reduce; reduce the spec again"
+        )
+    if written != content_digest(data):
+        mark = source.value((DIGEST_KEY,))
+        raise UsageError(
+            f"{file}:{mark.line}:{mark.column}: its content does not match its {DIGEST_KEY}: it was changed after "
+            "emaspec reduce wrote it; a reduced document is not edited by hand: reduce the spec again"
+        )
+    return doc
+
+
+def _non_finite(value, path: tuple):
+    """The paths of the NaN and infinite numbers in plain data."""
+    if isinstance(value, float) and not math.isfinite(value):
+        yield path
+    elif isinstance(value, dict):
+        for k, v in value.items():
+            yield from _non_finite(v, (*path, k))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            yield from _non_finite(v, (*path, i))
+
+
+# fields of each part that are magnitudes (durations, damages, RMS values, counts, rates): never
+# negative; and those that are strictly positive (a sample step, exponents, a sine's frequency)
+_NON_NEGATIVE = {
+    Located: ("value", "time"),
+    Extremes: ("stroke_used",),
+    Damage: ("q_plus", "q_minus"),
+    DynamicLoad: ("f_rmc", "distance", "revolutions", "rating"),
+    CycleCount: ("cycles", "spectrum"),
+    PhaseFigures: ("duration", "max_force", "max_speed", "max_acceleration"),
+    Adaptation: ("position_rms", "position_max", "position_relative_rms", "load_rms", "load_max", "load_relative_rms"),
+    ThermalFigures: ("rms_plain", "rms_filtered", "peak_time", "rest_time", "envelope_rms_filtered"),
+    SegmentProvenance: ("rows",),
+    ClockProvenance: ("samples", "jitter", "largest_step", "duplicates_dropped"),
+    Reading: ("duplicates_dropped", "jitter", "jitter_tolerance", "largest_step", "trimmed"),
+    FileProvenance: ("samples", "duration"),
+    Provenance: ("samples", "duration"),
+    Power: ("peak", "nominal", "rate"),
+    Distribution: ("fatigue", "wear"),
+    TimeDistribution: ("fatigue",),
+    Proof: ("target", "obtained", "ratio"),
+    EquivalentSine: ("amplitude", "half_stroke_share", "cycles"),
+    SineLevel: ("amplitude", "cycles"),
+    EquivalentTwoLevel: ("cycles",),
+    EquivalentStep: ("load", "share_of_max", "duration"),
+    ThermalSeries: ("time", "filtered_square_load", "step_time", "step_filtered_square_load"),
+    MotorDuty: ("rms_load", "rms_torque", "step_losses"),
+}
+_POSITIVE = {
+    Damage: ("j", "k"),
+    CycleCount: ("width",),
+    DynamicFilter: ("natural_frequency", "damping", "speed_limit", "acceleration_limit"),
+    ClockProvenance: ("step",),
+    Reading: ("max_gap",),
+    FileProvenance: ("step", "count"),
+    Provenance: ("step", "count"),
+    EquivalentSine: ("frequency",),
+    EquivalentTwoLevel: ("frequency",),
+    MotorDuty: ("thermal_resistance", "ambient_temperature", "peak_temperature", "steady_temperature"),
+    MissionReduction: ("life_count",),
+}
+# totals that agree: as reduce writes them, each figure rounded to SIGNIFICANT digits; a sum of
+# such figures (all of one sign) is within 1e-5 of its own; a hand edit beyond it is caught here,
+# any other by the digest
+_AGREE = 1e-4
+
+
+def _parts(model: BaseModel, path: tuple):
+    """Every part of the document, with its path."""
+    yield model, path
+    for name in type(model).model_fields:
+        value = getattr(model, name)
+        if isinstance(value, BaseModel):
+            yield from _parts(value, (*path, name))
+        elif isinstance(value, list):
+            for i, item in enumerate(value):
+                if isinstance(item, BaseModel):
+                    yield from _parts(item, (*path, name, i))
+
+
+def _content_problems(doc: ReducedDocument):
+    """(path, message) of each figure of the wrong sign and each total that does not agree."""
+    for part, path in _parts(doc, ()):
+        for rule, fields in (("negative", _NON_NEGATIVE), ("positive", _POSITIVE)):
+            for name in fields.get(type(part), ()):
+                value = getattr(part, name)
+                values = value if isinstance(value, list) else [value]
+                for i, x in enumerate(values):
+                    wrong = x is not None and (x < 0 if rule == "negative" else x <= 0)
+                    if wrong:
+                        at = (*path, name, i) if isinstance(value, list) else (*path, name)
+                        need = "must not be negative" if rule == "negative" else "must be above 0"
+                        yield at, f"{need} (a magnitude), got {x!r}"
+        if isinstance(part, Extremes):
+            if part.stroke_max < part.stroke_min:
+                yield (*path, "stroke_max"), f"{part.stroke_max!r} is below stroke_min {part.stroke_min!r}"
+            if not _agree(
+                part.stroke_used, part.stroke_max - part.stroke_min, abs(part.stroke_max), abs(part.stroke_min)
+            ):
+                yield (*path, "stroke_used"), f"{part.stroke_used!r} is not stroke_max - stroke_min"
+        if isinstance(part, Proof) and part.target > 0 and not _agree(part.ratio, part.obtained / part.target):
+            yield (*path, "ratio"), f"{part.ratio!r} is not obtained / target ({part.obtained / part.target:.6g})"
+        if isinstance(part, (Distribution, TimeDistribution)):
+            edges = part.edges
+            if any(b <= a for a, b in itertools.pairwise(edges)):
+                yield (*path, "edges"), "must increase"
+    yield from _totals(doc)
+
+
+def _agree(a: float, b: float, *scale: float) -> bool:
+    return abs(a - b) <= _AGREE * max(abs(a), abs(b), *scale)
+
+
+def _totals(doc: ReducedDocument):
+    mission, profiles = doc.mission, doc.profiles
+    counts = sum(p.provenance.count for p in profiles)
+    if mission.life_count != counts:
+        yield ("mission", "life_count"), f"{mission.life_count} is not the sum of the profiles' counts ({counts})"
+    for name in ("fatigue", "wear"):
+        damage = getattr(mission, name)
+        spread = sum(getattr(mission.distribution, name))
+        if not _agree(damage.q_plus + damage.q_minus, spread):
+            yield (
+                ("mission", name, "q_plus"),
+                f"q_plus + q_minus ({damage.q_plus + damage.q_minus:.6g}) is not the damage of "
+                f"mission.distribution.{name} ({spread:.6g})",
+            )
+    for i, td in enumerate(mission.time_distributions):
+        profile = next((p for p in profiles if p.id == td.id), None)
+        if profile is None:
+            yield ("mission", "time_distributions", i, "id"), f"{td.id!r} is no profile of the document"
+        elif not _agree(profile.fatigue.q_plus + profile.fatigue.q_minus, sum(td.fatigue)):
+            k = profiles.index(profile)
+            yield (
+                ("profiles", k, "fatigue", "q_plus"),
+                f"q_plus + q_minus ({profile.fatigue.q_plus + profile.fatigue.q_minus:.6g}) is not the damage of "
+                f"its mission.time_distributions[{i}] ({sum(td.fatigue):.6g})",
+            )
+    ext = mission.extremes
+    for name in ("max_force", "max_speed", "max_acceleration"):
+        most = max(getattr(p.extremes, name).value for p in profiles) if profiles else 0.0
+        if not _agree(getattr(ext, name).value, most):
+            yield ("mission", "extremes", name, "value"), f"is not the largest of the profiles' ({most!r})"
+    if profiles:
+        low, high = min(p.extremes.stroke_min for p in profiles), max(p.extremes.stroke_max for p in profiles)
+        for name, edge in (("stroke_min", low), ("stroke_max", high)):
+            if not _agree(getattr(ext, name), edge, abs(low), abs(high)):
+                yield ("mission", "extremes", name), f"is not the profiles' ({edge!r})"
+    step = mission.equivalent_step
+    if step is not None and ext.max_force.value > 0 and not _agree(step.share_of_max, step.load / ext.max_force.value):
+        yield (
+            ("mission", "equivalent_step", "share_of_max"),
+            f"{step.share_of_max!r} is not load / mission.extremes.max_force ({step.load / ext.max_force.value:.6g})",
+        )

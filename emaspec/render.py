@@ -76,23 +76,11 @@ def plan_targets(outputs: list[Path], formats: list[str], n_specs: int) -> list[
 
 
 def load_reduced(path: Path):
-    """A reduced-profile document written by ``emaspec reduce`` (YAML or JSON), validated."""
-    import yaml
-    from pydantic import ValidationError
+    """A reduced-profile document written by ``emaspec reduce`` (YAML or JSON), validated
+    (its numbers and its content digest: emaspec.reduced.read_reduced)."""
+    from emaspec.reduced import read_reduced
 
-    from emaspec.reduced import ReducedDocument
-
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-        raise UsageError(f"{path}: cannot read the reduced document: {str(exc).splitlines()[0]}") from None
-    if not isinstance(data, dict) or data.get("emaspec_reduced") != 1:
-        raise UsageError(f"{path}: not a reduced document (emaspec_reduced: 1)")
-    try:
-        return ReducedDocument.model_validate(data)
-    except ValidationError as exc:
-        first = exc.errors()[0]
-        raise UsageError(f"{path}: {'.'.join(map(str, first['loc']))}: {first['msg']}") from None
+    return read_reduced(path)
 
 
 def check_reduced_matches(reduced, reduced_path: Path, spec, spec_path: Path, sha: str) -> str | None:

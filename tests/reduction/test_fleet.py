@@ -78,6 +78,7 @@ def test_the_order_of_the_files_does_not_matter(folder):
     for d in (a, b):
         d["profiles"][0]["provenance"]["file"] = "-"  # the text the spec wrote
         d["spec"] = {}
+        d.pop("content_sha256")  # the digest of what differs above
     assert a == b
 
 
