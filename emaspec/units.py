@@ -151,17 +151,17 @@ def to_si(value: object, kind: Kind) -> float:
     except _BadExpression as exc:
         raise QuantityError(f'"{unit}" is not a unit expression ({exc}) in "{value}"') from None
     if fast is not None:
-        return _in_window(_not_flushed(fast, number, value, kind), value, kind)
+        return _in_window(_not_flushed(fast, number, value), value, kind)
     try:
         si = _pint_si(number, unit, value, kind)
     except QuantityError:
         raise
     except Exception as exc:  # pint's own errors on a spelling it takes apart: a finding, never a traceback
         raise QuantityError(f'"{unit}" is not a unit of {kind.name} ({type(exc).__name__}) in "{value}"') from None
-    return _in_window(_not_flushed(si, number, value, kind), value, kind)
+    return _in_window(_not_flushed(si, number, value), value, kind)
 
 
-def _not_flushed(si: float, number: float, written: object, kind: Kind) -> float:
+def _not_flushed(si: float, number: float, written: object) -> float:
     """``si``, unless a written non-zero value came out 0 (a factor that underflowed: "1 (um/m)^99")."""
     if si == 0.0 and number != 0.0:
         low, high = MAGNITUDE
