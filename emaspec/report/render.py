@@ -47,12 +47,14 @@ def _finalize(fmt: str):
 
 def _environment(template_dir: Path | None, fmt: str):
     """A sandboxed jinja2 environment: a template (shipped or the user's) cannot reach Python's
-    internals, run commands or read files; it only reads the document model it is given."""
+    internals, run commands or read files outside its folders, and runs on a budget
+    (emaspec.report.templates); it only reads the document model it is given."""
     import jinja2
-    from jinja2.sandbox import ImmutableSandboxedEnvironment
 
-    env = ImmutableSandboxedEnvironment(
-        loader=jinja2.FileSystemLoader(_template_dirs(template_dir)),
+    from emaspec.report.templates import BoundedEnvironment, FolderLoader
+
+    env = BoundedEnvironment(
+        loader=FolderLoader(_template_dirs(template_dir)),
         autoescape=fmt == "html",
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
@@ -64,6 +66,7 @@ def _environment(template_dir: Path | None, fmt: str):
         string=lambda v: Markup(markup.escape_typst_string(v)),  # inside a Typst string literal
         b64=lambda b: Markup(base64.b64encode(b).decode("ascii")),
     )
+    env.bound_filters()
     env.globals.update(heading=lambda level: Markup("#" * int(level)))
     return env
 
@@ -75,14 +78,32 @@ def _render(name: str, doc: Document, template_dir: Path | None, figure_file=lam
     import jinja2
     from jinja2.sandbox import SecurityError
 
+    from emaspec.errors import EmaspecError
+    from emaspec.report.templates import TemplateRefused, generate_bounded, template_line
+
+    env = _environment(template_dir, _FORMAT_OF_TEMPLATE[name])
     try:
-        template = _environment(template_dir, _FORMAT_OF_TEMPLATE[name]).get_template(name)
-        return template.render(doc=doc, figure_file=figure_file)
+        return generate_bounded(env.get_template(name), doc=doc, figure_file=figure_file)
+    except TemplateRefused as exc:
+        raise UsageError(f"template {name}: refused: {exc}") from None
     except SecurityError as exc:
         raise UsageError(f"template {name}: refused by the sandbox: {exc}") from None
     except jinja2.TemplateError as exc:
         where = f"{exc.filename}:{exc.lineno}" if getattr(exc, "lineno", None) else name
         raise UsageError(f"template {where}: {exc.message or exc}") from None
+    except RecursionError:
+        raise UsageError(
+            f"template {name}: refused: it includes, extends or calls itself too deeply (Python's recursion limit)"
+        ) from None
+    except MemoryError:
+        raise UsageError(f"template {name}: refused: it ran out of memory") from None
+    except EmaspecError:
+        raise
+    except Exception as exc:  # a template's own error (1/0, a bad operand): located, not a traceback
+        where = template_line(exc, env.loader.folders)
+        if where is None:
+            raise
+        raise UsageError(f"template {where}: {type(exc).__name__}: {exc}") from None
 
 
 def figure_files(doc: Document, stem: str) -> dict[str, bytes]:
