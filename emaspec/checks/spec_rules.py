@@ -13,7 +13,7 @@ from emaspec.analyses.constraints import path_text
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import CheckContext, Rule, known_pattern
 from emaspec.fileio import PathProblem, is_within, real_path
-from emaspec.spec.ids import RequirementId, requirement_ids
+from emaspec.spec.ids import RequirementId, identity, requirement_ids
 
 # ---- emitted by the loader (emaspec.spec.load) --------------------------------------------
 
@@ -470,7 +470,10 @@ class DuplicateId(Rule):
     Why: IDs name requirements in the document and in requirement tools; they must be unique.
     A requirement's identifier is its own ``id:`` (a band's or step's, ``{value: ..., id: ...}``
     on a limit or a life, ``mission.equivalents.sine_id``/``step_id``) or one derived from its
-    path (emaspec.spec.ids); a given id may not repeat another, given or derived.
+    path (emaspec.spec.ids); a given id may not repeat another, given or derived, in any
+    section, and two are the same when they differ only in case, in Unicode compatibility
+    forms or by the actuator's prefix (``id: STEP-2`` on a third step is the second step's
+    ``A-STEP-2``): ``compare`` pairs requirements by identifier, and a reader does too.
 
     Failing example:
         emaspec: 1
@@ -509,17 +512,23 @@ class DuplicateId(Rule):
                 seen.setdefault(ident, i)
         first: dict[str, RequirementId] = {}
         for rid in requirement_ids(spec):
-            earlier = first.setdefault(rid.id, rid)
+            earlier = first.setdefault(identity(rid.id, spec.actuator.id), rid)
             if earlier is rid or rid.id_path in reported or not (rid.given or earlier.given):
                 continue
             reported.add(rid.id_path)
             at = rid if rid.given else earlier
             other = earlier if at is rid else rid
+            alike = (
+                ""
+                if at.id == other.id
+                else f' (written "{other.id}": identifiers are told apart regardless of case and of the '
+                f'prefix "{spec.actuator.id}-")'
+            )
             yield self.at(
                 ctx,
                 at.id_path,
-                f'requirement identifier "{rid.id}" of {path_text(at.path)} is the identifier of '
-                f"{path_text(other.path)} too ({ctx.where(other.id_path)})",
+                f'requirement identifier "{at.id}" of {path_text(at.path)} is the identifier of '
+                f"{path_text(other.path)} too{alike} ({ctx.where(other.id_path)})",
             )
 
 

@@ -22,10 +22,16 @@ Kept by: a change of any value, of units or layout, comments, reordering the ite
 carry an ``id:``, adding or removing other requirements. Changed by: renaming an id, and
 inserting, removing or reordering bands or steps *without* an id before the item (their
 number is their place): give those an ``id:`` to pin them.
+
+Given and derived identifiers share one namespace, and two are the same identifier when they
+differ only in case, in Unicode compatibility forms or by the actuator's prefix
+(``identity``): ``id: STEP-2`` on a third step is the second step's ``TVC-01-STEP-2`` to a
+reader and to a tool that drops the prefix, so EMA-SPEC-017 refuses it.
 """
 
 from __future__ import annotations
 
+import unicodedata
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -43,6 +49,16 @@ class RequirementId:
     id: str
     given: bool
     id_path: tuple  # where a given id is written (for located messages); the value's path otherwise
+
+
+def identity(ident: str, actuator: str) -> str:
+    """What tells ``ident`` apart from the other identifiers of a spec whose actuator is
+    ``actuator``: NFKC-normalised, casefolded, the actuator's prefix (``TVC-01-``) removed."""
+
+    def fold(text: str) -> str:
+        return unicodedata.normalize("NFKC", text).casefold()
+
+    return fold(ident).removeprefix(fold(actuator) + "-")
 
 
 def _tag(text: str) -> str:
