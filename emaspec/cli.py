@@ -535,22 +535,27 @@ def compare(
     fmt: Annotated[CompareFormat, typer.Option("--format", "-f", help="Output format.")] = CompareFormat.text,
     output: Annotated[Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write to FILE.")] = None,
     fail_if_more_severe: Annotated[
-        bool, typer.Option("--fail-if-more-severe", help="Exit 1 when any requirement of B is more severe than A's.")
+        bool,
+        typer.Option(
+            "--fail-if-more-severe",
+            help="Exit 1 when any requirement of B is more severe than A's, ambiguous or not comparable.",
+        ),
     ] = False,
     no_reduce: Annotated[bool, typer.Option("--no-reduce", help="Leave the mission profiles out.")] = False,
     no_config: NoConfig = False,
 ) -> None:
     """Diff two specs' requirements, with the severity of each change.
 
-    Requirements matched by identifier: added, removed, changed (A's value -> B's, in the
-    document's units), each more or less severe; then the informative figures (derived
-    model, motor, transmission, thermal, kinematics). Values of different dimension or
-    frame are "not comparable".
+    Requirements paired by their full identifier: added, removed, changed (A's value -> B's,
+    in the document's units), each more or less severe; then the informative figures (derived
+    model, motor, transmission, thermal, kinematics). Values of different dimension or frame
+    are "not comparable"; a requirement that could pair with two is "ambiguous".
 
     \b
     Exit codes:
       0    compared
-      1    B is more severe somewhere (with --fail-if-more-severe; named on stderr), or a spec has errors
+      1    B is more severe, ambiguous or not comparable somewhere (with --fail-if-more-severe;
+           named on stderr), or a spec has errors or did not load
       2    emaspec could not run
       130  interrupted (Ctrl-C)
     """
@@ -561,9 +566,13 @@ def compare(
     try:
         ca = cmp.compile_spec(a, reduce=not no_reduce, use_config=not no_config)
         cb = cmp.compile_spec(b, reduce=not no_reduce, use_config=not no_config)
-        bad = [c.report for c in (ca, cb) if c.document is None]
+        bad = [(path, c) for path, c in ((a, ca), (b, cb)) if c.document is None]
         if bad:
-            commands.emit(render_findings(Report(tuple(bad)), "text"), None)
+            shown = tuple(c.report for _, c in bad if any(f.level == "error" for f in c.report.findings))
+            if shown:  # a spec whose load errors are all suppressed has no "0 errors" line: stderr says why
+                commands.emit(render_findings(Report(shown), "text"), None)
+            for path, c in bad:
+                typer.echo(f"emaspec: {cmp.why_not_compiled(path, c)}", err=True)
             raise typer.Exit(1)
         changes = cmp.compare(ca, cb)
         writer = {"text": cmp.to_text, "markdown": cmp.to_markdown, "json": cmp.to_json}[fmt.value]
@@ -574,7 +583,7 @@ def compare(
     worse = cmp.more_severe(changes)
     if fail_if_more_severe and worse:
         for c in worse:
-            typer.echo(f"emaspec: more severe in {b}: {c.key} {c.what}: {c.a or '—'} -> {c.b or '—'}", err=True)
+            typer.echo(f"emaspec: {c.severity} in {b}: {c.key} {c.what}: {c.a or '—'} -> {c.b or '—'}", err=True)
         raise typer.Exit(1)
     raise typer.Exit(0)
 

@@ -1,14 +1,23 @@
 """``emaspec compare``: two specs as a requirements diff, with the severity of each change (paper 4.1.2).
 
-Both specs are compiled to their documents; their requirements are matched by identifier
-(emaspec.spec.ids; a derived identifier without its actuator prefix, so that two actuators'
-documents still pair up) and reported as added, removed or changed, the old and the new value
-in the document's units, with the direction of each change: a requirement states which way
-is more demanding (``Requirement.severity``: a larger speed, life or load, a shorter response
-time, a tighter gain band). Then the figures that are not requirements, informative: the
-derived model (natural frequency, damping), the motor, the transmission, the thermal model
+Both specs are compiled to their documents; their requirements are paired by their full
+identifier (emaspec.spec.ids) and reported as added, removed or changed, the old and the new
+value in the document's units, with the direction of each change: a requirement states which
+way is more demanding (``Requirement.severity``: a larger speed, life or load, a shorter
+response time, a tighter gain band). Then the figures that are not requirements, informative:
+the derived model (natural frequency, damping), the motor, the transmission, the thermal model
 and the kinematics, value by value. Two values of different dimension or frame (a linear
 speed and a rotary one) are "not comparable", never a ratio.
+
+Pairing on the full identifier, never on a shortened one: an identifier written in the spec
+(``id: STEP-2``) can then never stand in for another requirement's derived one
+(``TVC-01-STEP-2``), which hid a tightened overshoot. When the actuator's identifier changed,
+every derived identifier changed with it: the change is reported, and a requirement still
+unpaired is paired with the one whose identifier is the same after the actuator's prefix
+(``TVC-01-STEP-1-TIME`` with ``TVC-02-STEP-1-TIME``). A requirement that could pair with two
+(a spec holding one identifier twice, or an identifier matching one requirement as written and
+another across the prefix) is "ambiguous": compare cannot tell what changed, and
+``--fail-if-more-severe`` fails on it, as on "not comparable" (fail closed).
 """
 
 from __future__ import annotations
@@ -62,10 +71,6 @@ def compile_spec(path: Path, reduce: bool = True, use_config: bool = True) -> Co
     return Compiled(doc, d.check, spec)
 
 
-def _key(rid: str, actuator: str) -> str:
-    return rid.removeprefix(f"{actuator}-")
-
-
 def _direction(req_a, req_b) -> tuple[str, str]:
     """(kind, severity) of a requirement present in both: changed or not, which way, or not comparable."""
     if req_a.si_unit != req_b.si_unit:
@@ -74,11 +79,9 @@ def _direction(req_a, req_b) -> tuple[str, str]:
         return "", ""
     a, b = req_a.si, req_b.si
     if isinstance(a, tuple) and isinstance(b, tuple):  # a range: wider is more demanding
-        if b[0] <= a[0] and b[1] >= a[1]:
-            return "changed", "more severe"
         if b[0] >= a[0] and b[1] <= a[1]:
             return "changed", "less severe"
-        return "changed", "neither"
+        return "changed", "more severe"  # wider at one end at least: more demanding there
     if not isinstance(a, (int, float)) or not isinstance(b, (int, float)) or req_a.severity != req_b.severity:
         return "changed", "neither"
     if math.isclose(a, b, rel_tol=1e-12, abs_tol=0.0) or req_a.severity == 0:
@@ -86,24 +89,84 @@ def _direction(req_a, req_b) -> tuple[str, str]:
     return "changed", "more severe" if (b - a) * req_a.severity > 0 else "less severe"
 
 
+def why_not_compiled(path: Path, comp: Compiled) -> str | None:
+    """Why a spec has no document to compare, in one line naming it (None when it has one).
+
+    Never "0 errors": a spec that did not load has no document even when the findings that say
+    why were suppressed (``ignore``, ``--ignore``), and compare says so instead of passing."""
+    if comp.document is not None:
+        return None
+    errors = sum(f.level == "error" for f in comp.report.findings)
+    if errors:
+        return f"{path}: cannot be compared: {errors} error{'s' * (errors != 1)} (above)"
+    return f"{path}: cannot be compared: it did not load, and the findings that say why are suppressed"
+
+
+def _candidates(doc_a, doc_b) -> dict[int, list[int]]:
+    """For each requirement of B (by its place), the places of A's it could pair with: the same
+    full identifier, and when the actuator was renamed, the same identifier after the prefix."""
+    a_by_id: dict[str, list[int]] = {}
+    for i, r in enumerate(doc_a.requirements()):
+        a_by_id.setdefault(r.id, []).append(i)
+    old, new = f"{doc_a.actuator_id}-", f"{doc_b.actuator_id}-"
+    out = {}
+    for j, r in enumerate(doc_b.requirements()):
+        found = list(a_by_id.get(r.id, ()))
+        if old != new and r.id.startswith(new):
+            found += [i for i in a_by_id.get(old + r.id.removeprefix(new), ()) if i not in found]
+        out[j] = found
+    return out
+
+
 def requirement_changes(doc_a, doc_b) -> list[Change]:
-    """Requirements added, removed, changed: in B's order, then those only A has."""
-    a = {_key(r.id, doc_a.actuator_id): r for r in doc_a.requirements()}
-    b = {_key(r.id, doc_b.actuator_id): r for r in doc_b.requirements()}
+    """Requirements added, removed, changed or ambiguous: in B's order, then those only A has."""
+    reqs_a, reqs_b = doc_a.requirements(), doc_b.requirements()
+    cands = _candidates(doc_a, doc_b)
+    b_of_a: dict[int, list[int]] = {}
+    for j, found in cands.items():
+        for i in found:
+            b_of_a.setdefault(i, []).append(j)
+    b_ids = [r.id for r in reqs_b]
     out = []
-    for key, rb in b.items():
-        ra = a.get(key)
+    if doc_a.actuator_id != doc_b.actuator_id:
+        out.append(
+            Change(
+                "actuator.id",
+                "renamed",
+                "actuator identifier: derived identifiers paired across its prefix",
+                doc_a.actuator_id,
+                doc_b.actuator_id,
+                "",
+                False,
+            )
+        )
+    for j, rb in enumerate(reqs_b):
+        found = cands[j]
         what = rb.quantity or rb.id
-        if ra is None:
+        if not found:
             out.append(Change(rb.id, "added", what, "", rb.value or rb.text, "more severe", True))
             continue
+        i = found[0]
+        if len(found) > 1 or len(b_of_a[i]) > 1 or b_ids.count(rb.id) > 1:
+            others = ", ".join(dict.fromkeys(reqs_a[k].id for k in found))
+            shown = " or ".join(dict.fromkeys((reqs_a[k].value or reqs_a[k].text) for k in found))
+            why = (
+                f"{what} (could pair with {others} of A)"
+                if len(found) > 1
+                else f"{what} (its identifier is not unique)"
+            )
+            out.append(Change(rb.id, "ambiguous", why, shown, rb.value or rb.text, "ambiguous", True))
+            continue
+        ra = reqs_a[i]
         kind, severity = _direction(ra, rb)
+        if ra.id != rb.id:
+            what = f"{what} (was {ra.id})"
         if kind == "not comparable":  # e.g. a linear and a rotary speed: no ratio, no direction
-            what, severity = f"{what} ({severity})", ""
+            what, severity = f"{what} ({severity})", "not comparable"
         if kind:
             out.append(Change(rb.id, kind, what, ra.value or ra.text, rb.value or rb.text, severity, True))
-    for key, ra in a.items():
-        if key not in b:
+    for i, ra in enumerate(reqs_a):
+        if i not in b_of_a:
             out.append(Change(ra.id, "removed", ra.quantity or ra.id, ra.value or ra.text, "", "less severe", True))
     return out
 
@@ -168,19 +231,25 @@ def compare(comp_a: Compiled, comp_b: Compiled) -> list[Change]:
     return requirement_changes(comp_a.document, comp_b.document) + informative_changes(comp_a, comp_b)
 
 
+FAILING = ("more severe", "ambiguous", "not comparable")
+
+
 def more_severe(changes: list[Change]) -> list[Change]:
-    """The changes that make B more demanding than A (what --fail-if-more-severe fails on)."""
-    return [c for c in changes if c.normative and c.severity == "more severe"]
+    """What --fail-if-more-severe fails on: the changes that make B more demanding than A, and
+    those whose direction compare cannot tell (an ambiguous pairing, values not comparable)."""
+    return [c for c in changes if c.normative and c.severity in FAILING]
 
 
 def _summary(changes: list[Change]) -> str:
     reqs = [c for c in changes if c.normative]
-    counts = {k: sum(c.kind == k for c in reqs) for k in ("added", "removed", "changed", "not comparable")}
-    worse = len(more_severe(changes))
+    counts = {k: sum(c.kind == k for c in reqs) for k in ("added", "removed", "changed", "not comparable", "ambiguous")}
+    worse = sum(c.severity == "more severe" for c in reqs)
     parts = [f"{n} {k}" for k, n in counts.items() if n]
+    renamed = [c for c in changes if c.key == "actuator.id" and c.kind == "renamed"]
+    prefix = f"actuator renamed {renamed[0].a} -> {renamed[0].b}; " if renamed else ""
     return (
-        f"{len(reqs)} requirement{'s' * (len(reqs) != 1)} differ ({', '.join(parts) or 'none'}); "
-        f"{worse} more severe in B; {len(changes) - len(reqs)} informative figures differ."
+        f"{prefix}{len(reqs)} requirement{'s' * (len(reqs) != 1)} differ ({', '.join(parts) or 'none'}); "
+        f"{worse} more severe in B; {len(changes) - len(reqs) - len(renamed)} informative figures differ."
     )
 
 

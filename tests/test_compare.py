@@ -72,7 +72,10 @@ def test_a_linear_and_a_rotary_actuator_are_not_comparable(cli, tmp_path):
     changes, _ = _changes(cli, SPECS / "tvc.yaml", b)
     speed = changes["TVC-01-LIM-ACT-MAX-SPEED"]
     assert speed["kind"] == "not comparable" and "rad/s against m/s" in speed["quantity"]
-    assert speed["severity"] is None  # never a ratio or a direction across dimensions
+    assert speed["severity"] == "not comparable"  # never a ratio or a direction across dimensions
+    # and a gate cannot pass what it could not judge: --fail-if-more-severe fails closed
+    run = cli("compare", str(SPECS / "tvc.yaml"), str(b), "--no-reduce", "--fail-if-more-severe")
+    assert run.code == 1 and "not comparable in" in run.err and "TVC-01-LIM-ACT-MAX-SPEED" in run.err
 
 
 def test_markdown_is_a_table_for_a_pull_request(cli, tmp_path):
@@ -81,3 +84,140 @@ def test_markdown_is_a_table_for_a_pull_request(cli, tmp_path):
     assert run.code == 0
     assert "| requirement | change | quantity | A | B | severity |" in run.out
     assert re.search(r"\| TVC-01-STEP-1-OVERSHOOT \| changed \| .* \| 13 % \| 10 % \| \*\*more severe\*\* \|", run.out)
+
+
+# ---- issue 19, item 4: compare cannot be blinded by an identifier ---------------------------
+
+
+def test_an_explicit_id_that_shadows_a_derived_one_is_refused_not_paired(cli, tmp_path):
+    # the reproducer: id STEP-2 on the third step is the second step's TVC-01-STEP-2 without its
+    # prefix; paired on the shortened identifier, step 1's tightened overshoot disappeared, exit 0
+    text = (SPECS / "tvc.yaml").read_text()
+    text = text.replace("- {from: 1 deg, to: 4.5 deg,", "- {id: STEP-2, from: 1 deg, to: 4.5 deg,")
+    b = _spec(tmp_path, "b.yaml", text.replace("overshoot: 13 %", "overshoot: 5 %"))
+    run = cli("compare", str(SPECS / "tvc.yaml"), str(b), "--no-reduce", "--fail-if-more-severe")
+    assert run.code == 1
+    assert "EMA-SPEC-017" in run.out and "b.yaml:27:" in run.out and '"TVC-01-STEP-2-TIME"' in run.out
+    assert f"{b}: cannot be compared: 1 error" in run.err
+    assert cli("check", "--no-config", str(b)).code == 1
+
+
+def test_pairing_is_on_the_full_identifier(cli, tmp_path):
+    # a given id without the prefix is its own requirement: B's STEP-1-TIME is not A's TVC-01-STEP-1-TIME
+    text = (SPECS / "tvc.yaml").read_text()
+    text = text.replace("- {from: 0 deg, to: 0.5 deg,", "- {id: STEP-1, from: 0 deg, to: 0.5 deg,")
+    b = _spec(tmp_path, "b.yaml", text.replace("overshoot: 13 %", "overshoot: 5 %"))
+    changes, run = _changes(cli, SPECS / "tvc.yaml", b, "--fail-if-more-severe")
+    assert changes["TVC-01-STEP-1-OVERSHOOT"]["kind"] == "removed"
+    assert changes["TVC-01-STEP-1-OVERSHOOT"]["severity"] == "less severe"
+    assert (changes["STEP-1-OVERSHOOT"]["kind"], changes["STEP-1-OVERSHOOT"]["b"]) == ("added", "5 %")
+    assert run.code == 1 and "STEP-1-OVERSHOOT" in run.err  # an added requirement is more severe
+
+
+def test_a_renamed_actuator_is_reported_and_its_derived_ids_paired_across_the_prefix(cli, tmp_path):
+    text = (SPECS / "tvc.yaml").read_text().replace("id: TVC-01", "id: TVC-02")
+    assert "TVC-02" in text
+    b = _spec(tmp_path, "b.yaml", text.replace("overshoot: 13 %", "overshoot: 10 %"))
+    changes, run = _changes(cli, SPECS / "tvc.yaml", b, "--fail-if-more-severe")
+    renamed = changes["actuator.id"]
+    assert (renamed["kind"], renamed["a"], renamed["b"], renamed["normative"]) == ("renamed", "TVC-01", "TVC-02", False)
+    over = changes["TVC-02-STEP-1-OVERSHOOT"]
+    assert (over["kind"], over["a"], over["b"], over["severity"]) == ("changed", "13 %", "10 %", "more severe")
+    assert "(was TVC-01-STEP-1-OVERSHOOT)" in over["quantity"]
+    assert not [c for c in changes.values() if c["kind"] in ("added", "removed", "ambiguous")]
+    assert run.code == 1 and "TVC-02-STEP-1-OVERSHOOT" in run.err
+    assert json.loads(run.out)["summary"].startswith("actuator renamed TVC-01 -> TVC-02; 1 requirement differ")
+
+
+def test_a_spec_that_did_not_load_is_never_0_errors(cli, tmp_path):
+    # its load errors suppressed (a pyproject's ignore): compare says it cannot compare, exit 1
+    folder = tmp_path / "pr"
+    folder.mkdir()
+    (folder / "pyproject.toml").write_text('[tool.emaspec]\nignore = ["EMA-SPEC"]\n')
+    bad = _spec(folder, "bad.yaml", "emaspec: 1\nactuator: {id: A, name: x, motion: linear\n")
+    good = shutil.copy(SPECS / "tvc.yaml", folder / "tvc.yaml")
+    for a, b in ((good, bad), (bad, good), (bad, bad)):
+        run = cli("compare", str(a), str(b), "--no-reduce", "--fail-if-more-severe")
+        assert run.code == 1, run.out + run.err
+        assert "0 errors" not in run.out + run.err and "Traceback" not in run.out + run.err
+        assert f"emaspec: {bad}: cannot be compared: it did not load" in run.err
+    # without the configuration the errors are shown, located
+    run = cli("compare", str(good), str(bad), "--no-reduce", "--no-config")
+    assert run.code == 1 and "bad.yaml:3:1: [error] EMA-SPEC-001" in run.out
+
+
+def test_a_removed_requirement_is_a_loosening(cli, tmp_path):
+    text = (SPECS / "tvc.yaml").read_text()
+    b = _spec(
+        tmp_path,
+        "b.yaml",
+        text.replace("    - {from: 0 deg, to: 5.5 deg, response_time: 0.571 s, overshoot: 5 %}\n", ""),
+    )
+    changes, run = _changes(cli, SPECS / "tvc.yaml", b, "--fail-if-more-severe")
+    for key in ("TVC-01-STEP-4-TIME", "TVC-01-STEP-4-OVERSHOOT"):
+        assert (changes[key]["kind"], changes[key]["severity"]) == ("removed", "less severe")
+    assert "TVC-01-STEP-4" not in run.err
+
+
+# ---- the pairing itself, on documents made by hand -------------------------------------------
+
+
+def _doc(actuator: str, *reqs):
+    from types import SimpleNamespace
+
+    from emaspec.report.model import Requirement
+
+    made = [
+        Requirement(
+            id=i,
+            text=f"{i} shall",
+            value=f"{v} s",
+            unit="s",
+            bound="at most",
+            rationale="",
+            verification="test",
+            source="x",
+            line=1,
+            derivation="stated",
+            quantity="response time",
+            si=v,
+            si_unit="s",
+            severity=-1,
+        )
+        for i, v in reqs
+    ]
+    return SimpleNamespace(actuator_id=actuator, requirements=lambda: made)
+
+
+def test_an_identifier_twice_in_one_document_is_ambiguous_and_fails():
+    from emaspec.compare import more_severe, requirement_changes
+
+    # A holds X twice (its check would refuse it; compare does not pick one and hide the other)
+    changes = requirement_changes(_doc("P", ("X", 0.2), ("X", 0.1)), _doc("P", ("X", 0.1)))
+    (c,) = changes
+    assert (c.kind, c.severity) == ("ambiguous", "ambiguous") and more_severe(changes) == [c]
+    changes = requirement_changes(_doc("P", ("X", 0.2)), _doc("P", ("X", 0.3), ("X", 0.1)))
+    assert [c.kind for c in changes] == ["ambiguous", "ambiguous"] and len(more_severe(changes)) == 2
+
+
+def test_an_identifier_that_pairs_as_written_and_across_the_prefix_is_ambiguous():
+    from emaspec.compare import more_severe, requirement_changes
+
+    # renamed P1 -> P2: B's P2-T pairs with A's P2-T as written and with A's P1-T across the prefix
+    changes = requirement_changes(_doc("P1", ("P1-T", 0.2), ("P2-T", 0.5)), _doc("P2", ("P2-T", 0.1)))
+    kinds = {c.key: c for c in changes}
+    assert kinds["P2-T"].kind == "ambiguous" and "could pair with P2-T, P1-T of A" in kinds["P2-T"].what
+    assert kinds["actuator.id"].kind == "renamed" and more_severe(changes) == [kinds["P2-T"]]
+
+
+def test_a_range_wider_at_one_end_is_more_severe():
+    from types import SimpleNamespace
+
+    from emaspec.compare import _direction
+
+    def req(lo, hi):
+        return SimpleNamespace(si_unit="m", text=f"{lo} {hi}", si=(lo, hi), severity=1)
+
+    assert _direction(req(-1, 1), req(-0.5, 2)) == ("changed", "more severe")  # narrower below, wider above
+    assert _direction(req(-1, 1), req(-0.5, 0.5)) == ("changed", "less severe")
+    assert _direction(req(-1, 1), req(-2, 2)) == ("changed", "more severe")
