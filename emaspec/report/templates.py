@@ -57,6 +57,8 @@ class FolderLoader(jinja2.BaseLoader):
         self.folders = [os.path.realpath(f) for f in folders]
 
     def get_source(self, environment, template):
+        if not isinstance(template, str) or "\0" in template:
+            raise TemplateRefused(f"{template!r} is not a template name")
         pieces = split_template_path(template)  # refuses ".." (TemplateNotFound)
         for folder in self.folders:
             candidate = os.path.join(folder, *pieces)
@@ -122,7 +124,7 @@ class _Generator(CodeGenerator):
 _PERCENT_WIDTH = re.compile(r"%[-+ #0]*(\d+|\*)?(?:\.(\d+|\*))?")
 _FORMAT_WIDTH = re.compile(r"\{[^{}]*:[^{}\d]*(\d+)(?:\.(\d+))?")
 _PADDING = {"ljust", "rjust", "center", "zfill", "expandtabs"}  # str methods whose int is a width
-_WIDTH_FILTERS = {"center", "indent", "wordwrap", "truncate", "batch", "slice"}
+_WIDTH_FILTERS = {"center", "wordwrap", "truncate", "batch", "slice"}
 
 
 class BoundedEnvironment(ImmutableSandboxedEnvironment):
@@ -135,6 +137,14 @@ class BoundedEnvironment(ImmutableSandboxedEnvironment):
         super().__init__(*args, **kwargs)
         self.steps = 0
         self.globals["range"] = self.bounded_range
+        del self.globals["lipsum"]  # lipsum(10**7): gigabytes of filler no document needs
+
+    def concat(self, parts):
+        """What a macro, a ``{% set %}`` block or a ``{% filter %}`` block printed, joined: bounded."""
+        parts = parts if isinstance(parts, list) else list(parts)
+        if sum(len(p) for p in parts if isinstance(p, str)) > MAX_VALUE:
+            raise TemplateRefused(f"a macro or block prints more than {MAX_VALUE} characters")
+        return "".join(parts)
 
     # ---- the budget -------------------------------------------------------------------------
     def spend(self, n: int = 1) -> None:
@@ -174,9 +184,9 @@ class BoundedEnvironment(ImmutableSandboxedEnvironment):
 
     def bounded_join(self, join, parts):
         self.check_size(parts, "a ~ concatenation")
-        if sum(len(p) for p in parts if isinstance(p, str)) > MAX_VALUE:
+        if _joined_length(parts) > MAX_VALUE:
             raise TemplateRefused(f"a ~ concatenation longer than {MAX_VALUE} characters")
-        return join(parts)
+        return self.check_size(join(parts), "a ~ concatenation")
 
     def call_binop(self, context, operator, left, right):
         if operator == "*":
@@ -200,14 +210,16 @@ class BoundedEnvironment(ImmutableSandboxedEnvironment):
             if name in _PADDING:
                 for arg in (*args, *kwargs.values()):
                     __self._refuse_width(arg, f"str.{name}")
-            elif name == "join" and args and isinstance(args[0], (list, tuple)):
-                if sum(len(p) for p in args[0] if isinstance(p, str)) > MAX_VALUE:
+            elif name == "join" and args and isinstance(args[0], (list, tuple, str)):
+                if _joined_length(args[0], owner) > MAX_VALUE:
                     raise TemplateRefused(f"str.join longer than {MAX_VALUE} characters")
             elif name == "replace" and len(args) >= 2 and isinstance(args[0], str) and isinstance(args[1], str):
                 if (owner.count(args[0]) if args[0] else len(owner) + 1) * len(args[1]) > MAX_VALUE:
                     raise TemplateRefused(f"str.replace longer than {MAX_VALUE} characters")
         if name in ("format", "format_map") and isinstance(owner, str):
-            __self._check_format(owner, (*args, *kwargs.values()), "str.format")
+            values = [*args, *kwargs.values()]
+            values += [v for a in args if isinstance(a, dict) for v in a.values()]  # format_map's
+            __self._check_format(owner, values, "str.format")
         return __self.check_size(super().call(__context, __obj, *args, **kwargs), f"calling {name or __obj!r}")
 
     def bound_filters(self) -> None:
@@ -227,9 +239,15 @@ def _bounded_filter(env: BoundedEnvironment, fname: str, func):
                 env._refuse_width(arg, f"the {fname} filter")
         elif fname == "format" and isinstance(value, str):
             env._check_format(value, (*rest, *kwargs.values()), "the format filter (%)")
-        elif fname == "join" and isinstance(value, (list, tuple)):
-            if sum(len(p) for p in value if isinstance(p, str)) > MAX_VALUE:
-                raise TemplateRefused(f"the join filter longer than {MAX_VALUE} characters")
+        elif fname in ("join", "sum") and isinstance(value, (list, tuple, str)):
+            sep = str(rest[0]) if fname == "join" and rest else str(kwargs.get("d", ""))
+            if _joined_length(value, sep) > MAX_VALUE:
+                raise TemplateRefused(f"the {fname} filter would make more than {MAX_VALUE} characters or items")
+        elif fname == "indent" and isinstance(value, str):
+            width = rest[0] if rest else kwargs.get("width", 4)
+            env._refuse_width(width, "the indent filter")
+            if isinstance(width, str) and len(width) * (value.count("\n") + 1) > MAX_VALUE:
+                raise TemplateRefused(f"the indent filter would make more than {MAX_VALUE} characters")
         elif fname == "replace" and isinstance(value, str) and len(rest) >= 2:
             old, new = str(rest[0]), str(rest[1])
             if (value.count(old) if old else len(value) + 1) * len(new) > MAX_VALUE:
@@ -239,6 +257,12 @@ def _bounded_filter(env: BoundedEnvironment, fname: str, func):
     bounded.__name__ = getattr(func, "__name__", fname)
     bounded.__dict__.update(getattr(func, "__dict__", {}))  # keeps jinja2's pass_context/eval_context mark
     return bounded
+
+
+def _joined_length(parts, sep: str = "") -> int:
+    """The length of ``parts`` joined (strings and sequences alike, as ``join`` and ``sum`` make them)."""
+    sizes = [len(p) if isinstance(p, (str, list, tuple)) else 1 for p in parts]
+    return sum(sizes) + len(sep) * max(len(sizes) - 1, 0)
 
 
 def generate_bounded(template, **context) -> str:

@@ -151,6 +151,14 @@ def test_work_without_end_spends_the_step_budget(tvc_doc, tmp_path, text):
         ("{% set s = 'x' * 10000000 %}{{ s.replace('x', 'yy') }}", "str.replace"),
         ("{% set s = 'x' * 10000000 %}{{ (s + s) | upper }}", "upper filter"),
         ("{% set s = 'x' * 10000000 %}{% for i in range(10) %}{{ s }}{% endfor %}", "the document passes"),
+        ("{{ '{a:{b}}'.format_map({'a': 1, 'b': 1000000000}) }}", "str.format"),
+        ("{% set s = 'y' * 10000000 %}{{ s.join('abc') }}", "str.join"),
+        ("{% set s = 'y' * 10000000 %}{{ 'abc' | join(s) }}", "join filter"),
+        ("{% set s = [1] * 10000000 %}{{ [s, s] | sum(start=[]) | length }}", "sum filter"),
+        ("{% set s = 'x' * 10000000 %}{{ ('a\n' * 100) | indent(s) }}", "indent filter"),
+        # what a macro or a {% set %} block prints is joined at once: bounded before the join
+        ("{% set s = 'x' * 10000000 %}{% macro m() %}{{ s }}{{ s }}{% endmacro %}{{ m() | length }}", "macro or block"),
+        ("{% set s = 'x' * 10000000 %}{% set t %}{{ s }}{{ s }}{% endset %}{{ t | length }}", "macro or block"),
     ],
 )
 def test_a_value_too_big_is_refused_before_it_is_made(tvc_doc, tmp_path, text, what):
@@ -159,6 +167,11 @@ def test_a_value_too_big_is_refused_before_it_is_made(tvc_doc, tmp_path, text, w
 
 def test_a_templates_own_error_is_located_not_a_traceback(tvc_doc, tmp_path):
     _refused(tvc_doc, _folder(tmp_path, "line one\n{{ 1 / 0 }}"), "document.md.j2:2", "ZeroDivisionError")
+    # lipsum (megabytes of filler on request) is not there at all; odd names are refused, not a traceback
+    _refused(tvc_doc, _folder(tmp_path, "{{ lipsum(10000000) }}"), "lipsum", "undefined")
+    _refused(tvc_doc, _folder(tmp_path, "{% include 'a\\x00b' %}"), "not a template name")
+    _refused(tvc_doc, _folder(tmp_path, "{% include [42] %}"), "not a template name")
+    _refused(tvc_doc, _folder(tmp_path, "{% include 42 %}"), "document.md.j2:1", "TypeError")
 
 
 def test_ordinary_template_work_stays_allowed(tvc_doc, tmp_path):
