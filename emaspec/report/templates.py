@@ -32,7 +32,7 @@ import jinja2
 from jinja2 import nodes
 from jinja2.compiler import CodeGenerator
 from jinja2.loaders import split_template_path
-from jinja2.runtime import Macro
+from jinja2.runtime import LoopContext, Macro
 from jinja2.sandbox import ImmutableSandboxedEnvironment, SecurityError
 
 MAX_TEMPLATE_BYTES = 1 << 20  # a template file (the shipped ones are about 4 kB)
@@ -203,10 +203,12 @@ class BoundedEnvironment(ImmutableSandboxedEnvironment):
 
     def call(__self, __context, __obj, *args, **kwargs):  # jinja2 names it __self: a keyword may be "self"
         __self.spend(MACRO_STEPS if isinstance(__obj, Macro) else 1)
+        if isinstance(__obj, LoopContext) and args:  # loop(children) in a recursive loop: its items count too
+            args = (__self.bounded_iter(args[0]), *args[1:])
         bound = getattr(__obj, "__wrapped__", __obj)  # the sandbox hands str.format out wrapped
         owner = getattr(bound, "__self__", None)
         name = getattr(bound, "__name__", "")
-        if isinstance(owner, str):
+        if isinstance(owner, (str, bytes)):
             if name in _PADDING:
                 for arg in (*args, *kwargs.values()):
                     __self._refuse_width(arg, f"str.{name}")
@@ -245,8 +247,8 @@ def _bounded_filter(env: BoundedEnvironment, fname: str, func):
                 raise TemplateRefused(f"the {fname} filter would make more than {MAX_VALUE} characters or items")
         elif fname == "indent" and isinstance(value, str):
             width = rest[0] if rest else kwargs.get("width", 4)
-            env._refuse_width(width, "the indent filter")
-            if isinstance(width, str) and len(width) * (value.count("\n") + 1) > MAX_VALUE:
+            width = len(width) if isinstance(width, str) else width if isinstance(width, int) else 0
+            if width * (value.count("\n") + 1) > MAX_VALUE:
                 raise TemplateRefused(f"the indent filter would make more than {MAX_VALUE} characters")
         elif fname == "replace" and isinstance(value, str) and len(rest) >= 2:
             old, new = str(rest[0]), str(rest[1])

@@ -117,9 +117,11 @@ def test_a_template_that_recurses_is_stopped(tvc_doc, tmp_path, text):
         # a macro calling itself twice: 2^40 calls, no loop
         "{% macro f(n) %}{% if n %}{{ f(n - 1) }}{{ f(n - 1) }}{% endif %}{% endmacro %}{{ f(40) }}",
         "{% for x in [1] recursive %}{{ loop(range(100000)) }}{% endfor %}",
+        # 10^10 items two levels deep: each level's items counted, not only the calls
+        "{% for x in [2] recursive %}{% if x %}{{ loop([x - 1] * 100000) }}{% endif %}{% endfor %}",
         "{{ [1] | batch(3) | list }}{% for x in range(99999) %}{{ 'ab'.upper() }}{{ range(99) | list }}{% endfor %}",
     ],
-    ids=["nested-range", "nested-strings", "macro-twice", "recursive-loop", "calls"],
+    ids=["nested-range", "nested-strings", "macro-twice", "recursive-range", "recursive-items", "calls"],
 )
 def test_work_without_end_spends_the_step_budget(tvc_doc, tmp_path, text):
     _refused(tvc_doc, _folder(tmp_path, text), f"more than {templates.MAX_STEPS} steps")
@@ -141,6 +143,7 @@ def test_work_without_end_spends_the_step_budget(tvc_doc, tmp_path, text):
         ("{{ '{:>1000000000}'.format(1) }}", "str.format"),
         ("{{ 'x'.ljust(1000000000) }}", "str.ljust"),
         ("{{ 'x'.zfill(1000000000) }}", "str.zfill"),
+        ("{{ 'x'.encode().ljust(1000000000) }}", "str.ljust"),
         ("{{ 'x' | center(1000000000) }}", "center filter"),
         ("{{ 'x' | indent(1000000000, true) }}", "indent filter"),
         ("{{ [1] | batch(1000000000, 0) | list }}", "batch filter"),
@@ -156,6 +159,7 @@ def test_work_without_end_spends_the_step_budget(tvc_doc, tmp_path, text):
         ("{% set s = 'y' * 10000000 %}{{ 'abc' | join(s) }}", "join filter"),
         ("{% set s = [1] * 10000000 %}{{ [s, s] | sum(start=[]) | length }}", "sum filter"),
         ("{% set s = 'x' * 10000000 %}{{ ('a\n' * 100) | indent(s) }}", "indent filter"),
+        ("{{ ('a\n' * 100000) | indent(1000) }}", "indent filter"),
         # what a macro or a {% set %} block prints is joined at once: bounded before the join
         ("{% set s = 'x' * 10000000 %}{% macro m() %}{{ s }}{{ s }}{% endmacro %}{{ m() | length }}", "macro or block"),
         ("{% set s = 'x' * 10000000 %}{% set t %}{{ s }}{{ s }}{% endset %}{{ t | length }}", "macro or block"),
