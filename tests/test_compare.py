@@ -141,9 +141,10 @@ def test_a_spec_that_did_not_load_is_never_0_errors(cli, tmp_path):
         assert run.code == 1, run.out + run.err
         assert "0 errors" not in run.out + run.err and "Traceback" not in run.out + run.err
         assert f"emaspec: {bad}: cannot be compared: it did not load" in run.err
-    # without the configuration the errors are shown, located
-    run = cli("compare", str(good), str(bad), "--no-reduce", "--no-config")
-    assert run.code == 1 and "bad.yaml:3:1: [error] EMA-SPEC-001" in run.out
+    # without the configuration the errors are shown, located; and no diff is written
+    out = tmp_path / "diff.md"
+    run = cli("compare", str(good), str(bad), "--no-reduce", "--no-config", "-f", "markdown", "-o", str(out))
+    assert run.code == 1 and "bad.yaml:3:1: [error] EMA-SPEC-001" in run.out and not out.exists()
 
 
 def test_a_removed_requirement_is_a_loosening(cli, tmp_path):
