@@ -142,7 +142,11 @@ class BoundedEnvironment(ImmutableSandboxedEnvironment):
     def concat(self, parts):
         """What a macro, a ``{% set %}`` block or a ``{% filter %}`` block printed, joined: bounded."""
         parts = parts if isinstance(parts, list) else list(parts)
-        if sum(len(p) for p in parts if isinstance(p, str)) > MAX_VALUE:
+        try:
+            size = sum(map(len, parts))  # a buffer holds strings (the fast path)
+        except TypeError:
+            size = _joined_length(parts)
+        if size > MAX_VALUE:
             raise TemplateRefused(f"a macro or block prints more than {MAX_VALUE} characters")
         return "".join(parts)
 
@@ -158,6 +162,14 @@ class BoundedEnvironment(ImmutableSandboxedEnvironment):
         return rng
 
     def bounded_iter(self, iterable):
+        """``iterable``, its items spent: all at once where its length is known (a list, a
+        range: the loop runs on it unchanged), else one by one as they come (a generator)."""
+        if isinstance(iterable, (list, tuple, dict, str, range, set, frozenset)):
+            self.spend(len(iterable))
+            return iterable
+        return self._counted(iterable)
+
+    def _counted(self, iterable):
         for item in iterable:
             self.spend()
             yield item
@@ -202,7 +214,12 @@ class BoundedEnvironment(ImmutableSandboxedEnvironment):
         return self.check_size(super().call_binop(context, operator, left, right), f"'{operator}'")
 
     def call(__self, __context, __obj, *args, **kwargs):  # jinja2 names it __self: a keyword may be "self"
-        __self.spend(MACRO_STEPS if isinstance(__obj, Macro) else 1)
+        if getattr(__obj, "__func__", None) is BoundedEnvironment.bounded_iter:  # every for loop: straight on
+            return __obj(*args)
+        if type(__obj) is Macro:  # the shipped templates' calls: the fast path
+            __self.spend(MACRO_STEPS)
+            return __self.check_size(super().call(__context, __obj, *args, **kwargs), "a macro")
+        __self.spend()
         if isinstance(__obj, LoopContext) and args:  # loop(children) in a recursive loop: its items count too
             args = (__self.bounded_iter(args[0]), *args[1:])
         bound = getattr(__obj, "__wrapped__", __obj)  # the sandbox hands str.format out wrapped
