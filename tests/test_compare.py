@@ -222,3 +222,21 @@ def test_a_range_wider_at_one_end_is_more_severe():
     assert _direction(req(-1, 1), req(-0.5, 2)) == ("changed", "more severe")  # narrower below, wider above
     assert _direction(req(-1, 1), req(-0.5, 0.5)) == ("changed", "less severe")
     assert _direction(req(-1, 1), req(-2, 2)) == ("changed", "more severe")
+
+
+def test_a_pairing_across_a_renamed_prefix_that_is_ambiguous_fails(cli, tmp_path):
+    # A names its second step TVC-02-STEP-1; B renames the actuator TVC-02: B's derived
+    # TVC-02-STEP-1-TIME is A's second step as written and A's first across the prefix
+    text = (SPECS / "tvc.yaml").read_text()
+    a = _spec(
+        tmp_path,
+        "a.yaml",
+        text.replace("- {from: 0 deg, to: 1.0 deg,", "- {id: TVC-02-STEP-1, from: 0 deg, to: 1.0 deg,"),
+    )
+    b = _spec(tmp_path, "b.yaml", text.replace("id: TVC-01", "id: TVC-02"))
+    assert cli("check", "--no-config", str(a)).code == 0
+    changes, run = _changes(cli, a, b, "--fail-if-more-severe")
+    for key in ("TVC-02-STEP-1-TIME", "TVC-02-STEP-1-OVERSHOOT"):
+        assert (changes[key]["kind"], changes[key]["severity"]) == ("ambiguous", "ambiguous")
+    assert "could pair with TVC-02-STEP-1-TIME, TVC-01-STEP-1-TIME of A" in changes["TVC-02-STEP-1-TIME"]["quantity"]
+    assert run.code == 1 and "ambiguous in" in run.err and "TVC-02-STEP-1-TIME" in run.err
