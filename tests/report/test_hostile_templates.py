@@ -48,6 +48,10 @@ def test_a_symlink_to_the_environment_is_refused(tvc_doc, tmp_path, monkeypatch)
     os.symlink("/proc/self/environ", folder / "env")
     message = _refused(tvc_doc, folder, "env", "outside the template folder")
     assert "hunter2" not in message
+    # "ignore missing" and a list of names do not turn the refusal into a silent skip
+    for text in ("{% include 'env' ignore missing %}", "{% include ['env', 'other'] %}", "{% import 'env' as e %}"):
+        (folder / "document.md.j2").write_text(text)
+        assert "hunter2" not in _refused(tvc_doc, folder, "outside the template folder")
 
 
 def test_a_symlinked_subfolder_and_a_symlinked_template_are_refused(tvc_doc, tmp_path):
