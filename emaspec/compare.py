@@ -92,14 +92,15 @@ def _direction(req_a, req_b) -> tuple[str, str]:
 def why_not_compiled(path: Path, comp: Compiled) -> str | None:
     """Why a spec has no document to compare, in one line naming it (None when it has one).
 
-    Never "0 errors": a spec that did not load has no document even when the findings that say
-    why were suppressed (``ignore``, ``--ignore``), and compare says so instead of passing."""
+    Never "0 errors": a spec that did not load always shows the errors that say why (they cannot
+    be suppressed); a spec left without a document with no error shown (a cross-check's error
+    suppressed by ``ignore`` or ``--ignore``) is named too, instead of passing."""
     if comp.document is not None:
         return None
     errors = sum(f.level == "error" for f in comp.report.findings)
     if errors:
         return f"{path}: cannot be compared: {errors} error{'s' * (errors != 1)} (above)"
-    return f"{path}: cannot be compared: it did not load, and the findings that say why are suppressed"
+    return f"{path}: cannot be compared: it has no document, and the findings that say why are suppressed"
 
 
 def _candidates(doc_a, doc_b) -> dict[int, list[int]]:

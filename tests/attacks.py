@@ -318,6 +318,8 @@ def journal(rng: random.Random, folder: Path) -> Attack:
         if "/" in name:
             name = f".emaspec-{secrets.token_hex(8)}.journal"
         path = out / name
+        if path.exists() or path.is_symlink():  # the same fixed id drawn twice
+            continue
         how = rng.choice(["file", "file", "file", "symlink", "folder", "fifo"])
         if how == "file":
             path.write_text(json.dumps(entries), encoding="utf-8")

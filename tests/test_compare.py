@@ -130,7 +130,8 @@ def test_a_renamed_actuator_is_reported_and_its_derived_ids_paired_across_the_pr
 
 
 def test_a_spec_that_did_not_load_is_never_0_errors(cli, tmp_path):
-    # its load errors suppressed (a pyproject's ignore): compare says it cannot compare, exit 1
+    # a pyproject's ignore names its load errors, which cannot be ignored (EMA-SPEC-001 stops the
+    # load): compare shows them, located, says it cannot compare, exit 1
     folder = tmp_path / "pr"
     folder.mkdir()
     (folder / "pyproject.toml").write_text('[tool.emaspec]\nignore = ["EMA-SPEC"]\n')
@@ -140,8 +141,9 @@ def test_a_spec_that_did_not_load_is_never_0_errors(cli, tmp_path):
         run = cli("compare", str(a), str(b), "--no-reduce", "--fail-if-more-severe")
         assert run.code == 1, run.out + run.err
         assert "0 errors" not in run.out + run.err and "Traceback" not in run.out + run.err
-        assert f"emaspec: {bad}: cannot be compared: it did not load" in run.err
-    # without the configuration the errors are shown, located; and no diff is written
+        assert "bad.yaml:3:1: [error] EMA-SPEC-001" in run.out and "cannot be ignored" in run.out
+        assert f"emaspec: {bad}: cannot be compared: 1 error (above)" in run.err
+    # without the configuration too; and no diff is written
     out = tmp_path / "diff.md"
     run = cli("compare", str(good), str(bad), "--no-reduce", "--no-config", "-f", "markdown", "-o", str(out))
     assert run.code == 1 and "bad.yaml:3:1: [error] EMA-SPEC-001" in run.out and not out.exists()
