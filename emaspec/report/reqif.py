@@ -46,27 +46,31 @@ MIN_MAX_LENGTH = 32000
 REQUIREMENT_ATTRIBUTES: tuple[tuple[str, str, bool], ...] = (
     ("foreign-id", "ReqIF.ForeignID", False),
     ("name", "ReqIF.Name", False),
+    ("quantity", "Quantity", True),
     ("text", "ReqIF.Text", True),
     ("value", "Value", False),
-    ("unit", "Unit", False),
+    ("minimum", "Minimum", False),
+    ("maximum", "Maximum", False),
+    ("unit", "Unit", True),
     ("bound", "Bound", False),
-    ("rationale", "Rationale", False),
+    ("rationale", "Rationale", True),
     ("verification", "Verification method", False),
-    ("test-profile", "Test profile", False),
-    ("acceptance", "Acceptance criterion", False),
-    ("source", "Source", False),
-    ("derivation", "Derivation", False),
+    ("test-profile", "Test profile", True),
+    ("acceptance", "Acceptance criterion", True),
+    ("source", "Source", True),
+    ("derivation", "Derivation", True),
 )
 SECTION_ATTRIBUTES = (("chapter-name", "ReqIF.ChapterName", False),)
-INFORMATION_ATTRIBUTES = (("name", "ReqIF.Name", False), ("text", "ReqIF.Text", True))
+INFORMATION_ATTRIBUTES = (("text", "ReqIF.Text", True),)
 CANDIDATE_ATTRIBUTES = (
     ("foreign-id", "ReqIF.ForeignID", False),
     ("name", "ReqIF.Name", False),
+    ("quantity", "Quantity", True),
     ("text", "ReqIF.Text", True),
-    ("value", "Value", False),
-    ("source", "Source", False),
-    ("derivation", "Derivation", False),
-    ("status", "Status", False),
+    ("value", "Value", True),
+    ("source", "Source", True),
+    ("derivation", "Derivation", True),
+    ("status", "Status", False),  # StrictDoc's STATUS is single-line; ASCII by construction
 )
 RELATION_TYPES = (("derived-from", "Derived from"), ("covered-by", "Covered by"), ("governs", "Governs"))
 
@@ -135,6 +139,12 @@ def _slug(text: str) -> str:
     return re.sub(r"[^a-z0-9]+", "-", plain(text).lower()).strip("-") or "section"
 
 
+def _xhtml_chars(text: str) -> str:
+    """Plain text as XHTML character data; newline and CR as references, so the file keeps one element a line
+    and no parser drops a CR."""
+    return escape_xhtml(text).replace("\r", "&#13;").replace("\n", "&#10;")
+
+
 def _xhtml_div(body: str) -> str:
     return f"<xhtml:div>{body}</xhtml:div>"
 
@@ -145,12 +155,55 @@ def _xhtml_table(t: Table) -> str:
         "<xhtml:tr>" + "".join(f"<xhtml:td>{inline('xhtml', cell)}</xhtml:td>" for cell in row) + "</xhtml:tr>"
         for row in t.rows
     )
-    return f"<xhtml:table><xhtml:tr>{head}</xhtml:tr>{rows}</xhtml:table>"
+    caption = f"<xhtml:caption>{escape_xhtml(t.caption)}</xhtml:caption>" if t.caption else ""
+    return f"<xhtml:table>{caption}<xhtml:tr>{head}</xhtml:tr>{rows}</xhtml:table>"
 
 
-def _number_and_unit(value: str, unit: str) -> str:
-    """The displayed value without its unit ("70 mm/s" with unit "mm/s" -> "70"), so Value and Unit agree."""
-    return value.replace(f" {unit}", "").strip() if unit else value
+# A number as the document displays it: an optional minus, digits grouped by thin spaces, a fraction.
+_DISPLAYED_NUMBER = re.compile(r"[-\u2212]?\d{1,3}(?:\u2009\d{3})*(?:\d*)(?:\.\d+)?")
+
+
+def _number(text: str) -> str:
+    """A displayed number ("1 740 120", "−6.5") as an xsd:double literal ("1740120", "-6.5"); "" if it is none."""
+    text = text.strip()
+    if not _DISPLAYED_NUMBER.fullmatch(text):
+        return ""
+    return text.replace("\u2009", "").replace("\u2212", "-")
+
+
+def _numbers(value: str, unit: str) -> dict[str, str]:
+    """Value, or Minimum and Maximum for a range ("-25 deg to 20 deg"), as numbers in the unit Unit names.
+
+    A value that is not a number (or two) in ``unit`` gives none: the text still states it.
+    """
+    bare = value.replace(f" {unit}", "") if unit else value
+    parts = bare.split(" to ")
+    numbers = [_number(p) for p in parts]
+    if not all(numbers):
+        return {}
+    if len(numbers) == 1:
+        return {"value": numbers[0]}
+    if len(numbers) == 2:
+        return {"minimum": numbers[0], "maximum": numbers[1]}
+    return {}
+
+
+def _typed(attributes: tuple[tuple[str, str, bool], ...], values: dict[str, str], rich: dict | None = None) -> dict:
+    """{key: (value, xhtml)} in the attributes' order, empty values left out.
+
+    An XHTML attribute's plain text becomes one escaped ``xhtml:div``; ``rich`` gives XHTML already made
+    (a table). A STRING attribute takes what is ASCII by construction only (identifiers, numbers, the
+    document's fixed words): StrictDoc reads STRING values through Python's ``unicode_escape``, which
+    garbles every other character, while it keeps XHTML as written.
+    """
+    rich = rich or {}
+    out = {}
+    for key, _, xhtml in attributes:
+        if key in rich:
+            out[key] = (rich[key], True)
+        elif values.get(key):
+            out[key] = (_xhtml_div(_xhtml_chars(values[key])), True) if xhtml else (values[key], False)
+    return out
 
 
 def render_reqif(doc: Document, creation_time: str) -> str:
@@ -197,7 +250,7 @@ def render_reqif(doc: Document, creation_time: str) -> str:
                 section_id,
                 "section",
                 f"{section.number} {section.title}".strip(),
-                {"chapter-name": (plain(section.title), False)},
+                _typed(SECTION_ATTRIBUTES, {"chapter-name": plain(section.title)}),
             )
         )
         children: list[_Node] = []
@@ -207,7 +260,7 @@ def render_reqif(doc: Document, creation_time: str) -> str:
                     ids.unique("paragraph", *where, str(i + 1)),
                     "information",
                     "",
-                    {"text": (_xhtml_div(inline("xhtml", p)), True)},
+                    _typed(INFORMATION_ATTRIBUTES, {}, {"text": _xhtml_div(inline("xhtml", p))}),
                 )
             )
         for t in section.tables:
@@ -218,7 +271,7 @@ def render_reqif(doc: Document, creation_time: str) -> str:
                     ids.unique("table", *where, _slug(t.title)),
                     "information",
                     t.caption,
-                    {"name": (t.caption, False), "text": (_xhtml_div(_xhtml_table(t)), True)},
+                    _typed(INFORMATION_ATTRIBUTES, {}, {"text": _xhtml_div(_xhtml_table(t))}),
                 )
             )
         for r in section.requirements:
@@ -338,9 +391,10 @@ def _requirement_values(doc: Document, req: Requirement) -> dict:
     where = f"{doc.spec_file}:{req.line}" if doc.spec_file else f"line {req.line}"
     values = {
         "foreign-id": req.id,
-        "name": req.quantity or req.id,
-        "text": _xhtml_div(escape_xhtml(req.text)),
-        "value": _number_and_unit(req.value, req.unit),
+        "name": req.id,
+        "quantity": req.quantity,
+        "text": req.text,
+        **_numbers(req.value, req.unit),
         "unit": req.unit,
         "bound": req.bound,
         "rationale": req.rationale,
@@ -350,23 +404,22 @@ def _requirement_values(doc: Document, req: Requirement) -> dict:
         "source": f"{req.source} ({where})" if req.source else where,
         "derivation": req.derivation,
     }
-    xhtml = {a for a, _, x in REQUIREMENT_ATTRIBUTES if x}
-    return {k: (v, k in xhtml) for k, v in values.items() if v}
+    return _typed(REQUIREMENT_ATTRIBUTES, values)
 
 
 def _candidate_values(c: Candidate) -> dict:
     status = "governs" if c.governs else f"covered by {c.requirement}"
-    text = f"{c.quantity}: {c.value} from {c.source} ({c.derivation}); {status}."
     values = {
         "foreign-id": c.id,
-        "name": c.quantity,
-        "text": _xhtml_div(escape_xhtml(text)),
+        "name": c.id,
+        "quantity": c.quantity,
+        "text": f"{c.quantity}: {c.value} from {c.source} ({c.derivation}); {status}.",
         "value": c.value,
         "source": c.source,
         "derivation": c.derivation,
         "status": status,
     }
-    return {k: (v, k == "text") for k, v in values.items() if v}
+    return _typed(CANDIDATE_ATTRIBUTES, values)
 
 
 def _spec_object(o: _Object, t: str, type_id: str, attr_ids: dict[str, str]) -> Iterator[str]:

@@ -196,30 +196,68 @@ def test_header(bundle):
     assert "specs/tvc.yaml" in header.comment and "0" * 64 in header.comment
 
 
+def _xhtml_text(value: str) -> str:
+    """An XHTML attribute's text: one xhtml:div, its text content with every character as written."""
+    assert value.startswith("<xhtml:div>") and value.endswith("</xhtml:div>"), value
+    return html.unescape(re.sub("<[^>]+>", "", value))
+
+
 def test_requirements_round_trip(bundle):
     objects = [o for o in _content(bundle).spec_objects if _type_name(bundle, o) == "Requirement"]
     assert [o.identifier for o in objects] == [r.id for r in REQS]
+    xhtml = {"Quantity", "ReqIF.Text", "Unit", "Rationale", "Test profile", "Acceptance criterion", "Source"}
+    xhtml.add("Derivation")
     for obj, req in zip(objects, REQS, strict=True):
         values = _values(bundle, obj)
         assert obj.long_name == req.id
         assert obj.last_change == T
+        types = {names: a.attribute_type.name for names, a in zip(values, obj.attributes, strict=True)}
+        assert {k for k, kind in types.items() if kind == "XHTML"} == xhtml & set(values)
+        assert {k for k, kind in types.items() if kind == "STRING"} == set(values) - xhtml
+        text = {k: _xhtml_text(v) if k in xhtml else v for k, v in values.items()}
         # the ReqIF Implementation Guide's standard attributes
-        assert values["ReqIF.ForeignID"] == req.id
-        assert values["ReqIF.Name"] == req.id  # no quantity given: the identifier
-        text = values["ReqIF.Text"]
-        assert text.startswith("<xhtml:div>") and html.unescape(re.sub("<[^>]+>", "", text)) == req.text
-        # Value is the number in the unit Unit names (not "0.12 s" beside "s")
-        assert values.get("Value", "") == req.value.replace(f" {req.unit}", "")
-        assert values.get("Unit", "") == req.unit
-        assert values.get("Rationale", "") == req.rationale  # newline and tab kept
-        assert values["Verification method"] == req.verification
-        assert values["Derivation"] == req.derivation
-        assert values.get("Bound", "") == req.bound
-        assert values.get("Test profile", "") == req.test_profile
-        assert f"specs/tvc.yaml:{req.line}" in values["Source"]
-        assert req.source in values["Source"]
+        assert text["ReqIF.ForeignID"] == req.id
+        assert text["ReqIF.Name"] == req.id
+        assert "Quantity" not in text  # none given
+        assert text["ReqIF.Text"] == req.text
+        assert text.get("Unit", "") == req.unit
+        assert text.get("Rationale", "") == req.rationale  # newline and tab kept
+        assert text["Verification method"] == req.verification
+        assert text["Derivation"] == req.derivation
+        assert text.get("Bound", "") == req.bound
+        assert text.get("Test profile", "") == req.test_profile
+        where = f"specs/tvc.yaml:{req.line}"
+        assert text["Source"] == (f"{req.source} ({where})" if req.source else where)
         # no attribute is empty: one without a value is left out (StrictDoc refuses THE-VALUE="")
-        assert all(v for v in values.values())
+        assert all(v for v in text.values())
+    # Value is the number in the unit Unit names, as an xsd:double literal (not "0.12 s" beside "s")
+    assert [_values(bundle, o).get("Value") for o in objects] == ["0.12", "12", "5", None, None]
+
+
+def test_values_are_numbers():
+    # thin-space grouping and a Unicode minus are display: Value is the bare number; a range is
+    # Minimum and Maximum; a value that is not a number in its unit gives none (the text states it)
+    reqs = (
+        dataclasses.replace(REQS[0], id="N-1", value="1\u2009740\u2009120 cycles", unit="cycles"),
+        dataclasses.replace(REQS[0], id="N-2", value="\u22126.5 deg", unit="deg"),
+        dataclasses.replace(REQS[0], id="N-3", value="-25 deg to 20 deg", unit="deg"),
+        dataclasses.replace(REQS[0], id="N-4", value="193.4 deg/s\u00b2", unit="deg/s\u00b2"),
+        dataclasses.replace(REQS[0], id="N-5", value="about 3 s", unit="s"),
+    )
+    doc = dataclasses.replace(_document(), sections=(Section("3", "Requirements", requirements=reqs),))
+    bundle = reqif_parser.ReqIFParser.parse_from_string(render_reqif(doc, T))
+    numbers = [
+        {k: v for k, v in _values(bundle, o).items() if k in ("Value", "Minimum", "Maximum")}
+        for o in _content(bundle).spec_objects
+        if _type_name(bundle, o) == "Requirement"
+    ]
+    assert numbers == [
+        {"Value": "1740120"},
+        {"Value": "-6.5"},
+        {"Minimum": "-25", "Maximum": "20"},
+        {"Value": "193.4"},
+        {},
+    ]
 
 
 def test_derived_from_is_a_relation(bundle):
@@ -231,7 +269,7 @@ def test_derived_from_is_a_relation(bundle):
 
 def test_escaping_kept_in_the_file(xml):
     assert "&amp;" in xml and "&lt;" in xml and "&quot;" in xml
-    assert "2°" in xml and "5 µm" in xml  # UTF-8, not character references
+    assert "2°" in xml and "<xhtml:div>µm</xhtml:div>" in xml  # UTF-8, not character references
     assert "Peak hinge moment times 1.5.&#10;See" in xml
     # inside the XHTML text the markup of the requirement stays text
     assert "&lt;see 3.1&gt;" in xml and "<see" not in xml
