@@ -1,15 +1,15 @@
-"""The ReqIF of both shipped specs, imported by a real requirements tool: StrictDoc 0.30.
+"""The ReqIF of both shipped specs, imported by a real requirements tool: StrictDoc 0.33.
 
-StrictDoc's ReqIF importer (its P01 profile, what ``strictdoc import reqif`` runs) reads the
+StrictDoc's ReqIF importer (its P01 profile, what ``strictdoc convert`` runs) reads the
 file into its own document tree; every requirement identifier, "shall" text and heading
 level must come through, and importing revision 2 of a spec must change only the
 requirements that changed (a tool then updates them in place: no delete-plus-add).
 
-Known limit of StrictDoc 0.30 itself: it decodes STRING attribute values with Python's
-``unicode_escape`` (strictdoc/helpers/string.py ``unescape``), which garbles any non-ASCII
-character in them ("—" becomes "â\\x80\\x94"); texts are XHTML attributes, which it does not
-pass through that, and identifiers and section titles are ASCII. So the checks below are
-on XHTML texts, identifiers and headings.
+StrictDoc decodes STRING attribute values with Python's ``unicode_escape`` (0.30 and 0.33
+alike, strictdoc/helpers/string.py ``unescape``), which garbles any non-ASCII character in
+them ("—" becomes "â\\x80\\x94"): emaspec writes STRING attributes only for what is ASCII
+by construction and all free text as XHTML, which StrictDoc keeps as written. The round trip
+through StrictDoc's command line, every attribute compared, is test_strictdoc_roundtrip.py.
 """
 
 from __future__ import annotations
@@ -19,7 +19,11 @@ import re
 import shutil
 
 import pytest
-from strictdoc.backend.reqif.reqif_reader import ReqIFReader
+
+try:  # StrictDoc 0.33 (the test extra)
+    from strictdoc.formats.reqif.reqif_reader import ReqIFReader
+except ImportError:  # StrictDoc 0.30
+    from strictdoc.backend.reqif.reqif_reader import ReqIFReader
 
 from emaspec.render import build, outputs_for
 from tests.conftest import SPECS
