@@ -8,11 +8,18 @@ StrictDoc import it as a document and not as a bag of objects:
   document's own numbering since every section 1-6 is there), holding its paragraphs and
   tables ("Information", ``ReqIF.Text`` as XHTML), its requirements, and in the derivation
   annex the candidates of the transient limits;
-- a requirement is a SPEC-OBJECT of type "Requirement" whose IDENTIFIER and
-  ``ReqIF.ForeignID`` are the requirement's identifier (stable across revisions:
-  emaspec.spec.ids), with ``ReqIF.Name`` (what it bounds), ``ReqIF.Text`` (the "shall"
-  sentence, XHTML) and the document's other fields as strings; ``Value`` is the number in
-  the unit ``Unit`` says;
+- a requirement is a SPEC-OBJECT of type "Requirement" whose IDENTIFIER, ``ReqIF.ForeignID``
+  and ``ReqIF.Name`` are the requirement's identifier (stable across revisions:
+  emaspec.spec.ids), with ``Quantity`` (what it bounds), ``ReqIF.Text`` (the "shall" sentence)
+  and the document's other fields; ``Value`` is the bare number (an xsd:double literal, no
+  digit grouping; a range is ``Minimum`` and ``Maximum``) in the unit ``Unit`` names;
+- free text is XHTML; a STRING attribute holds only what is ASCII by construction (identifiers,
+  numbers, the document's fixed words). StrictDoc (0.30 to 0.33) reads STRING values through
+  Python's ``unicode_escape``, which garbles every other character whatever the XML says
+  (a character reference too: the parser resolves it first); XHTML it keeps as written. The
+  numbers are STRING and not REAL because StrictDoc refuses a file with an
+  ATTRIBUTE-DEFINITION-REAL (NotImplementedError), and ``ReqIF.Name`` is the identifier
+  because StrictDoc shows an XHTML name with its tags as the title;
 - SPEC-RELATIONS carry the traceability: "Derived from" (a requirement to the ones it is
   derived from), "Covered by" and "Governs" (a candidate to its requirement);
 - no attribute is empty (an attribute without a value is left out), CREATION-TIME and every

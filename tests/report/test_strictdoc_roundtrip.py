@@ -22,6 +22,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from xml.sax.saxutils import escape
 
 import pytest
 from lxml import etree
@@ -51,10 +52,25 @@ def _run(args: list[str], cwd: Path) -> None:
     assert "error:" not in done.stdout + done.stderr, done.stdout[-3000:] + done.stderr[-3000:]
 
 
+def _canonical(xhtml: str) -> str:
+    """XHTML in one spelling (C14N 2.0): the same elements and characters, however they were escaped."""
+    return etree.canonicalize(f"<r>{xhtml}</r>")
+
+
 def _exported_xhtml(value: str) -> str:
-    """What StrictDoc's ReqIF carries for an HTML field: its source as the text of xhtml:p paragraphs."""
-    root = etree.fromstring(value.encode())
-    return "\n\n".join("".join(p.itertext()) for p in root)
+    """The HTML field StrictDoc kept, from the XHTML its ReqIF export writes for it (namespace stripped).
+
+    StrictDoc writes each paragraph of the field as an xhtml:p: 0.33 puts the field's HTML source in it as
+    text, 0.30 the HTML itself as elements.
+    """
+    paragraphs = []
+    for p in etree.fromstring(value.encode()):
+        if len(p):
+            inner = escape(p.text or "") + "".join(etree.tostring(c, encoding="unicode") for c in p)
+        else:
+            inner = p.text or ""
+        paragraphs.append(inner)
+    return _canonical("\n\n".join(paragraphs))
 
 
 def _outline(path: Path, exported: bool) -> list:
@@ -74,7 +90,7 @@ def _outline(path: Path, exported: bool) -> list:
         for a in obj.attributes:
             if a.attribute_type.name == "XHTML":
                 xhtml = a.value_stripped_xhtml  # the XHTML without its namespace prefix, as StrictDoc reads it
-                values[names[a.definition_ref]] = _exported_xhtml(xhtml) if exported else xhtml
+                values[names[a.definition_ref]] = _exported_xhtml(xhtml) if exported else _canonical(xhtml)
             else:
                 assert a.attribute_type.name == "STRING"
                 values[names[a.definition_ref]] = a.value
@@ -126,7 +142,10 @@ def test_round_trip_keeps_every_object_attribute_character_and_relation(written,
     requirements = [values["ReqIF.ForeignID"] for _, kind, values in theirs[1] if kind == "Requirement"]
     assert requirements == [r.id for r in doc.requirements()]
     assert {(r.id, target, "Derived from") for r in doc.requirements() for target in r.derived_from} <= set(theirs[2])
-    (html,) = (tmp_path / "out" / "html").rglob(f"*{doc.title.split(' (')[0].replace(' ', '_')}*.sdoc.html")
+    # the document's page: named after the SDoc file, "<stem>.html" (0.30) or "<stem>.sdoc.html" (0.33)
+    (sdoc,) = (tmp_path / "sdoc").glob("*.sdoc")
+    names = (f"{sdoc.stem}.html", f"{sdoc.name}.html")
+    (html,) = (p for p in (tmp_path / "out" / "html").rglob("*.html") if p.name in names)
     page = html.read_text(encoding="utf-8")
     for r in doc.requirements():
         assert r.id in page
