@@ -136,7 +136,7 @@ def test_reqif_forges_nothing(hostile):
     root = ET.fromstring(xml.encode())  # well formed
     xhtml = "{http://www.w3.org/1999/xhtml}"
     tags = {e.tag.removeprefix(xhtml) for e in root.iter() if e.tag.startswith(xhtml)}
-    assert tags <= {"div", "table", "tr", "th", "td", "strong"}  # no script, img, a
+    assert tags <= {"div", "table", "caption", "tr", "th", "td", "strong"}  # no script, img, a
     assert "&lt;script&gt;alert(1)" in xml
 
 
