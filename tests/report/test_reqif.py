@@ -377,3 +377,26 @@ def test_empty_document():
     assert bundle.exceptions == []
     (spec,) = _content(bundle).specifications
     assert [bundle.get_spec_object_by_ref(h.spec_object).long_name for h in spec.children] == ["1 Scope"]
+
+
+def test_string_attributes_are_ascii_and_free_text_xhtml():
+    # StrictDoc garbles any non-ASCII character of a STRING value (it reads them through unicode_escape):
+    # free text, captions and quantities included, is XHTML; what is STRING is ASCII
+    req = dataclasses.replace(
+        REQS[0], id="X-1", quantity="least gain, 0–1 Hz", value="1\u2009740\u2009120 cycles", unit="cycles"
+    )
+    table = Table("Mission — extremes", ("a",), (("µ",),), number=6)
+    doc = dataclasses.replace(
+        _document(), sections=(Section("3", "Requirements", tables=(table,), requirements=(req, *REQS[1:])),)
+    )
+    xml = render_reqif(doc, T)
+    root = ET.fromstring(xml)
+    strings = [e.get("THE-VALUE") for e in root.iter(f"{{{REQIF_NAMESPACE}}}ATTRIBUTE-VALUE-STRING")]
+    assert strings and all(s.isascii() for s in strings)
+    assert "<xhtml:caption>Table 6 — Mission — extremes</xhtml:caption>" in xml
+    bundle = reqif_parser.ReqIFParser.parse_from_string(xml)
+    (obj,) = (o for o in _content(bundle).spec_objects if o.identifier == "X-1")
+    values = _values(bundle, obj)
+    assert values["Quantity"] == "<xhtml:div>least gain, 0–1 Hz</xhtml:div>"
+    assert values["ReqIF.Name"] == "X-1" and values["Value"] == "1740120"
+    _validate_against_schema(xml)
