@@ -14,7 +14,7 @@ StrictDoc import it as a document and not as a bag of objects:
   and the document's other fields; ``Value`` is the bare number (an xsd:double literal, no
   digit grouping; a range is ``Minimum`` and ``Maximum``) in the unit ``Unit`` names;
 - free text is XHTML; a STRING attribute holds only what is ASCII by construction (identifiers,
-  numbers, the document's fixed words). StrictDoc (0.30 to 0.33) reads STRING values through
+  numbers, the document's fixed words). StrictDoc (0.30.4 and 0.33.0) reads STRING values through
   Python's ``unicode_escape``, which garbles every other character whatever the XML says
   (a character reference too: the parser resolves it first); XHTML it keeps as written. The
   numbers are STRING and not REAL because StrictDoc refuses a file with an
