@@ -24,8 +24,8 @@ import re
 from emaspec import __version__
 from emaspec.analyses.constraints import parse_path, path_text
 from emaspec.reduction import bench
+from emaspec.report import citations, spectra
 from emaspec.report import document_figures as dfig
-from emaspec.report import spectra
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.limits import limits_section
 from emaspec.report.model import (
@@ -40,6 +40,7 @@ from emaspec.report.model import (
     Signature,
     Strong,
     Table,
+    plain,
 )
 from emaspec.spec import ids
 from emaspec.spec.model import Spec
@@ -193,8 +194,7 @@ def build_document(
     control = _control(spec)
     title = one_line(spec.document.title) if spec.document and spec.document.title else None
     sections = [
-        _scope(spec),
-        _applicable(spec_file, reduced, reduced_note),
+        _scope(spec, spec_file, numbered, reduced),
         Section(
             "3",
             "Requirements",
@@ -209,6 +209,8 @@ def build_document(
     sections.append(_verification(reqs))
     sections.append(_packaging())
     sections.append(_notes(b, dyn, kin, arch, reduced, reqs, figures))
+    # section 2 lists what the others cite, and nothing else
+    sections.insert(1, _applicable(spec_file, reduced, reduced_note, citations.cited(document_texts(sections))))
     doc = Document(
         title=title or f"{one_line(spec.actuator.name)} ({spec.actuator.id}) — requirements specification",
         actuator_id=spec.actuator.id,
@@ -310,30 +312,58 @@ def _subject(spec: Spec, control: Control) -> str:
 # ---- 1, 2 ----------------------------------------------------------------------------------
 
 
-def _scope(spec: Spec) -> Section:
-    a = spec.actuator
+def _scope(spec: Spec, spec_file: str, numbered, reduced) -> Section:
+    """What this document covers, from this spec alone: its document section's scope, the actuator's
+    description, the requirement sections it has, and (only with a mission) how missions enter it."""
+    a, d = spec.actuator, spec.document
+    issuer = f" It is issued by {one_line(d.organisation)}." if d is not None and d.organisation else ""
     text = [
         f"This specification states the requirements of the {one_line(a.name)} ({a.id}), a {a.motion} "
-        "electromechanical actuator, for its supplier."
+        f"electromechanical actuator, for its supplier.{issuer}"
     ]
+    if d is not None and d.scope:
+        text.extend(paragraphs(d.scope))
     if a.description:
         text.extend(paragraphs(a.description))
-    text.append(
-        "It was compiled by emaspec from the aircraft maker's requirement spec; mission profiles enter it "
-        "only as equivalent simplified profiles, never as recorded samples."
-    )
+    covered = [f"{s.title.lower()} ({s.number})" for s in numbered]
+    if covered:
+        listed = ", ".join(covered[:-1]) + " and " + covered[-1] if len(covered) > 1 else covered[0]
+        text.append(f"Its requirements (section 3) cover {listed}.")
+    compiled = f"It was compiled by emaspec from the requirement spec {spec_file}"
+    if spec.mission is not None and spec.mission.profiles:
+        compiled += (
+            "; its recorded mission profiles enter it only as equivalent simplified profiles, never as recorded samples"
+        )
+        if reduced is None:
+            compiled += " (none was reduced for this document)"
+    text.append(compiled + ".")
     return Section("1", "Scope", tuple(text))
 
 
-def _applicable(spec_file: str, reduced, reduced_note: str | None = None) -> Section:
-    rows = [
-        ("Requirement spec", spec_file),
-        (
-            "Method",
-            "Mission profiles analysis: guidelines to aircraft "
-            "actuators new technology specification (the emaspec paper)",
-        ),
-    ]
+def document_texts(sections) -> list[str]:
+    """Every text a reader sees in ``sections``: titles, paragraphs, table and figure texts, requirements."""
+    out: list[str] = []
+    for top in sections:
+        for s in top.walk():
+            out.append(s.title)
+            out.extend(plain(p) for p in s.paragraphs)
+            for t in s.tables:
+                out.append(t.title)
+                out.extend(t.columns)
+                out.extend(plain(cell) for row in t.rows for cell in row)
+            out.extend(f.title for f in s.figures)
+            for r in s.requirements:
+                out.extend((r.text, r.rationale, r.derivation, r.acceptance, r.test_profile, r.quantity))
+            for c in s.candidates:
+                out.extend((c.quantity, c.value, c.source, c.derivation))
+    return out
+
+
+def _applicable(
+    spec_file: str, reduced, reduced_note: str | None = None, cited: tuple[citations.Citable, ...] = ()
+) -> Section:
+    rows = [("Requirement spec", spec_file)]
+    rows.extend((c.kind, c.reference) for c in cited)
     if reduced is not None:
         for p in reduced.profiles:
             rows.append(
@@ -771,9 +801,17 @@ def _thermal_limit(duty) -> str:
     c = 273.15
     return (
         f"a winding temperature of {_g(duty.temperature_limit - c)} °C "
-        f"({duty.temperature_limit_source.replace('degC', '°C')}) at an "
+        f"({_cite_insulation(duty.temperature_limit_source.replace('degC', '°C'))}) at an "
         f"ambient temperature of {_g(duty.ambient_temperature - c)} °C"
     )
+
+
+def _cite_insulation(source: str) -> str:
+    """The reduced document's words for a class limit, with the standards they come from cited:
+    "insulation class F: 155 °C less its 10 K hot-spot allowance" -> "insulation class F of IEC 60085:
+    155 °C less its 10 K hot-spot allowance of IEC 60034-1"."""
+    source = re.sub(r"^(insulation class \w+):", rf"\1 of {citations.IEC_60085.ref}:", source)
+    return re.sub(r"hot-spot allowance$", f"hot-spot allowance of {citations.IEC_60034_1.ref}", source)
 
 
 def _endurance(b: _Builder) -> Section | None:

@@ -20,6 +20,7 @@ import math
 
 from emaspec.reduced import SIGNIFICANT
 from emaspec.reduction import bench
+from emaspec.report.citations import ASTM_E1049, ISO_3408_5
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.model import Requirement, Table
 from emaspec.spec import ids
@@ -70,7 +71,7 @@ def dynamic_load_requirement(b, reduced, derived_from: tuple[str, ...]) -> Requi
         ids.dynamic_load_id(b.spec),
         ("mission", "profiles"),
         f"The rolling screw shall have a basic dynamic load rating C_a (the catalogue value for 10^6 "
-        f"revolutions at 90 % reliability, ISO 3408-5) of at least {limit}: the life's {turns} screw "
+        f"revolutions at 90 % reliability, {ISO_3408_5.ref}) of at least {limit}: the life's {turns} screw "
         f"revolutions under the equivalent dynamic load F_RMC = {show(dl.f_rmc, lu)}.",
         limit,
         shown_unit(limit),
@@ -79,8 +80,9 @@ def dynamic_load_requirement(b, reduced, derived_from: tuple[str, ...]) -> Requi
         f"is the root mean cube of the actuator load over the {distance(dl.distance, reduced.position_unit)} "
         f"travelled.{stated}",
         "analysis",
-        "F_RMC = (integral |F|^3 |V| dt / integral |V| dt)^(1/3); C_a >= F_RMC (L / 10^6)^(1/3), ISO 3408-5",
-        acceptance="The screw's catalogue basic dynamic load rating C_a (ISO 3408-5) is at least the stated value.",
+        f"F_RMC = (integral |F|^3 |V| dt / integral |V| dt)^(1/3); C_a >= F_RMC (L / 10^6)^(1/3), {ISO_3408_5.ref}",
+        acceptance=f"The screw's catalogue basic dynamic load rating C_a ({ISO_3408_5.ref}) is at least the stated "
+        "value.",
         quantity="basic dynamic load rating",
         si=dl.rating,
         si_unit=lu,
@@ -145,7 +147,7 @@ def spectrum_table(c, what: str, unit: str) -> Table | None:
         for k in sorted(by_range)
     )
     return Table(
-        f"Rainflow count of the actuator {what} over the life by range (ASTM E1049-85; bins of "
+        f"Rainflow count of the actuator {what} over the life by range ({ASTM_E1049.ref}; bins of "
         f"{width_text(c.width, unit)})",
         ("range", "cycles", "cycles of at least this range"),
         rows,
@@ -168,7 +170,7 @@ def cycles_paragraph(reduced) -> str | None:
             f"(k − {(len(c.mean_edges) - 1) // 2}) w)"
         )
     return (
-        "The actuator load and stroke are counted in cycles by the rainflow method (ASTM E1049-85, a half cycle "
+        f"The actuator load and stroke are counted in cycles by the rainflow method ({ASTM_E1049.ref}, a half cycle "
         "counting 0.5), each flight phase as one series in time order and each flight as one series, times "
         f"its flights over the life: {'; '.join(parts)}. The full matrices are in the reduced document."
     )

@@ -903,6 +903,12 @@ class DocumentControl(_Section):
     distribution: str | None = Field(
         None, max_length=1000, description="Distribution statement, e.g. who may receive the document."
     )
+    scope: str | None = Field(
+        None,
+        max_length=4000,
+        description="What the document is for, in the issuer's words (paragraphs at blank lines): the first "
+        "text of 1 Scope, before what the spec's sections cover.",
+    )
     prepared_by: People = Field(default_factory=list, description="Who prepared it: {name, role}, or a list.")
     checked_by: People = Field(default_factory=list, description="Who checked it: {name, role}, or a list.")
     approved_by: People = Field(default_factory=list, description="Who approved it: {name, role}, or a list.")

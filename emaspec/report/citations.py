@@ -1,0 +1,66 @@
+"""The documents the requirements document may cite, each with its edition (section 2 lists them).
+
+Every place that cites a document writes its ``ref`` (``f"... ({ISO_3408_5.ref})"``); the builder
+lists in "Applicable documents" exactly the documents whose ``ref`` the rendered text contains
+(``cited``), so a document that cites nothing from a standard does not list it, and a cited one is
+never missing. The paper is cited as "paper" ("paper eq 17", "paper fig 7").
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Citable:
+    """A document the text may cite: ``ref`` as the text cites it, its full reference with its edition."""
+
+    ref: str  # as the text writes it, e.g. "ISO 3408-5"
+    kind: str  # the first column of the applicable-documents table: "Standard", "Method"
+    reference: str  # title, edition, publisher: what a reader needs to obtain the very edition
+
+    @property
+    def pattern(self) -> re.Pattern[str]:
+        # a whole word: "ISO 3408-5" is not found inside "ISO 3408-50"
+        return re.compile(rf"(?<![\w-]){re.escape(self.ref)}(?![\w-])")
+
+
+PAPER = Citable(
+    "paper",
+    "Method",
+    'A. Reysset, M. Budinger, J.-C. Maré, "Mission profiles analysis: guidelines to aircraft actuators new '
+    'technology specification", conference paper, September 2014, Université de Toulouse, INSA/UPS, '
+    'Institut Clément Ader (cited as "paper")',
+)
+ISO_3408_5 = Citable(
+    "ISO 3408-5",
+    "Standard",
+    "ISO 3408-5:2006, Ball screws — Part 5: Static and dynamic axial load ratings and operational life "
+    "(first edition, 2006)",
+)
+ASTM_E1049 = Citable(
+    "ASTM E1049-85",
+    "Standard",
+    "ASTM E1049-85 (reapproved 2017), Standard Practices for Cycle Counting in Fatigue Analysis (rainflow "
+    "counting, section 5.4.4)",
+)
+IEC_60085 = Citable(
+    "IEC 60085",
+    "Standard",
+    "IEC 60085:2007, Electrical insulation — Thermal evaluation and designation (edition 4.0, 2007)",
+)
+IEC_60034_1 = Citable(
+    "IEC 60034-1",
+    "Standard",
+    "IEC 60034-1:2022, Rotating electrical machines — Part 1: Rating and performance (edition 14.0, 2022)",
+)
+
+# in the order section 2 lists them
+REGISTRY: tuple[Citable, ...] = (PAPER, ISO_3408_5, ASTM_E1049, IEC_60085, IEC_60034_1)
+
+
+def cited(texts) -> tuple[Citable, ...]:
+    """The registry's documents that any of ``texts`` cites, in the registry's order."""
+    texts = list(texts)
+    return tuple(c for c in REGISTRY if any(c.pattern.search(t) for t in texts))
