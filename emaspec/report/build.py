@@ -200,7 +200,8 @@ def build_document(
             "Requirements",
             (
                 'Each requirement below is one sentence with "shall". Its identifier names what it is about, '
-                "not its value: it stays the same across the revisions that keep that meaning.",
+                "not its value: it stays the same across the revisions that keep that meaning. Where each comes "
+                "from (the spec path and line, the derivation) is in the traceability annex (section 6).",
             ),
             subsections=numbered,
         ),
@@ -585,7 +586,7 @@ def _derived(b: _Builder, dyn, verification, unit, figures: bool = True) -> Sect
     ]
     figs = ()
     if verification is not None and not verification.unresolved:
-        paras.append("Informative: " + _verified_limits(verification, unit))
+        paras.append("Informative: " + _verified_limits(b, verification, unit))
         if figures:
             figs = tuple(f for f in (dfig.pass_region_figure(verification, unit, verification.stated),) if f)
     return Section(
@@ -909,15 +910,16 @@ def _filtered(reduced) -> str:
     )
 
 
-def _verified_limits(v, unit: str) -> str:
+def _verified_limits(b: _Builder, v, unit: str) -> str:
     """What the time-domain simulation of the saturated model (paper fig 7) shows, in one paragraph."""
     if v.failing_unsaturated:
         c = v.failing_unsaturated[0]
-        return f"The saturated model (paper fig 7) misses {c.path} even where it never saturates."
+        return f"The saturated model (paper fig 7) misses {b.cite_text(c.path)} even where it never saturates."
     if v.linear_only:
         x = v.linear_only[0]
         return (
-            f"No pair of speed and acceleration limits lets the saturated model (paper fig 7) meet {x.path}: "
+            "No pair of speed and acceleration limits lets the saturated model (paper fig 7) meet "
+            f"{b.cite_text(x.path)}: "
             f"it meets it only where it never saturates on that step, which takes at least "
             f"{show(x.speed, f'{unit}/s')} and {show(x.acceleration, f'{unit}/s^2')}."
         )
@@ -930,8 +932,8 @@ def _verified_limits(v, unit: str) -> str:
         f"acceleration bounds. Over a grid of limits it meets every requirement from "
         f"{show(p.speed, f'{unit}/s')} and {show(p.acceleration, f'{unit}/s^2')} "
         f"({_g(p.speed_factor)} and {_g(p.acceleration_factor)} times these bounds), the least pair by the "
-        f"largest of the two factors: below it the speed limit misses {p.speed_bounded_by} and the "
-        f"acceleration limit {p.acceleration_bounded_by}."
+        f"largest of the two factors: below it the speed limit misses {b.cite_text(p.speed_bounded_by)} and the "
+        f"acceleration limit {b.cite_text(p.acceleration_bounded_by)}."
     )
 
 

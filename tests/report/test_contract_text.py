@@ -118,3 +118,49 @@ def test_the_scope_is_the_specs_own(docs, tmp_path):
     assert doc is not None, report.findings
     assert scope(doc)[1:3] == ["Thrust vector control of the upper stage.", "Qualification *only*."]
     assert "Qualification \\*only\\*." in markdown(doc, "tvc")  # free text, escaped
+
+
+def trace_rows(doc) -> dict[str, tuple]:
+    annex = next(s for s in doc.all_sections() if s.title == "Traceability")
+    return {row[0]: row for row in annex.tables[0].rows}
+
+
+def test_shall_sentences_carry_ids_and_their_paths_and_lines_are_in_the_annex(docs):
+    for name, doc in docs.items():
+        md = markdown(doc, name)
+        trace = trace_rows(doc)
+        for r in doc.requirements():
+            # the requirement as every format prints it: its ID, its sentence, its verification method
+            md_line = next(line for line in md.splitlines() if line.startswith(f"- **{r.id}** "))
+            assert md_line.endswith(f"*(verification: {r.verification})*"), md_line
+            assert ", line " not in md_line and f"`{r.source}`" not in md_line
+            # and where it comes from, in the traceability annex, to the line
+            assert trace[r.id][:4] == (r.id, f"{name}.yaml:{r.line}", r.source, r.derivation)
+            assert r.line > 0 and r.source
+        html = outputs_for(doc, name, "html", None)[f"{name}.html"].decode()
+        assert ", line " not in html.split('id="s6')[0].split('id="s3"')[1]
+    # ReqIF and JSON keep the trace as attributes
+    tvc = docs["tvc"]
+    reqif = outputs_for(tvc, "tvc", "reqif", None)["tvc.reqif"].decode()
+    step = next(r for r in tvc.requirements() if r.id == "TVC-01-STEP-2-TIME")
+    assert f'THE-VALUE="{step.source} (tvc.yaml:{step.line})"' in reqif
+    import json
+
+    dumped = json.loads(outputs_for(tvc, "tvc", "json", None)["tvc.json"])
+    reqs = [r for s in dumped["sections"] for x in _walk(s) for r in x["requirements"]]
+    assert {"id": step.id, "source": step.source, "line": step.line}.items() <= next(
+        r for r in reqs if r["id"] == step.id
+    ).items()
+
+
+def _walk(s: dict):
+    yield s
+    for x in s["subsections"]:
+        yield from _walk(x)
+
+
+def test_the_verified_limits_name_requirements_not_paths(docs):
+    derived = next(s for s in docs["tvc"].all_sections() if s.title == "Derived model (informative)")
+    assert derived.paragraphs[1].endswith(
+        "below it the speed limit misses TVC-01-STEP-4-TIME and the acceleration limit TVC-01-STEP-4-TIME."
+    )
