@@ -24,8 +24,8 @@ document:                       # document control: the title block and the revi
   checked_by: [{name: B. Leroy, role: Flight controls lead}]
   approved_by: [{name: C. Duval, role: "Chief engineer, flight controls"}]
   revisions:                    # oldest first; the last one is this document's revision and date
-    - {revision: A, date: 2026-03-02, description: First issue for the supplier consultation.}
-    - {revision: B, date: 2026-06-15, description: Stall load and acceleration limits added; life 20 000 flights.}
+    - {revision: A, date: 2026-03-02, description: First issue for the supplier consultation., author: A. Martin}
+    - {revision: B, date: 2026-06-15, description: Stall load and acceleration limits added; life 20 000 flights., author: A. Martin}
 
 dynamics:
   at: actuator                  # positions below are rod positions

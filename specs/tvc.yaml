@@ -11,7 +11,7 @@ document:
   organisation: Example launcher programme
   prepared_by: {name: A. Martin, role: Actuation systems engineer}
   revisions:
-    - {revision: A, date: 2026-05-04, description: "Paper 4.1.2, tables 1 and 2, as written there."}
+    - {revision: A, date: 2026-05-04, description: "Paper 4.1.2, tables 1 and 2, as written there.", author: A. Martin}
 dynamics:
   damping: 0.7
   harmonic:

@@ -262,19 +262,21 @@ def _number_tables_and_figures(doc: Document) -> Document:
 
 # ---- document control --------------------------------------------------------------------------
 
+SIGNATURE_ACTIONS = ("Prepared by", "Checked by", "Approved by")
+
 
 def _control(spec: Spec) -> Control:
     d = spec.document
+    blank = tuple(Signature(action, "", "") for action in SIGNATURE_ACTIONS)
     if d is None:
-        return Control("", "", "draft", "", "", "")
+        return Control("", "", "draft", "", "", "", blank)
+    # every action has its line to sign, with an empty name where the document section names nobody
     signatures = tuple(
-        Signature(action, one_line(p.name), one_line(p.role or ""))
-        for action, people in (
-            ("Prepared by", d.prepared_by),
-            ("Checked by", d.checked_by),
-            ("Approved by", d.approved_by),
+        s
+        for action, people in zip(SIGNATURE_ACTIONS, (d.prepared_by, d.checked_by, d.approved_by), strict=True)
+        for s in (
+            [Signature(action, one_line(p.name), one_line(p.role or "")) for p in people] or [Signature(action, "", "")]
         )
-        for p in people
     )
     history = tuple(
         RevisionEntry(one_line(r.revision), r.date.isoformat(), one_line(r.description), one_line(r.author or ""))

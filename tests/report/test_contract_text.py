@@ -164,3 +164,44 @@ def test_the_verified_limits_name_requirements_not_paths(docs):
     assert derived.paragraphs[1].endswith(
         "below it the speed limit misses TVC-01-STEP-4-TIME and the acceleration limit TVC-01-STEP-4-TIME."
     )
+
+
+def test_the_title_block_has_lines_to_sign_and_says_what_was_not_given(docs, tmp_path):
+    md = markdown(docs["tvc"], "tvc")
+    head = md.split("**Contents**")[0]
+    assert "| Classification | not given |\n" in head and "**Distribution:** not given\n" in head
+    assert (
+        "| | name | role | signature | date |\n|---|---|---|---|---|\n"
+        "| Prepared by | A. Martin | Actuation systems engineer | | |\n"
+        "| Checked by | not given | — | | |\n"
+        "| Approved by | not given | — | | |\n"
+    ) in head
+    # the revision's author, from document.revisions[].author
+    assert "| A | 2026-05-04 | Paper 4.1.2, tables 1 and 2, as written there. | A. Martin |\n" in head
+    ail = markdown(docs["aileron"], "aileron").split("**Contents**")[0]
+    assert "| Classification | Company confidential |\n" in ail
+    assert "| Approved by | C. Duval | Chief engineer, flight controls | | |\n" in ail
+    # a revision without an author says so; a spec without a document section still has its lines to sign
+    text = (SPECS / "tvc.yaml").read_text().replace(", author: A. Martin}", "}")
+    (tmp_path / "tvc.yaml").write_text(text)
+    _, doc = build(tmp_path / "tvc.yaml", figures=False)
+    assert "as written there. | not given |\n" in markdown(doc, "tvc")
+    text = re.sub(r"^document:\n(  .*\n|    .*\n)+", "", (SPECS / "tvc.yaml").read_text(), flags=re.M)
+    (tmp_path / "tvc.yaml").write_text(text)
+    _, doc = build(tmp_path / "tvc.yaml", figures=False)
+    assert "| Prepared by | not given | — | | |\n| Checked by | not given | — | | |\n" in markdown(doc, "tvc")
+    assert "No revision history is recorded" in markdown(doc, "tvc")
+    html = outputs_for(docs["tvc"], "tvc", "html", None)["tvc.html"].decode()
+    assert "<tr><th>Checked by</th><td>not given</td><td>—</td><td></td><td></td></tr>" in html
+
+
+def test_the_pdf_page_header_carries_the_classification(docs):
+    from io import BytesIO
+
+    pypdf = pytest.importorskip("pypdf")
+    pdf = pypdf.PdfReader(BytesIO(outputs_for(docs["aileron"], "aileron", "pdf", None)["aileron.pdf"]))
+    for page in pdf.pages[1:3]:
+        first = page.extract_text().splitlines()[0]
+        assert first.startswith("Company confidential") and "AIL-01-RS-001 revision B" in first, first
+    tvc = pypdf.PdfReader(BytesIO(outputs_for(docs["tvc"], "tvc", "pdf", None)["tvc.pdf"]))
+    assert "confidential" not in tvc.pages[1].extract_text().splitlines()[0]
