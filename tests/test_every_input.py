@@ -91,7 +91,7 @@ ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
     ("mission", "equivalents", "sine_id"): ("AIL-01-FATIGUE", ()),
     ("mission", "equivalents", "step_id"): ("AIL-01-STALL", ()),
     ("document", "title"): ("Aileron EMA requirements", ()),
-    ("document", "revisions", "*", "author"): ("A. Martin", ()),
+    ("document", "scope"): ("For the supplier consultation of the outboard aileron.", ()),
     ("architecture", "screw_pitch"): ("4 mm", ()),
     ("architecture", "inertia_threshold"): ("0.5 %", ()),
 }

@@ -340,7 +340,73 @@ def _scope(spec: Spec, spec_file: str, numbered, reduced) -> Section:
         if reduced is None:
             compiled += " (none was reduced for this document)"
     text.append(compiled + ".")
-    return Section("1", "Scope", tuple(text))
+    return Section("1", "Scope", tuple(text), subsections=(_definitions(spec, reduced),))
+
+
+def _definitions(spec: Spec, reduced) -> Section:
+    """Frames, signs and units, from the frames this spec uses: what a signed value of section 3 means."""
+    linear = spec.actuator.motion == "linear"
+    kin, dyn, lim = spec.kinematics, spec.dynamics, spec.limits
+    hinge = kin is not None or (dyn is not None and dyn.at == "hinge") or (lim is not None and lim.hinge is not None)
+    zero = "the position at zero surface deflection" if kin is not None else "the position of zero demand"
+    if linear:
+        rows = [
+            ("actuator position x", "actuator output", f"in extension, from {zero}", "mm"),
+            ("actuator speed, acceleration", "actuator output", "in extension", "mm/s, mm/s²"),
+            (
+                "actuator load F",
+                "actuator output",
+                "the force the actuator applies, positive when it pushes (in extension); a negative load pulls",
+                "N, kN",
+            ),
+        ]
+    else:
+        rows = [
+            ("output angle θ", "actuator output", f"in the sense of a positive demand, from {zero}", "deg"),
+            ("output speed, acceleration", "actuator output", "in the sense of θ", "deg/s, deg/s²"),
+            ("output torque", "actuator output", "the torque the actuator applies, positive in the sense of θ", "N·m"),
+        ]
+    if hinge:
+        rows += [
+            ("surface deflection β", "hinge", "turning the arm counter-clockwise", "deg"),
+            ("hinge rate, acceleration", "hinge", "in +β", "deg/s, deg/s²"),
+            ("hinge moment T", "hinge", "the moment the actuator applies to the surface, positive in +β", "N·m, kN·m"),
+        ]
+    if kin is not None:
+        out = "x" if linear else "θ"
+        rows.append(
+            (
+                f"reduction ratio λ = d{out}/dβ",
+                "hinge to actuator",
+                f"signed: λ < 0 where a positive deflection decreases {out}; F = T/λ, V = λ·dβ/dt",
+                "mm/rad" if linear else "-",
+            )
+        )
+    if dyn is not None:
+        rows += [
+            ("gain", "demand to output", "20 log10 of the output's amplitude over the demand's", "dB"),
+            ("phase", "demand to output", "negative when the output lags the demand", "deg"),
+        ]
+    paras = [
+        "The frames, signs and units below hold for every value of this document; each requirement is stated "
+        "in the frame it names (at its output, at the hinge).",
+    ]
+    if dyn is not None:
+        where = "the surface deflection (hinge)" if dyn.at == "hinge" else "the actuator output"
+        paras.append(f"The dynamic performance (demand and output) is stated at {where}.")
+    if reduced is not None:
+        paras.append("The mission's equivalent profiles, extremes and counts are at the actuator output, in its signs.")
+    paras.append(
+        "Values are shown to four significant digits, thousands grouped by a thin space (20\u2009000), temperatures "
+        'in °C, times in s. A requirement says "shall"; a paragraph, table or figure marked informative is '
+        "there to explain or to help a design, and is not a requirement."
+    )
+    return Section(
+        "1.1",
+        "Definitions",
+        tuple(paras),
+        (Table("Frames, signs and units", ("quantity", "frame", "positive", "display unit"), tuple(rows)),),
+    )
 
 
 def document_texts(sections) -> list[str]:
@@ -419,7 +485,8 @@ def _interfaces(b: _Builder, kin, figures: bool) -> Section | None:
     if kin is not None:
         if kin.min_transmission:
             paras.append(
-                f"Over the hinge range the transmission angle stays above {show(kin.min_transmission[0], 'rad')}"
+                "Informative: over the hinge range the transmission angle stays above "
+                f"{show(kin.min_transmission[0], 'rad')}"
                 f" (at {show(kin.min_transmission[1], 'rad')})."
             )
         paras.append(
@@ -595,7 +662,7 @@ def _derived(b: _Builder, dyn, verification, unit, figures: bool = True) -> Sect
         "",
         "Derived model (informative)",
         tuple(paras),
-        (Table("Derived figures", ("figure", "value", "governed by", "candidates"), tuple(rows)),),
+        (Table("Derived figures", ("figure", "value", "governed by", "candidates"), tuple(rows), informative=True),),
         figs,
     )
 
@@ -743,6 +810,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 ),
                 ("stroke used", show(ext.stroke_used, pu), "", ""),
             ),
+            informative=True,
         )
     )
     tables.append(
@@ -757,6 +825,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 ),
                 (f"wear (j = {_g(m.wear.j)}, k = {_g(m.wear.k)})", _g(m.wear.q_plus), _g(m.wear.q_minus)),
             ),
+            informative=True,
         )
     )
     if m.severe_points is not None and m.severe_points.force:
@@ -773,6 +842,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 f"of {len(points)})",
                 ("#", "acceleration", "load", "speed"),
                 rows,
+                informative=True,
             )
         )
     rating = spectra.dynamic_load_requirement(b, reduced, tuple(life))
@@ -1017,7 +1087,14 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
                 f"6.{len(subs) + 1}",
                 "Architecture indications (informative)",
                 tuple(paras),
-                (Table("Technologies", ("technology", "ratios", "feasible", "lightest motor", "mass"), tuple(rows)),),
+                (
+                    Table(
+                        "Technologies",
+                        ("technology", "ratios", "feasible", "lightest motor", "mass"),
+                        tuple(rows),
+                        informative=True,
+                    ),
+                ),
                 tuple(figs),
             )
         )

@@ -73,10 +73,12 @@ class Table:
     columns: tuple[str, ...]
     rows: tuple[tuple[Inline, ...], ...]
     number: int = 0  # "Table 3": numbered in reading order by the builder
+    informative: bool = False  # analysis or data shown for information, not a requirement
 
     @property
     def caption(self) -> str:
-        return f"Table {self.number} — {self.title}" if self.number else self.title
+        title = f"{self.title} (informative)" if self.informative else self.title
+        return f"Table {self.number} — {title}" if self.number else title
 
 
 @dataclass(frozen=True)
@@ -88,10 +90,12 @@ class Figure:
     name: str
     png: bytes = field(repr=False)
     number: int = 0
+    informative: bool = True  # a figure draws an analysis: never a requirement
 
     @property
     def caption(self) -> str:
-        return f"Figure {self.number} — {self.title}" if self.number else self.title
+        title = f"{self.title} (informative)" if self.informative else self.title
+        return f"Figure {self.number} — {title}" if self.number else title
 
 
 @dataclass(frozen=True)

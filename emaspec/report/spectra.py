@@ -127,6 +127,7 @@ def dynamic_load_table(reduced) -> Table | None:
         "Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it needs",
         ("over", "flights", "distance", "revolutions", "F_RMC", "C_a needed"),
         tuple(rows),
+        informative=True,
     )
 
 
@@ -151,6 +152,7 @@ def spectrum_table(c, what: str, unit: str) -> Table | None:
         f"{width_text(c.width, unit)})",
         ("range", "cycles", "cycles of at least this range"),
         rows,
+        informative=True,
     )
 
 
@@ -170,7 +172,8 @@ def cycles_paragraph(reduced) -> str | None:
             f"(k − {(len(c.mean_edges) - 1) // 2}) w)"
         )
     return (
-        f"The actuator load and stroke are counted in cycles by the rainflow method ({ASTM_E1049.ref}, a half cycle "
-        "counting 0.5), each flight phase as one series in time order and each flight as one series, times "
+        "Informative: the actuator load and stroke are counted in cycles by the rainflow method "
+        f"({ASTM_E1049.ref}, a half cycle counting 0.5), each flight phase as one series in time order and "
+        "each flight as one series, times "
         f"its flights over the life: {'; '.join(parts)}. The full matrices are in the reduced document."
     )

@@ -205,3 +205,80 @@ def test_the_pdf_page_header_carries_the_classification(docs):
         assert first.startswith("Company confidential") and "AIL-01-RS-001 revision B" in first, first
     tvc = pypdf.PdfReader(BytesIO(outputs_for(docs["tvc"], "tvc", "pdf", None)["tvc.pdf"]))
     assert "confidential" not in tvc.pages[1].extract_text().splitlines()[0]
+
+
+# the tables of section 3 that state the spec's own requirements or interface, not an analysis
+NORMATIVE_TABLES = {"Mechanism", "Step response"}
+
+
+def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(docs):
+    for doc in docs.values():
+        requirements = next(s for s in doc.sections if s.number == "3")
+        for s in requirements.walk():
+            for f in s.figures:
+                assert f.informative and f.caption.endswith(" (informative)"), f.caption
+            for t in s.tables:
+                normative = t.title in NORMATIVE_TABLES or t.title.startswith("Harmonic performance, demand")
+                assert t.informative is not normative, t.title
+                assert t.caption.endswith(" (informative)") is t.informative
+    ail = markdown(docs["aileron"], "aileron")
+    for caption in (
+        "**Table 9 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 85) "
+        "(informative)**",
+        "**Table 10 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
+        "needs (informative)**",
+        "**Table 6 — Derived figures (informative)**",
+        "**Table 4 — Harmonic performance, demand amplitude 0.1 mm**",
+    ):
+        assert caption in ail
+    assert "Informative: over the hinge range the transmission angle stays above 60.16 deg (at -25 deg)." in ail
+    # ReqIF: the same caption as the table's name; its identifier (from the title) does not move
+    reqif = outputs_for(docs["aileron"], "aileron", "reqif", None)["aileron.reqif"].decode()
+    assert 'THE-VALUE="Table 7 — Mission extremes at the actuator (informative)"' in reqif
+
+
+def test_every_figure_is_marked_informative():
+    # with its figures (the fixture has none): the TVC's four, all in section 3
+    report, doc = build(SPECS / "tvc.yaml")
+    assert doc is not None, report.findings
+    assert [f.caption for f in doc.figures()] == [
+        "Figure 1 — Bode diagram of the model with the table's bounds (paper fig 9) (informative)",
+        "Figure 2 — Operating area in the frequency plane (paper fig 8) (informative)",
+        "Figure 3 — Saturated model's step responses against their limits (paper fig 7), with the verified speed "
+        "and acceleration limits (informative)",
+        "Figure 4 — Speed and acceleration limits with which the saturated model meets every requirement "
+        "(paper fig 7) (informative)",
+    ]
+    md = markdown(doc, "tvc")
+    assert "*Figure 1 — Bode diagram of the model with the table's bounds (paper fig 9) (informative)*" in md
+
+
+def definitions(doc):
+    return next(s for s in doc.all_sections() if s.number == "1.1")
+
+
+def test_a_definitions_section_states_frames_signs_and_units(docs):
+    ail = definitions(docs["aileron"])
+    assert ail.title == "Definitions" and ail.tables[0].title == "Frames, signs and units"
+    rows = {r[0]: r[1:] for r in ail.tables[0].rows}
+    # MIS-FATIGUE's "constant load of -8.039 kN" means the actuator pulls
+    assert rows["actuator load F"] == (
+        "actuator output",
+        "the force the actuator applies, positive when it pushes (in extension); a negative load pulls",
+        "N, kN",
+    )
+    assert rows["actuator position x"] == (
+        "actuator output",
+        "in extension, from the position at zero surface deflection",
+        "mm",
+    )
+    assert rows["hinge moment T"][1] == "the moment the actuator applies to the surface, positive in +β"
+    assert rows["reduction ratio λ = dx/dβ"][1].startswith("signed: λ < 0 where a positive deflection decreases x")
+    assert "The dynamic performance (demand and output) is stated at the actuator output." in ail.paragraphs
+    fatigue = next(r for r in docs["aileron"].requirements() if r.id == "AIL-01-MIS-FATIGUE")
+    assert "under a constant load of -8.039 kN" in fatigue.text
+    # the TVC: rotary, no kinematics, no hinge: its own rows only
+    tvc = {r[0]: r[1:] for r in definitions(docs["tvc"]).tables[0].rows}
+    assert list(tvc) == ["output angle θ", "output speed, acceleration", "output torque", "gain", "phase"]
+    assert tvc["output angle θ"][1] == "in the sense of a positive demand, from the position of zero demand"
+    assert "- 1.1 Definitions" in markdown(docs["tvc"], "tvc").split("## 1 Scope")[0]
