@@ -23,8 +23,8 @@ import re
 from emaspec import __version__
 from emaspec.analyses.constraints import parse_path, path_text
 from emaspec.reduction import bench
+from emaspec.report import citations, spectra
 from emaspec.report import document_figures as dfig
-from emaspec.report import spectra
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.limits import limits_section
 from emaspec.report.model import (
@@ -39,6 +39,7 @@ from emaspec.report.model import (
     Signature,
     Strong,
     Table,
+    plain,
 )
 from emaspec.sourcedate import source_date
 from emaspec.spec import ids
@@ -194,14 +195,14 @@ def build_document(
     control = _control(spec)
     title = one_line(spec.document.title) if spec.document and spec.document.title else None
     sections = [
-        _scope(spec),
-        _applicable(spec_file, reduced, reduced_note),
+        _scope(spec, spec_file, numbered, reduced),
         Section(
             "3",
             "Requirements",
             (
                 'Each requirement below is one sentence with "shall". Its identifier names what it is about, '
-                "not its value: it stays the same across the revisions that keep that meaning.",
+                "not its value: it stays the same across the revisions that keep that meaning. Where each comes "
+                "from (the spec path and line, the derivation) is in the traceability annex (section 6).",
             ),
             subsections=numbered,
         ),
@@ -210,6 +211,8 @@ def build_document(
     sections.append(_verification(reqs))
     sections.append(_packaging())
     sections.append(_notes(b, dyn, kin, arch, reduced, reqs, figures))
+    # section 2 lists what the others cite, and nothing else
+    sections.insert(1, _applicable(spec_file, reduced, reduced_note, citations.cited(document_texts(sections))))
     doc = Document(
         title=title or f"{one_line(spec.actuator.name)} ({spec.actuator.id}) — requirements specification",
         actuator_id=spec.actuator.id,
@@ -260,19 +263,21 @@ def _number_tables_and_figures(doc: Document) -> Document:
 
 # ---- document control --------------------------------------------------------------------------
 
+SIGNATURE_ACTIONS = ("Prepared by", "Checked by", "Approved by")
+
 
 def _control(spec: Spec) -> Control:
     d = spec.document
+    blank = tuple(Signature(action, "", "") for action in SIGNATURE_ACTIONS)
     if d is None:
-        return Control("", "", "draft", "", "", "")
+        return Control("", "", "draft", "", "", "", blank)
+    # every action has its line to sign, with an empty name where the document section names nobody
     signatures = tuple(
-        Signature(action, one_line(p.name), one_line(p.role or ""))
-        for action, people in (
-            ("Prepared by", d.prepared_by),
-            ("Checked by", d.checked_by),
-            ("Approved by", d.approved_by),
+        s
+        for action, people in zip(SIGNATURE_ACTIONS, (d.prepared_by, d.checked_by, d.approved_by), strict=True)
+        for s in (
+            [Signature(action, one_line(p.name), one_line(p.role or "")) for p in people] or [Signature(action, "", "")]
         )
-        for p in people
     )
     history = tuple(
         RevisionEntry(one_line(r.revision), r.date.isoformat(), one_line(r.description), one_line(r.author or ""))
@@ -311,30 +316,124 @@ def _subject(spec: Spec, control: Control) -> str:
 # ---- 1, 2 ----------------------------------------------------------------------------------
 
 
-def _scope(spec: Spec) -> Section:
-    a = spec.actuator
+def _scope(spec: Spec, spec_file: str, numbered, reduced) -> Section:
+    """What this document covers, from this spec alone: its document section's scope, the actuator's
+    description, the requirement sections it has, and (only with a mission) how missions enter it."""
+    a, d = spec.actuator, spec.document
+    issuer = f" It is issued by {one_line(d.organisation)}." if d is not None and d.organisation else ""
     text = [
         f"This specification states the requirements of the {one_line(a.name)} ({a.id}), a {a.motion} "
-        "electromechanical actuator, for its supplier."
+        f"electromechanical actuator, for its supplier.{issuer}"
     ]
+    if d is not None and d.scope:
+        text.extend(paragraphs(d.scope))
     if a.description:
         text.extend(paragraphs(a.description))
-    text.append(
-        "It was compiled by emaspec from the aircraft maker's requirement spec; mission profiles enter it "
-        "only as equivalent simplified profiles, never as recorded samples."
-    )
-    return Section("1", "Scope", tuple(text))
+    covered = [f"{s.title.lower()} ({s.number})" for s in numbered]
+    if covered:
+        listed = ", ".join(covered[:-1]) + " and " + covered[-1] if len(covered) > 1 else covered[0]
+        text.append(f"Its requirements (section 3) cover {listed}.")
+    compiled = f"It was compiled by emaspec from the requirement spec {spec_file}"
+    if spec.mission is not None and spec.mission.profiles:
+        compiled += (
+            "; its recorded mission profiles enter it only as equivalent simplified profiles, never as recorded samples"
+        )
+        if reduced is None:
+            compiled += " (none was reduced for this document)"
+    text.append(compiled + ".")
+    return Section("1", "Scope", tuple(text), subsections=(_definitions(spec, reduced),))
 
 
-def _applicable(spec_file: str, reduced, reduced_note: str | None = None) -> Section:
-    rows = [
-        ("Requirement spec", spec_file),
-        (
-            "Method",
-            "Mission profiles analysis: guidelines to aircraft "
-            "actuators new technology specification (the emaspec paper)",
-        ),
+def _definitions(spec: Spec, reduced) -> Section:
+    """Frames, signs and units, from the frames this spec uses: what a signed value of section 3 means."""
+    linear = spec.actuator.motion == "linear"
+    kin, dyn, lim = spec.kinematics, spec.dynamics, spec.limits
+    hinge = kin is not None or (dyn is not None and dyn.at == "hinge") or (lim is not None and lim.hinge is not None)
+    zero = "the position at zero surface deflection" if kin is not None else "the position of zero demand"
+    if linear:
+        rows = [
+            ("actuator position x", "actuator output", f"in extension, from {zero}", "mm"),
+            ("actuator speed, acceleration", "actuator output", "in extension", "mm/s, mm/s²"),
+            (
+                "actuator load F",
+                "actuator output",
+                "the force the actuator applies, positive when it pushes (in extension); a negative load pulls",
+                "N, kN",
+            ),
+        ]
+    else:
+        rows = [
+            ("output angle θ", "actuator output", f"in the sense of a positive demand, from {zero}", "deg"),
+            ("output speed, acceleration", "actuator output", "in the sense of θ", "deg/s, deg/s²"),
+            ("output torque", "actuator output", "the torque the actuator applies, positive in the sense of θ", "N·m"),
+        ]
+    if hinge:
+        rows += [
+            ("surface deflection β", "hinge", "turning the arm counter-clockwise", "deg"),
+            ("hinge rate, acceleration", "hinge", "in +β", "deg/s, deg/s²"),
+            ("hinge moment T", "hinge", "the moment the actuator applies to the surface, positive in +β", "N·m, kN·m"),
+        ]
+    if kin is not None:
+        out = "x" if linear else "θ"
+        rows.append(
+            (
+                f"reduction ratio λ = d{out}/dβ",
+                "hinge to actuator",
+                f"signed: λ < 0 where a positive deflection decreases {out}; F = T/λ, V = λ·dβ/dt",
+                "mm/rad" if linear else "-",
+            )
+        )
+    if dyn is not None:
+        rows += [
+            ("gain", "demand to output", "20 log10 of the output's amplitude over the demand's", "dB"),
+            ("phase", "demand to output", "negative when the output lags the demand", "deg"),
+        ]
+    paras = [
+        "The frames, signs and units below hold for every value of this document; each requirement is stated "
+        "in the frame it names (at its output, at the hinge).",
     ]
+    if dyn is not None:
+        where = "the surface deflection (hinge)" if dyn.at == "hinge" else "the actuator output"
+        paras.append(f"The dynamic performance (demand and output) is stated at {where}.")
+    if reduced is not None:
+        paras.append("The mission's equivalent profiles, extremes and counts are at the actuator output, in its signs.")
+    paras.append(
+        "Values are shown to four significant digits, thousands grouped by a thin space (20\u2009000), temperatures "
+        'in °C, times in s. A requirement says "shall"; a paragraph, table or figure marked informative is '
+        "there to explain or to help a design, and is not a requirement."
+    )
+    return Section(
+        "1.1",
+        "Definitions",
+        tuple(paras),
+        (Table("Frames, signs and units", ("quantity", "frame", "positive", "display unit"), tuple(rows)),),
+    )
+
+
+def document_texts(sections) -> list[str]:
+    """Every text a reader sees in ``sections``: titles, paragraphs, table and figure texts, requirements."""
+    out: list[str] = []
+    for top in sections:
+        for s in top.walk():
+            out.append(s.title)
+            out.extend(plain(p) for p in s.paragraphs)
+            for t in s.tables:
+                out.append(t.title)
+                out.extend(t.columns)
+                out.extend(plain(cell) for row in t.rows for cell in row)
+            out.extend(f.title for f in s.figures)
+            for r in s.requirements:
+                out.extend((r.text, r.rationale, r.derivation, r.acceptance, r.test_profile, r.quantity))
+            for c in s.candidates:
+                out.extend((c.quantity, c.value, c.source, c.derivation))
+    return out
+
+
+def _applicable(
+    spec_file: str, reduced, reduced_note: str | None = None, cited: tuple[citations.Citable, ...] = ()
+) -> Section:
+    rows = [("Requirement spec", spec_file)]
+    rows.extend((c.kind, c.reference) for c in cited)
     if reduced is not None:
         for p in reduced.profiles:
             rows.append(
@@ -387,7 +486,8 @@ def _interfaces(b: _Builder, kin, figures: bool) -> Section | None:
     if kin is not None:
         if kin.min_transmission:
             paras.append(
-                f"Over the hinge range the transmission angle stays above {show(kin.min_transmission[0], 'rad')}"
+                "Informative: over the hinge range the transmission angle stays above "
+                f"{show(kin.min_transmission[0], 'rad')}"
                 f" (at {show(kin.min_transmission[1], 'rad')})."
             )
         paras.append(
@@ -556,14 +656,14 @@ def _derived(b: _Builder, dyn, verification, unit, figures: bool = True) -> Sect
     ]
     figs = ()
     if verification is not None and not verification.unresolved:
-        paras.append("Informative: " + _verified_limits(verification, unit))
+        paras.append("Informative: " + _verified_limits(b, verification, unit))
         if figures:
             figs = tuple(f for f in (dfig.pass_region_figure(verification, unit, verification.stated),) if f)
     return Section(
         "",
         "Derived model (informative)",
         tuple(paras),
-        (Table("Derived figures", ("figure", "value", "governed by", "candidates"), tuple(rows)),),
+        (Table("Derived figures", ("figure", "value", "governed by", "candidates"), tuple(rows), informative=True),),
         figs,
     )
 
@@ -711,6 +811,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 ),
                 ("stroke used", show(ext.stroke_used, pu), "", ""),
             ),
+            informative=True,
         )
     )
     tables.append(
@@ -725,6 +826,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 ),
                 (f"wear (j = {_g(m.wear.j)}, k = {_g(m.wear.k)})", _g(m.wear.q_plus), _g(m.wear.q_minus)),
             ),
+            informative=True,
         )
     )
     if m.severe_points is not None and m.severe_points.force:
@@ -741,6 +843,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 f"of {len(points)})",
                 ("#", "acceleration", "load", "speed"),
                 rows,
+                informative=True,
             )
         )
     rating = spectra.dynamic_load_requirement(b, reduced, tuple(life))
@@ -772,9 +875,17 @@ def _thermal_limit(duty) -> str:
     c = 273.15
     return (
         f"a winding temperature of {_g(duty.temperature_limit - c)} °C "
-        f"({duty.temperature_limit_source.replace('degC', '°C')}) at an "
+        f"({_cite_insulation(duty.temperature_limit_source.replace('degC', '°C'))}) at an "
         f"ambient temperature of {_g(duty.ambient_temperature - c)} °C"
     )
+
+
+def _cite_insulation(source: str) -> str:
+    """The reduced document's words for a class limit, with the standards they come from cited:
+    "insulation class F: 155 °C less its 10 K hot-spot allowance" -> "insulation class F of IEC 60085:
+    155 °C less its 10 K hot-spot allowance of IEC 60034-1"."""
+    source = re.sub(r"^(insulation class \w+):", rf"\1 of {citations.IEC_60085.ref}:", source)
+    return re.sub(r"hot-spot allowance$", f"hot-spot allowance of {citations.IEC_60034_1.ref}", source)
 
 
 def _endurance(b: _Builder) -> Section | None:
@@ -872,15 +983,16 @@ def _filtered(reduced) -> str:
     )
 
 
-def _verified_limits(v, unit: str) -> str:
+def _verified_limits(b: _Builder, v, unit: str) -> str:
     """What the time-domain simulation of the saturated model (paper fig 7) shows, in one paragraph."""
     if v.failing_unsaturated:
         c = v.failing_unsaturated[0]
-        return f"The saturated model (paper fig 7) misses {c.path} even where it never saturates."
+        return f"The saturated model (paper fig 7) misses {b.cite_text(c.path)} even where it never saturates."
     if v.linear_only:
         x = v.linear_only[0]
         return (
-            f"No pair of speed and acceleration limits lets the saturated model (paper fig 7) meet {x.path}: "
+            "No pair of speed and acceleration limits lets the saturated model (paper fig 7) meet "
+            f"{b.cite_text(x.path)}: "
             f"it meets it only where it never saturates on that step, which takes at least "
             f"{show(x.speed, f'{unit}/s')} and {show(x.acceleration, f'{unit}/s^2')}."
         )
@@ -893,8 +1005,8 @@ def _verified_limits(v, unit: str) -> str:
         f"acceleration bounds. Over a grid of limits it meets every requirement from "
         f"{show(p.speed, f'{unit}/s')} and {show(p.acceleration, f'{unit}/s^2')} "
         f"({_g(p.speed_factor)} and {_g(p.acceleration_factor)} times these bounds), the least pair by the "
-        f"largest of the two factors: below it the speed limit misses {p.speed_bounded_by} and the "
-        f"acceleration limit {p.acceleration_bounded_by}."
+        f"largest of the two factors: below it the speed limit misses {b.cite_text(p.speed_bounded_by)} and the "
+        f"acceleration limit {b.cite_text(p.acceleration_bounded_by)}."
     )
 
 
@@ -976,7 +1088,14 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
                 f"6.{len(subs) + 1}",
                 "Architecture indications (informative)",
                 tuple(paras),
-                (Table("Technologies", ("technology", "ratios", "feasible", "lightest motor", "mass"), tuple(rows)),),
+                (
+                    Table(
+                        "Technologies",
+                        ("technology", "ratios", "feasible", "lightest motor", "mass"),
+                        tuple(rows),
+                        informative=True,
+                    ),
+                ),
                 tuple(figs),
             )
         )
