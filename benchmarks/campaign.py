@@ -153,6 +153,14 @@ def judge(argv: list[str], result: dict, folder: Path, output: Path, memory_limi
     return breaches
 
 
+def _special_files(folder: str, names: list[str]) -> list[str]:
+    """What a kept reproducer leaves out: FIFOs and devices (an attack's; copying one blocks or fails)."""
+    import stat
+
+    return [n for n in names if not stat.S_ISREG(m := os.lstat(os.path.join(folder, n)).st_mode)
+            and not stat.S_ISDIR(m) and not stat.S_ISLNK(m)]  # fmt: skip
+
+
 def _attack_breaches(attack_judge, result: dict, memory_limit: float) -> list[str]:
     """An attack's run: a hang or a memory peak, else what its own judge (tests/attacks.py) finds."""
     over = [f"memory peak over {memory_limit:.0f} MB"] if result["rss_mb"] > memory_limit else []
@@ -246,7 +254,7 @@ def main() -> int:
                 counts[breach.split(":")[0]] += 1
                 if len(groups[key]) < 3:
                     where = args.keep / f"{list(groups).index(key) + 1}-{len(groups[key])}"
-                    shutil.copytree(folder, where, dirs_exist_ok=True)
+                    shutil.copytree(folder, where, dirs_exist_ok=True, symlinks=True, ignore=_special_files)
                     groups[key].append(f"cd {where} && emaspec {' '.join(argv)}")
             counts["inputs with a failure"] += bool(bad)
         if (n + 1) % 500 == 0:
