@@ -143,7 +143,9 @@ def test_shall_sentences_carry_ids_and_their_paths_and_lines_are_in_the_annex(do
     tvc = docs["tvc"]
     reqif = outputs_for(tvc, "tvc", "reqif", None)["tvc.reqif"].decode()
     step = next(r for r in tvc.requirements() if r.id == "TVC-01-STEP-2-TIME")
-    assert f'THE-VALUE="{step.source} (tvc.yaml:{step.line})"' in reqif
+    assert (
+        f"<THE-VALUE><xhtml:div>{step.source} (tvc.yaml:{step.line})</xhtml:div></THE-VALUE>" in reqif
+    )  # XHTML: StrictDoc
     import json
 
     dumped = json.loads(outputs_for(tvc, "tvc", "json", None)["tvc.json"])
@@ -232,9 +234,11 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
     ):
         assert caption in ail
     assert "Informative: over the hinge range the transmission angle stays above 60.16 deg (at -25 deg)." in ail
-    # ReqIF: the same caption as the table's name; its identifier (from the title) does not move
+    # ReqIF: the same caption, in the table's XHTML (where StrictDoc keeps its characters) and as the
+    # object's LONG-NAME; its identifier (from the title) does not move
     reqif = outputs_for(docs["aileron"], "aileron", "reqif", None)["aileron.reqif"].decode()
-    assert 'THE-VALUE="Table 7 — Mission extremes at the actuator (informative)"' in reqif
+    assert "<xhtml:caption>Table 7 — Mission extremes at the actuator (informative)</xhtml:caption>" in reqif
+    assert 'LONG-NAME="Table 7 — Mission extremes at the actuator (informative)"' in reqif
 
 
 def test_every_figure_is_marked_informative():
