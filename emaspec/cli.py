@@ -524,14 +524,13 @@ def render(
     """
     from emaspec.output.formats import render as render_findings
     from emaspec.render import render_run
-    from emaspec.runner import Report, spec_files
+    from emaspec.runner import Report
 
     try:
-        formats = [f for v in fmt or () for f in v.split(",") if f.strip()]
         run = render_run(
-            spec_files(list(specs)),
+            list(specs),
             list(output),
-            formats,
+            fmt,
             reduced_path=reduced,
             reduced_mismatch_ok=reduced_mismatch_ok,
             reduce=not no_reduce,

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -55,13 +56,15 @@ class Compiled:
     spec: object | None
 
 
-def compile_spec(path: Path, reduce: bool = True, use_config: bool = True) -> Compiled:
-    """Check, derive and (unless ``reduce`` is False) reduce one spec, and build its document without figures."""
+def compile_spec(path: str | os.PathLike, reduce: bool = True, use_config: bool = True) -> Compiled:
+    """Check, derive and (unless ``reduce`` is False) reduce one spec, and build its document without figures,
+    as ``emaspec compare`` does with its defaults (``path``: ``str`` or ``os.PathLike``)."""
     from emaspec.fileio import sha256_of
     from emaspec.reduction import reduce_spec
     from emaspec.report.build import build_document
     from emaspec.runner import CheckOptions, compute_drivers
 
+    path = Path(path)
     d = compute_drivers(path, CheckOptions(use_config=use_config), verify=False)
     if any(f.level == "error" for f in d.check.findings) or d.check.loaded.spec is None:
         return Compiled(None, d.check, None)

@@ -12,6 +12,14 @@ from pathlib import Path
 from emaspec.errors import UsageError
 
 
+def as_paths(paths) -> list[Path]:
+    """The paths a library entry point was given: one ``str`` or ``os.PathLike`` is one path (never the
+    characters of a string), else each item of the iterable (``str`` or ``os.PathLike``) is one."""
+    if isinstance(paths, (str, bytes, os.PathLike)):
+        paths = [paths]
+    return [Path(os.fsdecode(p)) if isinstance(p, bytes) else Path(p) for p in paths]
+
+
 def write_atomic(path: str | Path, text: str, allow_outside: bool | None = None) -> None:
     """Write text (UTF-8, newlines as is) whole or not at all; see write_atomic_bytes."""
     write_atomic_bytes(path, text.encode("utf-8"), allow_outside)

@@ -10,6 +10,8 @@ in different folders, an output over an input) are refused before anything is wr
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -171,19 +173,23 @@ class RenderRun:
 
 
 def render_run(
-    spec_paths: list[Path],
-    outputs: list[Path],
-    formats: list[str],
+    spec_paths: str | os.PathLike | Iterable[str | os.PathLike],
+    outputs: str | os.PathLike | Iterable[str | os.PathLike],
+    formats: str | Iterable[str] | None = None,
     *,
-    reduced_path: Path | None = None,
+    reduced_path: str | os.PathLike | None = None,
     reduced_mismatch_ok: bool = False,
     reduce: bool = True,
-    template_dir: Path | None = None,
+    template_dir: str | os.PathLike | None = None,
     use_config: bool = True,
     allow_outside: bool = False,
     jobs: int | None = None,
 ) -> RenderRun:
     """Render every spec to every target as one transaction; a spec with errors means nothing is written.
+
+    ``emaspec render PATH... -o OUT... -f FORMATS`` with the same defaults: ``spec_paths`` spec files
+    or folders of specs, ``outputs`` files or folders, each a ``str`` or ``os.PathLike`` or a list
+    of them (one ``str`` is one path); ``formats`` names, comma-separated or a list (``-f``).
 
     The figures are drawn by ``jobs`` worker processes (default: one an idle core, at most 4,
     emaspec.report.drawing.default_workers; 1 draws them in this process) while the next spec
@@ -194,7 +200,14 @@ def render_run(
     an input, a failed format (template, Typst), or files that cannot be written.
     """
     from emaspec import transaction
+    from emaspec.fileio import as_paths
+    from emaspec.runner import spec_files
 
+    spec_paths = spec_files(spec_paths)  # folders to their specs, as the command line's PATH
+    outputs = as_paths(outputs)
+    formats = [f for v in ([formats] if isinstance(formats, str) else formats or ()) for f in v.split(",") if f.strip()]
+    reduced_path = None if reduced_path is None else Path(reduced_path)
+    template_dir = None if template_dir is None else Path(template_dir)
     if not spec_paths:
         raise UsageError("no spec files to render")
     targets = plan_targets(outputs, formats, len(spec_paths))

@@ -8,8 +8,10 @@ from __future__ import annotations
 import copy
 import difflib
 import functools
+import os
 import re
 import tomllib
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -88,11 +90,13 @@ class Report:
         return 1 if any(r.failed for r in self.files) else 0
 
 
-def spec_files(paths: list[str | Path]) -> list[Path]:
-    """Expand directories into the spec files below them (sorted); a missing path is a UsageError."""
+def spec_files(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> list[Path]:
+    """Expand directories into the spec files below them (sorted); a missing path is a UsageError.
+    One ``str`` or ``os.PathLike`` is one path (emaspec.fileio.as_paths)."""
+    from emaspec.fileio import as_paths
+
     files: list[Path] = []
-    for raw in paths:
-        path = Path(raw)
+    for path in as_paths(paths):
         if path.is_dir():
             found = sorted(
                 p
@@ -109,8 +113,14 @@ def spec_files(paths: list[str | Path]) -> list[Path]:
     return files
 
 
-def check_paths(paths: list[str | Path], options: CheckOptions = CheckOptions()) -> Report:
-    """Check every spec file in ``paths`` (files or directories). One file's failure hides no other's."""
+def check_paths(
+    paths: str | os.PathLike | Iterable[str | os.PathLike], options: CheckOptions = CheckOptions()
+) -> Report:
+    """Check every spec file in ``paths`` (files or directories; one ``str`` or ``os.PathLike`` is one
+    path), as ``emaspec check PATH...`` does with its defaults. One file's failure hides no other's."""
+    from emaspec.fileio import as_paths
+
+    paths = as_paths(paths)
     files = spec_files(paths)
     if not files:
         raise UsageError(f"no spec files (*.yaml, *.yml) in {', '.join(map(str, paths))}")
@@ -139,7 +149,9 @@ def check_stdin(data: bytes, name: str | None, options: CheckOptions = CheckOpti
     return Report((check_file(Path(name or "<stdin>"), options, data),))
 
 
-def check_file(path: str | Path, options: CheckOptions = CheckOptions(), data: bytes | None = None) -> FileReport:
+def check_file(
+    path: str | os.PathLike, options: CheckOptions = CheckOptions(), data: bytes | None = None
+) -> FileReport:
     """Load, validate and cross-check one spec file (``data``: its bytes, when not read from ``path``)."""
     path = Path(path)
     options, notes = _configured(options, path)
@@ -287,8 +299,12 @@ class DriversReport:
         return self.dynamics is not None or kinematics or self.architecture is not None
 
 
-def compute_drivers(path: str | Path, options: CheckOptions = CheckOptions(), verify: bool = True) -> DriversReport:
-    """Check one spec; if it has no error-level finding, its drivers (and their time-domain verification)."""
+def compute_drivers(
+    path: str | os.PathLike, options: CheckOptions = CheckOptions(), verify: bool = True
+) -> DriversReport:
+    """Check one spec; if it has no error-level finding, its drivers (and their time-domain verification),
+    as ``emaspec drivers SPEC`` computes them with its defaults (emaspec.output.drivers.drivers_document
+    writes its JSON)."""
     report = check_file(path, options)
     if any(f.level == "error" for f in report.findings) or report.context is None:
         return DriversReport(report)

@@ -20,6 +20,7 @@ into a small partial result, and the results merge in the mission's order.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from pathlib import Path
 
@@ -143,7 +144,7 @@ def reduce_profile(
 
 def reduce_spec(
     spec: Spec,
-    spec_file: Path,
+    spec_file: str | os.PathLike,
     dynamics=None,
     chunk_rows: int = CHUNK_ROWS,
     progress: Callable[[int], None] | None = None,
@@ -154,9 +155,12 @@ def reduce_spec(
 ) -> doc.ReducedDocument:
     """Reduce every file of the spec's mission: the reduced document (no raw samples).
 
-    ``dynamics``: the DynamicsResult whose model filters the positions; ``limits``: its
-    FilterLimits (emaspec.analyses.verification.filter_limits), else found here by the
-    time-domain verification. Every profile's data must come from the spec's folder unless
+    The defaults are ``emaspec reduce SPEC``'s, and so is the document. ``spec_file``: the spec's
+    path (``str`` or ``os.PathLike``). ``dynamics``: the DynamicsResult whose model filters the
+    positions; None, the spec's own (analyse_dynamics, the analysis the command hands in from
+    emaspec.runner.compute_drivers). ``limits``: its FilterLimits
+    (emaspec.analyses.verification.filter_limits); None, found here by the time-domain
+    verification (:func:`filter_limits`). Every profile's data must come from the spec's folder unless
     ``allow_outside``. ``workers`` (a local Dask cluster of that many threads) or
     ``scheduler`` (the address of a running one: emaspec.reduction.parallel.check_address) reduce the
     files in parallel, at most one local worker a file and one a core; the document
@@ -172,7 +176,12 @@ def reduce_spec(
         from emaspec.reduction.parallel import check_address
 
         check_address(scheduler)
+    spec_file = Path(spec_file)
     folder = spec_file.parent
+    if dynamics is None:  # what the command hands in: compute_drivers(...).dynamics, this same analysis
+        from emaspec.analyses.dynamics import analyse_dynamics
+
+        dynamics = analyse_dynamics(spec)
     limits = filter_limits(spec, dynamics, limits)
     files = mission_files(spec, folder)
     if not files:
