@@ -4,7 +4,7 @@ The public API::
 
     import emaspec
     loaded = emaspec.load_spec("specs/tvc.yaml")      # LoadedSpec: .spec (SI floats), .findings
-    report = emaspec.check_paths(["specs/"])          # Report: .findings, .exit_code
+    report = emaspec.check_paths("specs/")            # Report: .findings, .exit_code (a str is one path)
     for finding in report.findings:
         print(finding.location, finding.code, finding.message)
 """
