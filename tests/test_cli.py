@@ -25,8 +25,9 @@ def test_shipped_specs_pass(cli):
     assert run.out.strip().splitlines()[-1].startswith("0 errors, 0 warnings")
 
 
-def test_version(cli):
-    run = cli("--version")
+@pytest.mark.parametrize("flag", ["--version", "-V"])
+def test_version(cli, flag):
+    run = cli(flag)
     assert run.code == 0 and run.out.strip() == f"emaspec {__version__}"
 
 

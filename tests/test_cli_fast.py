@@ -53,6 +53,7 @@ def test_the_fast_formats_are_the_renderers():
         ["--help"],
         [],
         ["--version"],
+        ["-V"],
         ["drivers", "specs/tvc.yaml"],
         ["chec", "specs/"],
         ["check", "--bogus", "specs/"],

@@ -1,7 +1,8 @@
 # Editor completion: run `emaspec schema -o emaspec.schema.json` beside this file.
 # yaml-language-server: $$schema=emaspec.schema.json
 # A starter emaspec spec: fill in your actuator's requirements, then run `emaspec check`.
-# Values take units ("70 mm/s", "-75 deg", "0.12 s", "13 %", "0.7 dB"); a bare number is SI.
+# Values take units ("70 mm/s", "-75 deg", "0.12 s", "13 %", "0.7 dB"): a bare number is refused
+# where a unit is expected; dimensionless values (a damping, a ratio, a count) are bare numbers.
 # `emaspec schema` prints the full format; the README explains every section.
 emaspec: 1
 
