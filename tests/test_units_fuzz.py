@@ -83,9 +83,10 @@ def test_through_the_loader_a_bad_unit_is_a_located_spec_finding(text):
         f"  resistance: {_yaml(text)}\n  ambient_temperature: {_yaml(text)}\n"
     )
     parsed = parse_spec_text(spec, "fuzz.yaml")
+    resistance = spec.count("\n", 0, spec.index("  resistance:")) + 1  # 1-based, whatever the starter's length
     for problem in parsed.problems:
         assert problem.code.startswith("EMA-SPEC-00"), (problem.code, problem.message)
-        assert problem.mark.line in (46, 47), problem.mark  # the line of the value itself
+        assert problem.mark.line in (resistance, resistance + 1), problem.mark  # the line of the value itself
         assert problem.message
 
 
