@@ -49,19 +49,40 @@ def grouped(n: int) -> str:
     return f"{n:,}".replace(",", "\u2009")
 
 
+# what the bench may deviate from a profile's motion and load: a cube-law damage moves by about 3 x 2 %
+PROFILE_TOLERANCE = "2 %"
+
+
 def sine_acceptance(cycles: int) -> str:
+    """The pass/fail criterion of a fatigue-equivalent sine (or two-level) test of ``cycles`` cycles."""
     return (
-        f"All {grouped(cycles)} cycles completed at the stated motion and load; afterwards the actuator meets "
-        "the dynamic performance and transient limits of its specification again, and the inspection of its "
-        "rolling parts shows no spalling."
+        f"All {grouped(cycles)} cycles completed, the motion's amplitude and centre and the load within "
+        f"±{PROFILE_TOLERANCE} of the stated values throughout (recorded); afterwards the actuator meets the "
+        "dynamic performance and transient limits of its specification again, and the inspection of its rolling "
+        "parts shows no spalling."
     )
 
 
-def step_acceptance() -> str:
-    return (
-        "The load is held for the whole step from a cold start; the motor winding and every part stay within "
-        "their temperature ratings throughout (recorded), with no thermal cut-back."
+def step_acceptance(duration: float | None = None, winding_limit: float | None = None) -> str:
+    """The pass/fail criterion of a thermally equivalent stall step of ``duration`` [s], the winding held to
+    ``winding_limit`` [K] where the reduced document states one."""
+    held = f"the whole {duration:g} s" if duration is not None else "the whole step"
+    winding = (
+        f"the motor winding stays at or below {winding_limit - 273.15:g} °C and every other part within its "
+        "temperature rating"
+        if winding_limit is not None
+        else "the motor winding and every part stay within their temperature ratings"
     )
+    return (
+        f"The load is held within ±{PROFILE_TOLERANCE} of its stated value for {held} from a cold start; "
+        f"{winding} throughout (recorded), with no thermal cut-back."
+    )
+
+
+def winding_limit(document: doc.ReducedDocument) -> float | None:
+    """The winding temperature limit the stall step is held to, from the reduced document, or None. [K]"""
+    duty = document.mission.motor
+    return duty.temperature_limit if duty is not None else None
 
 
 def requirement_ids(spec) -> dict[str, str]:
@@ -131,7 +152,7 @@ def test_profile_files(document: doc.ReducedDocument, prefix: str = "", spec=Non
                 "repeat": 1,
                 "duration": duration,
                 "load": force,
-                "acceptance": step_acceptance(),
+                "acceptance": step_acceptance(duration, winding_limit(document)),
             }
         )
     for p in plan["profiles"]:

@@ -23,11 +23,12 @@ import re
 from emaspec import __version__
 from emaspec.analyses.constraints import parse_path, path_text
 from emaspec.reduction import bench
-from emaspec.report import citations, spectra
+from emaspec.report import acceptance, citations, spectra
 from emaspec.report import document_figures as dfig
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.limits import limits_section
 from emaspec.report.model import (
+    ATTACHMENTS_TABLE,
     Attachment,
     Candidate,
     Control,
@@ -83,6 +84,7 @@ class _Builder:
         derived_from: tuple[str, ...] = (),
         test_profile: str = "",
         acceptance: str = "",
+        conditions: str = "",
     ) -> Requirement:
         return Requirement(
             rid,
@@ -102,6 +104,7 @@ class _Builder:
             si_unit,
             severity,
             derived_from,
+            conditions,
         )
 
     def cite(self, source: str) -> list[str]:
@@ -192,6 +195,8 @@ def build_document(
         if s is not None
     ]
     numbered = tuple(_renumber(s, f"3.{i + 1}") for i, s in enumerate(requirements_sections))
+    # every requirement's test conditions, acceptance criterion and rationale (emaspec.report.acceptance)
+    numbered = acceptance.complete(numbered, spec, reduced)
     control = _control(spec)
     title = one_line(spec.document.title) if spec.document and spec.document.title else None
     sections = [
@@ -208,7 +213,9 @@ def build_document(
         ),
     ]
     reqs = [r for s in numbered for x in s.walk() for r in x.requirements]
-    sections.append(_verification(reqs))
+    # every file supplied beside the document; section 4 lists each with its size and SHA-256
+    attachments = _test_profiles(b, reduced)
+    sections.append(_verification(reqs, attachments))
     sections.append(_packaging())
     sections.append(_notes(b, dyn, kin, arch, reduced, reqs, figures))
     # section 2 lists what the others cite, and nothing else
@@ -224,17 +231,27 @@ def build_document(
         control=control,
         author=_author(spec),
         subject=_subject(spec, control),
-        attachments=_test_profiles(b, reduced),
+        attachments=attachments,
     )
     return _number_tables_and_figures(doc)
 
 
 def _test_profiles(b: _Builder, reduced) -> tuple[Attachment, ...]:
-    """The equivalent test profiles the verification matrix cites, as files beside the document."""
+    """The equivalent test profiles the verification matrix cites, and their play plan, as files beside the
+    document."""
     if reduced is None:
         return ()
-    files = bench.test_profile_files(reduced, test_profile_prefix(b.stem), b.spec)
-    return tuple(Attachment(name, data) for name, data in files.items())
+    prefix = test_profile_prefix(b.stem)
+    files = bench.test_profile_files(reduced, prefix, b.spec)
+    fatigue, thermal = ids.mission_id(b.spec, "sine"), ids.mission_id(b.spec, "step")
+    words = {
+        bench.SINE_FILE: f"fatigue-equivalent sine, one cycle of position and load (t, position, load), for {fatigue}",
+        bench.TWO_LEVEL_FILES[0]: f"fatigue-equivalent two-level profile, one cycle of its first level, for {fatigue}",
+        bench.TWO_LEVEL_FILES[1]: f"fatigue-equivalent two-level profile, one cycle of its second level, for {fatigue}",
+        bench.STEP_FILE: f"thermally equivalent stall step (t, position, load), for {thermal}",
+        bench.PLAN_FILE: "play plan: for each profile its requirement, repeat count, units and acceptance criterion",
+    }
+    return tuple(Attachment(name, data, words.get(name.removeprefix(prefix), "")) for name, data in files.items())
 
 
 def _renumber(s: Section, number: str) -> Section:
@@ -706,7 +723,8 @@ def _two_level(b: _Builder, m, pu: str, lu: str, paras: list, life: list) -> Req
         "paper eq 17-18, 4.4.2",
         test_profile=files,
         acceptance=(
-            "All cycles of both levels completed at the stated motions and load; afterwards the actuator meets the "
+            f"All cycles of both levels completed, each level's amplitude and centre and the load within "
+            f"±{bench.PROFILE_TOLERANCE} of the stated values throughout (recorded); afterwards the actuator meets the "
             "dynamic performance and transient limits of this specification again, and the inspection of its "
             "rolling parts shows no spalling."
         ),
@@ -778,7 +796,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
                 "test",
                 "paper eq 20-22, 4.6.2",
                 test_profile=step_file,
-                acceptance=bench.step_acceptance(),
+                acceptance=bench.step_acceptance(st.duration, bench.winding_limit(reduced)),
                 quantity="thermally equivalent stall load",
                 si=st.load,
                 si_unit=lu,
@@ -1010,21 +1028,31 @@ def _verified_limits(b: _Builder, v, unit: str) -> str:
     )
 
 
-def _verification(reqs: list[Requirement]) -> Section:
-    rows = tuple((r.id, r.verification, r.test_profile or "—", r.acceptance or "—") for r in reqs)
-    files = sorted({r.test_profile for r in reqs if r.test_profile})
-    text = "Each requirement is verified by the method below."
-    if files:
-        text += (
-            f" The equivalent test profiles are supplied as time series beside this document ({', '.join(files)}), "
-            "with the plan that says how to play them; each comes with its acceptance criterion."
+def _verification(reqs: list[Requirement], attachments: tuple[Attachment, ...] = ()) -> Section:
+    """Section 4: each requirement's method, conditions and pass/fail criterion, and the files supplied beside
+    the document with their size and SHA-256 (whatever ``attachments`` holds: test profiles, plans, models)."""
+    rows = tuple((r.id, r.verification, r.conditions or "—", r.acceptance or "—") for r in reqs)
+    paras = [
+        "Each requirement of section 3 is verified by the method below (test, analysis or inspection), under the "
+        "conditions stated, and passes when its acceptance criterion holds; a test is passed when every "
+        "measurement passes with the measurement uncertainty stated. Unless its conditions say otherwise a test is "
+        f"made at the standard atmospheric conditions for measurements and tests of {citations.IEC_60068_1.ref} "
+        "(15 °C to 35 °C, 25 % to 75 % relative humidity, 86 kPa to 106 kPa), at the actuator's nominal supply.",
+    ]
+    tables = [Table("Verification matrix", ("requirement", "method", "conditions", "acceptance"), rows)]
+    if attachments:
+        paras.append(
+            "The files below are supplied beside this document and are part of it: a test profile is played as its "
+            "plan says, and a file is the one cited when its size and SHA-256 are the ones listed."
         )
-    return Section(
-        "4",
-        "Verification",
-        (text,),
-        (Table("Verification matrix", ("requirement", "method", "test profile", "acceptance"), rows),),
-    )
+        tables.append(
+            Table(
+                ATTACHMENTS_TABLE,
+                ("file", "content", "size", "SHA-256"),
+                tuple((a.name, a.description or "—", f"{bench.grouped(a.size)} bytes", a.sha256) for a in attachments),
+            )
+        )
+    return Section("4", "Verification", tuple(paras), tuple(tables))
 
 
 def _packaging() -> Section:

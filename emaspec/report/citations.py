@@ -55,9 +55,15 @@ IEC_60034_1 = Citable(
     "Standard",
     "IEC 60034-1:2022, Rotating electrical machines — Part 1: Rating and performance (edition 14.0, 2022)",
 )
+IEC_60068_1 = Citable(
+    "IEC 60068-1",
+    "Standard",
+    "IEC 60068-1:2013, Environmental testing — Part 1: General and guidance (edition 7.0, 2013; 4.3, standard "
+    "atmospheric conditions for measurements and tests)",
+)
 
 # in the order section 2 lists them
-REGISTRY: tuple[Citable, ...] = (PAPER, ISO_3408_5, ASTM_E1049, IEC_60085, IEC_60034_1)
+REGISTRY: tuple[Citable, ...] = (PAPER, ISO_3408_5, ASTM_E1049, IEC_60085, IEC_60034_1, IEC_60068_1)
 
 
 def cited(texts) -> tuple[Citable, ...]:

@@ -12,6 +12,7 @@ carries is structural: ``Strong`` runs inside an ``Inline`` (the governing candi
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 
 
@@ -52,6 +53,8 @@ class Requirement:
     si_unit: str = ""  # "m/s", "rad", "N*m", "s", "-" ...
     severity: int = 0  # +1: a higher value is more demanding; -1: a lower one; 0: neither
     derived_from: tuple[str, ...] = ()  # identifiers of the requirements it is derived from
+    # the test (or analysis, inspection) set-up: demand, frequency points, load, temperature, duration
+    conditions: str = ""
 
 
 @dataclass(frozen=True)
@@ -98,12 +101,28 @@ class Figure:
         return f"Figure {self.number} — {title}" if self.number else title
 
 
+# the title of the table that lists Document.attachments (section 4); ReqIF writes each as an object instead
+ATTACHMENTS_TABLE = "Attachments"
+
+
 @dataclass(frozen=True)
 class Attachment:
-    """A file supplied beside the document, cited in it by ``name`` (an equivalent test profile)."""
+    """A file supplied beside the document, cited in it by ``name`` (an equivalent test profile, the play
+    plan, a model). The document lists each with its size and SHA-256, so a reader can tell the very file."""
 
     name: str
     data: bytes = field(repr=False)
+    description: str = ""  # what it is, in words, e.g. "fatigue-equivalent sine (AIL-01-MIS-FATIGUE)"
+
+    @property
+    def sha256(self) -> str:
+        """The SHA-256 of ``data``, 64 lower-case hex digits."""
+        return hashlib.sha256(self.data).hexdigest()
+
+    @property
+    def size(self) -> int:
+        """The size of ``data``. [byte]"""
+        return len(self.data)
 
 
 @dataclass(frozen=True)

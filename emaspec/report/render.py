@@ -165,7 +165,7 @@ def document_json(doc: Document) -> str:
         if isinstance(x, Strong):
             return {"strong": x.text}
         if isinstance(x, Attachment):
-            return {"file": x.name}
+            return {"file": x.name, "description": x.description, "size": x.size, "sha256": x.sha256}
         if hasattr(x, "__dataclass_fields__"):
             return {k: conv(getattr(x, k)) for k in x.__dataclass_fields__}
         if isinstance(x, (list, tuple)):

@@ -20,6 +20,10 @@ StrictDoc import it as a document and not as a bag of objects:
   numbers are STRING and not REAL because StrictDoc refuses a file with an
   ATTRIBUTE-DEFINITION-REAL (NotImplementedError), and ``ReqIF.Name`` is the identifier
   because StrictDoc shows an XHTML name with its tags as the title;
+- each file supplied beside the document (``Document.attachments``: test profiles, their play plan)
+  is a SPEC-OBJECT of type "Attachment" in the section that lists them, with its ``File`` name,
+  ``Size`` in bytes and ``SHA-256``; each requirement carries its ``Test conditions`` and
+  ``Acceptance criterion``;
 - SPEC-RELATIONS carry the traceability: "Derived from" (a requirement to the ones it is
   derived from), "Covered by" and "Governs" (a candidate to its requirement);
 - no attribute is empty (an attribute without a value is left out), CREATION-TIME and every
@@ -38,7 +42,16 @@ from dataclasses import dataclass
 from xml.sax.saxutils import escape
 
 from emaspec.report.markup import escape_xhtml, inline
-from emaspec.report.model import Candidate, Document, Requirement, Section, Table, plain
+from emaspec.report.model import (
+    ATTACHMENTS_TABLE,
+    Attachment,
+    Candidate,
+    Document,
+    Requirement,
+    Section,
+    Table,
+    plain,
+)
 
 REQIF_NAMESPACE = "http://www.omg.org/spec/ReqIF/20110401/reqif.xsd"
 XHTML_NAMESPACE = "http://www.w3.org/1999/xhtml"
@@ -63,6 +76,7 @@ REQUIREMENT_ATTRIBUTES: tuple[tuple[str, str, bool], ...] = (
     ("rationale", "Rationale", True),
     ("verification", "Verification method", False),
     ("test-profile", "Test profile", True),
+    ("conditions", "Test conditions", True),
     ("acceptance", "Acceptance criterion", True),
     ("source", "Source", True),
     ("derivation", "Derivation", True),
@@ -78,6 +92,13 @@ CANDIDATE_ATTRIBUTES = (
     ("source", "Source", True),
     ("derivation", "Derivation", True),
     ("status", "Status", False),  # StrictDoc's STATUS is single-line; ASCII by construction
+)
+# a file supplied beside the document (Document.attachments): what it is, and how to tell the very file
+ATTACHMENT_ATTRIBUTES = (
+    ("text", "ReqIF.Text", True),
+    ("file", "File", True),
+    ("size", "Size", False),  # bytes, a number: ASCII
+    ("sha256", "SHA-256", False),  # 64 hex digits: ASCII
 )
 RELATION_TYPES = (("derived-from", "Derived from"), ("covered-by", "Covered by"), ("governs", "Governs"))
 
@@ -239,6 +260,7 @@ def render_reqif(doc: Document, creation_time: str) -> str:
         "section": ("Section", SECTION_ATTRIBUTES),
         "information": ("Information", INFORMATION_ATTRIBUTES),
         "candidate": ("Candidate", CANDIDATE_ATTRIBUTES),
+        "attachment": ("Attachment", ATTACHMENT_ATTRIBUTES),
     }
     type_ids = {key: ids.make("type", key) for key in types}
     attr_ids = {(key, a): ids.make("attribute", key, a) for key, (_, attrs) in types.items() for a, _, _ in attrs}
@@ -273,6 +295,13 @@ def render_reqif(doc: Document, creation_time: str) -> str:
         for t in section.tables:
             if section.candidates:
                 continue  # the derivation annex's table: its candidates are objects of their own below
+            if t.title == ATTACHMENTS_TABLE:
+                # the attachments table: each file an object of its own
+                for a in doc.attachments:
+                    children.append(
+                        _leaf(ids.unique("attachment", a.name), "attachment", a.name, _attachment_values(a))
+                    )
+                continue
             children.append(
                 _leaf(
                     ids.unique("table", *where, _slug(t.title)),
@@ -407,11 +436,18 @@ def _requirement_values(doc: Document, req: Requirement) -> dict:
         "rationale": req.rationale,
         "verification": req.verification,
         "test-profile": req.test_profile,
+        "conditions": req.conditions,
         "acceptance": req.acceptance,
         "source": f"{req.source} ({where})" if req.source else where,
         "derivation": req.derivation,
     }
     return _typed(REQUIREMENT_ATTRIBUTES, values)
+
+
+def _attachment_values(a: Attachment) -> dict:
+    text = f"{a.name}: {a.description}." if a.description else a.name
+    values = {"text": text, "file": a.name, "size": str(a.size), "sha256": a.sha256}
+    return _typed(ATTACHMENT_ATTRIBUTES, values)
 
 
 def _candidate_values(c: Candidate) -> dict:

@@ -50,13 +50,15 @@ def test_every_standard_the_text_names_is_listed_with_its_edition_and_only_those
         for kind, ident in rows:
             if kind == "Standard":  # the edition: a year after a colon, or the reapproval
                 assert re.search(r":(19|20)\d\d,|\(reapproved (19|20)\d\d\)", ident), ident
-    assert {s for k, s in listed(docs["tvc"]) if k == "Standard"} == set()  # the TVC cites no standard
-    assert [k for k, _ in listed(docs["aileron"]) if k == "Standard"] == ["Standard"] * 4
+    # the TVC cites one standard: the atmospheric conditions its tests are made at (section 4)
+    assert {STANDARD.match(s).group(0) for k, s in listed(docs["tvc"]) if k == "Standard"} == {"IEC 60068-1"}
+    assert [k for k, _ in listed(docs["aileron"]) if k == "Standard"] == ["Standard"] * 5
     assert {STANDARD.match(s).group(0) for k, s in listed(docs["aileron"]) if k == "Standard"} == {
         "ISO 3408-5",
         "ASTM E1049-85",
         "IEC 60085",
         "IEC 60034-1",
+        "IEC 60068-1",
     }
 
 

@@ -78,9 +78,17 @@ def test_changing_one_requirement_changes_only_its_lines(tmp_path):
         "simulation of the saturated model",
         "natural frequency",
     )
+    # the step's overshoot is measured in the same runs as its response time: their conditions (the
+    # sampling period, a two-hundredth of the time bound) change together
+    same_step = old_id.removesuffix("-TIME") + "-OVERSHOOT"
     for line in changed:
         assert (
-            old_id in line or new_id in line or "0.15 s" in line or "0.16 s" in line or any(d in line for d in derived)
+            old_id in line
+            or new_id in line
+            or "0.15 s" in line
+            or "0.16 s" in line
+            or any(d in line for d in derived)
+            or f"| {same_step} |" in line
         ), line
     # every other requirement keeps its ID
     keep = {r.id for r in before.requirements()} - {old_id}

@@ -18,6 +18,7 @@ from emaspec.reduction import reduce_spec
 from emaspec.render import build, load_reduced, outputs_for
 from emaspec.report import spectra
 from emaspec.report.display import _g, show
+from emaspec.report.markup import escape_markdown
 from emaspec.spec.ids import requirement_ids
 from tests.conftest import SPECS
 
@@ -60,7 +61,10 @@ def test_rating_requirement_shows_the_reduced_value(written):
     assert f"a margin of {100 * (30e3 / dl['rating'] - 1):+.1f} % on the rating" in req.rationale
     # its verification-matrix row and its traceability entry
     md = outputs_for(doc, "aileron", "markdown", None)["aileron.md"].decode()
-    assert "| AIL-01-TRN-DYNAMIC-LOAD | analysis | — | The screw's catalogue basic dynamic load rating" in md
+    (row,) = [line for line in md.splitlines() if line.startswith("| AIL-01-TRN-DYNAMIC-LOAD | analysis | ")]
+    # conditions: the equivalent load and revolutions it is analysed at; acceptance: the catalogue C_a against the value
+    assert escape_markdown(f"F_RMC = {show(dl['f_rmc'], 'N')} over {_g(dl['revolutions'])} revolutions") in row
+    assert escape_markdown(f"rating C_a (ISO 3408-5) is at least {show(dl['rating'], 'N')}") in row
     assert md.count("AIL-01-TRN-DYNAMIC-LOAD") >= 3  # the requirement, the matrix, the trace
     # the identifier is one the spec's id check knows (a user id that collides is refused)
     assert "AIL-01-TRN-DYNAMIC-LOAD" in {r.id for r in requirement_ids(doc_spec())}

@@ -43,6 +43,7 @@ _TYPE_NAMES = {
     "INFORMATION": "Information",
     "REQUIREMENT": "Requirement",
     "CANDIDATE": "Candidate",
+    "ATTACHMENT": "Attachment",
 }
 
 
