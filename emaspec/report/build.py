@@ -1043,16 +1043,26 @@ def _verification(reqs: list[Requirement], attachments: tuple[Attachment, ...] =
     if attachments:
         paras.append(
             "The files below are supplied beside this document and are part of it: a test profile is played as its "
-            "plan says, and a file is the one cited when its size and SHA-256 are the ones listed."
+            "plan says, and a file is the one cited when its size and SHA-256 are the ones listed (the SHA-256 in "
+            "groups of eight hexadecimal digits, to be read without the spaces)."
         )
         tables.append(
             Table(
                 ATTACHMENTS_TABLE,
                 ("file", "content", "size", "SHA-256"),
-                tuple((a.name, a.description or "—", f"{bench.grouped(a.size)} bytes", a.sha256) for a in attachments),
+                tuple(
+                    (a.name, a.description or "—", f"{bench.grouped(a.size)} bytes", sha256_groups(a.sha256))
+                    for a in attachments
+                ),
             )
         )
     return Section("4", "Verification", tuple(paras), tuple(tables))
+
+
+def sha256_groups(digest: str) -> str:
+    """A hex digest in groups of eight digits ("f4ddbfe3 99c1591e ..."): a table cell can wrap it, a reader can
+    compare it group by group."""
+    return " ".join(digest[i : i + 8] for i in range(0, len(digest), 8))
 
 
 def _packaging() -> Section:

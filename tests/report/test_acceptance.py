@@ -166,7 +166,9 @@ def test_attachments_are_listed_with_the_sha256_of_the_written_file(tmp_path):
         assert tmp_path / name in run.written
         assert entry["sha256"] == hashlib.sha256(written).hexdigest() and entry["size"] == len(written)
         assert entry["description"]
-        assert f"| {escape_markdown(name)} | " in md and f" | {entry['sha256']} |" in md
+        (row,) = [line for line in md.splitlines() if line.startswith(f"| {escape_markdown(name)} | ")]
+        # the table shows the digest in groups of eight digits, so that a PDF cell can wrap it
+        assert row.rsplit(" | ", 1)[1].removesuffix(" |").replace(" ", "") == entry["sha256"]
         (obj,) = root.iterfind(f".//r:SPEC-OBJECT[@LONG-NAME='{name}']", REQIF)
         strings = [v.get("THE-VALUE") for v in obj.iterfind(".//r:ATTRIBUTE-VALUE-STRING", REQIF)]
         assert strings == [str(len(written)), hashlib.sha256(written).hexdigest()]
