@@ -126,6 +126,10 @@ class _Context:
             why = _LIMIT_WHY.get(path[2], "")
             text = f"Stated by {who}: {why}." + text.removeprefix(f"Stated by {who}.") if why else text
         text = _PATH.sub(lambda m: self.cite(m.group(0)), text)
+        # the governing inputs by identifier, where the builder's words do not name them yet
+        inputs = [i for i in r.derived_from if i not in text]
+        if inputs:
+            text += f" Derived from {', '.join(inputs)}."
         children = [c for c in self.derived.get(r.id, []) if c != r.id]
         if children:
             text += f" {', '.join(children)} {'is' if len(children) == 1 else 'are'} derived from it."
