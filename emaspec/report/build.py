@@ -440,7 +440,7 @@ def document_texts(sections) -> list[str]:
                 out.extend(plain(cell) for row in t.rows for cell in row)
             out.extend(f.title for f in s.figures)
             for r in s.requirements:
-                out.extend((r.text, r.rationale, r.derivation, r.acceptance, r.test_profile, r.quantity))
+                out.extend((r.text, r.rationale, r.derivation, r.conditions, r.acceptance, r.test_profile, r.quantity))
             for c in s.candidates:
                 out.extend((c.quantity, c.value, c.source, c.derivation))
     return out
