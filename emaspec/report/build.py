@@ -236,6 +236,18 @@ def build_document(
     return _number_tables_and_figures(doc)
 
 
+def attach(doc: Document, *files: Attachment) -> Document:
+    """``doc`` with ``files`` supplied beside it too (a model, a further profile): written by render with
+    the others, and listed in section 4 (and so in every format, ReqIF and JSON included) with their
+    size and SHA-256, like the test profiles."""
+    attachments = (*doc.attachments, *files)
+    names = [a.name for a in attachments]
+    if len(set(names)) != len(names):
+        raise ValueError(f"two attachments of the same name: {sorted(n for n in names if names.count(n) > 1)}")
+    sections = tuple(_verification(doc.requirements(), attachments) if s.number == "4" else s for s in doc.sections)
+    return _number_tables_and_figures(dataclasses.replace(doc, sections=sections, attachments=attachments))
+
+
 def _test_profiles(b: _Builder, reduced) -> tuple[Attachment, ...]:
     """The equivalent test profiles the verification matrix cites, and their play plan, as files beside the
     document."""

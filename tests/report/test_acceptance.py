@@ -21,8 +21,9 @@ from lxml import etree
 
 from emaspec.render import build, outputs_for, render_run
 from emaspec.report import acceptance
+from emaspec.report.build import attach
 from emaspec.report.markup import escape_html, escape_markdown, escape_typst
-from emaspec.report.model import Requirement, Section
+from emaspec.report.model import Attachment, Requirement, Section
 from emaspec.spec.load import parse_spec
 from tests.conftest import SPECS
 
@@ -189,6 +190,32 @@ def _by_id_json(data):
 def test_a_document_without_attachments_lists_none(docs):
     section_4 = next(s for s in docs["tvc"].sections if s.number == "4")
     assert docs["tvc"].attachments == () and [t.title for t in section_4.tables] == ["Verification matrix"]
+
+
+def test_any_attachment_is_listed_in_every_format(docs):
+    # a file another part adds after the build (a model, as an FMU will be) is listed like the test profiles
+    model = Attachment("tvc.fmu", b"PK\x03\x04 a model", "the specified actuator as an FMU (FMI 2.0)")
+    doc = attach(docs["tvc"], model)
+    files = {**outputs_for(doc, "tvc", "markdown", None), **outputs_for(doc, "tvc", "json", None)}
+    files.update(outputs_for(doc, "tvc", "reqif", None))
+    assert files["tvc.fmu"] == model.data  # written beside the document
+    digest = hashlib.sha256(model.data).hexdigest()
+    assert json.loads(files["tvc.json"])["attachments"] == [
+        {"file": "tvc.fmu", "description": model.description, "size": len(model.data), "sha256": digest}
+    ]
+    md = files["tvc.md"].decode()
+    (row,) = [line for line in md.splitlines() if line.startswith("| tvc.fmu | ")]
+    assert row.rsplit(" | ", 1)[1].removesuffix(" |").replace(" ", "") == digest
+    root = etree.fromstring(files["tvc.reqif"])
+    (obj,) = root.iterfind(".//r:SPEC-OBJECT[@LONG-NAME='tvc.fmu']", REQIF)
+    assert [v.get("THE-VALUE") for v in obj.iterfind(".//r:ATTRIBUTE-VALUE-STRING", REQIF)] == [
+        str(len(model.data)),
+        digest,
+    ]
+    # tables stay numbered in reading order, the new one included
+    assert [t.number for t in doc.tables()] == list(range(1, len(doc.tables()) + 1))
+    with pytest.raises(ValueError, match="same name"):
+        attach(doc, model)
 
 
 # ---- each criterion family: its numbers are its requirement's ---------------------------------------
