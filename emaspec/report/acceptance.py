@@ -78,6 +78,8 @@ def complete(sections: tuple[Section, ...], spec, reduced=None) -> tuple[Section
     """``sections`` with every requirement's conditions, acceptance and rationale filled in."""
     reqs = [r for s in sections for x in s.walk() for r in x.requirements]
     ctx = _Context(spec, reduced, reqs)
+    where = [x.number for s in sections for x in s.walk() if x.title == "Interfaces and kinematics"]
+    ctx.interfaces = f"section {where[0]}" if where and where[0] else "the interfaces section"
 
     def visit(s: Section) -> Section:
         done = tuple(ctx.complete(r) for r in s.requirements)
@@ -99,6 +101,7 @@ class _Context:
                 self.derived.setdefault(parent, []).append(r.id)
         d = spec.document
         self.issuer = d.organisation if d is not None and d.organisation else ""
+        self.interfaces = "the interfaces section"  # where the mechanism is stated, for a test at the hinge
 
     # ---- the pass ---------------------------------------------------------------------------
 
@@ -305,7 +308,7 @@ def _limits(ctx: _Context, r: Requirement, path) -> tuple[str, str] | None:
     unit = ctx.frame_unit(frame)
     at = "at the hinge" if frame == "hinge" else "at the actuator output"
     measured = (
-        "measured at the hinge with the mechanism of the interfaces (or from the actuator output through its "
+        f"measured at the hinge with the mechanism of {ctx.interfaces} (or from the actuator output through its "
         "kinematics)"
         if frame == "hinge"
         else "measured at the actuator output"
@@ -326,7 +329,7 @@ def _limits(ctx: _Context, r: Requirement, path) -> tuple[str, str] | None:
             f"The measured stroke (end to end) is {r.bound} {r.value}; measurement uncertainty at most 0.5 % of "
             "the value.",
         )
-    load = "hinge moment" if frame == "hinge" or ctx.spec.actuator.motion == "rotary" else "load"
+    load = "hinge moment" if frame == "hinge" else "torque" if ctx.spec.actuator.motion == "rotary" else "load"
     if key == "max_speed":
         return (
             f"Position step demand {travel} (a step that saturates the speed); {ctx.load_words()}; {measured}, "
