@@ -15,7 +15,7 @@ from typing import Annotated, Optional
 import typer
 from typer.core import TyperCommand, TyperGroup
 
-from emaspec import __version__, commands
+from emaspec import __version__, commands, extras
 from emaspec.errors import EmaspecError, UsageError
 
 
@@ -108,6 +108,14 @@ def _main(
 
 def _fail(exc: EmaspecError) -> typer.Exit:
     return typer.Exit(commands.failed(exc))
+
+
+def _need(extra: str, what: str) -> None:
+    """Exit 2 naming the extra to install when ``extra`` is not (emaspec.extras), before any of it is imported."""
+    try:
+        extras.need(extra, what)
+    except EmaspecError as exc:
+        raise _fail(exc) from None
 
 
 @app.command(cls=_Command)
@@ -217,6 +225,7 @@ def drivers(
       2    emaspec could not run
       130  interrupted (Ctrl-C)
     """
+    _need("analysis", "emaspec drivers")
     from emaspec.output import drivers as out
     from emaspec.output.formats import render
     from emaspec.runner import Report, compute_drivers
@@ -317,11 +326,14 @@ def reduce(
       2    emaspec could not run (a profile cannot be read: file, column and row)
       130  interrupted (Ctrl-C); nothing written
     """
+    _need("analysis", "emaspec reduce")
     from emaspec import reduced as out
     from emaspec.output.formats import render
     from emaspec.runner import Report, compute_drivers
 
     try:
+        if workers is not None or scheduler is not None:
+            extras.need("parallel", f"emaspec reduce {'--workers' if workers is not None else '--scheduler'}")
         options = commands.options(no_config, config, allow_outside=allow_outside)
         from emaspec.fileio import refuse_leaving_tree
         from emaspec.reduction import BENCH_FILES
@@ -522,6 +534,7 @@ def render(
       2    emaspec could not run (nothing written)
       130  interrupted (Ctrl-C)
     """
+    _need("render", "emaspec render")
     from emaspec.output.formats import render as render_findings
     from emaspec.render import render_run
     from emaspec.runner import Report
@@ -589,6 +602,7 @@ def compare(
       2    emaspec could not run
       130  interrupted (Ctrl-C)
     """
+    _need("analysis", "emaspec compare")
     from emaspec import compare as cmp
     from emaspec.output.formats import render as render_findings
     from emaspec.runner import Report

@@ -116,6 +116,10 @@ def check(
     from emaspec.runner import check_paths, check_stdin
 
     try:
+        if deep:
+            from emaspec import extras
+
+            extras.need("analysis", "emaspec check --deep")
         opts = options(
             no_config,
             config,
@@ -180,8 +184,12 @@ def run_check(args: dict) -> int:
 
 def internal_error(exc: Exception) -> int:
     """Exit 2 for an unexpected exception, in one line, no traceback (after Ctrl-C: its aftermath, unsaid)."""
-    from emaspec import interrupt
+    from emaspec import extras, interrupt
 
+    missing = extras.missing_extra(exc)
+    if missing is not None:  # an import of an extra the command's own need() did not foresee
+        sys.stderr.write(f"emaspec: {missing}\n")
+        return 2
     if not interrupt.interrupted():  # else it is the interrupt's aftermath (numba: "no compiled object yet")
         said = " ".join(str(exc).split())  # one line, whatever the exception's text holds
         sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {said} (please report it)\n")

@@ -26,7 +26,7 @@ def load():
 def required(file: str, task: str):
     pa = load()
     if pa is None:
-        raise ProfileError(file, f"{task} needs pyarrow, which is not installed (pip install pyarrow)")
+        raise ProfileError(file, f"{task} needs pyarrow, which is not installed (pip install 'emaspec[analysis]')")
     return pa
 
 
