@@ -110,6 +110,15 @@ def _fail(exc: EmaspecError) -> typer.Exit:
     return typer.Exit(commands.failed(exc))
 
 
+def _wrote(output: Path | None, *more: str | None) -> None:
+    """``wrote FILE`` on stderr once a document is in place, as render says it; nothing when the document
+    went to standard output (the document is the output then)."""
+    said = [str(output)] if output is not None else []
+    said += [m for m in more if m]
+    if said:
+        typer.echo(f"wrote {', '.join(said)}", err=True)
+
+
 def _need(extra: str, what: str) -> None:
     """Exit 2 naming the extra to install when ``extra`` is not (emaspec.extras), before any of it is imported."""
     try:
@@ -352,14 +361,15 @@ def reduce(
 
         if workers is not None and scheduler is not None:
             raise UsageError("--workers starts a local cluster, --scheduler uses a running one: give one of them")
-        files = len(mission_files(checked.check.loaded.spec, spec.parent))
+        data_files = mission_files(checked.check.loaded.spec, spec.parent)
+        files = len(data_files)
         if workers is not None:
             from emaspec.reduction.parallel import workers_note
 
             note = workers_note(workers, files)
             if note:
                 typer.echo(f"emaspec: {note}", err=True)
-        with _progress("reducing", files) as advance:
+        with _progress("reducing", files, [n for f in data_files for n in f.names], spec.parent) as advance:
             document = reduce_spec(
                 checked.check.loaded.spec,
                 spec,
@@ -372,11 +382,13 @@ def reduce(
             )
         chosen = fmt.value if fmt else ("json" if output and output.suffix == ".json" else "yaml")
         text = out.to_json(document) if chosen == "json" else out.to_yaml(document)
+        benched = []
         if test_profiles is not None:
-            write_test_profiles(document, test_profiles, checked.check.loaded.spec, allow_outside)
+            benched = write_test_profiles(document, test_profiles, checked.check.loaded.spec, allow_outside)
         commands.emit(text, output, allow_outside)
     except EmaspecError as exc:
         raise _fail(exc) from None
+    _wrote(output, f"{len(benched)} test profile files to {test_profiles}/" if test_profiles is not None else None)
 
 
 @app.command(cls=_Command)
@@ -444,8 +456,9 @@ def synth(
     typer.echo(f"wrote {output}: {n} samples at {rate:g} Hz (seed {seed})")
 
 
-def _progress(label: str, files: int = 0):
-    """A rich progress display of files and samples done, on stderr when it is a terminal; a no-op otherwise.
+def _progress(label: str, files: int = 0, names: list[str] = (), folder: Path = Path()):
+    """A rich progress display of samples done against the estimated total (emaspec.profile.estimate),
+    files done and the time left, on stderr when it is a terminal; a no-op otherwise.
 
     It yields ``advance(samples, files)``; None where there is no terminal.
     """
@@ -456,22 +469,40 @@ def _progress(label: str, files: int = 0):
 
     @contextlib.contextmanager
     def bar():
-        from rich.progress import BarColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
+        from emaspec.profile.estimate import total_rows
+
+        expected = total_rows(list(names), folder)
         with Progress(
-            SpinnerColumn(),
             TextColumn("{task.description}"),
             BarColumn(),
-            TextColumn("{task.completed:,.0f}/{task.total:,.0f} files, {task.fields[samples]:,.0f} samples"),
+            TextColumn("{task.completed:,.0f}/{task.fields[expected]} samples, {task.fields[files]} files"),
             TimeElapsedColumn(),
+            TextColumn("left"),
+            TimeRemainingColumn(),
+            console=None,
             transient=True,
         ) as progress:
-            task = progress.add_task(label, total=files or None, samples=0)
-            done = {"samples": 0}
+            shown = lambda total: f"~{total:,.0f}" if total else "?"  # noqa: E731
+            task = progress.add_task(label, total=expected, expected=shown(expected), files=f"0/{files}")
+            done = {"samples": 0, "files": 0}
 
             def advance(samples: int, finished: int = 0) -> None:
                 done["samples"] += samples
-                progress.update(task, advance=finished, samples=done["samples"])
+                done["files"] += finished
+                total = expected
+                if total is not None and done["samples"] > total:  # the estimate was short: never past 100 %
+                    total = done["samples"] * (1 + (files - done["files"]) / max(files, 1))
+                if done["files"] == files:
+                    total = done["samples"]
+                progress.update(
+                    task,
+                    completed=done["samples"],
+                    total=total,
+                    expected=shown(total),
+                    files=f"{done['files']}/{files}",
+                )
 
             yield advance
 
@@ -521,6 +552,7 @@ def render(
         ),
     ] = None,
     allow_outside: AllowOutside = False,
+    config: ConfigFile = None,
     no_config: NoConfig = False,
 ) -> None:
     """Render the requirements document: Markdown, HTML, PDF, ReqIF, JSON.
@@ -540,6 +572,7 @@ def render(
     from emaspec.runner import Report
 
     try:
+        opts = commands.options(no_config, config)
         run = render_run(
             list(specs),
             list(output),
@@ -548,9 +581,11 @@ def render(
             reduced_mismatch_ok=reduced_mismatch_ok,
             reduce=not no_reduce,
             template_dir=template_dir,
-            use_config=not no_config,
+            use_config=opts.use_config,
+            config=opts.config,
             allow_outside=allow_outside,
             jobs=jobs,
+            progress=_stages("render"),
         )
         if run.failed:
             commands.emit(render_findings(Report(tuple(run.failed)), "text"), None)
@@ -558,11 +593,45 @@ def render(
         else:
             for warning in run.warnings:  # a journal emaspec did not write: never obeyed (emaspec.transaction)
                 typer.echo(f"emaspec: warning: {warning}", err=True)
-            if run.documents:
-                typer.echo(f"wrote {', '.join(str(p) for p in run.documents)}", err=True)
+            if run.written:
+                typer.echo(_render_summary(run), err=True)
     except EmaspecError as exc:
         raise _fail(exc) from None
     raise typer.Exit(1 if run.failed else 0)
+
+
+def _stages(command: str):
+    """``progress(stage)``: a line on stderr a stage when it is a terminal, with the time since the start; else None."""
+    if not sys.stderr.isatty():
+        return None
+    import time
+
+    start = time.monotonic()
+
+    def tell(stage: str) -> None:
+        typer.echo(f"emaspec {command}: {stage} ({time.monotonic() - start:.0f} s)", err=True)
+
+    return tell
+
+
+def _render_summary(run) -> str:
+    """``wrote 24 files to build/: 2 documents x 2 formats, 17 figures, 3 test profile files``."""
+
+    def n(count: int, what: str) -> str:
+        return f"{count} {what}{'s' if count != 1 else ''}"
+
+    folders = sorted({str(p.parent) for p in run.written})
+    where = f"{folders[0].rstrip('/')}/" if len(folders) == 1 else f"{len(folders)} folders"
+    stems, formats = {p.stem for p in run.documents}, {p.suffix for p in run.documents}
+    grid = len(run.documents) == len(stems) * len(formats)
+    docs = f"{n(len(stems), 'document')} x {n(len(formats), 'format')}" if grid else n(len(run.documents), "document")
+    parts = [docs]
+    figures = len(run.written) - len(run.documents) - len(run.attachments)
+    if figures:
+        parts.append(n(figures, "figure"))
+    if run.attachments:
+        parts.append(n(len(run.attachments), "test profile file"))
+    return f"wrote {n(len(run.written), 'file')} to {where}: {', '.join(parts)}"
 
 
 class CompareFormat(StrEnum):
@@ -681,16 +750,17 @@ def schema(
         if reduced:
             from emaspec.reduced import reduced_schema_text
 
-            commands.emit(reduced_schema_text(), output)
-            return
-        if fmt is SchemaFormat.markdown:
+            text = reduced_schema_text()
+        elif fmt is SchemaFormat.markdown:
             from emaspec.spec.reference import format_reference
 
-            commands.emit(format_reference(), output)
-            return
-        commands.emit(spec_schema_text(), output)
+            text = format_reference()
+        else:
+            text = spec_schema_text()
+        commands.emit(text, output)
     except EmaspecError as exc:
         raise _fail(exc) from None
+    _wrote(output)
 
 
 @app.command(cls=_Command)

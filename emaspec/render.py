@@ -11,7 +11,7 @@ in different folders, an output over an input) are refused before anything is wr
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -107,6 +107,7 @@ def build(
     allow_outside: bool = False,
     reduced_note: str | None = None,
     figures: bool = True,
+    config: Path | None = None,
 ):
     """(FileReport, Document or None): the document of one spec, None when it has errors.
 
@@ -116,7 +117,8 @@ def build(
     from emaspec.report.build import build_document
     from emaspec.runner import CheckOptions, compute_drivers
 
-    drivers = compute_drivers(spec_path, CheckOptions(use_config=use_config, allow_outside=allow_outside), verify=True)
+    options = CheckOptions(use_config=use_config, allow_outside=allow_outside, config=config)
+    drivers = compute_drivers(spec_path, options, verify=True)
     report = drivers.check
     if any(f.level == "error" for f in report.findings):
         return report, None
@@ -169,6 +171,7 @@ class RenderRun:
     failed: list = field(default_factory=list)  # FileReports of specs with error-level findings
     written: list[Path] = field(default_factory=list)
     documents: list[Path] = field(default_factory=list)  # the documents among them (no figures)
+    attachments: list[Path] = field(default_factory=list)  # the files the documents cite (test profiles)
     warnings: list[str] = field(default_factory=list)  # journals of other transactions refused, left alone
 
 
@@ -184,6 +187,8 @@ def render_run(
     use_config: bool = True,
     allow_outside: bool = False,
     jobs: int | None = None,
+    config: str | os.PathLike | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> RenderRun:
     """Render every spec to every target as one transaction; a spec with errors means nothing is written.
 
@@ -193,7 +198,9 @@ def render_run(
 
     The figures are drawn by ``jobs`` worker processes (default: one an idle core, at most 4,
     emaspec.report.drawing.default_workers; 1 draws them in this process) while the next spec
-    is checked, verified and reduced; the bytes are the same either way.
+    is checked, verified and reduced; the bytes are the same either way. ``config``: the
+    configuration file (``--config``) instead of the nearest one; ``progress(stage)`` is told of
+    each stage as it starts (``"tvc.yaml (2 of 2): check and analyses"``, ``"tvc.yaml: figures"``).
 
     Raises UsageError (exit 2) before writing anything for: a bad option, a reduced document
     of another spec (unless ``reduced_mismatch_ok``), two outputs on one file, an output over
@@ -214,6 +221,8 @@ def render_run(
     shared = load_reduced(reduced_path) if reduced_path else None
     if shared is not None and len(spec_paths) > 1:
         raise UsageError("--reduced applies to one spec")
+    config = None if config is None else Path(config)
+    tell = progress or (lambda stage: None)
     run = RenderRun()
     files: dict[Path, tuple[bytes, Path]] = {}  # resolved target -> (bytes, the spec it is of)
     shown: dict[Path, Path] = {}  # resolved target -> the path as the user will read it
@@ -222,12 +231,22 @@ def render_run(
     workers = (jobs if jobs is not None else drawing.default_workers()) if figured else 1
     with drawing.workers(workers):
         built = _build_all(
-            run, spec_paths, shared, reduced_path, reduced_mismatch_ok, reduce, use_config, allow_outside, figured
+            run,
+            spec_paths,
+            shared,
+            reduced_path,
+            reduced_mismatch_ok,
+            (reduce, use_config, allow_outside, figured, config),
+            tell,
         )
         if run.failed:
             return run  # all or nothing: a spec with errors writes nothing for any spec
         for path, doc in built:
-            _collect(drawing.finished(doc), path, targets, template_dir, inputs, files, shown, run)
+            if figured:
+                tell(f"{path.name}: figures")
+            doc = drawing.finished(doc)
+            tell(f"{path.name}: {', '.join(dict.fromkeys(t.fmt for t in targets))}")
+            _collect(doc, path, targets, template_dir, inputs, files, shown, run)
     from emaspec.fileio import refuse_leaving_tree
 
     for target in shown.values():  # a linked output folder must not take the outputs out of the tree
@@ -237,16 +256,21 @@ def render_run(
             folder.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise UsageError(f"{folder}: cannot create: {exc.strerror}") from None
+    tell(f"writing {len(shown)} files")
     written = transaction.write_files({shown[k]: data for k, (data, _) in files.items()})
     run.written = list(shown.values())
     run.warnings = written.refused
     return run
 
 
-def _build_all(run, spec_paths, shared, reduced_path, mismatch_ok, reduce, use_config, allow_outside, figures):
-    """[(spec, document)] of every spec without errors; the others' reports go to ``run.failed``."""
+def _build_all(run, spec_paths, shared, reduced_path, mismatch_ok, how, tell):
+    """[(spec, document)] of every spec without errors; the others' reports go to ``run.failed``.
+    ``how``: (reduce, use_config, allow_outside, figures, config) as :func:`build` takes them."""
+    reduce, use_config, allow_outside, figures, config = how
     built = []
-    for path in spec_paths:
+    for i, path in enumerate(spec_paths, 1):
+        counted = f" ({i} of {len(spec_paths)})" if len(spec_paths) > 1 else ""
+        tell(f"{path.name}{counted}: check and analyses")
         note = None
         if shared is not None:
             from emaspec.spec.load import parse_spec
@@ -265,6 +289,7 @@ def _build_all(run, spec_paths, shared, reduced_path, mismatch_ok, reduce, use_c
             allow_outside=allow_outside,
             reduced_note=note,
             figures=figures,
+            config=config,
         )
         if doc is None:
             run.failed.append(report)
@@ -276,6 +301,7 @@ def _build_all(run, spec_paths, shared, reduced_path, mismatch_ok, reduce, use_c
 def _collect(doc, path: Path, targets, template_dir, inputs, files: dict, shown: dict, run: RenderRun) -> None:
     """Every file of ``doc`` for every target, in memory (``files``, ``shown``), refused where two
     outputs would land on one file or an output on an input."""
+    attached = {a.name for a in doc.attachments}
     for t in targets:
         made = outputs_for(doc, t.stem or path.stem, t.fmt, template_dir)
         refuse_overwriting([t.folder / name for name in made], inputs)
@@ -293,6 +319,8 @@ def _collect(doc, path: Path, targets, template_dir, inputs, files: dict, shown:
                 )
             files[key] = (data, path)
             shown[key] = target
+            if name in attached and target not in run.attachments:
+                run.attachments.append(target)
         run.documents.append(t.folder / f"{t.stem or path.stem}{EXTENSIONS[t.fmt]}")
 
 
