@@ -263,7 +263,12 @@ def drivers(
             else:
                 docs.append(
                     out.drivers_document(
-                        result.check.file, result.dynamics, result.verification, result.kinematics, result.architecture
+                        result.check.file,
+                        result.dynamics,
+                        result.verification,
+                        result.kinematics,
+                        result.architecture,
+                        spec=result.check.loaded.spec,
                     )
                 )
                 if figures is not None:

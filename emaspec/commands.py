@@ -142,10 +142,27 @@ def check(
         if fmt == "auto":
             fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
         guard([output], report.files, opts)
-        emit(render(report, fmt), output, allow_outside)
+        emit(render(report, fmt, colour=output is None and wants_colour(sys.stdout)), output, allow_outside)
     except EmaspecError as exc:
         return failed(exc)
     return report.exit_code
+
+
+def wants_colour(stream) -> bool:
+    """Whether text to ``stream`` is coloured: never with NO_COLOR (https://no-color.org), always
+    with FORCE_COLOR (https://force-color.org), each when set and not empty, NO_COLOR first (as
+    Python's own colours decide); else on a terminal that is not TERM=dumb."""
+    if os.environ.get("NO_COLOR"):
+        return False
+    if os.environ.get("FORCE_COLOR"):
+        return True
+    if os.environ.get("TERM") == "dumb":
+        return False
+    isatty = getattr(stream, "isatty", None)
+    try:
+        return bool(isatty and isatty())
+    except ValueError:  # a closed stream
+        return False
 
 
 def read_stdin(name: str | None) -> bytes:

@@ -171,6 +171,11 @@ def check_file(
     findings.extend(_unknown_inline_codes(loaded))
     findings.extend(_unused_inline_codes(loaded, findings, stages_run(ctx)))
     kept = _kept(findings, options, loaded)
+    if loaded.spec is not None and kept:  # the document's identifier beside each path a message names
+        from emaspec.spec.ids import ids_by_path, with_ids
+
+        table = ids_by_path(loaded.spec)
+        kept = [replace(f, message=with_ids(f.message, loaded.spec, table)) for f in kept]
     kept.sort(key=Finding.sort_key)
     suppressed = sum(1 for f in findings if RULES[f.code].suppressible) - sum(
         1 for f in kept if RULES[f.code].suppressible

@@ -28,7 +28,13 @@ def cli():
     runner = CliRunner()
 
     def run(*args: str, env: dict | None = None, input: bytes | str | None = None) -> Run:
-        result = runner.invoke(app, list(args), input=input, env=env or {"GITHUB_ACTIONS": ""}, catch_exceptions=True)
+        result = runner.invoke(
+            app,
+            list(args),
+            input=input,
+            env=env or {"GITHUB_ACTIONS": "", "FORCE_COLOR": "", "NO_COLOR": ""},
+            catch_exceptions=True,
+        )
         if result.exception is not None and not isinstance(result.exception, SystemExit):
             raise result.exception
         return Run(result)

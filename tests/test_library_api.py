@@ -40,7 +40,10 @@ def test_compute_drivers_is_the_drivers_command(cli, name):
 
     def json_of(path) -> str:
         r = emaspec.compute_drivers(path)
-        return to_json([drivers_document(r.check.file, r.dynamics, r.verification, r.kinematics, r.architecture)])
+        doc = drivers_document(
+            r.check.file, r.dynamics, r.verification, r.kinematics, r.architecture, spec=r.check.loaded.spec
+        )
+        return to_json([doc])
 
     shown = str(SPECS / name)
     assert json_of(shown) == json_of(SPECS / name) == cli("drivers", "-f", "json", shown).out

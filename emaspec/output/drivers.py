@@ -39,8 +39,13 @@ def drivers_document(
     verification: VerificationResult | None,
     kinematics: KinematicsResult | None = None,
     architecture=None,
+    spec=None,
 ) -> dict:
-    """The drivers of one spec as plain data (the JSON contract)."""
+    """The drivers of one spec as plain data (the JSON contract).
+
+    With ``spec``, a driver governed by a band or a step, and each verification point, carries
+    the document's identifier of it beside its 0-based path (``"requirement": "TVC-01-STEP-2"``).
+    """
     drivers = {d.name: _driver(d) for d in result.drivers()} if result else {}
     for d in kinematics.drivers if kinematics else ():
         drivers[d.name] = _driver(d)
@@ -69,6 +74,8 @@ def drivers_document(
             }
     if result is not None and verification is not None and not verification.unresolved:
         model_limits(drivers, doc, verification, result.position_unit)
+    if spec is not None:
+        _identify(doc, spec)
     if result is not None and result.motor is not None:
         m = result.motor
         worst = min(m.margins, key=lambda x: min(x.current_linear, x.voltage_linear), default=None)
@@ -91,6 +98,25 @@ def drivers_document(
             "note": m.note,
         }
     return doc
+
+
+def _identify(doc: dict, spec) -> None:
+    """``requirement`` beside each path of ``doc`` that names a band or a step (emaspec.spec.ids)."""
+    from emaspec.spec.ids import ids_by_path, requirement_of
+    from emaspec.spec.yamlsource import parse_path
+
+    table = ids_by_path(spec)
+
+    def of(path) -> str | None:
+        return requirement_of(parse_path(path), table) if isinstance(path, str) and "[" in path else None
+
+    for d in doc["drivers"].values():
+        if of(d.get("governed_by")):
+            d["requirement"] = of(d["governed_by"])
+    limits = doc.get("model_limits") or {}
+    for c in [*doc.get("verification", ()), *limits.get("checks", ())]:
+        if of(c["path"]):
+            c["requirement"] = of(c["path"])
 
 
 def _check(c) -> dict:
@@ -289,6 +315,7 @@ def to_text(docs: list[dict]) -> str:
             else:
                 shown = _shown(value, unit)
             by = f"  governed by {d['governed_by']}" if d.get("governed_by") else ""
+            by += f" ({d['requirement']})" if d.get("requirement") else ""
             if d.get("at_deflection") is not None:
                 by += f" at {math.degrees(d['at_deflection']):.4g} deg"
             lines.append(f"  {name:<26} {shown:<34}{by}")
@@ -297,7 +324,8 @@ def to_text(docs: list[dict]) -> str:
             failed = [c for c in checks if not c["passed"]]
             lines.append(f"  verification: {len(checks)} simulated points, {len(failed)} missed at the paper's bounds")
             for c in failed:
-                lines.append(f"    missed {c['path']}: {c['simulated']:.5g} against {c['limit']:.5g} ({c['bound']})")
+                said = f"{c['path']} ({c['requirement']})" if c.get("requirement") else c["path"]
+                lines.append(f"    missed {said}: {c['simulated']:.5g} against {c['limit']:.5g} ({c['bound']})")
         limits = doc.get("model_limits")
         if limits:
             if limits["note"]:

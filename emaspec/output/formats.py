@@ -26,9 +26,19 @@ from emaspec.runner import Report
 FORMATS = ("text", "parsable", "github", "json", "sarif", "junit")
 
 
-def render(report: Report, fmt: str) -> str:
-    """The report in format ``fmt`` (one of FORMATS), ending with a newline unless empty."""
+def render(report: Report, fmt: str, colour: bool = False) -> str:
+    """The report in format ``fmt`` (one of FORMATS), ending with a newline unless empty.
+
+    ``colour``: the level words of the text format in ANSI colours (a terminal: emaspec.commands.
+    wants_colour); every other format is read by a program and never has them.
+    """
+    if colour and fmt == "text":
+        return _text(report, colour=True)
     return _RENDERERS[fmt](report)
+
+
+#: the level words' colours on a terminal: bold red, yellow, cyan (SGR codes)
+_COLOURS = {"error": "1;31", "warning": "33", "info": "36"}
 
 
 _SHORT_ESCAPES = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
@@ -53,11 +63,12 @@ def one_line(text: str) -> str:
     return "".join(ch if ch.isprintable() else _escape_char(ch) for ch in text)
 
 
-def _line(f: Finding, code_last: bool = False) -> str:
+def _line(f: Finding, code_last: bool = False, colour: bool = False) -> str:
     """One finding as one line: ``file:line:col: [level] CODE message (numbers)``."""
     where = f"{one_line(f.file)}:{f.line}:{f.column}"
     said = one_line(f.message + f.numbers)
-    return f"{where}: [{f.level}] {said} ({f.code})" if code_last else f"{where}: [{f.level}] {f.code} {said}"
+    level = f"\x1b[{_COLOURS[f.level]}m{f.level}\x1b[0m" if colour else f.level
+    return f"{where}: [{level}] {said} ({f.code})" if code_last else f"{where}: [{level}] {f.code} {said}"
 
 
 def summary(report: Report) -> str:
@@ -67,8 +78,8 @@ def summary(report: Report) -> str:
     return f"{said} in {files} file{'s' if files != 1 else ''}"
 
 
-def _text(report: Report) -> str:
-    lines = [_line(f) for f in report.findings]
+def _text(report: Report, colour: bool = False) -> str:
+    lines = [_line(f, colour=colour) for f in report.findings]
     lines.append(summary(report))
     return "\n".join(lines) + "\n"
 

@@ -31,11 +31,13 @@ reader and to a tool that drops the prefix, so EMA-SPEC-017 refuses it.
 
 from __future__ import annotations
 
+import re
 import unicodedata
 from collections.abc import Iterator
 from dataclasses import dataclass
 
 from emaspec.spec.model import Spec
+from emaspec.spec.yamlsource import parse_path
 
 LIMIT_KEYS = ("max_load", "max_speed", "max_acceleration", "stall_load", "travel")
 FRAME_TAG = {"hinge": "HINGE", "actuator": "ACT"}
@@ -154,3 +156,47 @@ def requirement_ids(spec: Spec) -> Iterator[RequirementId]:
             given = getattr(spec.mission.equivalents, f"{what}_id") is not None
             yield RequirementId(path, mission_id(spec, what), given, path)
         yield RequirementId(("mission", "profiles"), dynamic_load_id(spec), False, ("mission", "profiles"))
+
+
+# ---- the identifier beside the path in messages: "dynamics.steps[1] (TVC-01-STEP-2)" -----------
+
+# the paths that count from 0 where the identifiers count from 1: the bands and the steps (a limit's
+# path, limits.actuator.max_speed, reads as its identifier AIL-01-LIM-ACT-MAX-SPEED already)
+_SPEC_PATH = re.compile(r"\bdynamics\.(?:harmonic\.bands|steps)\[\d+\](?:\.[A-Za-z_]\w*)*")
+
+
+def ids_by_path(spec: Spec) -> dict[tuple, str]:
+    """Every path of ``spec`` a message may name with the identifier the document gives it: each
+    requirement's own, and a band's or a step's (``("dynamics", "steps", 1)`` -> ``TVC-01-STEP-2``)."""
+    table = {r.path: r.id for r in requirement_ids(spec)}
+    d = spec.dynamics
+    for i, band in enumerate(d.harmonic.bands if d is not None and d.harmonic is not None else ()):
+        table[("dynamics", "harmonic", "bands", i)] = band.id or f"{spec.actuator.id}-BODE-{i + 1}"
+    for i, step in enumerate(d.steps if d is not None else ()):
+        table[("dynamics", "steps", i)] = step.id or f"{spec.actuator.id}-STEP-{i + 1}"
+    return table
+
+
+def requirement_of(path: tuple, table: dict[tuple, str]) -> str | None:
+    """The identifier of ``path`` or, failing that, of the band or step it is in (``table``: ids_by_path)."""
+    for k in range(len(path), 2, -1):
+        if path[:k] in table:
+            return table[path[:k]]
+    return None
+
+
+def with_ids(text: str, spec: Spec, table: dict[tuple, str] | None = None) -> str:
+    """``text`` with the document's identifier beside each spec path it names: paths count items from
+    0 (``dynamics.steps[1]``), identifiers from 1 (``TVC-01-STEP-2``), and a reader of the document
+    looks for the latter. A path already followed by its identifier is left as it is."""
+    if "[" not in text:
+        return text
+    table = ids_by_path(spec) if table is None else table
+
+    def beside(m: re.Match) -> str:
+        ident = requirement_of(parse_path(m.group()), table)
+        if ident is None or text.startswith(f" ({ident}", m.end()):
+            return m.group()
+        return f"{m.group()} ({ident})"
+
+    return _SPEC_PATH.sub(beside, text)
