@@ -474,6 +474,7 @@ def _progress(label: str, files: int = 0, names: list[str] = (), folder: Path = 
 
     @contextlib.contextmanager
     def bar():
+        from rich.console import Console
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
         from emaspec.profile.estimate import total_rows
@@ -481,12 +482,12 @@ def _progress(label: str, files: int = 0, names: list[str] = (), folder: Path = 
         expected = total_rows(list(names), folder)
         with Progress(
             TextColumn("{task.description}"),
-            BarColumn(),
-            TextColumn("{task.completed:,.0f}/{task.fields[expected]} samples, {task.fields[files]} files"),
+            BarColumn(bar_width=20),
+            TextColumn("{task.completed:,.0f}/{task.fields[expected]} samples {task.fields[files]} files"),
             TimeElapsedColumn(),
-            TextColumn("left"),
+            TextColumn("ETA"),
             TimeRemainingColumn(),
-            console=None,
+            console=Console(stderr=True),  # the document may go to standard output
             transient=True,
         ) as progress:
             shown = lambda total: f"~{total:,.0f}" if total else "?"  # noqa: E731
