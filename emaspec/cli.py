@@ -626,6 +626,8 @@ def _render_summary(run) -> str:
     def n(count: int, what: str) -> str:
         return f"{count} {what}{'s' if count != 1 else ''}"
 
+    if len(run.written) == 1:  # as reduce and schema say it
+        return f"wrote {run.written[0]}"
     folders = sorted({str(p.parent) for p in run.written})
     where = f"{folders[0].rstrip('/')}/" if len(folders) == 1 else f"{len(folders)} folders"
     stems, formats = {p.stem for p in run.documents}, {p.suffix for p in run.documents}

@@ -137,7 +137,7 @@ def test_render_summary_counts_what_was_written():
     run = SimpleNamespace(documents=docs, attachments=attached, written=docs + attached + figures)
     assert _render_summary(run) == "wrote 24 files to build/: 2 documents x 2 formats, 17 figures, 3 test profile files"
     one = SimpleNamespace(documents=[b / "tvc.json"], attachments=[], written=[b / "tvc.json"])
-    assert _render_summary(one) == "wrote 1 file to build/: 1 document x 1 format"
+    assert _render_summary(one) == "wrote build/tvc.json"
 
 
 def test_render_takes_config_as_check_does(cli, tmp_path):

@@ -4,6 +4,7 @@ sample step of 10^6 s."""
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -140,7 +141,8 @@ def test_a_zero_load_renders_with_a_stated_dynamic_load_rating(tmp_path):
     spec = _case(tmp_path, T, MOVING, np.zeros(T.size), rated)
     out = tmp_path / "doc.md"
     run = _run("render", "--no-config", str(spec), "-o", str(out), cwd=tmp_path)
-    assert run.returncode == 0 and run.stderr == f"wrote {out}\n"
+    assert run.returncode == 0  # the summary counts the document, its figures and test profiles
+    assert re.fullmatch(rf"wrote \d+ files to {re.escape(str(tmp_path))}/: 1 document x 1 format, .+\n", run.stderr)
     assert "of at least 0 N" in out.read_text()
     (tmp_path / "b").mkdir()
     other = _case(tmp_path / "b", T, MOVING, 1000.0 * np.sin(3 * T), rated)
