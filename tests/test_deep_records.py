@@ -71,7 +71,7 @@ def test_a_hinge_moment_all_zero_or_subnormal(tmp_path, load, said):
     assert ("EMA-MIS-006" in check.stdout) == (said is not None) and (said is None or said in check.stdout)
     assert "least-torque" not in check.stdout
     reduce = _run("reduce", "--no-config", str(spec), "-o", str(tmp_path / "r.yaml"), cwd=tmp_path)
-    assert reduce.returncode == 0 and reduce.stderr == ""
+    assert reduce.returncode == 0 and reduce.stderr == f"wrote {tmp_path / 'r.yaml'}\n"  # and no warning
     assert "torque_margin: null" in (tmp_path / "r.yaml").read_text()
 
 
@@ -90,7 +90,7 @@ def test_a_position_that_never_moves_warns_nothing_on_stderr(tmp_path):
     assert _run("check", "--deep", "--strict", "--no-config", str(spec), cwd=tmp_path).returncode == 1
     out = tmp_path / "r.yaml"
     reduce = _run("reduce", "--no-config", str(spec), "-o", str(out), cwd=tmp_path)
-    assert reduce.returncode == 0 and reduce.stderr == ""
+    assert reduce.returncode == 0 and reduce.stderr == f"wrote {out}\n"  # and no warning
     text = out.read_text()
     # undefined for a still record, and said so as nothing: no sine (zero damage), no least-torque ratio
     assert "equivalent_sine: null" in text and "least_torque_ratio: null" in text and "stroke_used: 0.0" in text
