@@ -52,7 +52,7 @@ def test_the_gate_runs_without_any_extra(tmp_path):
     # the shipped specs pass with every extra refused, on the fast path and through typer
     run = _run(HEAVY, "check", "--no-config", "specs/")
     assert run.returncode == 0, run.stderr
-    assert run.stdout.endswith("0 errors, 0 warnings, 2 infos in 2 files\n"), run.stdout
+    assert run.stdout == _run((), "check", "--no-config", "specs/").stdout  # the same report as the whole install
     assert _run(HEAVY, "check", "--no-config", "-f", "sarif", "specs/tvc.yaml").returncode == 0
     out = tmp_path / "schema.json"
     for argv in (("rules",), ("rules", "EMA-DYN-001"), ("schema", "-o", str(out)), ("-V",)):
