@@ -637,8 +637,11 @@ def _render_summary(run) -> str:
     figures = len(run.written) - len(run.documents) - len(run.attachments)
     if figures:
         parts.append(n(figures, "figure"))
-    if run.attachments:
-        parts.append(n(len(run.attachments), "test profile file"))
+    models = sum(p.suffix == ".fmu" for p in run.attachments)  # the rest: the test profiles the matrix cites
+    if len(run.attachments) > models:
+        parts.append(n(len(run.attachments) - models, "test profile file"))
+    if models:
+        parts.append(n(models, "FMU"))
     return f"wrote {n(len(run.written), 'file')} to {where}: {', '.join(parts)}"
 
 
