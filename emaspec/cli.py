@@ -15,7 +15,7 @@ from typing import Annotated, Optional
 import typer
 from typer.core import TyperCommand, TyperGroup
 
-from emaspec import __version__, commands
+from emaspec import __version__, commands, extras
 from emaspec.errors import EmaspecError, UsageError
 
 
@@ -108,6 +108,23 @@ def _main(
 
 def _fail(exc: EmaspecError) -> typer.Exit:
     return typer.Exit(commands.failed(exc))
+
+
+def _wrote(output: Path | None, *more: str | None) -> None:
+    """``wrote FILE`` on stderr once a document is in place, as render says it; nothing when the document
+    went to standard output (the document is the output then)."""
+    said = [str(output)] if output is not None else []
+    said += [m for m in more if m]
+    if said:
+        typer.echo(f"wrote {', '.join(said)}", err=True)
+
+
+def _need(extra: str, what: str) -> None:
+    """Exit 2 naming the extra to install when ``extra`` is not (emaspec.extras), before any of it is imported."""
+    try:
+        extras.need(extra, what)
+    except EmaspecError as exc:
+        raise _fail(exc) from None
 
 
 @app.command(cls=_Command)
@@ -217,6 +234,7 @@ def drivers(
       2    emaspec could not run
       130  interrupted (Ctrl-C)
     """
+    _need("analysis", "emaspec drivers")
     from emaspec.output import drivers as out
     from emaspec.output.formats import render
     from emaspec.runner import Report, compute_drivers
@@ -245,7 +263,12 @@ def drivers(
             else:
                 docs.append(
                     out.drivers_document(
-                        result.check.file, result.dynamics, result.verification, result.kinematics, result.architecture
+                        result.check.file,
+                        result.dynamics,
+                        result.verification,
+                        result.kinematics,
+                        result.architecture,
+                        spec=result.check.loaded.spec,
                     )
                 )
                 if figures is not None:
@@ -317,11 +340,14 @@ def reduce(
       2    emaspec could not run (a profile cannot be read: file, column and row)
       130  interrupted (Ctrl-C); nothing written
     """
+    _need("analysis", "emaspec reduce")
     from emaspec import reduced as out
     from emaspec.output.formats import render
     from emaspec.runner import Report, compute_drivers
 
     try:
+        if workers is not None or scheduler is not None:
+            extras.need("parallel", f"emaspec reduce {'--workers' if workers is not None else '--scheduler'}")
         options = commands.options(no_config, config, allow_outside=allow_outside)
         from emaspec.fileio import refuse_leaving_tree
         from emaspec.reduction import BENCH_FILES
@@ -340,14 +366,15 @@ def reduce(
 
         if workers is not None and scheduler is not None:
             raise UsageError("--workers starts a local cluster, --scheduler uses a running one: give one of them")
-        files = len(mission_files(checked.check.loaded.spec, spec.parent))
+        data_files = mission_files(checked.check.loaded.spec, spec.parent)
+        files = len(data_files)
         if workers is not None:
             from emaspec.reduction.parallel import workers_note
 
             note = workers_note(workers, files)
             if note:
                 typer.echo(f"emaspec: {note}", err=True)
-        with _progress("reducing", files) as advance:
+        with _progress("reducing", files, [n for f in data_files for n in f.names], spec.parent) as advance:
             document = reduce_spec(
                 checked.check.loaded.spec,
                 spec,
@@ -360,11 +387,13 @@ def reduce(
             )
         chosen = fmt.value if fmt else ("json" if output and output.suffix == ".json" else "yaml")
         text = out.to_json(document) if chosen == "json" else out.to_yaml(document)
+        benched = []
         if test_profiles is not None:
-            write_test_profiles(document, test_profiles, checked.check.loaded.spec, allow_outside)
+            benched = write_test_profiles(document, test_profiles, checked.check.loaded.spec, allow_outside)
         commands.emit(text, output, allow_outside)
     except EmaspecError as exc:
         raise _fail(exc) from None
+    _wrote(output, f"{len(benched)} test profile files to {test_profiles}/" if test_profiles is not None else None)
 
 
 @app.command(cls=_Command)
@@ -432,8 +461,9 @@ def synth(
     typer.echo(f"wrote {output}: {n} samples at {rate:g} Hz (seed {seed})")
 
 
-def _progress(label: str, files: int = 0):
-    """A rich progress display of files and samples done, on stderr when it is a terminal; a no-op otherwise.
+def _progress(label: str, files: int = 0, names: list[str] = (), folder: Path = Path()):
+    """A rich progress display of samples done against the estimated total (emaspec.profile.estimate),
+    files done and the time left, on stderr when it is a terminal; a no-op otherwise.
 
     It yields ``advance(samples, files)``; None where there is no terminal.
     """
@@ -444,22 +474,41 @@ def _progress(label: str, files: int = 0):
 
     @contextlib.contextmanager
     def bar():
-        from rich.progress import BarColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
+        from emaspec.profile.estimate import total_rows
+
+        expected = total_rows(list(names), folder)
         with Progress(
-            SpinnerColumn(),
             TextColumn("{task.description}"),
-            BarColumn(),
-            TextColumn("{task.completed:,.0f}/{task.total:,.0f} files, {task.fields[samples]:,.0f} samples"),
+            BarColumn(bar_width=20),
+            TextColumn("{task.completed:,.0f}/{task.fields[expected]} samples {task.fields[files]} files"),
             TimeElapsedColumn(),
+            TextColumn("ETA"),
+            TimeRemainingColumn(),
+            console=Console(stderr=True),  # the document may go to standard output
             transient=True,
         ) as progress:
-            task = progress.add_task(label, total=files or None, samples=0)
-            done = {"samples": 0}
+            shown = lambda total: f"~{total:,.0f}" if total else "?"  # noqa: E731
+            task = progress.add_task(label, total=expected, expected=shown(expected), files=f"0/{files}")
+            done = {"samples": 0, "files": 0}
 
             def advance(samples: int, finished: int = 0) -> None:
                 done["samples"] += samples
-                progress.update(task, advance=finished, samples=done["samples"])
+                done["files"] += finished
+                total = expected
+                if total is not None and done["samples"] > total:  # the estimate was short: never past 100 %
+                    total = done["samples"] * (1 + (files - done["files"]) / max(files, 1))
+                if done["files"] == files:
+                    total = done["samples"]
+                progress.update(
+                    task,
+                    completed=done["samples"],
+                    total=total,
+                    expected=shown(total),
+                    files=f"{done['files']}/{files}",
+                )
 
             yield advance
 
@@ -509,6 +558,7 @@ def render(
         ),
     ] = None,
     allow_outside: AllowOutside = False,
+    config: ConfigFile = None,
     no_config: NoConfig = False,
 ) -> None:
     """Render the requirements document: Markdown, HTML, PDF, ReqIF, JSON.
@@ -522,11 +572,13 @@ def render(
       2    emaspec could not run (nothing written)
       130  interrupted (Ctrl-C)
     """
+    _need("render", "emaspec render")
     from emaspec.output.formats import render as render_findings
     from emaspec.render import render_run
     from emaspec.runner import Report
 
     try:
+        opts = commands.options(no_config, config)
         run = render_run(
             list(specs),
             list(output),
@@ -535,9 +587,11 @@ def render(
             reduced_mismatch_ok=reduced_mismatch_ok,
             reduce=not no_reduce,
             template_dir=template_dir,
-            use_config=not no_config,
+            use_config=opts.use_config,
+            config=opts.config,
             allow_outside=allow_outside,
             jobs=jobs,
+            progress=_stages("render"),
         )
         if run.failed:
             commands.emit(render_findings(Report(tuple(run.failed)), "text"), None)
@@ -545,11 +599,50 @@ def render(
         else:
             for warning in run.warnings:  # a journal emaspec did not write: never obeyed (emaspec.transaction)
                 typer.echo(f"emaspec: warning: {warning}", err=True)
-            if run.documents:
-                typer.echo(f"wrote {', '.join(str(p) for p in run.documents)}", err=True)
+            if run.written:
+                typer.echo(_render_summary(run), err=True)
     except EmaspecError as exc:
         raise _fail(exc) from None
     raise typer.Exit(1 if run.failed else 0)
+
+
+def _stages(command: str):
+    """``progress(stage)``: a line on stderr a stage when it is a terminal, with the time since the start; else None."""
+    if not sys.stderr.isatty():
+        return None
+    import time
+
+    start = time.monotonic()
+
+    def tell(stage: str) -> None:
+        typer.echo(f"emaspec {command}: {stage} ({time.monotonic() - start:.0f} s)", err=True)
+
+    return tell
+
+
+def _render_summary(run) -> str:
+    """``wrote 24 files to build/: 2 documents x 2 formats, 17 figures, 3 test profile files``."""
+
+    def n(count: int, what: str) -> str:
+        return f"{count} {what}{'s' if count != 1 else ''}"
+
+    if len(run.written) == 1:  # as reduce and schema say it
+        return f"wrote {run.written[0]}"
+    folders = sorted({str(p.parent) for p in run.written})
+    where = f"{folders[0].rstrip('/')}/" if len(folders) == 1 else f"{len(folders)} folders"
+    stems, formats = {p.stem for p in run.documents}, {p.suffix for p in run.documents}
+    grid = len(run.documents) == len(stems) * len(formats)
+    docs = f"{n(len(stems), 'document')} x {n(len(formats), 'format')}" if grid else n(len(run.documents), "document")
+    parts = [docs]
+    figures = len(run.written) - len(run.documents) - len(run.attachments)
+    if figures:
+        parts.append(n(figures, "figure"))
+    models = sum(p.suffix == ".fmu" for p in run.attachments)  # the rest: the test profiles the matrix cites
+    if len(run.attachments) > models:
+        parts.append(n(len(run.attachments) - models, "test profile file"))
+    if models:
+        parts.append(n(models, "FMU"))
+    return f"wrote {n(len(run.written), 'file')} to {where}: {', '.join(parts)}"
 
 
 class CompareFormat(StrEnum):
@@ -589,6 +682,7 @@ def compare(
       2    emaspec could not run
       130  interrupted (Ctrl-C)
     """
+    _need("analysis", "emaspec compare")
     from emaspec import compare as cmp
     from emaspec.output.formats import render as render_findings
     from emaspec.runner import Report
@@ -667,16 +761,17 @@ def schema(
         if reduced:
             from emaspec.reduced import reduced_schema_text
 
-            commands.emit(reduced_schema_text(), output)
-            return
-        if fmt is SchemaFormat.markdown:
+            text = reduced_schema_text()
+        elif fmt is SchemaFormat.markdown:
             from emaspec.spec.reference import format_reference
 
-            commands.emit(format_reference(), output)
-            return
-        commands.emit(spec_schema_text(), output)
+            text = format_reference()
+        else:
+            text = spec_schema_text()
+        commands.emit(text, output)
     except EmaspecError as exc:
         raise _fail(exc) from None
+    _wrote(output)
 
 
 @app.command(cls=_Command)

@@ -116,6 +116,10 @@ def check(
     from emaspec.runner import check_paths, check_stdin
 
     try:
+        if deep:
+            from emaspec import extras
+
+            extras.need("analysis", "emaspec check --deep")
         opts = options(
             no_config,
             config,
@@ -138,10 +142,27 @@ def check(
         if fmt == "auto":
             fmt = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
         guard([output], report.files, opts)
-        emit(render(report, fmt), output, allow_outside)
+        emit(render(report, fmt, colour=output is None and wants_colour(sys.stdout)), output, allow_outside)
     except EmaspecError as exc:
         return failed(exc)
     return report.exit_code
+
+
+def wants_colour(stream) -> bool:
+    """Whether text to ``stream`` is coloured: never with NO_COLOR (https://no-color.org), always
+    with FORCE_COLOR (https://force-color.org), each when set and not empty, NO_COLOR first (as
+    Python's own colours decide); else on a terminal that is not TERM=dumb."""
+    if os.environ.get("NO_COLOR"):
+        return False
+    if os.environ.get("FORCE_COLOR"):
+        return True
+    if os.environ.get("TERM") == "dumb":
+        return False
+    isatty = getattr(stream, "isatty", None)
+    try:
+        return bool(isatty and isatty())
+    except ValueError:  # a closed stream
+        return False
 
 
 def read_stdin(name: str | None) -> bytes:
@@ -180,8 +201,12 @@ def run_check(args: dict) -> int:
 
 def internal_error(exc: Exception) -> int:
     """Exit 2 for an unexpected exception, in one line, no traceback (after Ctrl-C: its aftermath, unsaid)."""
-    from emaspec import interrupt
+    from emaspec import extras, interrupt
 
+    missing = extras.missing_extra(exc)
+    if missing is not None:  # an import of an extra the command's own need() did not foresee
+        sys.stderr.write(f"emaspec: {missing}\n")
+        return 2
     if not interrupt.interrupted():  # else it is the interrupt's aftermath (numba: "no compiled object yet")
         said = " ".join(str(exc).split())  # one line, whatever the exception's text holds
         sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {said} (please report it)\n")
