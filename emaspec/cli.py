@@ -552,6 +552,52 @@ def render(
     raise typer.Exit(1 if run.failed else 0)
 
 
+@app.command(cls=_Command)
+def export(
+    spec: Annotated[Path, typer.Argument(metavar="SPEC", help="The spec file.")],
+    output: Annotated[Path, typer.Option("--output", "-o", metavar="DIR", help="Output folder.")],
+    fmt: Annotated[
+        Optional[list[str]], typer.Option("--format", "-f", metavar="FORMATS", help="fmu, json (default fmu).")
+    ] = None,
+    limits: Annotated[
+        str,
+        typer.Option(
+            "--limits", metavar="WHICH", help="verified (the least verified pair, default) or stated (the spec's)."
+        ),
+    ] = "verified",
+    no_compile: Annotated[
+        bool, typer.Option("--no-compile", help="A source-only FMU: do not run the C compiler.")
+    ] = False,
+    allow_outside: AllowOutside = False,
+) -> None:
+    """Export the specified actuator as an FMU (FMI 2.0, Co-Simulation and Model Exchange) or JSON.
+
+    The FMU's C sources are always inside; a binary for this platform too where a C compiler
+    (cc, gcc, clang or $CC) is found. Every output is written, or none.
+
+    \b
+    Exit codes:
+      0    written
+      1    the spec lacks what the model needs (said, located; nothing written)
+      2    emaspec could not run (nothing written)
+    """
+    from emaspec.model.actuator import ModelError
+    from emaspec.model.export import export as run_export
+    from emaspec.model.export import parse_formats
+
+    try:
+        run = run_export(spec, output, parse_formats(fmt), limits, not no_compile, allow_outside)
+    except ModelError as exc:
+        typer.echo(f"emaspec: {exc}", err=True)
+        raise typer.Exit(1) from None
+    except EmaspecError as exc:
+        raise _fail(exc) from None
+    for warning in run.warnings:
+        typer.echo(f"emaspec: warning: {warning}", err=True)
+    typer.echo(f"wrote {', '.join(str(p) for p in run.written)}", err=True)
+    raise typer.Exit(0)
+
+
 class CompareFormat(StrEnum):
     text = "text"
     markdown = "markdown"

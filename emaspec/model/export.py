@@ -1,0 +1,90 @@
+"""``emaspec export``: the specified actuator written as an FMU and/or its model as JSON, without typer.
+
+The outputs of one run are written all or none (emaspec.transaction.write_files): a failed
+compile raises before anything is written, so no partial archive is ever left. An output
+onto an input of the run, a symlink or a device is refused as ``render`` refuses it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from emaspec.errors import UsageError
+from emaspec.model.actuator import ActuatorModel, model_of_file
+
+FORMATS = ("fmu", "json")
+
+
+@dataclass(frozen=True)
+class ExportRun:
+    """What an export wrote, and its warnings (one line each)."""
+
+    written: tuple[Path, ...]
+    warnings: tuple[str, ...] = ()
+    model: ActuatorModel | None = field(default=None, compare=False)
+
+
+def parse_formats(values: list[str] | None) -> tuple[str, ...]:
+    """``-f fmu,json`` (repeatable, comma-separated) as a tuple; UsageError for an unknown one."""
+    chosen = [f.strip() for v in values or ["fmu"] for f in v.split(",") if f.strip()]
+    bad = [f for f in chosen if f not in FORMATS]
+    if bad or not chosen:
+        raise UsageError(f"--format {','.join(bad) or '(empty)'}: choose among {', '.join(FORMATS)}")
+    return tuple(dict.fromkeys(chosen))
+
+
+def model_json(model: ActuatorModel) -> str:
+    """The model's parameters as JSON (SI units; infinities as null): for tools that do not read FMUs."""
+
+    def clean(x):
+        if isinstance(x, float):
+            return None if not math.isfinite(x) else x
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items() if k != "linkage"}
+        if isinstance(x, (list, tuple)):
+            return [clean(v) for v in x]
+        return x
+
+    data = dataclasses.asdict(model)
+    if model.kinematics is not None:
+        data["kinematics"]["kind"] = model.kinematics.linkage.kind
+    data["guid"] = model.guid
+    return json.dumps(clean(data), indent=1, sort_keys=True) + "\n"
+
+
+def export(
+    spec: Path, folder: Path, formats=("fmu",), limits: str = "verified", compile: bool = True, allow_outside=False
+) -> ExportRun:
+    """Write ``folder``/<actuator id>.fmu (and .model.json) for the spec at ``spec``.
+
+    ModelError (exit 1) where the spec lacks what the model needs; UsageError (exit 2) where an
+    output cannot be written or the compile fails (nothing is written then).
+    """
+    from emaspec.commands import make_folder
+    from emaspec.fileio import refuse_leaving_tree, refuse_overwriting
+    from emaspec.model.fmu import build_fmu
+    from emaspec.transaction import write_files
+
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise UsageError(f"{folder}: is not a folder; export writes into a folder (-o DIR/)")
+    refuse_leaving_tree(folder, allow_outside)
+    model = model_of_file(spec, limits)
+    stem = "".join(c if c.isalnum() or c in "-_." else "_" for c in model.actuator_id).lstrip(".") or "actuator"
+    files: dict[Path, bytes] = {}
+    warnings: list[str] = []
+    if "fmu" in formats:
+        built = build_fmu(model, compile)
+        files[folder / f"{stem}.fmu"] = built.data
+        if built.warning:
+            warnings.append(built.warning)
+    if "json" in formats:
+        files[folder / f"{stem}.model.json"] = model_json(model).encode("utf-8")
+    refuse_overwriting(list(files), [spec])
+    make_folder(folder)
+    write_files(files)
+    return ExportRun(tuple(files), tuple(warnings), model)
