@@ -95,4 +95,4 @@ def built(tmp_path_factory):
     return {name: Built(SPECS / f"{name}.yaml", folder) for name in SPEC_NAMES}
 
 
-__all__ = ["FMU2Model", "Built", "CoSim", "SPECS", "SPEC_NAMES", "math", "needs_compiler"]
+__all__ = ["SPECS", "SPEC_NAMES", "Built", "CoSim", "FMU2Model", "math", "needs_compiler"]

@@ -37,7 +37,7 @@ def _loop(b, speed=None, acceleration=None):
 
 
 def _demand(b, target: float) -> float:
-    """The demand input that asks the loop for ``target`` (through the inverse kinematics where it is a hinge demand)."""
+    """The demand input that asks the loop for ``target`` (through the inverse kinematics for a hinge demand)."""
     m = b.model
     return _inverse(m, target) if m.demand_frame == "hinge" and m.frame == "actuator" else target
 
@@ -128,9 +128,8 @@ def test_cs_harmonic_points_reproduce_emaspec(built, name):
             initial_position=x0, initial_speed=v0, test_amplitude=amp, test_frequency=p.omega, demand=_demand(b, 0.0)
         )
         got = np.array(cs.run(SINE_STEPS, dt))
-        h2 = dt / 2.0
 
-        def demand(i, omega=p.omega):  # emaspec.physics.saturated.simulate_sine's demand, verbatim
+        def demand(i, omega=p.omega, h2=dt / 2.0):  # emaspec.physics.saturated.simulate_sine's demand, verbatim
             t = i * dt
             return amp * math.sin(omega * t), amp * math.sin(omega * (t + h2)), amp * math.sin(omega * (t + dt))
 
