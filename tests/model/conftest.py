@@ -60,11 +60,13 @@ class CoSim:
         self.fmu.instantiate()
         self.started = False
 
-    def start(self, **values: float) -> None:
+    def start(self, phase: int | None = None, **values: float) -> None:
         if self.started:
             self.fmu.reset()
         self.fmu.setupExperiment(startTime=0.0)
         self.fmu.enterInitializationMode()
+        if phase is not None:
+            self.fmu.setInteger([self.b.vr["flight_phase"]], [phase])
         if values:
             self.fmu.setReal([self.b.vr[k] for k in values], list(values.values()))
         self.fmu.exitInitializationMode()
@@ -86,6 +88,20 @@ class CoSim:
     def close(self) -> None:
         self.fmu.terminate()
         self.fmu.freeInstance()
+
+
+@pytest.fixture(scope="session")
+def generated(tmp_path_factory):
+    """{case: Built} for the generated specs (tests.model.generated.CASES): each linkage, frame and option."""
+    from tests.model.generated import CASES, spec_text
+
+    folder = tmp_path_factory.mktemp("generated")
+    out = {}
+    for case in CASES:
+        path = folder / ("_".join(map(str, case)) + ".yaml")
+        path.write_text(spec_text(*case))
+        out[case] = Built(path, folder)
+    return out
 
 
 @pytest.fixture(scope="session")
