@@ -63,13 +63,9 @@ def test_linearised_is_the_unsaturated_second_order_loop(built, name):
     # python-control's own linearisation of the nonlinear system at rest, limits inactive: the same loop
     u0 = np.zeros(len(sys.input_labels))
     lin = control.linearize(sys, [0.0, 0.0], u0)
-    i, o = (
-        sys.input_labels.index("demand"),
-        sys.output_labels.index("state_position" if False else sys.output_labels[0]),
-    )
+    i = sys.input_labels.index("demand")
     loop = control.ss2tf(lin.A, lin.B[:, [i]], np.array([[1.0, 0.0]]), np.zeros((1, 1)))
     den = np.array(loop.den[0][0]) / loop.den[0][0][0]
     assert np.allclose(den, [1.0, 2 * xi * wn, wn * wn], rtol=1e-6)  # finite differences of linearize: 1e-6
     gain = m.kinematics.ratio(0.0) if m.demand_frame == "hinge" and m.frame == "actuator" else 1.0
     assert loop.num[0][0][-1] / loop.den[0][0][0] == pytest.approx(gain * wn * wn, rel=1e-6)
-    del o
