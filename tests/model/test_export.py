@@ -1,0 +1,115 @@
+"""The FMU archive as an artefact: deterministic, escaped, source-only without a compiler, never half written;
+and ``emaspec export`` on the command line (exit codes 0, 1, 2; outputs refused as render refuses them)."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import xml.etree.ElementTree as ET
+import zipfile
+
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+from emaspec.errors import UsageError
+from emaspec.model.actuator import Sourced
+from emaspec.model.export import export
+from emaspec.model.fmu import build_fmu, c_string, find_compiler, render_sources, xml_attribute
+from tests.conftest import SPECS
+from tests.model.conftest import needs_compiler
+
+HOSTILE = "X\"*/\n#include <stdio.h>\\??=\t<&>'\x01\u00e9\u2603 ]]> -->"
+
+
+@needs_compiler
+def test_same_spec_same_bytes(built):
+    """gcc gives the same library for the same source and flags (no path or date in it): the whole archive is equal."""
+    m = built["tvc"].model
+    assert build_fmu(m).data == build_fmu(m).data
+    assert render_sources(m) == render_sources(m)
+
+
+@needs_compiler
+def test_hostile_text_is_escaped_into_c_and_xml(built, tmp_path):
+    b = built["aileron"]
+    m = dataclasses.replace(
+        b.model,
+        actuator_id="AIL" + HOSTILE,
+        name=HOSTILE,
+        wn=Sourced(b.model.wn.value, HOSTILE),
+        requirement_ids=(HOSTILE,),
+    )
+    built_fmu = build_fmu(m)  # compiles: the text broke no literal and opened no comment
+    assert built_fmu.platforms
+    path = tmp_path / "hostile.fmu"
+    path.write_bytes(built_fmu.data)
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(str(path))
+    shown = HOSTILE.replace("\x01", "\ufffd")  # XML 1.0 cannot hold U+0001: it is replaced, said in xml_attribute
+    assert md.modelName == f"AIL{shown} {shown}"
+    wn = next(v for v in md.modelVariables if v.name == "natural_frequency")
+    assert shown in wn.description
+    source = zipfile.ZipFile(path).read(f"sources/{md.coSimulation.modelIdentifier}.c").decode()
+    # the text is inside one string literal, escaped: no line of it became code or ended a comment
+    assert not any(line.startswith("#include <stdio.h>") for line in source.splitlines())
+    name_line = next(line for line in source.splitlines() if line.startswith("static const char MODEL_NAME[]"))
+    assert name_line.endswith('";') and name_line.count('"') == 2
+    assert md.coSimulation.modelIdentifier.isidentifier()
+
+
+def test_escapers():
+    assert c_string('a"b\\c?\n\u00e9') == "a\\042b\\134c\\077\\012\\303\\251"
+    assert xml_attribute("<a & 'b'>\n\x00") == "&lt;a &amp; &apos;b&apos;&gt;&#10;\ufffd"
+    ET.fromstring(f'<a b="{xml_attribute(HOSTILE)}"/>')
+
+
+def test_no_compiler_gives_a_source_fmu_and_one_warning(built, tmp_path, monkeypatch, cli):
+    monkeypatch.setenv("CC", "")  # an empty $CC: no compiler, as on a machine without one
+    assert find_compiler() is None
+    fmu = build_fmu(built["tvc"].model)
+    assert fmu.platforms == () and "no C compiler" in fmu.warning
+    names = zipfile.ZipFile(__import__("io").BytesIO(fmu.data)).namelist()
+    assert not any(n.startswith("binaries/") for n in names) and any(n.startswith("sources/") for n in names)
+    run = cli("export", str(SPECS / "tvc.yaml"), "-o", str(tmp_path / "out"), env={"CC": ""})
+    assert run.code == 0
+    warnings = [line for line in run.err.splitlines() if "warning" in line]
+    assert len(warnings) == 1 and "sources only" in warnings[0]
+    assert validate_fmu(str(tmp_path / "out" / "TVC-01.fmu")) == []
+
+
+def test_failed_compile_leaves_no_archive(tmp_path, monkeypatch):
+    monkeypatch.setenv("CC", "false")  # a compiler that always fails
+    out = tmp_path / "out"
+    with pytest.raises(UsageError, match="compiling the FMU failed"):
+        export(SPECS / "tvc.yaml", out, ("fmu", "json"))
+    assert not out.exists() or os.listdir(out) == []
+
+
+def test_cli_export_writes_fmu_and_json(tmp_path, cli):
+    run = cli("export", str(SPECS / "aileron.yaml"), "-o", str(tmp_path), "-f", "fmu,json")
+    assert run.code == 0, run.err
+    assert sorted(os.listdir(tmp_path)) == ["AIL-01.fmu", "AIL-01.model.json"]
+
+
+def test_cli_export_errors(tmp_path, cli):
+    # --limits stated on a spec that states none: exit 1, located, saying what to add
+    run = cli("export", str(SPECS / "tvc.yaml"), "-o", str(tmp_path), "--limits", "stated")
+    assert run.code == 1 and "tvc.yaml:" in run.err and "add both" in run.err
+    # no dynamics: exit 1, saying what to add
+    spec = tmp_path / "nodyn.yaml"
+    spec.write_text("emaspec: 1\nactuator: {id: N-1, name: n, motion: rotary}\n")
+    run = cli("export", str(spec), "-o", str(tmp_path / "o"))
+    assert run.code == 1 and "add a dynamics section" in run.err and len(run.err.strip().splitlines()) == 1
+    # the output folder is a file (the spec itself): exit 2, nothing written
+    run = cli("export", str(SPECS / "tvc.yaml"), "-o", str(spec))
+    assert run.code == 2 and "not a folder" in run.err
+    # the archive's name is a symlink: refused, never followed
+    folder = tmp_path / "linked"
+    folder.mkdir()
+    (folder / "TVC-01.fmu").symlink_to(tmp_path / "elsewhere.fmu")
+    run = cli("export", str(SPECS / "tvc.yaml"), "-o", str(folder))
+    assert run.code == 2 and "symlink" in run.err
+    assert not (tmp_path / "elsewhere.fmu").exists()
+    run = cli("export", str(SPECS / "tvc.yaml"), "-o", str(tmp_path), "-f", "fmu,pdf")
+    assert run.code == 2 and "--format" in run.err
