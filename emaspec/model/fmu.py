@@ -110,6 +110,7 @@ UNITS = {
     "N.m": ({"kg": 1, "m": 2, "s": -2}, ""),
     "Pa": ({"kg": 1, "m": -1, "s": -2}, ""),
     "A": ({"A": 1}, ""),
+    "s": ({"s": 1}, ""),
     "1": ({}, ""),
 }
 
@@ -207,6 +208,16 @@ def variables(model: ActuatorModel) -> list[Var]:
         "exact",
     )
     add("test_frequency", "parameter", "fixed", "rad/s", "Angular frequency of the test sine [rad/s]", 0.0, "exact")
+    add(
+        "internal_step",
+        "parameter",
+        "fixed",
+        "s",
+        "Co-Simulation: largest RK4 step inside a communication step [s]; 0: one step per fmi2DoStep "
+        f"(emaspec's verification runs at {model.step:g} s)",
+        0.0,
+        "exact",
+    )
     hinge_in = model.demand_frame == "hinge"
     if hinge_in:
         add(
@@ -443,6 +454,8 @@ def _kinematics_context(model: ActuatorModel) -> dict | None:
             "pivot_y": repr(b.pivot_y),
             "zero": repr(kin.zero),
             "sign": repr(kin.inverse_sign),
+            "rho": repr(math.hypot(b.pivot_x, b.pivot_y)),
+            "gamma": repr(math.atan2(b.pivot_y, b.pivot_x)),
         }
     if link.four_bar is not None:
         f, inv = link.four_bar, link.inverse
