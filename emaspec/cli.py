@@ -510,6 +510,12 @@ def render(
     ] = None,
     allow_outside: AllowOutside = False,
     no_config: NoConfig = False,
+    with_fmu: Annotated[
+        bool,
+        typer.Option(
+            "--with-fmu", help="Attach the actuator's FMU, the dynamic requirements' reference model (runs cc)."
+        ),
+    ] = False,
 ) -> None:
     """Render the requirements document: Markdown, HTML, PDF, ReqIF, JSON.
 
@@ -538,6 +544,7 @@ def render(
             use_config=not no_config,
             allow_outside=allow_outside,
             jobs=jobs,
+            with_fmu=with_fmu,
         )
         if run.failed:
             commands.emit(render_findings(Report(tuple(run.failed)), "text"), None)

@@ -107,6 +107,7 @@ def build(
     allow_outside: bool = False,
     reduced_note: str | None = None,
     figures: bool = True,
+    with_fmu: bool = False,
 ):
     """(FileReport, Document or None): the document of one spec, None when it has errors.
 
@@ -132,6 +133,10 @@ def build(
     doc = build_document(
         spec, report.loaded.source, spec_path.name, sha, drivers, reduced, figures=figures, reduced_note=reduced_note
     )
+    if with_fmu:  # render --with-fmu: the FMU attached as the dynamic requirements' reference model (compiles C)
+        from emaspec.report.model_attachment import attach_fmu
+
+        doc = attach_fmu(doc, spec, drivers, report.context.where, spec_path.name, sha)
     return report, doc
 
 
@@ -184,6 +189,7 @@ def render_run(
     use_config: bool = True,
     allow_outside: bool = False,
     jobs: int | None = None,
+    with_fmu: bool = False,
 ) -> RenderRun:
     """Render every spec to every target as one transaction; a spec with errors means nothing is written.
 
@@ -198,6 +204,7 @@ def render_run(
     Raises UsageError (exit 2) before writing anything for: a bad option, a reduced document
     of another spec (unless ``reduced_mismatch_ok``), two outputs on one file, an output over
     an input, a failed format (template, Typst), or files that cannot be written.
+    ``with_fmu``: attach each spec's FMU (emaspec.report.model_attachment; compiles C).
     """
     from emaspec import transaction
     from emaspec.fileio import as_paths
@@ -222,7 +229,16 @@ def render_run(
     workers = (jobs if jobs is not None else drawing.default_workers()) if figured else 1
     with drawing.workers(workers):
         built = _build_all(
-            run, spec_paths, shared, reduced_path, reduced_mismatch_ok, reduce, use_config, allow_outside, figured
+            run,
+            spec_paths,
+            shared,
+            reduced_path,
+            reduced_mismatch_ok,
+            reduce,
+            use_config,
+            allow_outside,
+            figured,
+            with_fmu,
         )
         if run.failed:
             return run  # all or nothing: a spec with errors writes nothing for any spec
@@ -243,7 +259,9 @@ def render_run(
     return run
 
 
-def _build_all(run, spec_paths, shared, reduced_path, mismatch_ok, reduce, use_config, allow_outside, figures):
+def _build_all(
+    run, spec_paths, shared, reduced_path, mismatch_ok, reduce, use_config, allow_outside, figures, with_fmu=False
+):
     """[(spec, document)] of every spec without errors; the others' reports go to ``run.failed``."""
     built = []
     for path in spec_paths:
@@ -265,6 +283,7 @@ def _build_all(run, spec_paths, shared, reduced_path, mismatch_ok, reduce, use_c
             allow_outside=allow_outside,
             reduced_note=note,
             figures=figures,
+            with_fmu=with_fmu,
         )
         if doc is None:
             run.failed.append(report)

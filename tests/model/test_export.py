@@ -113,3 +113,21 @@ def test_cli_export_errors(tmp_path, cli):
     assert not (tmp_path / "elsewhere.fmu").exists()
     run = cli("export", str(SPECS / "tvc.yaml"), "-o", str(tmp_path), "-f", "fmu,pdf")
     assert run.code == 2 and "--format" in run.err
+
+
+@needs_compiler
+def test_render_with_fmu_attaches_it_and_names_it_in_section_3(tmp_path):
+    import hashlib
+
+    from emaspec.render import render_run
+
+    out = tmp_path / "doc"
+    render_run([SPECS / "tvc.yaml"], [out], ["json"], with_fmu=True)
+    fmu = out / "TVC-01.fmu"
+    assert validate_fmu(str(fmu)) == []
+    text = next(out.glob("*.json")).read_text()
+    assert f"SHA-256 {hashlib.sha256(fmu.read_bytes()).hexdigest()}" in text
+    assert "reference model of the dynamic requirements" in text
+    plain = tmp_path / "plain"
+    render_run([SPECS / "tvc.yaml"], [plain], ["json"])  # without the option: no FMU, no compile
+    assert not list(plain.glob("*.fmu"))
