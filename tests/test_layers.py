@@ -23,6 +23,7 @@ LAYERS = (
     ("reduction",),  # the pipeline: read, filter, transform, accumulate, merge, document
     ("checks",),
     ("runner",),
+    ("model",),  # the specified actuator as an FMU and a python-control system (issue 21)
     ("output", "report", "compare"),
     ("render",),
     ("commands",),  # the commands' shared steps, and check without typer (the program's fast path)

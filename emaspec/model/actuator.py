@@ -314,7 +314,6 @@ def _motor(spec: Spec) -> Motor | None:
 def model_of_file(path, limits: str = "verified") -> ActuatorModel:
     """Check the spec at ``path`` and build its model; ModelError (exit 1) where it has error findings."""
     from emaspec.fileio import sha256_of
-    from emaspec.report.build import document_date
     from emaspec.runner import check_file
 
     report = check_file(path)
@@ -336,5 +335,19 @@ def model_of_file(path, limits: str = "verified") -> ActuatorModel:
         where=ctx.where,
         limits=limits,
         spec_sha256=sha256_of(path),
-        date=document_date(ctx.spec),
+        date=generation_date(ctx.spec),
     )
+
+
+def generation_date(spec: Spec) -> str:
+    """The FMU's date, the document's (emaspec.report.build.document_date, a layer above): the document
+    section's, else SOURCE_DATE_EPOCH's (UsageError where it is not a date), else today (UTC)."""
+    import datetime
+
+    from emaspec.sourcedate import source_date
+
+    given = spec.document.current_date if spec.document is not None else None
+    if given is not None:
+        return given.isoformat()
+    epoch = source_date()
+    return (epoch or datetime.datetime.now(datetime.UTC).date()).isoformat()

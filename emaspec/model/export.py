@@ -64,7 +64,6 @@ def export(
     ModelError (exit 1) where the spec lacks what the model needs; UsageError (exit 2) where an
     output cannot be written or the compile fails (nothing is written then).
     """
-    from emaspec.commands import make_folder
     from emaspec.fileio import refuse_leaving_tree, refuse_overwriting
     from emaspec.model.fmu import build_fmu
     from emaspec.transaction import write_files
@@ -85,6 +84,9 @@ def export(
     if "json" in formats:
         files[folder / f"{stem}.model.json"] = model_json(model).encode("utf-8")
     refuse_overwriting(list(files), [spec])
-    make_folder(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{folder}: cannot create the output folder: {exc.strerror}") from None
     write_files(files)
     return ExportRun(tuple(files), tuple(warnings), model)
