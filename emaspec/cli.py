@@ -577,16 +577,18 @@ def export(
     ] = False,
     allow_outside: AllowOutside = False,
 ) -> None:
-    """Export the specified actuator as an FMU (FMI 2.0, Co-Simulation and Model Exchange) or JSON.
+    """Export the specified actuator as an FMU (FMI 2.0) or JSON.
 
-    The FMU's C sources are always inside; a binary for this platform too where a C compiler
-    (cc, gcc, clang or $CC) is found. Every output is written, or none.
+    The FMU holds Co-Simulation and Model Exchange, its C sources always, and a binary
+    for this platform where a C compiler (cc, gcc, clang or $CC) is found. Every output
+    is written, or none.
 
     \b
     Exit codes:
       0    written
       1    the spec lacks what the model needs (said, located; nothing written)
       2    emaspec could not run (nothing written)
+      130  interrupted (Ctrl-C)
     """
     from emaspec.model.actuator import ModelError
     from emaspec.model.export import export as run_export

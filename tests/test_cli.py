@@ -200,7 +200,7 @@ def test_init_writes_a_spec_that_passes(cli, tmp_path):
     assert again.code == 2 and "exists already" in again.err
 
 
-COMMANDS = ("check", "drivers", "reduce", "synth", "render", "compare", "rules", "schema", "init")
+COMMANDS = ("check", "drivers", "reduce", "synth", "render", "export", "compare", "rules", "schema", "init")
 
 
 @pytest.mark.parametrize("command", COMMANDS)
