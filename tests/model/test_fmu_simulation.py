@@ -22,6 +22,15 @@ from emaspec.model.control import _inverse
 from emaspec.physics import saturated as sat
 from emaspec.physics import saturated_kernel as kernel
 from tests.model.conftest import SPEC_NAMES, needs_compiler
+from tests.model.generated import CASES
+
+EVERY = (*SPEC_NAMES, *("-".join(map(str, c)) for c in CASES))  # specs/ and the generated ones
+
+
+@pytest.fixture(scope="session")
+def every(built, generated):
+    return {**built, **{"-".join(map(str, c)): b for c, b in generated.items()}}
+
 
 pytestmark = needs_compiler
 
@@ -42,9 +51,9 @@ def _demand(b, target: float) -> float:
     return _inverse(m, target) if m.demand_frame == "hinge" and m.frame == "actuator" else target
 
 
-@pytest.mark.parametrize("name", SPEC_NAMES)
-def test_fmu_validates_and_has_the_standard_layout(built, name):
-    b = built[name]
+@pytest.mark.parametrize("name", EVERY)
+def test_fmu_validates_and_has_the_standard_layout(every, name):
+    b = every[name]
     assert validate_fmu(str(b.fmu)) == []
     import zipfile
 
@@ -73,10 +82,10 @@ def _step_run(b, step, speed=None, acceleration=None):
     return got, target, ref
 
 
-@pytest.mark.parametrize("name", SPEC_NAMES)
-def test_cs_steps_reproduce_emaspec_and_its_verdicts(built, name):
+@pytest.mark.parametrize("name", EVERY)
+def test_cs_steps_reproduce_emaspec_and_its_verdicts(every, name):
     """Every step requirement at the verified pair: positions to 1e-9 of the step; metrics and pass/miss as drivers'."""
-    b = built[name]
+    b = every[name]
     dt = b.model.step
     checks = {c.path: c for c in b.verification.limits.checks}
     for i, step in enumerate(b.spec.dynamics.steps):
