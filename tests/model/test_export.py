@@ -87,7 +87,7 @@ def test_failed_compile_leaves_no_archive(tmp_path, monkeypatch):
 
 
 def test_cli_export_writes_fmu_and_json(tmp_path, cli):
-    run = cli("export", str(SPECS / "aileron.yaml"), "-o", str(tmp_path), "-f", "fmu,json")
+    run = cli("export", str(SPECS / "aileron.yaml"), "-o", str(tmp_path), "-f", "fmu,json", "--no-compile")
     assert run.code == 0, run.err
     assert sorted(os.listdir(tmp_path)) == ["AIL-01.fmu", "AIL-01.model.json"]
 

@@ -199,3 +199,14 @@ def test_model_exchange_with_cvode_follows_emaspec(built, name):
     ref = kernel.simulate_step(loop, step.from_, step.to, stop, dt)
     idx = np.round(result["time"] / dt).astype(int)
     assert np.max(np.abs(result["state_position"] - ref[idx])) <= 1e-4 * abs(step.to - step.from_)
+
+
+def test_end_stops_hold_the_travel(generated):
+    """A demand beyond the travel (here the hinge range, +-12 deg): the position stops at it, at rest."""
+    b = generated[("fixed_ratio", "hinge", True, True)]
+    hi = b.model.travel[1].value
+    cs = b.slave()
+    cs.start(demand=2 * hi)
+    x = np.array(cs.run(20000, b.model.step))
+    assert x.max() == hi and x[-1] == hi and cs.get("state_speed")[0] == 0.0
+    cs.close()
