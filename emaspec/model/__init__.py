@@ -10,8 +10,24 @@ from emaspec.model.actuator import ActuatorModel, ModelError, build_model, model
 __all__ = ["ActuatorModel", "ModelError", "actuator", "build_model", "model_of_file"]
 
 
-def actuator(spec, limits: str = "verified"):
-    """The specified actuator of ``spec`` (a path, or an ActuatorModel) as a control.NonlinearIOSystem."""
-    from emaspec.model.control import system
+def actuator(spec, limits: str = "verified", phase: int = 1):
+    """The specified actuator of ``spec`` as a control.NonlinearIOSystem (emaspec.model.control.system).
 
-    return system(spec if isinstance(spec, ActuatorModel) else model_of_file(spec, limits))
+    ``spec``: a spec file's path (checked first), a validated Spec, or an ActuatorModel;
+    ``limits``: "verified" or "stated"; ``phase``: the load model's flight phase, 1-based.
+    """
+    from emaspec.model.control import system
+    from emaspec.spec.model import Spec
+
+    if isinstance(spec, ActuatorModel):
+        model = spec
+    elif isinstance(spec, Spec):
+        from emaspec.analyses.dynamics import analyse_dynamics
+        from emaspec.analyses.verification import verify_dynamics
+
+        dynamics = analyse_dynamics(spec)
+        verification = verify_dynamics(spec, dynamics) if dynamics is not None else None
+        model = build_model(spec, dynamics, verification, limits=limits)
+    else:
+        model = model_of_file(spec, limits)
+    return system(model, phase)

@@ -44,14 +44,12 @@ def model_json(model: ActuatorModel) -> str:
         if isinstance(x, float):
             return None if not math.isfinite(x) else x
         if isinstance(x, dict):
-            return {k: clean(v) for k, v in x.items() if k != "linkage"}
+            return {k: clean(v) for k, v in x.items()}
         if isinstance(x, (list, tuple)):
             return [clean(v) for v in x]
         return x
 
     data = dataclasses.asdict(model)
-    if model.kinematics is not None:
-        data["kinematics"]["kind"] = model.kinematics.linkage.kind
     data["guid"] = model.guid
     return json.dumps(clean(data), indent=1, sort_keys=True) + "\n"
 
@@ -74,16 +72,21 @@ def export(
     refuse_leaving_tree(folder, allow_outside)
     model = model_of_file(spec, limits)
     stem = "".join(c if c.isalnum() or c in "-_." else "_" for c in model.actuator_id).lstrip(".") or "actuator"
+    targets = {fmt: folder / f"{stem}.{'fmu' if fmt == 'fmu' else 'model.json'}" for fmt in formats}
+    for target in targets.values():  # refused before the compile: a symlink or a device is never written through
+        if target.is_symlink() or (target.exists() and not target.is_file()):
+            what = "a symlink" if target.is_symlink() else "not a regular file"
+            raise UsageError(f"{target}: is {what}; export writes regular files only and replaces nothing else")
+    refuse_overwriting(list(targets.values()), [spec])
     files: dict[Path, bytes] = {}
     warnings: list[str] = []
-    if "fmu" in formats:
+    if "fmu" in targets:
         built = build_fmu(model, compile)
-        files[folder / f"{stem}.fmu"] = built.data
+        files[targets["fmu"]] = built.data
         if built.warning:
             warnings.append(built.warning)
-    if "json" in formats:
-        files[folder / f"{stem}.model.json"] = model_json(model).encode("utf-8")
-    refuse_overwriting(list(files), [spec])
+    if "json" in targets:
+        files[targets["json"]] = model_json(model).encode("utf-8")
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
