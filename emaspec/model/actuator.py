@@ -321,9 +321,8 @@ def model_of_file(path, limits: str = "verified") -> ActuatorModel:
     if errors or report.context is None:
         first = errors[0] if errors else None
         where = f"{first.file}:{first.line}:{first.column}" if first else f"{path}:1:1"
-        raise ModelError(
-            where, f"the spec has errors ({first.code if first else 'not loaded'}): fix what check reports"
-        )
+        said = f"{first.code} {first.message}" if first else "it did not load"
+        raise ModelError(where, f"the spec has errors ({said}); `emaspec check` lists them all")
     ctx = report.context
     dynamics = ctx.dynamics()
     verification = ctx.verification() if dynamics else None

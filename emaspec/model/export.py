@@ -63,9 +63,12 @@ def export(
     output cannot be written or the compile fails (nothing is written then).
     """
     from emaspec.fileio import refuse_leaving_tree, refuse_overwriting
+    from emaspec.model.actuator import LIMIT_CHOICES
     from emaspec.model.fmu import build_fmu
     from emaspec.transaction import write_files
 
+    if limits not in LIMIT_CHOICES:
+        raise UsageError(f"--limits {limits}: choose {' or '.join(LIMIT_CHOICES)}")
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise UsageError(f"{folder}: is not a folder; export writes into a folder (-o DIR/)")

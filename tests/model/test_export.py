@@ -113,6 +113,25 @@ def test_cli_export_errors(tmp_path, cli):
     assert not (tmp_path / "elsewhere.fmu").exists()
     run = cli("export", str(SPECS / "tvc.yaml"), "-o", str(tmp_path), "-f", "fmu,pdf")
     assert run.code == 2 and "--format" in run.err
+    run = cli("export", str(SPECS / "tvc.yaml"), "-o", str(tmp_path), "--limits", "paper")
+    assert run.code == 2 and "--limits" in run.err
+    # a spec with errors: exit 1, the first finding located and said
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        "emaspec: 1\nactuator: {id: B, name: b, motion: rotary}\n"
+        "dynamics: {steps: [{from: 0 deg, to: 1 deg, response_time: -1 s}]}\n"
+    )
+    run = cli("export", str(bad), "-o", str(tmp_path / "b"))
+    assert run.code == 1 and "bad.yaml:3:" in run.err and "EMA-SPEC" in run.err
+
+
+def test_stated_limits_come_from_the_spec():
+    """aileron states 70 mm/s (id AIL-01-SPEED) and 0.08 m/s^2 at the actuator: --limits stated exports those."""
+    from emaspec.model import model_of_file
+
+    m = model_of_file(SPECS / "aileron.yaml", "stated")
+    assert (m.speed_limit.value, m.acceleration_limit.value) == pytest.approx((0.07, 0.08), rel=1e-15)
+    assert m.speed_limit.source == "AIL-01-SPEED" and m.limits_source == "stated"
 
 
 @needs_compiler
