@@ -150,3 +150,24 @@ def test_render_with_fmu_attaches_it_and_names_it_in_section_3(tmp_path):
     plain = tmp_path / "plain"
     render_run([SPECS / "tvc.yaml"], [plain], ["json"])  # without the option: no FMU, no compile
     assert not list(plain.glob("*.fmu"))
+
+
+@pytest.mark.skipif(__import__("shutil").which("cmake") is None, reason="fmpy's build tool runs cmake")
+@needs_compiler
+def test_a_source_fmu_builds_with_the_field_tool(built, tmp_path, monkeypatch):
+    """The source-only FMU is a receiver's FMI source layout: fmpy.build.build_platform_binary builds it, and the
+    binary steps as the one emaspec compiles (the same source, another build: equal to the last bit here)."""
+    import fmpy
+    from fmpy.build import build_platform_binary
+
+    monkeypatch.setenv("CC", "")
+    source_only = build_fmu(built["tvc"].model)
+    monkeypatch.delenv("CC")
+    path = tmp_path / "src.fmu"
+    path.write_bytes(source_only.data)
+    folder = fmpy.extract(str(path), str(tmp_path / "src"))
+    build_platform_binary(folder)  # in a temporary build folder of its own
+    run = dict(stop_time=0.05, step_size=1e-4, start_values={"demand": 0.01}, output=["actuator_position"])
+    theirs = fmpy.simulate_fmu(str(folder), **run)
+    ours = fmpy.simulate_fmu(str(built["tvc"].fmu), **run)
+    assert (theirs["actuator_position"] == ours["actuator_position"]).all()
