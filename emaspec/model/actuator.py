@@ -125,8 +125,11 @@ class ActuatorModel:
 
     @property
     def guid(self) -> str:
-        """A GUID from the spec's digest and the model options: the same spec, the same GUID."""
-        h = hashlib.sha256(f"{self.spec_sha256}|{self.limits}|emaspec-fmu-1".encode()).hexdigest()
+        """A GUID from the spec's digest, the model options and emaspec's version (which writes the
+        modelDescription): the same spec, the same GUID; another model description, another GUID."""
+        from emaspec import __version__
+
+        h = hashlib.sha256(f"{self.spec_sha256}|{self.limits}|emaspec {__version__}".encode()).hexdigest()
         return f"{{{h[0:8]}-{h[8:12]}-{h[12:16]}-{h[16:20]}-{h[20:32]}}}"
 
     @property

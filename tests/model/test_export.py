@@ -28,6 +28,9 @@ def test_same_spec_same_bytes(built):
     m = built["tvc"].model
     assert build_fmu(m).data == build_fmu(m).data
     assert render_sources(m) == render_sources(m)
+    from emaspec.model.export import model_json
+
+    assert model_json(m) == model_json(m)
 
 
 @needs_compiler
@@ -171,3 +174,19 @@ def test_a_source_fmu_builds_with_the_field_tool(built, tmp_path, monkeypatch):
     theirs = fmpy.simulate_fmu(str(folder), **run)
     ours = fmpy.simulate_fmu(str(built["tvc"].fmu), **run)
     assert (theirs["actuator_position"] == ours["actuator_position"]).all()
+
+
+def test_generation_date_from_source_date_epoch(tmp_path, monkeypatch):
+    """Without a document section the FMU's date is SOURCE_DATE_EPOCH's, as the document's (report.build)."""
+    from emaspec.model import model_of_file
+    from emaspec.model.fmu import render_sources
+
+    text = (SPECS / "tvc.yaml").read_text()
+    head, rest = text.split("document:", 1)
+    spec = tmp_path / "undated.yaml"
+    spec.write_text(head + "dynamics:" + rest.split("dynamics:", 1)[1])
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "86400")
+    m = model_of_file(spec)
+    assert m.date == "1970-01-02"
+    xml = render_sources(m)["modelDescription.xml"].decode()
+    assert 'generationDateAndTime="1970-01-02T00:00:00Z"' in xml
