@@ -210,3 +210,17 @@ def test_end_stops_hold_the_travel(generated):
     x = np.array(cs.run(20000, b.model.step))
     assert x.max() == hi and x[-1] == hi and cs.get("state_speed")[0] == 0.0
     cs.close()
+
+
+def test_initial_unknowns_are_calculated_in_initialization_mode(built):
+    """A master may read the outputs before fmi2ExitInitializationMode (FMI 2.0, 3.2.3): they follow what it set."""
+    b = built["aileron"]
+    cs = b.slave()
+    fmu = cs.fmu
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setReal([b.vr["initial_position"]], [0.01])
+    assert cs.get("actuator_position")[0] == 0.01
+    assert cs.get("hinge_angle")[0] == pytest.approx(float(_inverse(b.model, 0.01)), abs=1e-15)
+    fmu.exitInitializationMode()
+    cs.close()
