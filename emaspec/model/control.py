@@ -4,7 +4,8 @@ The same model as the FMU (emaspec.model.fmu): the fig 7 loop, x' = v,
 v' = sat_A(Kv (sat_V(Kp (x* - x)) - v)), Kp = wn / (2 xi), Kv = 2 xi wn, in the frame of
 ``dynamics.at``, the demand through the kinematics where it is a hinge demand, and the
 same outputs (actuator and hinge motion, hinge moment, rod force, motor torque and
-current). Continuous, as the FMU's Model Exchange: no end stops (they would need events).
+current). Continuous and without the end stops (the FMU has them: a clamp after each RK4 step
+in Co-Simulation, state events in Model Exchange), so that it linearises.
 ``linearised()`` is the loop without its limits, wn^2 / (s^2 + 2 xi wn s + wn^2).
 """
 

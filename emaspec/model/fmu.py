@@ -433,6 +433,7 @@ def render_sources(model: ActuatorModel) -> dict[str, bytes]:
         outputs=outputs,
         derivatives=derivatives,
         initial_unknowns=sorted(set(initial)),
+        indicators=3 if model.travel is not None else 0,
         step=repr(model.step),
         stop_time="1.0",
     )

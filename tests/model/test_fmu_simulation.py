@@ -224,3 +224,25 @@ def test_initial_unknowns_are_calculated_in_initialization_mode(built):
     assert cs.get("hinge_angle")[0] == pytest.approx(float(_inverse(b.model, 0.01)), abs=1e-15)
     fmu.exitInitializationMode()
     cs.close()
+
+
+def test_model_exchange_end_stops_are_state_events(generated):
+    """Under CVode the end stop is a state event: the position reaches the travel, is held there, never beyond.
+
+    Tolerance: CVode locates the crossing to its own tolerance (rtol 1e-8), and the event puts
+    the state exactly on the stop: 1e-9 of the travel.
+    """
+    b = generated[("fixed_ratio", "hinge", True, True)]
+    hi = b.model.travel[1].value
+    r = fmpy.simulate_fmu(
+        str(b.fmu),
+        fmi_type="ModelExchange",
+        solver="CVode",
+        relative_tolerance=1e-8,
+        stop_time=1.5,
+        output_interval=1e-3,
+        start_values={"demand": 2 * hi},
+        output=["state_position", "state_speed"],
+    )
+    x = r["state_position"]
+    assert x.max() <= hi * (1 + 1e-9) and x[-1] == hi and r["state_speed"][-1] == 0.0
