@@ -560,6 +560,12 @@ def render(
     allow_outside: AllowOutside = False,
     config: ConfigFile = None,
     no_config: NoConfig = False,
+    with_fmu: Annotated[
+        bool,
+        typer.Option(
+            "--with-fmu", help="Attach the actuator's FMU, the dynamic requirements' reference model (runs cc)."
+        ),
+    ] = False,
 ) -> None:
     """Render the requirements document: Markdown, HTML, PDF, ReqIF, JSON.
 
@@ -592,6 +598,7 @@ def render(
             allow_outside=allow_outside,
             jobs=jobs,
             progress=_stages("render"),
+            with_fmu=with_fmu,
         )
         if run.failed:
             commands.emit(render_findings(Report(tuple(run.failed)), "text"), None)
@@ -643,6 +650,55 @@ def _render_summary(run) -> str:
     if models:
         parts.append(n(models, "FMU"))
     return f"wrote {n(len(run.written), 'file')} to {where}: {', '.join(parts)}"
+
+
+@app.command(cls=_Command)
+def export(
+    spec: Annotated[Path, typer.Argument(metavar="SPEC", help="The spec file.")],
+    output: Annotated[Path, typer.Option("--output", "-o", metavar="DIR", help="Output folder.")],
+    fmt: Annotated[
+        Optional[list[str]], typer.Option("--format", "-f", metavar="FORMATS", help="fmu, json (default fmu).")
+    ] = None,
+    limits: Annotated[
+        str,
+        typer.Option(
+            "--limits", metavar="WHICH", help="verified (the least verified pair, default) or stated (the spec's)."
+        ),
+    ] = "verified",
+    no_compile: Annotated[
+        bool, typer.Option("--no-compile", help="A source-only FMU: do not run the C compiler.")
+    ] = False,
+    allow_outside: AllowOutside = False,
+) -> None:
+    """Export the specified actuator as an FMU (FMI 2.0) or JSON.
+
+    The FMU holds Co-Simulation and Model Exchange, its C sources always, and a binary
+    for this platform where a C compiler (cc, gcc, clang or $CC) is found. Every output
+    is written, or none.
+
+    \b
+    Exit codes:
+      0    written
+      1    the spec lacks what the model needs (said, located; nothing written)
+      2    emaspec could not run (nothing written)
+      130  interrupted (Ctrl-C)
+    """
+    _need("render", "emaspec export")
+    from emaspec.model.actuator import ModelError
+    from emaspec.model.export import export as run_export
+    from emaspec.model.export import parse_formats
+
+    try:
+        run = run_export(spec, output, parse_formats(fmt), limits, not no_compile, allow_outside)
+    except ModelError as exc:
+        typer.echo(f"emaspec: {exc}", err=True)
+        raise typer.Exit(1) from None
+    except EmaspecError as exc:
+        raise _fail(exc) from None
+    for warning in run.warnings:
+        typer.echo(f"emaspec: warning: {warning}", err=True)
+    typer.echo(f"wrote {', '.join(str(p) for p in run.written)}", err=True)
+    raise typer.Exit(0)
 
 
 class CompareFormat(StrEnum):

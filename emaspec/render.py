@@ -108,6 +108,7 @@ def build(
     reduced_note: str | None = None,
     figures: bool = True,
     config: Path | None = None,
+    with_fmu: bool = False,
 ):
     """(FileReport, Document or None): the document of one spec, None when it has errors.
 
@@ -134,6 +135,10 @@ def build(
     doc = build_document(
         spec, report.loaded.source, spec_path.name, sha, drivers, reduced, figures=figures, reduced_note=reduced_note
     )
+    if with_fmu:  # render --with-fmu: the FMU attached as the dynamic requirements' reference model (compiles C)
+        from emaspec.report.model_attachment import attach_fmu
+
+        doc = attach_fmu(doc, spec, drivers, report.context.where, spec_path.name, sha)
     return report, doc
 
 
@@ -189,6 +194,7 @@ def render_run(
     jobs: int | None = None,
     config: str | os.PathLike | None = None,
     progress: Callable[[str], None] | None = None,
+    with_fmu: bool = False,
 ) -> RenderRun:
     """Render every spec to every target as one transaction; a spec with errors means nothing is written.
 
@@ -205,6 +211,7 @@ def render_run(
     Raises UsageError (exit 2) before writing anything for: a bad option, a reduced document
     of another spec (unless ``reduced_mismatch_ok``), two outputs on one file, an output over
     an input, a failed format (template, Typst), or files that cannot be written.
+    ``with_fmu``: attach each spec's FMU (emaspec.report.model_attachment; compiles C).
     """
     from emaspec import transaction
     from emaspec.fileio import as_paths
@@ -236,7 +243,7 @@ def render_run(
             shared,
             reduced_path,
             reduced_mismatch_ok,
-            (reduce, use_config, allow_outside, figured, config),
+            (reduce, use_config, allow_outside, figured, config, with_fmu),
             tell,
         )
         if run.failed:
@@ -265,8 +272,8 @@ def render_run(
 
 def _build_all(run, spec_paths, shared, reduced_path, mismatch_ok, how, tell):
     """[(spec, document)] of every spec without errors; the others' reports go to ``run.failed``.
-    ``how``: (reduce, use_config, allow_outside, figures, config) as :func:`build` takes them."""
-    reduce, use_config, allow_outside, figures, config = how
+    ``how``: (reduce, use_config, allow_outside, figures, config, with_fmu) as :func:`build` takes them."""
+    reduce, use_config, allow_outside, figures, config, with_fmu = how
     built = []
     for i, path in enumerate(spec_paths, 1):
         counted = f" ({i} of {len(spec_paths)})" if len(spec_paths) > 1 else ""
@@ -290,6 +297,7 @@ def _build_all(run, spec_paths, shared, reduced_path, mismatch_ok, how, tell):
             reduced_note=note,
             figures=figures,
             config=config,
+            with_fmu=with_fmu,
         )
         if doc is None:
             run.failed.append(report)
