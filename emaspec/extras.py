@@ -5,7 +5,8 @@
 
 - ``analysis``: numba, scipy, pyarrow, h5py (check --deep, drivers, compare, synth, reduce);
 - ``render``: the analysis extra, matplotlib, typst, jinja2 (render);
-- ``parallel``: dask.distributed (reduce --workers, --scheduler); ``all``: every one.
+- ``parallel``: dask.distributed (reduce --workers, --scheduler);
+- ``model``: the render extra, python-control and fmpy (export; emaspec.model.actuator); ``all``: every one.
 
 A command asks :func:`need` before it imports anything of its extra, so a missing one is
 a UsageError (exit 2, one line) and never a traceback from deep inside the run;
@@ -21,10 +22,11 @@ EXTRAS: dict[str, tuple[str, ...]] = {
     "analysis": ("numba", "scipy", "pyarrow", "h5py"),
     "render": ("numba", "scipy", "pyarrow", "h5py", "matplotlib", "typst", "jinja2"),
     "parallel": ("distributed",),
+    "model": ("control", "fmpy"),
 }
 
 #: a module -> the smallest extra that brings it
-_EXTRA_OF = {m: extra for extra in ("parallel", "render", "analysis") for m in EXTRAS[extra]}
+_EXTRA_OF = {m: extra for extra in ("model", "parallel", "render", "analysis") for m in EXTRAS[extra]}
 
 
 class MissingExtra(UsageError):

@@ -45,7 +45,7 @@ def test_core_dependencies_leave_the_extras_out():
         named = {re.split(r"[<>=\[ ]", d)[0].lower() for d in optional[extra]}
         named |= {m for d in optional[extra] if d.startswith("emaspec[") for m in extras.EXTRAS["analysis"]}
         assert set(modules) <= named, extra
-    assert optional["all"] == ["emaspec[render,parallel]"] and "emaspec[all]" in optional["test"]
+    assert optional["all"] == ["emaspec[render,parallel,model]"] and "emaspec[all]" in optional["test"]
 
 
 def test_the_gate_runs_without_any_extra(tmp_path):
