@@ -10,6 +10,8 @@ Tolerances of a pass (the model sits on its bounds by construction, so equality 
 response time: one sample (the crossing is interpolated between samples); overshoot: 1e-6;
 gain: 0.1 % relative and phase 1e-3 rad (the first-harmonic projection over a
 non-integer number of samples per period errs by about 5e-5, measured in the tests).
+``Check.strict`` is the pass without those tolerances (an exact, linear check keeps its
+1e-9 of rounding): what a pair of limits the document makes normative must meet.
 """
 
 from __future__ import annotations
@@ -49,6 +51,20 @@ class Check:
     method: str  # "simulated", or "linear" where no saturation is reached (then exact)
     frequency: float | None = None  # [Hz] for harmonic points
     saturated: bool = False  # a limit was reached in this simulation
+
+    @property
+    def margin(self) -> float:
+        """How far inside its limit the simulated value is, in the quantity's unit [s, -, -, rad].
+
+        limit - simulated for a "max" bound, simulated - limit for a "min" one: negative
+        outside the limit (then only the tolerance of ``passed`` can let it pass).
+        """
+        return self.limit - self.simulated if self.bound == "max" else self.simulated - self.limit
+
+    @property
+    def strict(self) -> bool:
+        """Met with no tolerance of the simulation: margin >= 0 (a linear check: ``passed``, 1e-9 of rounding)."""
+        return self.passed if self.method == "linear" else self.passed and self.margin >= 0.0
 
 
 @dataclass(frozen=True)
@@ -253,19 +269,22 @@ class Simulator:
             gain, phase, _ = harmonic_response(model, self.amplitude, p.omega, self.dt, self._memo)
             yield from self._checks(p.bounds, gain, phase, "simulated", p.omega)
 
-    def checks(self, speed: float, acceleration: float, fail_fast: bool = False, quick: bool = False) -> list[Check]:
+    def checks(
+        self, speed: float, acceleration: float, fail_fast: bool = False, quick: bool = False, strict: bool = False
+    ) -> list[Check]:
         """Every simulated requirement with limits V [m/s or rad/s] and A [m/s^2 or rad/s^2].
 
-        ``fail_fast``: stop at the first miss. ``quick``: a step simulation stops as soon as
-        both of its requirements are known to be missed (then its values only show the
-        miss), for the pass-region map where only pass or miss counts.
+        ``fail_fast``: stop at the first miss (with ``strict``, the first check not ``Check.strict``).
+        ``quick``: a step simulation stops as soon as both of its requirements are known to be
+        missed (then its values only show the miss, beyond every tolerance), for the
+        pass-region map where only pass or miss counts.
         """
         model = sat.Loop(self.wn, self.xi, speed, acceleration)
         out = []
         for gen in (self._step_checks(model, quick), self._harmonic_checks(model)):
             for check in gen:
                 out.append(check)
-                if fail_fast and not check.passed:
+                if fail_fast and not (check.strict if strict else check.passed):
                     return out
         return out
 

@@ -3,8 +3,12 @@
 Every requirement is simulated at the paper's speed and acceleration bounds (V_p, A_p:
 the drivers max_speed and max_acceleration, eq 8-11), which the paper calls optimistic
 (figs 10, 11). Then the model's pass region over (V, A) is mapped and its least pair
-found (emaspec.analyses.pass_region): the verified model limits. max_speed and
-max_acceleration stay the paper's bounds; the verified limits are reported beside them.
+found (emaspec.analyses.pass_region): the verified model limits, every requirement met
+there strictly (``Check.strict``: no tolerance of a pass; the pair is raised by a common
+factor where a tolerance hid a miss). max_speed and max_acceleration stay the paper's
+bounds; the verified limits are reported beside them. ``normative_pair``: the pair the
+document makes normative, at least the limits other sources ask, raised until the model
+meets every requirement strictly with it.
 
 Outcomes beside the least pair: a requirement the model meets only where it never
 saturates (no pair of limits: the loop must stay linear on it); a requirement the model
@@ -29,7 +33,16 @@ from emaspec.spec.model import Spec
 # threads were no faster on the 2 shared cores measured (benchmarks/README.md, verify_speed.py)
 WORKERS = 1
 
-__all__ = ["Check", "Unresolved", "VerificationResult", "run_checks", "verify_dynamics"]
+__all__ = [
+    "Check",
+    "NormativePair",
+    "Unresolved",
+    "VerificationResult",
+    "normative_pair",
+    "raise_until_strict",
+    "run_checks",
+    "verify_dynamics",
+]
 
 
 @dataclass(frozen=True)
@@ -99,11 +112,11 @@ def filter_limits(spec: Spec, result: DynamicsResult, v: VerificationResult | No
         speed = result.max_speed.value if result.max_speed else math.inf
         accel = result.max_acceleration.value if result.max_acceleration else math.inf
         return FilterLimits(speed, accel, "paper", "the paper's bounds (eq 8-11), not verified in the time domain")
-    if stated is not None and all(c.passed for c in v.stated_checks):
+    if stated is not None and all(c.strict for c in v.stated_checks):
         return FilterLimits(*stated, "stated", f"the spec's stated {frame} max_speed and max_acceleration")
     why = ""
     if stated is not None:
-        why = f"; the stated {frame} limits miss {next(c.path for c in v.stated_checks if not c.passed)}"
+        why = f"; the stated {frame} limits miss {next(c.path for c in v.stated_checks if not c.strict)}"
     if v.limits is not None:
         return FilterLimits(v.limits.speed, v.limits.acceleration, "verified", f"the verified model limits{why}")
     what = v.linear_only[0].path if v.linear_only else "every requirement"
@@ -117,7 +130,7 @@ def mission_filter_limits(spec: Spec, result: DynamicsResult) -> FilterLimits:
     stated = stated_limits(spec)
     natural = result.natural_frequency
     if stated is not None and result.feasible and natural is not None and natural.value > 0:
-        if not resolution_problems(spec, result) and all(c.passed for c in Simulator(spec, result).checks(*stated)):
+        if not resolution_problems(spec, result) and all(c.strict for c in Simulator(spec, result).checks(*stated)):
             frame = f"limits.{spec.dynamics.at}"
             return FilterLimits(*stated, "stated", f"the spec's stated {frame} max_speed and max_acceleration")
     return filter_limits(spec, result, verify_dynamics(spec, result))
@@ -141,8 +154,9 @@ def verify_dynamics(spec: Spec, result: DynamicsResult) -> VerificationResult | 
         return sim.flags(speed, acceleration, paths)
 
     def missed(speed: float, acceleration: float) -> str | None:
-        checks = sim.checks(speed, acceleration, fail_fast=True, quick=True)
-        return next((c.path for c in checks if not c.passed), None)
+        # strict: the least pair becomes normative (emaspec.report.limits), so no tolerance lets it pass
+        checks = sim.checks(speed, acceleration, fail_fast=True, quick=True, strict=True)
+        return next((c.path for c in checks if not c.strict), None)
 
     region = pr.map_region(spec, result, flags, WORKERS)
     unsaturated = tuple(c for c in sim.checks(math.inf, math.inf) if not c.passed)
@@ -151,7 +165,98 @@ def verify_dynamics(spec: Spec, result: DynamicsResult) -> VerificationResult | 
     if not unsaturated and not linear:
         pair = pr.least_pair(region, missed)
         if pair is not None:
-            pair = dataclasses.replace(pair, checks=tuple(sim.checks(pair.speed, pair.acceleration)))
+            raised = raise_until_strict(sim, pair.speed, pair.acceleration, (True, True))
+            if raised is None:  # pragma: no cover - the search's pair passes strictly; this is the net
+                pair = None
+            else:
+                speed, acceleration, checks_at = raised
+                pair = dataclasses.replace(
+                    pair,
+                    speed=speed,
+                    acceleration=acceleration,
+                    speed_factor=speed / pair.speed * pair.speed_factor,
+                    acceleration_factor=acceleration / pair.acceleration * pair.acceleration_factor,
+                    checks=checks_at,
+                )
     stated = stated_limits(spec)
     stated_checks = tuple(sim.checks(*stated)) if stated else ()
     return VerificationResult(checks, pair, region, linear, unsaturated, (), stated, stated_checks)
+
+
+# the raise's resolution [octave]: 0.07 %, finer than the least pair's 1/256 octave, since it
+# only has to clear a margin the tolerances of a pass hid (TVC: 8.7e-5 s on 0.571 s)
+RAISE_TOLERANCE = 1.0 / 1024
+RAISE_OCTAVES = 10.0  # the furthest a limit is raised: 1024 times; beyond, no pair is given
+
+
+def raise_until_strict(
+    sim: Simulator, speed: float, acceleration: float, axes: tuple[bool, bool]
+) -> tuple[float, float, tuple[Check, ...]] | None:
+    """The least raise of (V, A) with which every requirement is met strictly (``Check.strict``).
+
+    Raises V [m/s or rad/s] and A [m/s^2 or rad/s^2] by a common factor 2^t along ``axes``
+    ((raise V, raise A)): (V 2^(t u), A 2^(t w)), u, w in {0, 1}, the least t >= 0 found by
+    doubling from RAISE_TOLERANCE then bisection to it; t = 0 where (V, A) already passes. The
+    region is not monotone, so the answer is simulated in full, never inferred: (V, A, its
+    checks), or None where no t up to RAISE_OCTAVES passes.
+    """
+    u, w = (1.0 if a else 0.0 for a in axes)
+
+    def at(t: float) -> tuple[float, float]:
+        return speed * 2.0 ** (t * u), acceleration * 2.0 ** (t * w)
+
+    def passes(t: float) -> bool:
+        return all(c.strict for c in sim.checks(*at(t), fail_fast=True, quick=True, strict=True))
+
+    if passes(0.0):
+        return speed, acceleration, tuple(sim.checks(speed, acceleration))
+    lo, hi = 0.0, RAISE_TOLERANCE
+    while not passes(hi):
+        lo, hi = hi, 2.0 * hi
+        if hi > RAISE_OCTAVES:
+            return None
+    while hi - lo > RAISE_TOLERANCE:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if passes(mid) else (mid, hi)
+    checks = tuple(sim.checks(*at(hi)))
+    if not all(c.strict for c in checks):  # pragma: no cover - a quick run that passes is a full one
+        return None
+    return (*at(hi), checks)
+
+
+@dataclass(frozen=True)
+class NormativePair:
+    """The speed and acceleration limits the document makes normative, in the dynamics' frame.
+
+    ``speed`` [m/s or rad/s] and ``acceleration`` [m/s^2 or rad/s^2] are at least the
+    floors asked (the most severe of every other source: stated limits, the hinge's through
+    the kinematics, the verified least pair), raised where the model misses a requirement
+    with the floors: ``raised`` says which ("" none, "acceleration", "speed and
+    acceleration"). ``checks``: every requirement simulated there, each strictly met.
+    """
+
+    speed: float
+    acceleration: float
+    raised: str
+    checks: tuple[Check, ...]
+    missed: str = ""  # the requirement the floors miss strictly, where they were raised
+
+
+def normative_pair(spec: Spec, result: DynamicsResult, speed: float, acceleration: float) -> NormativePair | None:
+    """The least pair at or above the floors (V, A) with which every dynamic requirement is met strictly.
+
+    The acceleration alone is raised first (a stated or hinge speed is what the aircraft
+    maker needs; more speed with too little acceleration overshoots, paper fig 7), then both
+    by a common factor; None where neither passes within RAISE_OCTAVES.
+    """
+    sim = Simulator(spec, result)
+    for axes, what in (((False, True), "acceleration"), ((True, True), "speed and acceleration")):
+        found = raise_until_strict(sim, speed, acceleration, axes)
+        if found is not None:
+            v, a, checks = found
+            if (v, a) == (speed, acceleration):
+                return NormativePair(v, a, "", checks)
+            at_floors = sim.checks(speed, acceleration, fail_fast=True, strict=True)
+            missed = next((c.path for c in at_floors if not c.strict), "")
+            return NormativePair(v, a, what, checks, missed)
+    return None

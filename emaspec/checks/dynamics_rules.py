@@ -324,11 +324,15 @@ def _simulated(ctx: CheckContext, c) -> str:
 class StatedLimitsMiss(Rule):
     """The spec's stated speed and acceleration limits, as the saturated model's, miss a requirement (``--deep``).
 
-    Why: the mission filter (paper 4.2.1) runs recorded positions through the saturated
-    model; it takes the spec's stated ``max_speed`` and ``max_acceleration`` (in the frame
-    of ``dynamics.at``) as the model's limits only where the model meets every dynamic
-    requirement with them, else the verified least pair. The finding says which
-    requirement the stated limits miss, so the reader knows the filter did not use them.
+    Why: the document never makes normative a value its own verification fails. With the
+    stated ``max_speed`` and ``max_acceleration`` (in the frame of ``dynamics.at``) as its
+    limits the saturated model (paper fig 7) misses a dynamic requirement, strictly (no
+    tolerance of the simulation), so the document raises them to the least pair at or
+    above them (and above the verified least pair and the hinge's limits through the
+    kinematics) with which the model meets every dynamic requirement strictly, and says so
+    in its transient limits; the mission filter (paper 4.2.1) takes the verified least pair
+    instead. A warning: the requirement the aircraft maker wrote is not the one the supplier
+    receives. The message names the stated values, the raised ones and the requirement missed.
 
     Failing example:
         emaspec: 1
@@ -340,24 +344,46 @@ class StatedLimitsMiss(Rule):
             - {from: 0 mm, to: 1 mm, response_time: 0.2 s, overshoot: 5 %}
     """
 
-    code, name, level, stage = "EMA-DYN-008", "dynamics.stated-limits-miss", "info", "deep"
+    code, name, level, stage = "EMA-DYN-008", "dynamics.stated-limits-miss", "warning", "deep"
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
         v = ctx.verification()
         if not v or not v.stated_checks:
             return
-        missed = next((c for c in v.stated_checks if not c.passed), None)
+        missed = next((c for c in v.stated_checks if not c.strict), None)
         if missed is None:
             return
         at = ctx.spec.dynamics.at
-        instead = "the verified least pair" if v.limits else "the linear loop (no limit)"
+        speed_path, accel_path = ("limits", at, "max_speed"), ("limits", at, "max_acceleration")
+        stated = f"{ctx.show(speed_path, v.stated[0])} and {ctx.show(accel_path, v.stated[1])}"
         yield self.at(
             ctx,
-            ("limits", at, "max_speed"),
-            f"with the stated limits.{at} max_speed and max_acceleration as its limits the saturated model misses "
-            f"{missed.path} ({ctx.where(parse_path(missed.path))}: {_simulated(ctx, missed)}); "
-            f"the mission filter uses {instead} instead",
+            speed_path,
+            f"with the stated limits.{at} max_speed and max_acceleration ({stated}) as its limits the saturated "
+            f"model misses {missed.path} ({ctx.where(parse_path(missed.path))}: {_simulated(ctx, missed)}); "
+            f"{_raised(ctx, v, speed_path, accel_path)}",
             value=missed.simulated,
             limit=missed.limit,
             unit={"response_time": "s", "phase": "rad"}.get(missed.quantity, "-"),
         )
+
+
+def _raised(ctx: CheckContext, v, speed_path: tuple, accel_path: tuple) -> str:
+    """What the document states instead: the raised pair (emaspec.report.limits), and what the filter takes."""
+    from emaspec.analyses.verification import normative_pair
+
+    if v.limits is None:
+        return "no pair of limits meets every requirement (the linear loop only): the mission filter takes no limit"
+    speed, accel = max(v.stated[0], v.limits.speed), max(v.stated[1], v.limits.acceleration)
+    if ctx.spec.dynamics.at == "actuator":  # the hinge's limits through the kinematics, as the document's floors
+        for d in ctx.kinematics().drivers if ctx.kinematics() else ():
+            if d.name == "actuator_max_speed":
+                speed = max(speed, d.value)
+            elif d.name == "actuator_max_acceleration":
+                accel = max(accel, d.value)
+    found = normative_pair(ctx.spec, ctx.dynamics(), speed, accel)
+    least = f"{ctx.show(speed_path, v.limits.speed)} and {ctx.show(accel_path, v.limits.acceleration)}"
+    if found is None:
+        return f"no pair at or above them meets every requirement; the mission filter takes the verified {least}"
+    raised = f"{ctx.show(speed_path, found.speed)} and {ctx.show(accel_path, found.acceleration)}"
+    return f"the document raises them to {raised}; the mission filter takes the verified least pair, {least}"

@@ -185,7 +185,7 @@ def build_document(
         for s in (
             _interfaces(b, kin, figures),
             _dynamics(b, dyn, drivers.verification if drivers else None, figures),
-            limits_section(b, dyn, kin, reduced),
+            limits_section(b, dyn, kin, reduced, drivers.verification if drivers else None),
             _mission(b, reduced, figures),
             _endurance(b),
         )
@@ -639,7 +639,10 @@ def _derived(b: _Builder, dyn, verification, unit, figures: bool = True) -> Sect
             cands += [Strong(text) if c.source == drv.governed_by else text, "; "]
         used = ""
         if drv.name in ("max_speed", "max_acceleration"):
-            used = f" (a candidate of {ids.limit_id(b.spec, frame, drv.name)})"
+            verified = verification is not None and verification.limits is not None and not verification.unresolved
+            # verified: the paper's bound is informative; the verified limit is the candidate (emaspec.report.limits)
+            what = "the paper's bound, informative beside" if verified else "a candidate of"
+            used = f" ({what} {ids.limit_id(b.spec, frame, drv.name)})"
         rows.append(
             (
                 drv.name.replace("_", " "),
@@ -999,14 +1002,16 @@ def _verified_limits(b: _Builder, v, unit: str) -> str:
     p = v.limits
     if p is None:
         return "No pair of speed and acceleration limits lets the saturated model (paper fig 7) meet every requirement."
-    at_paper = "meets" if v.passed else "misses some requirements"
+    missed = next((c for c in v.checks if not c.strict), None)
+    at_paper = "meets every requirement" if missed is None else f"misses {b.cite_text(missed.path)}"
     return (
         f"A time-domain simulation of the saturated model (paper fig 7) {at_paper} at these speed and "
-        f"acceleration bounds. Over a grid of limits it meets every requirement from "
-        f"{show(p.speed, f'{unit}/s')} and {show(p.acceleration, f'{unit}/s^2')} "
-        f"({_g(p.speed_factor)} and {_g(p.acceleration_factor)} times these bounds), the least pair by the "
-        f"largest of the two factors: below it the speed limit misses {b.cite_text(p.speed_bounded_by)} and the "
-        f"acceleration limit {b.cite_text(p.acceleration_bounded_by)}."
+        f"acceleration bounds (paper eq 8-11). Over a grid of limits it meets every "
+        f"requirement strictly (no tolerance of the simulation) from {show(p.speed, f'{unit}/s')} and "
+        f"{show(p.acceleration, f'{unit}/s^2')} ({_g(p.speed_factor)} and {_g(p.acceleration_factor)} times "
+        f"these bounds), the least pair by the largest of the two factors: below it the speed limit misses "
+        f"{b.cite_text(p.speed_bounded_by)} and the acceleration limit {b.cite_text(p.acceleration_bounded_by)}. "
+        "The transient limits (section 3) state the speed and acceleration from this verified pair."
     )
 
 

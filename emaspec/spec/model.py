@@ -998,6 +998,16 @@ class DocumentControl(_Section):
     checked_by: People = Field(default_factory=list, description="Who checked it: {name, role}, or a list.")
     approved_by: People = Field(default_factory=list, description="Who approved it: {name, role}, or a list.")
     revisions: list[Revision] = Field(default_factory=list, description="Revision history, oldest first.")
+    requirements: Literal["least-pair", "pass-region"] = Field(
+        "least-pair",
+        description="How the speed and acceleration limits in the frame of dynamics.at are made normative. "
+        "least-pair: as capability minima, the least pair of limits [m/s and m/s^2, or rad/s and rad/s^2] "
+        "with which the saturated model (paper fig 7) meets every dynamic requirement strictly (raised where "
+        "a stated or hinge limit asks more); compliance with the steps and the harmonic table is verified "
+        "with the supplier's own limits. pass-region: the same, and the model's pass region as a joint "
+        "requirement: a table of the acceleration limits that meet every dynamic requirement at each speed "
+        "limit.",
+    )
 
     @model_validator(mode="after")
     def _history_ends_here(self) -> Self:
