@@ -250,7 +250,7 @@ def _normative_pair(b, dyn, v, frame: str, groups) -> list[str]:
             f"strictly at {show(found.speed, f'{unit}/s')}; {why}"
         )
         groups[(frame, "max_acceleration")].append(_Cand(found.acceleration, RAISED, how, False, cite, path=path))
-    least = found.raised == "" and VERIFIED in (floors["max_speed"].source, floors["max_acceleration"].source)
+    least = found.raised == "" and floors["max_speed"].source == floors["max_acceleration"].source == VERIFIED
     simulated = [c for c in found.checks if c.method == "simulated"] or list(found.checks)
     margin = min(simulated, key=_relative)
     what = (
@@ -499,8 +499,11 @@ def _region_requirement(b, dyn, v, frame: str) -> tuple[Requirement, Table] | No
     together = region.together
     sim = Simulator(spec, dyn)
     speeds, accels = region.speeds, region.accelerations
-    cols = [i for i in range(0, len(speeds), 2) if together[:, i].any()]
-    rows, last = [], None
+    cols = [i for i in range(0, len(speeds), 2) if together[:, i].any() and speeds[i] > v.limits.speed]
+    # the least pair's own row first: the grid's first passing column can lie above its speed
+    least = f"at least {show(v.limits.acceleration, f'{unit}/s^2')}"
+    rows = [(show(v.limits.speed, f"{unit}/s"), least)]
+    last = rows[0]
     for i in cols:
         ranges = []
         j = 0

@@ -70,13 +70,16 @@ def test_changing_one_requirement_changes_only_its_lines(tmp_path):
     old_id = next(r.id for r in before.requirements() if r.source == "dynamics.steps[1].response_time")
     new_id = next(r.id for r in after.requirements() if r.source == "dynamics.steps[1].response_time")
     # what derives from it: the model's figures, the speed and acceleration limits it governs
-    # (their requirement, derivation-annex entry and trace), the verified model limits
+    # (their requirement, derivation-annex entry and trace), the verified model limits, and every
+    # requirement's margin at them (the margins table's rows end in their method)
     derived = (
         "max speed",
         "max acceleration",
         "-LIM-ACT-MAX-",
         "simulation of the saturated model",
         "natural frequency",
+        "| simulated |",
+        "| linear |",
     )
     for line in changed:
         assert (
@@ -136,11 +139,14 @@ def test_one_normative_requirement_per_quantity(tvc_doc, aileron_doc):
         for s in doc.all_sections():
             if "informative" in s.title:
                 assert not any(" shall " in str(p) for p in s.paragraphs), s.title
-    # the aileron's actuator speed: 70 mm/s stated governs 30 mm/s (dynamics), 62.83 mm/s (hinge via the
-    # kinematics) and the mission's 30.2 mm/s, each listed in the annex as covered by it
+    # the aileron's actuator speed: the stated 70 mm/s governs; the hinge's stated 45 deg/s is not a second
+    # shall (one per quantity across frames: the annex covers it by AIL-01-SPEED); the paper's 30 mm/s
+    # (eq 8-11) and the filtered mission's extreme are informative; the verified 18.68 mm/s and the hinge's
+    # 62.83 mm/s through the kinematics are covered
     speed = [c for c in aileron_doc.candidates() if c.requirement == "AIL-01-SPEED"]
-    assert [c.governs for c in speed] == [True, False, False, False]
-    assert {c.value for c in speed} >= {"70 mm/s", "30 mm/s", "62.83 mm/s"}
+    assert [c.source for c in speed if c.governs] == ["limits.actuator.max_speed"]
+    assert {c.value for c in speed} >= {"70 mm/s", "45 deg/s", "30 mm/s", "18.68 mm/s", "62.83 mm/s"}
+    assert "AIL-01-LIM-HINGE-MAX-SPEED" not in {r.id for r in aileron_doc.requirements()}
 
 
 def test_pdf_metadata_come_from_the_spec(tvc_doc):
