@@ -163,8 +163,12 @@ def _walk(s: dict):
 
 def test_the_verified_limits_name_requirements_not_paths(docs):
     derived = next(s for s in docs["tvc"].all_sections() if s.title == "Derived model (informative)")
-    assert derived.paragraphs[1].endswith(
-        "below it the speed limit misses TVC-01-STEP-4-TIME and the acceleration limit TVC-01-STEP-4-TIME."
+    # the strict least pair (no tolerance of the simulation): its speed bounded by the 0 -> 5.5 deg step's
+    # time, its acceleration by the 0 -> 0.5 deg step's (emaspec drivers specs/tvc.yaml)
+    assert (
+        "misses TVC-01-STEP-2-TIME at these speed and acceleration bounds" in derived.paragraphs[1]
+        and "below it the speed limit misses TVC-01-STEP-4-TIME and the acceleration limit TVC-01-STEP-1-TIME."
+        in derived.paragraphs[1]
     )
 
 
@@ -209,8 +213,9 @@ def test_the_pdf_page_header_carries_the_classification(docs):
     assert "confidential" not in tvc.pages[1].extract_text().splitlines()[0]
 
 
-# the tables of section 3 that state the spec's own requirements or interface, not an analysis
-NORMATIVE_TABLES = {"Mechanism", "Step response"}
+# the tables of section 3 that state the spec's own requirements or interface, not an analysis (the pass
+# region is a requirement of its own where document.requirements asks for it: emaspec.report.limits)
+NORMATIVE_TABLES = {"Mechanism", "Step response", "Pass region of the speed and acceleration limits"}
 
 
 def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(docs):
@@ -224,10 +229,14 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
                 assert t.informative is not normative, t.title
                 assert t.caption.endswith(" (informative)") is t.informative
     ail = markdown(docs["aileron"], "aileron")
+    # Table 7 is the transient limits' margins of the dynamic requirements at the normative pair
     for caption in (
-        "**Table 9 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 85) "
+        "**Table 7 — Margins of the dynamic requirements at the normative speed and acceleration (informative)**",
+        # 78 front points: the mission filtered with the strict least pair (129.3 mm/s^2, was 129 with the
+        # simulation's one-sample tolerance) moves a few points on or off the Pareto fronts
+        "**Table 10 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 78) "
         "(informative)**",
-        "**Table 10 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
+        "**Table 11 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
         "needs (informative)**",
         "**Table 6 — Derived figures (informative)**",
         "**Table 4 — Harmonic performance, demand amplitude 0.1 mm**",
@@ -237,8 +246,8 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
     # ReqIF: the same caption, in the table's XHTML (where StrictDoc keeps its characters) and as the
     # object's LONG-NAME; its identifier (from the title) does not move
     reqif = outputs_for(docs["aileron"], "aileron", "reqif", None)["aileron.reqif"].decode()
-    assert "<xhtml:caption>Table 7 — Mission extremes at the actuator (informative)</xhtml:caption>" in reqif
-    assert 'LONG-NAME="Table 7 — Mission extremes at the actuator (informative)"' in reqif
+    assert "<xhtml:caption>Table 8 — Mission extremes at the actuator (informative)</xhtml:caption>" in reqif
+    assert 'LONG-NAME="Table 8 — Mission extremes at the actuator (informative)"' in reqif
 
 
 def test_every_figure_is_marked_informative():
