@@ -3,12 +3,13 @@
 Every requirement is simulated at the paper's speed and acceleration bounds (V_p, A_p:
 the drivers max_speed and max_acceleration, eq 8-11), which the paper calls optimistic
 (figs 10, 11). Then the model's pass region over (V, A) is mapped and its least pair
-found (emaspec.analyses.pass_region): the verified model limits, every requirement met
-there strictly (``Check.strict``: no tolerance of a pass; the pair is raised by a common
-factor where a tolerance hid a miss). max_speed and max_acceleration stay the paper's
-bounds; the verified limits are reported beside them. ``normative_pair``: the pair the
-document makes normative, at least the limits other sources ask, raised until the model
-meets every requirement strictly with it.
+found (emaspec.analyses.pass_region): the verified model limits, met within the
+tolerances of a pass (emaspec.analyses.simulated), which the mission filter takes.
+max_speed and max_acceleration stay the paper's bounds; the verified limits are reported
+beside them. ``normative_pair``: the pair the document makes normative, at least the least
+pair and the limits other sources ask, raised until the model meets every requirement
+strictly with it (``Check.strict``: no tolerance, so a response time within one sample of
+its limit is a miss).
 
 Outcomes beside the least pair: a requirement the model meets only where it never
 saturates (no pair of limits: the loop must stay linear on it); a requirement the model
@@ -154,9 +155,8 @@ def verify_dynamics(spec: Spec, result: DynamicsResult) -> VerificationResult | 
         return sim.flags(speed, acceleration, paths)
 
     def missed(speed: float, acceleration: float) -> str | None:
-        # strict: the least pair becomes normative (emaspec.report.limits), so no tolerance lets it pass
-        checks = sim.checks(speed, acceleration, fail_fast=True, quick=True, strict=True)
-        return next((c.path for c in checks if not c.strict), None)
+        checks = sim.checks(speed, acceleration, fail_fast=True, quick=True)
+        return next((c.path for c in checks if not c.passed), None)
 
     region = pr.map_region(spec, result, flags, WORKERS)
     unsaturated = tuple(c for c in sim.checks(math.inf, math.inf) if not c.passed)
@@ -165,19 +165,7 @@ def verify_dynamics(spec: Spec, result: DynamicsResult) -> VerificationResult | 
     if not unsaturated and not linear:
         pair = pr.least_pair(region, missed)
         if pair is not None:
-            raised = raise_until_strict(sim, pair.speed, pair.acceleration, (True, True))
-            if raised is None:  # pragma: no cover - the search's pair passes strictly; this is the net
-                pair = None
-            else:
-                speed, acceleration, checks_at = raised
-                pair = dataclasses.replace(
-                    pair,
-                    speed=speed,
-                    acceleration=acceleration,
-                    speed_factor=speed / pair.speed * pair.speed_factor,
-                    acceleration_factor=acceleration / pair.acceleration * pair.acceleration_factor,
-                    checks=checks_at,
-                )
+            pair = dataclasses.replace(pair, checks=tuple(sim.checks(pair.speed, pair.acceleration)))
     stated = stated_limits(spec)
     stated_checks = tuple(sim.checks(*stated)) if stated else ()
     return VerificationResult(checks, pair, region, linear, unsaturated, (), stated, stated_checks)

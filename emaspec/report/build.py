@@ -1007,11 +1007,12 @@ def _verified_limits(b: _Builder, v, unit: str) -> str:
     return (
         f"A time-domain simulation of the saturated model (paper fig 7) {at_paper} at these speed and "
         f"acceleration bounds (paper eq 8-11). Over a grid of limits it meets every "
-        f"requirement strictly (no tolerance of the simulation) from {show(p.speed, f'{unit}/s')} and "
+        f"requirement from {show(p.speed, f'{unit}/s')} and "
         f"{show(p.acceleration, f'{unit}/s^2')} ({_g(p.speed_factor)} and {_g(p.acceleration_factor)} times "
         f"these bounds), the least pair by the largest of the two factors: below it the speed limit misses "
         f"{b.cite_text(p.speed_bounded_by)} and the acceleration limit {b.cite_text(p.acceleration_bounded_by)}. "
-        "The transient limits (section 3) state the speed and acceleration from this verified pair."
+        "The transient limits (section 3) state the speed and acceleration from this verified pair, raised "
+        "where the model meets a requirement with it only within a tolerance of the simulation."
     )
 
 

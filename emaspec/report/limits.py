@@ -195,8 +195,9 @@ def _dynamic_candidates(b, dyn, v, frame: str, add) -> None:
         ("max_acceleration", pair.acceleration, pair.acceleration_bounded_by),
     ):
         bounded = by if by != "grid" else ""
-        how = "the least pair with which the saturated model (paper fig 7) meets every dynamic requirement strictly" + (
-            f"; lower, it misses {b.cite_text(bounded)}" if bounded else ""
+        lower = f"; lower, it misses {b.cite_text(bounded)}" if bounded else ""
+        how = (
+            f"the least pair of the saturated model's pass region (paper fig 7), within the tolerances of a pass{lower}"
         )
         path = parse_path(bounded) if bounded else ("dynamics",)
         add(frame, key, _Cand(value, VERIFIED, how, False, tuple(b.cite(bounded)) if bounded else (), path=path))
@@ -500,8 +501,10 @@ def _region_requirement(b, dyn, v, frame: str) -> tuple[Requirement, Table] | No
     sim = Simulator(spec, dyn)
     speeds, accels = region.speeds, region.accelerations
     cols = [i for i in range(0, len(speeds), 2) if together[:, i].any() and speeds[i] > v.limits.speed]
-    # the least pair's own row first: the grid's first passing column can lie above its speed
-    least = f"at least {show(v.limits.acceleration, f'{unit}/s^2')}"
+    # the least pair's own row first (the grid's first passing column can lie above its speed), its
+    # acceleration raised until it passes strictly, as every row's least
+    first = raise_until_strict(sim, v.limits.speed, v.limits.acceleration, (False, True))
+    least = f"at least {show(first[1] if first else v.limits.acceleration, f'{unit}/s^2')}"
     rows = [(show(v.limits.speed, f"{unit}/s"), least)]
     last = rows[0]
     for i in cols:

@@ -163,11 +163,8 @@ def _walk(s: dict):
 
 def test_the_verified_limits_name_requirements_not_paths(docs):
     derived = next(s for s in docs["tvc"].all_sections() if s.title == "Derived model (informative)")
-    # the strict least pair (no tolerance of the simulation): its speed bounded by the 0 -> 5.5 deg step's
-    # time, its acceleration by the 0 -> 0.5 deg step's (emaspec drivers specs/tvc.yaml)
     assert (
-        "misses TVC-01-STEP-2-TIME at these speed and acceleration bounds" in derived.paragraphs[1]
-        and "below it the speed limit misses TVC-01-STEP-4-TIME and the acceleration limit TVC-01-STEP-1-TIME."
+        "below it the speed limit misses TVC-01-STEP-4-TIME and the acceleration limit TVC-01-STEP-4-TIME."
         in derived.paragraphs[1]
     )
 
@@ -232,9 +229,7 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
     # Table 7 is the transient limits' margins of the dynamic requirements at the normative pair
     for caption in (
         "**Table 7 — Margins of the dynamic requirements at the normative speed and acceleration (informative)**",
-        # 78 front points: the mission filtered with the strict least pair (129.3 mm/s^2, was 129 with the
-        # simulation's one-sample tolerance) moves a few points on or off the Pareto fronts
-        "**Table 10 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 78) "
+        "**Table 10 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 85) "
         "(informative)**",
         "**Table 11 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
         "needs (informative)**",

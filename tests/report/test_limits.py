@@ -153,7 +153,8 @@ def test_requirements_option(tmp_path, option):
     pair = _normative(doc, "actuator")
     first = tables[0].rows[0]
     assert first[0] == f"{pair['speed'] * 1e3:.4g} mm/s" and first[1].startswith("at least")
-    # every row's least acceleration passes strictly at its speed (the table's own claim), re-simulated
+    # every row's least acceleration passes strictly at its speed (the table's own claim), re-simulated;
+    # 1e-3 above the printed value: its 4 significant digits round by up to 5e-4
     sim = Simulator(spec, analyse_dynamics(spec))
     for speed, ranges in tables[0].rows:
         least = float(ranges.split("at least ")[-1].split(" ")[0].replace("\u2009", "")) * 1e-3

@@ -88,8 +88,8 @@ def test_strictdoc_imports_every_requirement_and_heading(shipped, tmp_path):
 
 
 def test_revision_2_changes_only_the_changed_requirement(tmp_path):
-    # the aileron with a faster actuator speed: only that requirement's text changes; every other
-    # requirement, its text and its place come through the same
+    # the aileron with a faster actuator speed: only that requirement's text changes, and the acceleration's
+    # that depends on it; every other requirement, its text and its place come through the same
     shutil.copytree(SPECS, tmp_path / "specs")
     spec = tmp_path / "specs" / "aileron.yaml"
     _, rev1 = build(spec)
@@ -103,5 +103,7 @@ def test_revision_2_changes_only_the_changed_requirement(tmp_path):
     b = _requirements(_import(rev2, tmp_path, "rev2"))
     assert list(a) == list(b)
     changed = {uid for uid in a if (_text(a[uid]), a[uid].context.ng_level) != (_text(b[uid]), b[uid].context.ng_level)}
-    assert changed == {"AIL-01-SPEED"}
+    # and the acceleration, which is the least the saturated model meets every dynamic requirement with at
+    # the required speed (emaspec.report.limits: more speed with too little acceleration overshoots)
+    assert changed == {"AIL-01-SPEED", "AIL-01-LIM-ACT-MAX-ACCELERATION"}
     assert "75 mm/s" in _text(b["AIL-01-SPEED"])
