@@ -93,6 +93,11 @@ def drivers_document(
     return doc
 
 
+def _relative(c: dict) -> float:
+    """A check's margin relative to its limit [-] (absolute for a limit of zero)."""
+    return c["margin"] / abs(c["limit"]) if c["limit"] else c["margin"]
+
+
 def _check(c) -> dict:
     return {
         "path": c.path,
@@ -102,6 +107,8 @@ def _check(c) -> dict:
         "limit": _num(c.limit),
         "bound": c.bound,
         "passed": c.passed,
+        "margin": _num(c.margin),  # limit - simulated ("max") or simulated - limit ("min"), the quantity's unit
+        "strict": c.strict,  # met with no tolerance of the simulation (emaspec.analyses.simulated.Check.strict)
         "method": c.method,
     }
 
@@ -308,6 +315,16 @@ def to_text(docs: list[dict]) -> str:
                     f"  model limits ({limits['criterion']}): {met} of {len(limits['checks'])} points met there; "
                     f"{limits['region']['simulations']} pairs simulated"
                 )
+                # the least margin of a simulated point: where it is negative, only a tolerance lets it pass
+                # (the document raises its pair until none is: emaspec.report.limits)
+                least = min((c for c in limits["checks"] if c["method"] == "simulated"), key=_relative, default=None)
+                if least is not None:
+                    strict = sum(c["strict"] for c in limits["checks"])
+                    lines.append(
+                        f"    {strict} of {len(limits['checks'])} met strictly; least margin {least['margin']:.3g} "
+                        f"({100 * _relative(least):.3g} %) on {least['path']}: {least['simulated']:.7g} against "
+                        f"{least['limit']:.7g}"
+                    )
         arch = doc.get("architecture")
         if arch:
             best = next((t for t in arch["technologies"] if t["name"] == arch["suitable_technology"]), None)

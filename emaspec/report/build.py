@@ -1113,7 +1113,7 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
                 c.value,
                 _candidate_source(b, c),
                 c.derivation,
-                "governs" if c.governs else f"covered by {c.requirement}",
+                "governs" if c.governs else "informative" if c.informative else f"covered by {c.requirement}",
             )
             for c in listed
         )

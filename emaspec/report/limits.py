@@ -442,7 +442,7 @@ def _limit_requirement(b, item: _Built, built: dict) -> Requirement:
             if isinstance(c.value, tuple)
             else show(c.value, si_unit)
         )
-        how = c.derivation if c.eligible or c is gov else f"{c.derivation}; informative"
+        how = c.derivation
         if item.merged_into:
             how = f"{how} at the {place}; one requirement across frames: {governs} covers it through the kinematics"
         b.candidates.append(
@@ -454,6 +454,7 @@ def _limit_requirement(b, item: _Built, built: dict) -> Requirement:
                 c.source,
                 how,
                 c is gov and not item.merged_into,
+                informative=not c.eligible and c is not gov,
             )
         )
     req = b.req(

@@ -65,6 +65,9 @@ class Candidate:
     source: str  # the spec path or derivation it comes from
     derivation: str
     governs: bool  # the candidate whose value the requirement takes
+    # not covered by the requirement, and not its source: a value shown for information only (the
+    # paper's bounds the verification fails, a filtered mission's extreme: emaspec.report.limits)
+    informative: bool = False
 
 
 @dataclass(frozen=True)

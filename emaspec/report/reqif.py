@@ -415,7 +415,7 @@ def _requirement_values(doc: Document, req: Requirement) -> dict:
 
 
 def _candidate_values(c: Candidate) -> dict:
-    status = "governs" if c.governs else f"covered by {c.requirement}"
+    status = "governs" if c.governs else "informative" if c.informative else f"covered by {c.requirement}"
     values = {
         "foreign-id": c.id,
         "name": c.id,

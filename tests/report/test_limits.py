@@ -80,7 +80,7 @@ def test_tvc_states_the_verified_pair_not_the_papers_bounds(shipped):
     assert not all(c.strict for c in at_paper)
     speed = [c for c in doc.candidates() if c.requirement == "TVC-01-LIM-ACT-MAX-SPEED"]
     paper = next(c for c in speed if c.value == "13.33 deg/s")
-    assert not paper.governs and "informative" in paper.derivation and "TVC-01-STEP-2-TIME" in paper.derivation
+    assert not paper.governs and paper.informative and "TVC-01-STEP-2-TIME" in paper.derivation
     assert next(c for c in speed if c.governs).source == limits.VERIFIED
     # every dynamic requirement's margin there is printed, in an informative table
     table = next(t for s in doc.all_sections() for t in s.tables if t.title == limits.MARGINS_TITLE)
@@ -93,7 +93,8 @@ def test_aileron_acceleration_names_its_true_source(shipped):
     _, doc = shipped["aileron"]
     accel = [c for c in doc.candidates() if c.requirement == "AIL-01-LIM-ACT-MAX-ACCELERATION"]
     mission = next(c for c in accel if c.source == "mission.profiles")
-    assert not mission.governs and "the filter's limit, not an independent source" in mission.derivation
+    assert not mission.governs and mission.informative
+    assert "the filter's limit, not an independent source" in mission.derivation
     governs = next(c for c in accel if c.governs)
     assert governs.source in (limits.VERIFIED, limits.RAISED)
     section = next(s for s in doc.all_sections() if s.title == "Transient limits")

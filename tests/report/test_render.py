@@ -82,6 +82,8 @@ def test_changing_one_requirement_changes_only_its_lines(tmp_path):
         "| linear |",
     )
     for line in changed:
+        if not line[1:].strip():
+            continue  # a blank line: the annex lost a row (the least pair no longer raised), so the diff moved
         assert (
             old_id in line or new_id in line or "0.15 s" in line or "0.16 s" in line or any(d in line for d in derived)
         ), line
