@@ -202,3 +202,26 @@ def test_filter_limits_never_use_limits_that_miss(aileron, tmp_path):
     assert mission_filter_limits(spec, result) == limits
     assert mission_filter_limits(*aileron[:2]) == filter_limits(*aileron)
     assert filter_limits(spec, result, None).note.endswith("not verified in the time domain")
+
+
+def test_the_least_pair_meets_the_last_step_only_within_a_sample(tvc):
+    # issue 20: at TVC's least pair the 0 -> 5.5 deg step takes 0.5710866 s against 0.571 s, met only
+    # through the one-sample tolerance (dt = 1e-4 s): passed, not strict, its margin negative
+    _, _, v = tvc
+    c = next(c for c in v.limits.checks if c.path == "dynamics.steps[3].response_time")
+    assert c.simulated == pytest.approx(0.5710866, abs=1e-7) and c.passed and not c.strict
+    assert c.margin == pytest.approx(0.571 - c.simulated, abs=1e-15) and c.margin < 0
+
+
+def test_the_normative_pair_is_raised_until_strict(tvc):
+    # from the least pair: the acceleration alone raised (to 1/1024 octave), every requirement then met
+    # strictly, by the full simulation; a pair already met strictly is kept as it is
+    from emaspec.analyses.verification import normative_pair
+
+    spec, result, v = tvc
+    n = normative_pair(spec, result, v.limits.speed, v.limits.acceleration)
+    assert n.raised == "acceleration" and n.speed == v.limits.speed
+    assert v.limits.acceleration < n.acceleration < v.limits.acceleration * 2 ** (8 / 1024)
+    assert all(c.strict for c in n.checks) and n.missed == "dynamics.steps[3].response_time"
+    again = normative_pair(spec, result, n.speed, n.acceleration)
+    assert (again.speed, again.acceleration, again.raised) == (n.speed, n.acceleration, "")
