@@ -436,23 +436,25 @@ def _limit_requirement(b, item: _Built, built: dict) -> Requirement:
         rationale += f" It covers {len(others)} other candidate{'s' * (len(others) > 1)} (derivation annex)."
     path = ("limits", frame, key) if gov.stated else (gov.path or parse_path(gov.source))
     governs = ids.limit_id(spec, *_other(frame), key) if item.merged_into else rid
+    merged = {ids.limit_id(spec, x.frame, x.key) for x in built.values() if x.merged_into}
     for c in cands:
         cvalue = (
             f"{show(c.value[0], position)} to {show(c.value[1], position)}"
             if isinstance(c.value, tuple)
             else show(c.value, si_unit)
         )
-        how = c.derivation
-        if item.merged_into:
-            how = f"{how} at the {place}; one requirement across frames: {governs} covers it through the kinematics"
+        # a covered frame's limit has no requirement of its own: named by its path, never by its identifier
+        source = c.source
+        if not c.stated and set(b.cite(c.source)) & merged:
+            source = f"stated at the {'hinge' if c.source.startswith('limits.hinge.') else 'actuator'}: {c.source}"
         b.candidates.append(
             Candidate(
                 f"{rid}.{re.sub(r'[^A-Za-z0-9_.-]+', '-', c.source).strip('-')}",
                 governs,
                 quantity,
                 cvalue,
-                c.source,
-                how,
+                source,
+                c.derivation,
                 c is gov and not item.merged_into,
                 informative=not c.eligible and c is not gov,
             )
@@ -471,7 +473,7 @@ def _limit_requirement(b, item: _Built, built: dict) -> Requirement:
         si=value,
         si_unit=si_unit,
         severity=severity,
-        derived_from=gov.derived_from,
+        derived_from=tuple(x for x in gov.derived_from if x not in merged),
     )
     return req
 

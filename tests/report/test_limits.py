@@ -113,6 +113,10 @@ def test_one_shall_across_frames(shipped):
     assert "which covers 45 deg/s at the hinge" in reqs["AIL-01-SPEED"].text
     hinge = next(c for c in doc.candidates() if c.id == "AIL-01-LIM-HINGE-MAX-SPEED.limits.hinge.max_speed")
     assert hinge.requirement == "AIL-01-SPEED" and not hinge.governs
+    # and no candidate, no relation, names the covered requirement's identifier as if it were one
+    annex = next(t for s in doc.all_sections() for t in s.tables if t.title == "Candidates of the transient limits")
+    assert not any("AIL-01-LIM-HINGE-MAX" in str(cell) for row in annex.rows for cell in row)
+    assert not any(x.startswith("AIL-01-LIM-HINGE-MAX") for r in doc.requirements() for x in r.derived_from)
     # the travel is not one quantity across frames (the annex derives the stroke from the hinge range)
     assert "AIL-01-LIM-HINGE-TRAVEL" in reqs and "AIL-01-LIM-ACT-TRAVEL" in reqs
 
