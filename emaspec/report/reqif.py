@@ -451,7 +451,7 @@ def _attachment_values(a: Attachment) -> dict:
 
 
 def _candidate_values(c: Candidate) -> dict:
-    status = "governs" if c.governs else f"covered by {c.requirement}"
+    status = "governs" if c.governs else "informative" if c.informative else f"covered by {c.requirement}"
     values = {
         "foreign-id": c.id,
         "name": c.id,
