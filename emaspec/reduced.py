@@ -89,25 +89,48 @@ class DynamicLoad(_Doc):
 
 
 class CycleCount(_Doc):
-    """A rainflow count (ASTM E1049-85; half cycles count 0.5), binned: 32 ranges by 32 means of one width."""
+    """A rainflow count (ASTM E1049-85; half cycles count 0.5) of the history (flights in a row, their
+    residues joined), binned: n ranges by n means of one width (n = 32 unless the spec says)."""
 
-    width: float | None = Field(description="Bin width, a power of two in SI units; null without cycles.")
-    range_edges: list[float] = Field(description="Range bin edges, k width for k = 0..32. [N, N*m, m or rad]")
-    mean_edges: list[float] = Field(description="Mean bin edges, (k - 16) width for k = 0..32. [N, N*m, m or rad]")
+    width: float | None = Field(
+        description="Bin width: the spec's (mission.equivalents.rainflow), else a power of two in SI units; null "
+        "without cycles."
+    )
+    range_edges: list[float] = Field(description="Range bin edges, k width for k = 0..n. [N, N*m, m or rad]")
+    mean_edges: list[float] = Field(description="Mean bin edges, (k - n/2) width for k = 0..n. [N, N*m, m or rad]")
     cells: list[list[float]] = Field(
         description="The non-zero cells of the matrix: [range bin, mean bin, cycles], bins from 0."
     )
     cycles: float = Field(description="Cycles in all. [-]")
     spectrum: list[float] = Field(
-        description="Load spectrum: cycles whose range is at least range_edges[k], k = 0..31. [-]"
+        description="Load spectrum: cycles whose range is at least range_edges[k], k = 0..n - 1. [-]"
     )
 
 
+class EquivalentLoadFigure(_Doc):
+    """A damage-equivalent load of the load count: L_eq = (sum n_i S_i^m / N_ref)^(1/m), S_i the ranges."""
+
+    exponent: float = Field(description="Wöhler exponent m. [-]")
+    cycles: float = Field(description="Reference cycles N_ref. [-]")
+    load: float = Field(description="The equivalent load range L_eq. [N or N*m]")
+
+
+class MinerDamage(_Doc):
+    """Palmgren-Miner damage of the load count against the spec's S-N curve (mission.equivalents.sn_curve)."""
+
+    damage: float = Field(description="D = sum n_i / N(S_i); 1 is the predicted failure. [-]")
+    above_knee: float = Field(description="The share of D done by ranges at or above the knee. [-]")
+
+
 class Cycles(_Doc):
-    """Rainflow counts of the actuator load and of the actuator position (stroke)."""
+    """Rainflow counts of the actuator load and of the actuator position (stroke); the load spectrum's
+    figures the spec asks for (mission.equivalents: equivalent_loads, sn_curve)."""
 
     load: CycleCount
     stroke: CycleCount
+    # left out of the document when the spec asks for neither (a document is the same bytes as before them)
+    equivalent_loads: list[EquivalentLoadFigure] = Field(default_factory=list, exclude_if=lambda v: not v)
+    miner: MinerDamage | None = Field(None, exclude_if=lambda v: v is None)
 
 
 class PhaseFigures(_Doc):

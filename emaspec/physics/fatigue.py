@@ -612,3 +612,58 @@ def end_sine_amplitude(half_stroke: float, band_half_width: float, share: float)
         raise ValueError(f"share {share} must be in [0.5, 1) for the two end sines")
     h = min(max(band_half_width, share * half_stroke), half_stroke)
     return (half_stroke - h) / (2.0 * (1.0 - share))
+
+
+# ---- S-N curves and counted cycles: Basquin, Palmgren-Miner, the damage-equivalent load ----------
+#
+# Generic over what S is (a load range [N or N*m], a stress range [Pa]): the curves and sums
+# below take S in the unit of the curve, and the cycles' ranges as a rainflow count gives them
+# (emaspec.physics.rainflow: RangeLaw sums n_i S_i^m over a band of ranges).
+
+
+def basquin_cycles(s_range, knee_range: float, knee_cycles: float, exponent: float, exponent_below=None):
+    """Cycles to failure N(S) [-] of a Basquin S-N curve with a knee, at ranges ``s_range`` [unit of S].
+
+    Notes: N = N_k (S / S_k)^(-m) for S >= S_k (the knee at range S_k [unit of S] and N_k
+    cycles [-], slope m [-]); below the knee N = N_k (S / S_k)^(-m2) with the second slope
+    ``exponent_below`` m2 (Haibach's m2 = 2 m - 1, or the IIW/Eurocode 3 m2 = m + 2), or the
+    same m where None (one slope). References: Basquin 1910; Haibach, Betriebsfestigkeit (2006) ch 3.
+    """
+    s = np.asarray(s_range, dtype=float)
+    m2 = exponent if exponent_below is None else exponent_below
+    with np.errstate(divide="ignore"):
+        ratio = s / knee_range
+        return knee_cycles * np.where(s >= knee_range, ratio ** (-exponent), ratio ** (-m2))
+
+
+def sn_bands(knee_range: float, exponent: float, exponent_below=None) -> tuple[tuple[float, float, float], ...]:
+    """The range bands (m, low, high) whose sums n S^m give Miner's damage of the curve above (miner_damage)."""
+    m2 = exponent if exponent_below is None else exponent_below
+    return ((exponent, knee_range, math.inf), (m2, 0.0, knee_range))
+
+
+def miner_damage(
+    sum_above: float, sum_below: float, knee_range: float, knee_cycles: float, exponent: float, exponent_below=None
+) -> float:
+    """Palmgren-Miner damage D = sum n_i / N(S_i) [-] from the sums of range powers over the two bands.
+
+    Notes: with the curve of basquin_cycles, n / N(S) = n S^m / (N_k S_k^m) above the knee, so
+    D = sum_{S >= S_k} n S^m / (N_k S_k^m) + sum_{S < S_k} n S^m2 / (N_k S_k^m2): ``sum_above`` =
+    sum_{S >= S_k} n S^m [unit^m], ``sum_below`` = sum_{S < S_k} n S^m2 [unit^m2] (sn_bands).
+    D = 1 is the predicted failure. References: Palmgren 1924, Miner 1945.
+    """
+    m2 = exponent if exponent_below is None else exponent_below
+    return sum_above / (knee_cycles * knee_range**exponent) + sum_below / (knee_cycles * knee_range**m2)
+
+
+def damage_equivalent_load(sum_n_s_m: float, exponent: float, reference_cycles: float) -> float:
+    """The damage-equivalent load range L_eq [unit of S] of counted cycles at Wöhler exponent m.
+
+    Notes: L_eq = (sum n_i S_i^m / N_ref)^(1/m), S_i the cycles' ranges, n_i their counts (a
+    half cycle 0.5), ``sum_n_s_m`` = sum n_i S_i^m [unit^m], N_ref ``reference_cycles`` [-]: the
+    constant range that, N_ref times, does the damage of the spectrum on any S-N curve of slope m
+    (wetb.fatigue_tools.fatigue.eq_load; IEC TS 62600-3:2020 eq for the DEL; ranges, not amplitudes).
+    """
+    if not sum_n_s_m > 0.0:
+        return 0.0
+    return (sum_n_s_m / reference_cycles) ** (1.0 / exponent)

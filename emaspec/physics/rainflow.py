@@ -1,4 +1,5 @@
-"""Rainflow counting (ASTM E1049-85, section 5.4.4), streamed, and the cycle matrix and load spectrum.
+"""Rainflow counting (ASTM E1049-85, section 5.4.4), streamed and mergeable across flights; the cycle
+matrix, the load spectrum and the sums of range powers.
 
 A fatigue test bench and a screw or bearing catalogue count a load history as cycles of a
 range and a mean. The standard's rainflow count, as implemented by the ``rainflow``
@@ -8,7 +9,7 @@ package (the tests compare with it on the standard's example and on recorded-sty
   equal next sample is no reversal); the first and the last sample count as reversals;
 - each reversal is pushed on a stack; while the stack holds three or more points, with
   X the range of the last two and Y the range of the two before: if X < Y read the next
-  reversal; else if the stack is exactly three points (Y holds the starting point) count Y
+  reversal; else if the stack is exactly three points (Y holds the starting point S) count Y
   as a half cycle and drop the first point; else count Y as one cycle and drop its two
   points;
 - at the end, every range left on the stack counts as a half cycle.
@@ -16,13 +17,45 @@ package (the tests compare with it on the standard's example and on recorded-sty
 A cycle of points a and b has the range |a - b| and the mean (a + b) / 2, in the unit of the
 series (N, N*m, m or rad). The count streams: the state (the stack, the last sample and
 its direction) carries across chunks, so a record read in chunks gives the cycles of the
-whole record, in the same order.
+whole record.
 
-Binning: 32 range bins [k w, (k + 1) w) and 32 mean bins [(k - 16) w, (k - 15) w) with one
-bin width w = 2^e (SI units), e the least integer that holds every cycle so far; a cycle
-outside doubles w (adjacent bins add up), so histograms of different records merge
-exactly by bringing both to the larger w. The load spectrum is the count of cycles whose
-range reaches each range edge (cumulative from the largest range down).
+Residues (a record made of many flights). The half cycles of the standard's step 5 and of
+its end depend on what comes before and after the record: the ranges left unclosed by one
+flight close with the next one's into full cycles of larger ranges (the ground-air-ground
+cycle). So a flight's count is kept open: step 5 *keeps* the starting point instead of
+counting the half cycle (the point is frozen below the stack's live part), and the end
+pushes the last sample but counts nothing. What a flight leaves is its full cycles and its
+residue: the frozen points (ranges growing) then the live stack (ranges shrinking), a
+reversal sequence that contains the flight's largest and smallest values. Two flights in a
+row (``merge``) count as the concatenated record: the first one's residue and the second
+one's, joined (reversals taken again over the joint: an equal or monotone joint point is
+no reversal) and counted again, give the cycles that close across the joint and the
+residue of both (fatpack and py-fatigue count a history so; pushing a residue on an empty
+stack closes nothing, and a cycle closed inside a flight stays closed whatever comes
+before: its neighbour ranges can only grow). ``final`` then counts the residue's ranges
+as half cycles, as the standard's steps 5 and 6 do: the result is the standard's count of
+the concatenated record, cycle for cycle, and merging is associative (any grouping of
+flights in their order gives the same cycles; the order matters).
+
+A flight repeated ``n`` times (``repeated``): the residue Q joined with itself gives the
+cycles C_2 that close across one joint and a residue Q_2; from there each further copy adds
+the same cycles C_3 and leaves Q_2 again. Why: Q holds the flight's extremes, so Q_2 is Q's
+head up to the first copy's reach of the whole range, then the second copy's tail after
+it; joining Q once more, the third copy meets the second's tail exactly as the second met
+the first's (the head below the whole range takes part in nothing, no range exceeds it),
+so Q_3 = Q_2 and C_3 repeats. The count of n copies is n H + C_2 + (n - 2) C_3 (n >= 2),
+without O(n) work; the loop below checks Q_{i+1} = Q_i rather than assuming it.
+
+Binning: ``bins`` range bins [k w, (k + 1) w) and ``bins`` mean bins [(k - bins/2) w,
+(k + 1 - bins/2) w) of one width w. By default (32 bins) w = 2^e (SI units), e the least
+integer that holds every cycle so far; a cycle outside doubles w (adjacent bins add up), so
+counts of different records merge exactly by bringing both to the larger w. A stated
+``width`` fixes the edges (the same bins for every flight of a fleet): a larger range goes
+to the last range bin, a mean outside to the first or last mean bin. The load spectrum is
+the count of cycles whose range reaches each range edge (cumulative from the largest range
+down). ``laws`` are sums of range powers over range bands, sum n_i S_i^m over lo <= S_i < hi
+(the damage-equivalent load and Miner's damage, emaspec.physics.fatigue), counted from the
+exact ranges, not the bins.
 """
 
 from __future__ import annotations
@@ -33,44 +66,52 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-BINS = 32  # range bins, and mean bins (centred on zero)
+BINS = 32  # range bins, and mean bins (centred on zero), by default
+MAX_BINS = 1024  # a stated number of bins: at most this (a matrix of 1024 x 1024 cells, 8 MB)
 _EMPTY = -(2**62)  # the bin exponent of a histogram with no cycle
 
-# state: samples seen, the first sample, the current candidate reversal, its incoming direction, stack size
-S_N, S_FIRST, S_X, S_D, S_SIZE = 0, 1, 2, 3, 4
-STATE_SIZE = 5
+# state: samples seen, the first sample, the current candidate reversal, its incoming direction,
+# stack size, frozen points (the residue's growing part, below the live stack)
+S_N, S_FIRST, S_X, S_D, S_SIZE, S_FLOOR = 0, 1, 2, 3, 4, 5
+STATE_SIZE = 6
 
 
 @njit(cache=True, inline="always")
-def _push(p, stack, size, out_r, out_m, out_c, k):  # pragma: no cover - compiled
-    """Push reversal p on the stack of ``size`` points and count what the standard's three-point
-    rule counts; returns the new size and the cycles written."""
+def _push(p, stack, size, floor, hold, out_r, out_m, out_c, k):  # pragma: no cover - compiled
+    """Push reversal p on the stack of ``size`` points (``floor`` of them frozen) and count what the
+    standard's three-point rule counts; with ``hold``, its step 5 freezes the starting point instead
+    of counting the half cycle (module docstring). Returns the new size, floor and cycles written."""
     stack[size] = p
     size += 1
-    while size >= 3:
+    while size - floor >= 3:
         x1 = stack[size - 3]
         x2 = stack[size - 2]
         x3 = stack[size - 1]
         big_y = abs(x2 - x1)
         if abs(x3 - x2) < big_y:
             break
-        out_r[k] = big_y
-        out_m[k] = 0.5 * (x1 + x2)
-        if size == 3:
+        if size - floor == 3:
+            if hold:
+                floor += 1  # Y holds the starting point: kept for the next flight's points
+                continue
+            out_r[k] = big_y
+            out_m[k] = 0.5 * (x1 + x2)
             out_c[k] = 0.5
             stack[0] = x2
             stack[1] = x3
             size = 2
         else:
+            out_r[k] = big_y
+            out_m[k] = 0.5 * (x1 + x2)
             out_c[k] = 1.0
             stack[size - 3] = x3
             size -= 2
         k += 1
-    return size, k
+    return size, floor, k
 
 
 @njit(cache=True, nogil=True)
-def _feed(values, stack, state, out_r, out_m, out_c):  # pragma: no cover - compiled
+def _feed(values, stack, state, hold, out_r, out_m, out_c):  # pragma: no cover - compiled
     """Samples into the count; the cycles counted go to out_* (their number is returned).
 
     The state is read into locals once and written back at the end (kept in registers, the
@@ -81,6 +122,7 @@ def _feed(values, stack, state, out_r, out_m, out_c):  # pragma: no cover - comp
     x = state[S_X]
     d = state[S_D]
     size = int(state[S_SIZE])
+    floor = int(state[S_FLOOR])
     i = 0
     if n == 0.0 and values.shape[0] > 0:
         state[S_FIRST] = values[0]
@@ -91,7 +133,7 @@ def _feed(values, stack, state, out_r, out_m, out_c):  # pragma: no cover - comp
         y = values[i]
         x = y
         d = y - state[S_FIRST]
-        size, k = _push(state[S_FIRST], stack, size, out_r, out_m, out_c, k)
+        size, floor, k = _push(state[S_FIRST], stack, size, floor, hold, out_r, out_m, out_c, k)
         n = 2.0
         i += 1
     for j in range(i, values.shape[0]):
@@ -99,7 +141,7 @@ def _feed(values, stack, state, out_r, out_m, out_c):  # pragma: no cover - comp
         if y != x:
             step = y - x
             if d * step < 0.0:
-                size, k = _push(x, stack, size, out_r, out_m, out_c, k)
+                size, floor, k = _push(x, stack, size, floor, hold, out_r, out_m, out_c, k)
             x = y
             d = step
     n += values.shape[0] - i
@@ -107,16 +149,24 @@ def _feed(values, stack, state, out_r, out_m, out_c):  # pragma: no cover - comp
     state[S_X] = x
     state[S_D] = d
     state[S_SIZE] = size
+    state[S_FLOOR] = floor
     return k
 
 
 @njit(cache=True, nogil=True)
-def _finish(stack, state, out_r, out_m, out_c):  # pragma: no cover - compiled
-    """The last sample as a reversal, then every range left as a half cycle."""
+def _finish(stack, state, hold, out_r, out_m, out_c):  # pragma: no cover - compiled
+    """The last sample as a reversal; then, unless ``hold``, every range left as a half cycle."""
     k = 0
     size = int(state[S_SIZE])
+    floor = int(state[S_FLOOR])
     if state[S_N] >= 2.0:
-        size, k = _push(state[S_X], stack, size, out_r, out_m, out_c, k)
+        size, floor, k = _push(state[S_X], stack, size, floor, hold, out_r, out_m, out_c, k)
+    elif state[S_N] == 1.0:  # one sample: its residue is that point (the next record's joint)
+        size, floor, k = _push(state[S_FIRST], stack, size, floor, hold, out_r, out_m, out_c, k)
+    state[S_FLOOR] = floor
+    if hold:
+        state[S_SIZE] = size
+        return k
     for i in range(size - 1):
         out_r[k] = abs(stack[i] - stack[i + 1])
         out_m[k] = 0.5 * (stack[i] + stack[i + 1])
@@ -126,9 +176,9 @@ def _finish(stack, state, out_r, out_m, out_c):  # pragma: no cover - compiled
     return k
 
 
-def _exponent(largest_range: float, largest_mean: float) -> int:
-    """The least e with every range < 32 * 2^e and every |mean| < 16 * 2^e."""
-    need = max(largest_range / BINS, largest_mean / (BINS / 2))
+def _exponent(largest_range: float, largest_mean: float, bins: int = BINS) -> int:
+    """The least e with every range < bins * 2^e and every |mean| < bins/2 * 2^e."""
+    need = max(largest_range / bins, largest_mean / (bins / 2))
     if need <= 0.0:
         return -1074  # only zero ranges about zero: the finest width (any bin holds them)
     e = math.floor(math.log2(need))
@@ -138,23 +188,71 @@ def _exponent(largest_range: float, largest_mean: float) -> int:
 
 
 def _coarsened(hist: np.ndarray, steps: int) -> np.ndarray:
-    """The histogram with bins ``steps`` times twice as wide (range bins k//2, mean bins k//2 + 8 each time)."""
+    """The histogram with bins ``steps`` times twice as wide (range bins k//2, mean bins k//2 + n/4 each time)."""
+    n = hist.shape[0]
     for _ in range(min(steps, 64)):
         out = np.zeros_like(hist)
-        np.add.at(out, (np.arange(BINS)[:, None] // 2, np.arange(BINS)[None, :] // 2 + BINS // 4), hist)
+        np.add.at(out, (np.arange(n)[:, None] // 2, np.arange(n)[None, :] // 2 + n // 4), hist)
         hist = out
     return hist
 
 
+def _closed(points: np.ndarray) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
+    """The cycles that ``points`` (residues joined in order) close, held open as a flight's are; and
+    their residue. The points are read as samples, so a joint that is no reversal goes."""
+    state, stack = np.zeros(STATE_SIZE), np.zeros(points.size + 2)
+    n = points.size + 2
+    out = (np.empty(n), np.empty(n), np.empty(n))
+    k = _feed(points, stack, state, True, *out)
+    k2 = _finish(stack, state, True, *(o[k:] for o in out))
+    return tuple(o[: k + k2] for o in out), stack[: int(state[S_SIZE])].copy()
+
+
+@dataclass(frozen=True)
+class Binning:
+    """How a count is binned: ``bins`` range bins (and as many mean bins, centred on zero), of a
+    stated ``width`` [unit of the series], or None for the power of two that holds every cycle."""
+
+    bins: int = BINS
+    width: float | None = None
+
+
+@dataclass(frozen=True)
+class RangeLaw:
+    """A sum of range powers, sum n_i S_i^m over the cycles with low <= S_i < high. [unit^m]"""
+
+    exponent: float
+    low: float = 0.0
+    high: float = math.inf
+
+
 @dataclass(eq=False)
 class Rainflow:
-    """A streamed rainflow count of one series and its binned cycles (module docstring); mergeable."""
+    """A streamed rainflow count of one series, its binned full cycles and its residue (module
+    docstring); ``merge`` joins counts in the order of their records, ``final`` ends the history."""
 
-    hist: np.ndarray = field(default_factory=lambda: np.zeros((BINS, BINS)))  # [range bin, mean bin] cycles
-    exponent: int = _EMPTY  # bin width 2^exponent [unit of the series]
+    binning: Binning = field(default_factory=Binning)
+    laws: tuple[RangeLaw, ...] = ()
+    hist: np.ndarray | None = None  # [range bin, mean bin] cycles
+    exponent: int = _EMPTY  # bin width 2^exponent [unit of the series] (binning.width None)
+    sums: np.ndarray | None = None  # one a law: sum n S^m [unit^m]
+    residue: np.ndarray = field(default_factory=lambda: np.zeros(0))  # the unclosed reversals, in order
     _state: np.ndarray = field(default_factory=lambda: np.zeros(STATE_SIZE), repr=False)
     _stack: np.ndarray = field(default_factory=lambda: np.zeros(64), repr=False)
     finished: bool = False
+    closed: bool = False  # the residue counted as half cycles: the end of the history
+
+    def __post_init__(self) -> None:
+        n = self.binning.bins
+        if self.hist is None:
+            self.hist = np.zeros((n, n))
+        if self.sums is None:
+            self.sums = np.zeros(len(self.laws))
+        if self.binning.width is not None:
+            self.exponent = 0  # unused: the width is stated
+
+    def _empty(self) -> Rainflow:
+        return Rainflow(self.binning, self.laws, finished=True)
 
     def add(self, values: np.ndarray) -> None:
         """The next samples of the series (any chunk size)."""
@@ -171,57 +269,117 @@ class Rainflow:
             grown[:size] = self._stack[:size]
             self._stack = grown
         out = (np.empty(values.size), np.empty(values.size), np.empty(values.size))
-        k = _feed(values, self._stack, self._state, *out)
+        k = _feed(values, self._stack, self._state, True, *out)
         self._bin(*(o[:k] for o in out))
 
     def finish(self) -> None:
-        """The end of the record: the last sample is a reversal, the residue counts as half cycles."""
+        """The end of the record: the last sample is a reversal; the residue stays open (``merge``, ``final``)."""
         if self.finished:
             return
         n = int(self._state[S_SIZE]) + 2
         out = (np.empty(n), np.empty(n), np.empty(n))
-        k = _finish(self._stack, self._state, *out)
+        k = _finish(self._stack, self._state, True, *out)
         self._bin(*(o[:k] for o in out))
+        self.residue = self._stack[: int(self._state[S_SIZE])].copy()
+        self._stack = np.zeros(0)
         self.finished = True
 
     def _bin(self, ranges: np.ndarray, means: np.ndarray, counts: np.ndarray) -> None:
         if ranges.size == 0:
             return
-        e = _exponent(float(ranges.max()), float(np.abs(means).max()))
-        if self.exponent == _EMPTY:
-            self.exponent = e
-        elif e > self.exponent:
-            self.hist = _coarsened(self.hist, e - self.exponent)
-            self.exponent = e
-        w = 2.0**self.exponent
-        i = np.minimum((ranges / w).astype(np.int64), BINS - 1)
-        j = np.clip(np.floor(means / w).astype(np.int64) + BINS // 2, 0, BINS - 1)
+        n = self.binning.bins
+        if self.binning.width is None:
+            e = _exponent(float(ranges.max()), float(np.abs(means).max()), n)
+            if self.exponent == _EMPTY:
+                self.exponent = e
+            elif e > self.exponent:
+                self.hist = _coarsened(self.hist, e - self.exponent)
+                self.exponent = e
+            w = 2.0**self.exponent
+        else:
+            w = self.binning.width
+        i = np.minimum((ranges / w).astype(np.int64), n - 1)
+        j = np.clip(np.floor(means / w).astype(np.int64) + n // 2, 0, n - 1)
         np.add.at(self.hist, (i, j), counts)
+        for k, law in enumerate(self.laws):
+            band = (ranges >= law.low) & (ranges < law.high)
+            self.sums[k] += float(np.sum(counts[band] * ranges[band] ** law.exponent))
 
-    def scaled(self, factor: float) -> Rainflow:
-        """The counts times ``factor`` (a record that occurs ``factor`` times); a finished copy."""
-        return Rainflow(self.hist * factor, self.exponent, finished=True)
+    def _joined(self, other: Rainflow, factor: float = 1.0) -> Rainflow:
+        """Both counts' full cycles (``other``'s ``factor`` times), at the coarser of the two widths."""
+        if self.binning != other.binning or self.laws != other.laws:
+            raise ValueError("counts binned differently do not merge")
+        out = self._empty()
+        out.sums = self.sums + factor * other.sums
+        if self.exponent == _EMPTY or other.exponent == _EMPTY:
+            base = other if self.exponent == _EMPTY else self
+            out.exponent = base.exponent
+            out.hist = (factor * other.hist if base is other else self.hist).copy()
+            return out
+        e = max(self.exponent, other.exponent)
+        out.exponent = e
+        out.hist = _coarsened(self.hist, e - self.exponent) + factor * _coarsened(other.hist, e - other.exponent)
+        return out
 
     def merge(self, other: Rainflow) -> Rainflow:
-        """Both records' cycles (no cycle is formed between them), at the coarser of the two widths."""
-        if self.exponent == _EMPTY:
-            return Rainflow(other.hist.copy(), other.exponent, finished=True)
-        if other.exponent == _EMPTY:
-            return Rainflow(self.hist.copy(), self.exponent, finished=True)
-        e = max(self.exponent, other.exponent)
-        hist = _coarsened(self.hist, e - self.exponent) + _coarsened(other.hist, e - other.exponent)
-        return Rainflow(hist, e, finished=True)
+        """This record, then ``other`` (both finished): the count of the two concatenated (module docstring)."""
+        return self._then(other, other.residue, 1.0)
+
+    def _then(self, other: Rainflow, other_residue: np.ndarray, factor: float) -> Rainflow:
+        out = self._joined(other, factor)
+        if self.residue.size and other_residue.size:
+            cycles, out.residue = _closed(np.concatenate((self.residue, other_residue)))
+            out._bin(*cycles)
+        else:
+            out.residue = (self.residue if self.residue.size else other_residue).copy()
+        return out
+
+    def repeated(self, n: int) -> Rainflow:
+        """The record ``n`` times in a row (a finished count): n times its full cycles, and what its
+        residue closes joined with itself (module docstring: the residue stabilises after two)."""
+        n = int(n)
+        out = self._joined(self._empty(), 1.0)
+        out.hist, out.sums = self.hist * n, self.sums * n
+        out.residue = self.residue.copy()
+        if n < 2 or self.residue.size < 2:
+            return out
+        residue, done = self.residue, 1
+        while done < n:
+            cycles, after = _closed(np.concatenate((residue, self.residue)))
+            once = self._empty()
+            once._bin(*cycles)
+            stable = np.array_equal(after, residue)
+            times = (n - done) if stable else 1  # from a stable residue on, each copy closes the same cycles
+            out = out._joined(once, float(times))
+            done += times
+            residue = after
+        out.residue = residue
+        return out
+
+    def final(self) -> Rainflow:
+        """The end of the history: the residue's ranges counted as half cycles (the standard's steps 5, 6)."""
+        if self.closed:
+            return self
+        out = self._joined(self._empty(), 1.0)
+        r = self.residue
+        if r.size >= 2:
+            out._bin(np.abs(np.diff(r)), 0.5 * (r[:-1] + r[1:]), np.full(r.size - 1, 0.5))
+        out.closed = True
+        return out
 
     @property
     def width(self) -> float | None:
-        """The bin width [unit of the series], or None with no cycle."""
+        """The bin width [unit of the series], or None with no cycle (and no stated width)."""
+        if self.binning.width is not None:
+            return self.binning.width
         return None if self.exponent == _EMPTY else 2.0**self.exponent
 
     def range_edges(self) -> np.ndarray:
-        return np.arange(BINS + 1) * (self.width or 0.0)
+        return np.arange(self.binning.bins + 1) * (self.width or 0.0)
 
     def mean_edges(self) -> np.ndarray:
-        return (np.arange(BINS + 1) - BINS // 2) * (self.width or 0.0)
+        n = self.binning.bins
+        return (np.arange(n + 1) - n // 2) * (self.width or 0.0)
 
     def spectrum(self) -> tuple[np.ndarray, np.ndarray]:
         """(range edges, cycles whose range is at least that edge): the cumulative load spectrum."""
@@ -235,7 +393,7 @@ def extract_cycles(series) -> list[tuple[float, float, float]]:
     state, stack = np.zeros(STATE_SIZE), np.zeros(values.size + 2)
     n = values.size + 2
     out = (np.empty(n), np.empty(n), np.empty(n))
-    k = _feed(values, stack, state, *out)
+    k = _feed(values, stack, state, False, *out)
     cycles = list(zip(*(o[:k].tolist() for o in out), strict=True))
-    k = _finish(stack, state, *out)
+    k = _finish(stack, state, False, *out)
     return cycles + list(zip(*(o[:k].tolist() for o in out), strict=True))

@@ -28,7 +28,7 @@ from emaspec import reduced as doc
 from emaspec.errors import UsageError
 from emaspec.physics import fatigue, thermal
 from emaspec.physics.architecture import front_indices
-from emaspec.physics.rainflow import Rainflow
+from emaspec.physics.rainflow import Binning, Rainflow, RangeLaw
 from emaspec.profile.readers import ProfileError
 from emaspec.reduction.blocks import BlockSeries
 from emaspec.reduction.transform import Change, ProfileStream
@@ -50,6 +50,24 @@ def damage_laws(spec: Spec) -> tuple[tuple[float, float], tuple[float, float]]:
     if e is None:
         return DEFAULT_FATIGUE, DEFAULT_WEAR
     return (e.fatigue.j, e.fatigue.k), (e.wear.j, e.wear.k)
+
+
+def load_laws(spec: Spec) -> tuple[RangeLaw, ...]:
+    """The sums of load-range powers the document needs: one a damage-equivalent load asked for
+    (mission.equivalents.equivalent_loads, every range), then the S-N curve's two bands (sn_curve)."""
+    eq = spec.mission.equivalents
+    laws = [RangeLaw(e.exponent) for e in eq.equivalent_loads or ()]
+    if eq.sn_curve is not None:
+        c = eq.sn_curve
+        laws += [RangeLaw(m, lo, hi) for m, lo, hi in fatigue.sn_bands(c.knee_range, c.exponent, c.exponent_below)]
+    return tuple(laws)
+
+
+def new_counts(spec: Spec) -> tuple[Rainflow, Rainflow]:
+    """Empty rainflow counts of load and stroke, binned as mission.equivalents.rainflow says."""
+    bins = spec.mission.equivalents.rainflow
+    load = Rainflow(Binning(bins.load.bins, bins.load.width), load_laws(spec))
+    return load, Rainflow(Binning(bins.stroke.bins, bins.stroke.width))
 
 
 @dataclass
@@ -342,7 +360,7 @@ def accumulate_profile(
     carry, extremes = kernel.new_carry(), kernel.new_extremes()
     phases = _Phases()
     phase_time, phase_damage, phase_max = np.zeros(0), np.zeros((kernel.ROWS, 0)), np.zeros((3, 0))
-    load_cycles, stroke_cycles = Rainflow(), Rainflow()
+    load_cycles, stroke_cycles = new_counts(spec)
     phase_cycles: list[tuple[Rainflow, Rainflow]] = []
     severe = _Severe()
     heat = None
@@ -387,7 +405,7 @@ def accumulate_profile(
                 grow = len(phases.names) - phase_time.size
                 phase_time = np.concatenate((phase_time, np.zeros(grow)))
                 phase_damage = np.concatenate((phase_damage, np.zeros((kernel.ROWS, grow))), axis=1)
-                phase_cycles += [(Rainflow(), Rainflow()) for _ in range(grow)]
+                phase_cycles += [new_counts(spec) for _ in range(grow)]
                 phase_max = np.concatenate((phase_max, np.zeros((3, grow))), axis=1)
             blocks = np.empty(c.t.size // heat.per_block + 1)
             done = kernel.accumulate(

@@ -357,7 +357,7 @@ def _profile_reduction(spec: Spec, folder: Path, r: ProfileResult, laws) -> doc.
                 max_speed=p.max_speed,
                 max_acceleration=p.max_acceleration,
                 dynamic_load=_dynamic_load(spec, DynamicLoadSums(p.cube, p.distance)),
-                cycles=_cycles(p.load_cycles, p.stroke_cycles),
+                cycles=_cycles(spec, p.load_cycles, p.stroke_cycles),
             )
             for name, p in sorted(r.phases.items())
         ],
@@ -372,7 +372,7 @@ def _profile_reduction(spec: Spec, folder: Path, r: ProfileResult, laws) -> doc.
         ),
         power=power,
         dynamic_load=_dynamic_load(spec, r.dynamic_load),
-        cycles=_cycles(r.load_cycles, r.stroke_cycles),
+        cycles=_cycles(spec, r.load_cycles, r.stroke_cycles),
     )
 
 
@@ -432,7 +432,7 @@ def reduced_document(
         severe_points=severe,
         van_de_straete=vds,
         dynamic_load=_dynamic_load(spec, life.dynamic_load),
-        cycles=_cycles(life.load_cycles, life.stroke_cycles),
+        cycles=_cycles(spec, life.load_cycles, life.stroke_cycles),
     )
     rotary = spec.actuator.motion == "rotary"
     return doc.ReducedDocument(
@@ -617,6 +617,7 @@ def _dynamic_load(spec: Spec, sums: DynamicLoadSums) -> doc.DynamicLoad | None:
 
 
 def _cycle_count(count: Rainflow) -> doc.CycleCount:
+    """A count as its document entry (``count`` final: the residue counted as half cycles)."""
     _, spectrum = count.spectrum()
     i, j = np.nonzero(count.hist)
     return doc.CycleCount(
@@ -629,8 +630,27 @@ def _cycle_count(count: Rainflow) -> doc.CycleCount:
     )
 
 
-def _cycles(load: Rainflow | None, stroke: Rainflow | None) -> doc.Cycles | None:
-    """Rainflow counts of load and stroke as document entries, or None without any sample."""
+def _cycles(spec: Spec, load: Rainflow | None, stroke: Rainflow | None) -> doc.Cycles | None:
+    """Rainflow counts of load and stroke as document entries (the history ended: residues as half
+    cycles), with the load spectrum's figures the spec asks for; None without any sample."""
     if load is None or stroke is None:
         return None
-    return doc.Cycles(load=_cycle_count(load), stroke=_cycle_count(stroke))
+    load, stroke = load.final(), stroke.final()
+    eq = spec.mission.equivalents
+    asked = eq.equivalent_loads or ()
+    loads = [
+        doc.EquivalentLoadFigure(
+            exponent=e.exponent,
+            cycles=float(e.cycles),
+            load=fatigue.damage_equivalent_load(float(load.sums[k]), e.exponent, e.cycles),
+        )
+        for k, e in enumerate(asked)
+    ]
+    miner = None
+    if eq.sn_curve is not None:
+        c = eq.sn_curve
+        above, below = float(load.sums[len(asked)]), float(load.sums[len(asked) + 1])
+        d_above = fatigue.miner_damage(above, 0.0, c.knee_range, c.knee_cycles, c.exponent, c.exponent_below)
+        damage = fatigue.miner_damage(above, below, c.knee_range, c.knee_cycles, c.exponent, c.exponent_below)
+        miner = doc.MinerDamage(damage=damage, above_knee=d_above / damage if damage > 0.0 else 0.0)
+    return doc.Cycles(load=_cycle_count(load), stroke=_cycle_count(stroke), equivalent_loads=loads, miner=miner)

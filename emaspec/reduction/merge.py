@@ -1,11 +1,17 @@
 """Merge: the files of a profile into the profile, and every file over the life, each times its ``count``.
 
-A file's partial results are small (sums, bins, fronts, rainflow matrices; its thermal
-figures already computed), so a fleet of any size merges in bounded memory as its files
-come. Merges run in the mission's own order (profile by profile, each profile's files
+A file's partial results are small (sums, bins, fronts, rainflow matrices and residues; its
+thermal figures already computed), so a fleet of any size merges in bounded memory as its
+files come. Merges run in the mission's own order (profile by profile, each profile's files
 sorted by name), whichever worker finished first: the document does not depend on the
 order the files were listed in, nor on how the work was split (the floating-point sums
 are then the same sums).
+
+The rainflow counts are the counts of the life as one history: each file's flight
+``count`` times in a row (Rainflow.repeated), file after file in that order, the residues
+joined at each joint (Rainflow.merge) so that the ranges one flight leaves open close with
+the next's (the ground-air-ground cycle); a profile's own entry is its files once each, in
+order. The residue left at the end counts as half cycles (Rainflow.final, in the document).
 """
 
 from __future__ import annotations
@@ -40,9 +46,14 @@ def _phase_merge(a: _PhaseTotals, b: _PhaseTotals) -> _PhaseTotals:
         max_acceleration=max(a.max_acceleration, b.max_acceleration),
         cube=a.cube + b.cube,
         distance=a.distance + b.distance,
-        load_cycles=(a.load_cycles or Rainflow()).merge(b.load_cycles or Rainflow()),
-        stroke_cycles=(a.stroke_cycles or Rainflow()).merge(b.stroke_cycles or Rainflow()),
+        load_cycles=_then(a.load_cycles, b.load_cycles),
+        stroke_cycles=_then(a.stroke_cycles, b.stroke_cycles),
     )
+
+
+def _then(a: Rainflow | None, b: Rainflow | None) -> Rainflow | None:
+    """Count ``a``, then ``b``: the residues joined in this order (emaspec.physics.rainflow)."""
+    return b if a is None else a if b is None else a.merge(b)
 
 
 def _severe_merge(a: _Severe, b: _Severe) -> _Severe:
@@ -155,8 +166,8 @@ class Life:
     wear: DamageSums | None = None
     extremes: _Extremes | None = None
     dynamic_load: DynamicLoadSums = field(default_factory=lambda: DynamicLoadSums(0.0, 0.0))
-    load_cycles: Rainflow = field(default_factory=Rainflow)
-    stroke_cycles: Rainflow = field(default_factory=Rainflow)
+    load_cycles: Rainflow | None = None
+    stroke_cycles: Rainflow | None = None
     count: int = 0
     # severe points (paper eq 19): acceleration, load, speed at the actuator, and the profile of each
     acceleration: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -172,8 +183,9 @@ class Life:
         self.wear = wear if self.wear is None else self.wear.merge(wear)
         self.extremes = r.extremes if self.extremes is None else self.extremes.merge(r.extremes)
         self.dynamic_load = self.dynamic_load.merge(r.dynamic_load.scaled(r.count))
-        self.load_cycles = self.load_cycles.merge(r.load_cycles.scaled(r.count))
-        self.stroke_cycles = self.stroke_cycles.merge(r.stroke_cycles.scaled(r.count))
+        # the file's flight r.count times in a row, after the files before it: residues joined in order
+        self.load_cycles = _then(self.load_cycles, r.load_cycles.repeated(r.count))
+        self.stroke_cycles = _then(self.stroke_cycles, r.stroke_cycles.repeated(r.count))
         self.count += r.count
         self._severe(r)
 

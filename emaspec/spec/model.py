@@ -838,6 +838,73 @@ class ProfileRef(_Section):
         return self
 
 
+MAX_RAINFLOW_BINS = 1024  # emaspec.physics.rainflow.MAX_BINS: a matrix of 1024 x 1024 cells (8 MB)
+MAX_EQUIVALENT_LOADS = 16  # Wöhler exponents a document lists (a bench asks for three or four)
+Exponent = quantity(u.DIMENSIONLESS, gt=0, le=100)
+
+
+def _even_bins(value: Any) -> Any:
+    if isinstance(value, int) and not isinstance(value, bool) and value % 2:
+        raise PydanticCustomError(
+            "odd_bins", "must be even (as many mean bins either side of zero as range bins), got {n}", {"n": value}
+        )
+    return value
+
+
+class _CycleBins(_Section):
+    """How a rainflow count is binned: ``bins`` range bins of one width, and as many mean bins centred on zero."""
+
+    bins: Annotated[whole(ge=4, le=MAX_RAINFLOW_BINS), BeforeValidator(_even_bins)] = Field(
+        32,
+        description="Range bins, and as many mean bins centred on zero (even, 4 to 1024); default 32. [-]",
+    )
+
+
+class LoadBins(_CycleBins):
+    """The bins of the rainflow count of the actuator load."""
+
+    width: ActuatorLoad | None = Field(
+        None,
+        description="Bin width: range edges k width, mean edges (k - bins/2) width, the same for every flight; a "
+        "larger range goes to the last bin. Default: the least power of two (SI) holding every cycle. [N or N*m]",
+    )
+
+
+class StrokeBins(_CycleBins):
+    """The bins of the rainflow count of the actuator position."""
+
+    width: motion_quantity(u.LENGTH, u.ANGLE, "actuator", gt=0) | None = Field(
+        None,
+        description="Bin width: range edges k width, mean edges (k - bins/2) width, the same for every flight; a "
+        "larger range goes to the last bin. Default: the least power of two (SI) holding every cycle. [m or rad]",
+    )
+
+
+class CycleBinning(_Section):
+    """The rainflow counts' bins, per quantity."""
+
+    load: LoadBins = Field(default_factory=LoadBins, description="Bins of the load count.")
+    stroke: StrokeBins = Field(default_factory=StrokeBins, description="Bins of the stroke count.")
+
+
+class EquivalentLoad(_Section):
+    """A damage-equivalent load asked for: L_eq = (sum n_i S_i^m / N_ref)^(1/m), S_i the load ranges."""
+
+    exponent: Exponent = Field(description="Wöhler exponent m of the S-N curve the load is equivalent on. [-]")
+    cycles: whole(gt=0) = Field(description="Reference cycles N_ref the equivalent range is applied. [-]")
+
+
+class SNCurve(_Section):
+    """An S-N curve of the actuator load range: N = N_k (S / S_k)^(-m) above the knee, (S / S_k)^(-m2) below."""
+
+    exponent: Exponent = Field(description="Slope m above the knee (Basquin exponent). [-]")
+    knee_range: ActuatorLoad = Field(description="Load range S_k of the knee. [N or N*m]")
+    knee_cycles: whole(gt=0) = Field(description="Cycles N_k to failure at the knee range. [-]")
+    exponent_below: Exponent | None = Field(
+        None, description="Slope m2 below the knee (e.g. Haibach's 2 m - 1); default m, one slope. [-]"
+    )
+
+
 class Equivalents(_Section):
     """The equivalent simplified profiles the reduction gives (paper 4.4.2, 4.6.2)."""
 
@@ -864,6 +931,19 @@ class Equivalents(_Section):
         "spec",
         description="Model the equivalent stall step is computed with: the spec's own (thermal), or the "
         "envelope, the worst over the paper's ranges (fig 22); without a thermal section, the envelope.",
+    )
+    rainflow: CycleBinning = Field(
+        default_factory=CycleBinning, description="Bins of the rainflow counts of load and stroke."
+    )
+    equivalent_loads: list[EquivalentLoad] | None = Field(
+        None,
+        min_length=1,
+        max_length=MAX_EQUIVALENT_LOADS,
+        description="Damage-equivalent loads of the load count to give, each at a Wöhler exponent and reference "
+        "cycles (wetb eq_load, IEC TS 62600-3).",
+    )
+    sn_curve: SNCurve | None = Field(
+        None, description="S-N curve of the load range the Palmgren-Miner damage of the load count is given against."
     )
     sine_id: Identifier | None = Field(None, description="Identifier of the fatigue requirement (the equivalent sine).")
     step_id: Identifier | None = Field(

@@ -179,10 +179,10 @@ def test_streamed_counts_in_any_chunking_are_the_whole_series():
     for lo in range(0, x.size, 777):
         cut.add(x[lo : lo + 777])
     cut.finish()
-    assert np.array_equal(whole.hist, cut.hist) and whole.width == cut.width
+    assert np.array_equal(whole.hist, cut.hist) and np.array_equal(whole.residue, cut.residue)
+    whole, cut = whole.final(), cut.final()
+    assert whole.width == cut.width and np.array_equal(whole.hist, cut.hist)
     assert np.array_equal(whole.hist, _binned(x, whole.width))
-    merged = whole.scaled(3).merge(cut.scaled(2))
-    assert np.array_equal(merged.hist, 5 * whole.hist)
 
 
 def _matrix(count) -> np.ndarray:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import rainflow
 
 import emaspec
 from emaspec import reduced as out
@@ -27,6 +28,15 @@ mission:
     - {{id: fleet, {files}, at: actuator, columns: {{time: t, position: x, load: f}}, adapt: {{dynamics: false}}}}
   equivalents: {{step_phase: null}}
 """
+
+
+def _load(i: int) -> np.ndarray:
+    """Flight i's load column, as the fixture writes it [N]."""
+    rng = np.random.default_rng(i)
+    n = 5000 + 1000 * i
+    t = np.arange(n) * 0.01
+    rng.standard_normal(n)  # the position's noise, drawn first
+    return (6e3 + 1e3 * i) * np.sin(2 * np.pi * 0.1 * t + i) + 500 * rng.standard_normal(n)
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +75,10 @@ def test_a_fleet_is_the_sum_of_its_flights(folder):
         assert getattr(fleet.mission.fatigue, key) == pytest.approx(10 * total, rel=1e-12)
     assert p.extremes.max_force.value == max(a.profiles[0].extremes.max_force.value for a in alone)
     assert p.thermal.rms_filtered == max(a.profiles[0].thermal.rms_filtered for a in alone)
-    assert fleet.mission.cycles.load.cycles == pytest.approx(10 * sum(a.profiles[0].cycles.load.cycles for a in alone))
+    # the rainflow count is the history's: each flight 10 times in a row, file after file, the residues
+    # joined (issue 23); the reference: the rainflow package on that history, exactly (a count of halves)
+    history = np.concatenate([np.tile(_load(i), 10) for i in range(4)])
+    assert fleet.mission.cycles.load.cycles == sum(c for _, c in rainflow.count_cycles(history))
     step = max(a.mission.equivalent_step.load for a in alone)
     assert fleet.mission.equivalent_step.load == pytest.approx(step, rel=1e-12)
 
