@@ -197,6 +197,28 @@ def _coarsened(hist: np.ndarray, steps: int) -> np.ndarray:
     return hist
 
 
+def _compressed(residue: np.ndarray) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """The residue with each repeated pair x, y, x, y kept once, and a full cycle (|x - y|, (x + y) / 2)
+    for each pair taken out: a residue of bounded length however many times a record repeats.
+
+    Why it is the same count: the pair can only sit where the ranges tie at the largest range so far
+    (the live part's ranges shrink strictly), and pushed again after any prefix, a second x, y either
+    closes as one full cycle of the first pair's range or is frozen as two half cycles of it, which
+    ``final`` counts as one cycle too (the same bin, the same range powers).
+    """
+    out: list[float] = []
+    ranges: list[float] = []
+    for p in residue.tolist():
+        out.append(p)
+        if len(out) >= 4 and out[-1] == out[-3] and out[-2] == out[-4]:
+            x, y = out.pop(), out.pop()
+            ranges.append((abs(y - x), 0.5 * (y + x)))
+    if not ranges:
+        return residue, (np.zeros(0), np.zeros(0), np.zeros(0))
+    r, m = (np.array(v) for v in zip(*ranges, strict=True))
+    return np.array(out), (r, m, np.ones(r.size))
+
+
 def _closed(points: np.ndarray) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
     """The cycles that ``points`` (residues joined in order) close, held open as a flight's are; and
     their residue. The points are read as samples, so a joint that is no reversal goes."""
@@ -205,7 +227,8 @@ def _closed(points: np.ndarray) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarra
     out = (np.empty(n), np.empty(n), np.empty(n))
     k = _feed(points, stack, state, True, *out)
     k2 = _finish(stack, state, True, *(o[k:] for o in out))
-    return tuple(o[: k + k2] for o in out), stack[: int(state[S_SIZE])].copy()
+    residue, pairs = _compressed(stack[: int(state[S_SIZE])].copy())
+    return tuple(np.concatenate((o[: k + k2], q)) for o, q in zip(out, pairs, strict=True)), residue
 
 
 @dataclass(frozen=True)
@@ -280,7 +303,8 @@ class Rainflow:
         out = (np.empty(n), np.empty(n), np.empty(n))
         k = _finish(self._stack, self._state, True, *out)
         self._bin(*(o[:k] for o in out))
-        self.residue = self._stack[: int(self._state[S_SIZE])].copy()
+        self.residue, pairs = _compressed(self._stack[: int(self._state[S_SIZE])].copy())
+        self._bin(*pairs)
         self._stack = np.zeros(0)
         self.finished = True
 
@@ -349,6 +373,8 @@ class Rainflow:
             once = self._empty()
             once._bin(*cycles)
             stable = np.array_equal(after, residue)
+            if not stable and done > 8:  # the docstring's derivation says two copies; never loop n times
+                raise RuntimeError(f"the residue of a record repeated {done} times is still changing")
             times = (n - done) if stable else 1  # from a stable residue on, each copy closes the same cycles
             out = out._joined(once, float(times))
             done += times
