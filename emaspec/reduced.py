@@ -225,8 +225,16 @@ class Reading(_Doc):
     segments) and what the read measured; a profile of several flights: added up (the largest
     jitter and step)."""
 
-    duplicates: str = Field("drop-exact", description="The duplicate policy: drop-exact or error.")
-    duplicates_dropped: int = Field(0, description="Samples dropped as exact repeats of the one before. [-]")
+    duplicates: str = Field(
+        "drop-exact", description="The duplicate policy: drop-exact, keep-first, keep-last or error."
+    )
+    duplicates_dropped: int = Field(0, description="Samples dropped at the time of the one before. [-]")
+    duplicate_differences: dict[str, float] = Field(
+        default_factory=dict,
+        exclude_if=lambda v: not v,
+        description="Column -> the largest difference between a sample dropped and the one kept at its time (a "
+        "drop-exact tolerance, keep-first or keep-last; none: every repeat was exact). [SI unit of the column]",
+    )
     jitter: float | None = Field(
         None,
         description="Measured: the largest deviation of a sample step from the record's step, as a share of it; "

@@ -17,11 +17,16 @@ from emaspec.profile.readers import CHUNK_ROWS, RecordStream, Sampling, iter_chu
 from emaspec.spec.model import ProfileRef, Spec
 
 
-def sampling_of(ref: ProfileRef) -> Sampling:
-    """The readers' Sampling of a profile's fields."""
+def sampling_of(ref: ProfileRef, scales: dict[str, float] | None = None) -> Sampling:
+    """The readers' Sampling of a profile's fields; ``scales`` (role -> factor to SI, column_scales)
+    carry duplicate_tolerance's absolute values from the columns' units to SI."""
     multirate = ref.multirate.model_dump() if ref.multirate is not None else {}
+    tol = ref.duplicate_tolerance
+    absolute = {} if tol is None else {k: v for k, v in tol.model_dump().items() if k != "relative" and v is not None}
     return Sampling(
         duplicates=ref.duplicates,
+        tolerance=tuple((role, v * abs((scales or {}).get(role, 1.0))) for role, v in sorted(absolute.items())),
+        relative=tol.relative if tol is not None else None,
         jitter=ref.jitter,
         resample=ref.resample,
         max_gap=ref.max_gap,
@@ -57,4 +62,5 @@ def record_stream(
     paths = [folder / name for name in names]
     root = None if allow_outside else folder
     rows = CHUNK_ROWS if chunk_rows is None else chunk_rows
-    return iter_chunks(paths, column_map(ref), column_scales(spec, ref), rows, sampling_of(ref), root)
+    scales = column_scales(spec, ref)
+    return iter_chunks(paths, column_map(ref), scales, rows, sampling_of(ref, scales), root)

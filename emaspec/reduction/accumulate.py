@@ -515,6 +515,7 @@ def _reading(stats) -> doc.Reading:
     return doc.Reading(
         duplicates=stats.duplicates,
         duplicates_dropped=stats.dropped,
+        duplicate_differences={k: v for k, v in stats.differences.items() if v > 0.0},
         jitter=stats.jitter,
         jitter_tolerance=None if stats.resampled else stats.jitter_tolerance,
         largest_step=stats.largest_step,

@@ -85,6 +85,10 @@ def merged_reading(readings: list[doc.Reading]) -> doc.Reading:
     return doc.Reading(
         duplicates=first.duplicates,
         duplicates_dropped=sum(r.duplicates_dropped for r in readings),
+        duplicate_differences={
+            k: max(r.duplicate_differences.get(k, 0.0) for r in readings)
+            for k in sorted({k for r in readings for k in r.duplicate_differences})
+        },
         jitter=max(jitters) if jitters else None,
         jitter_tolerance=first.jitter_tolerance,
         largest_step=max(r.largest_step for r in readings),

@@ -745,6 +745,42 @@ def _flight_files(value: Any) -> Any:
     return [{"file": v} if isinstance(v, str) else v for v in value] if isinstance(value, list) else value
 
 
+def _plain_number(value: Any) -> Any:
+    """A number as written (in a column's own unit): never a boolean or a string."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise PydanticCustomError(
+            "number_type",
+            "must be a number in the column's own unit (as units says), got {shown}",
+            {"shown": _shown_value(value)},
+        )
+    return value
+
+
+_Tolerance = Annotated[float, Field(ge=0, allow_inf_nan=False), BeforeValidator(_plain_number)] | None
+
+
+class DuplicateTolerance(_Section):
+    """How far a repeated sample's values may differ and drop-exact still drop it: absolute per column (in the
+    column's own unit, as ``units`` says) or relative to the column's range (max - min of its values so far)."""
+
+    relative: Share | None = Field(None, description="A share of the column's range so far, every column. [-]")
+    position: _Tolerance = Field(None, description="Position column. [unit of the column]")
+    load: _Tolerance = Field(None, description="Load column. [unit of the column]")
+    q: _Tolerance = Field(None, description="Dynamic-pressure column. [unit of the column]")
+    alpha: _Tolerance = Field(None, description="Angle-of-attack column. [unit of the column]")
+
+    @model_validator(mode="after")
+    def _one_form(self) -> Self:
+        given = [k for k in ("position", "load", "q", "alpha") if getattr(self, k) is not None]
+        if self.relative is not None and given:
+            raise PydanticCustomError(
+                "conflict", "give relative (every column) or absolute values per column, not both"
+            )
+        if self.relative is None and not given:
+            raise PydanticCustomError("incomplete", "give relative, or a value for position, load, q or alpha")
+        return self
+
+
 class ProfileRef(_Section):
     """A recorded or simulated mission profile kept by the aircraft maker: one file, or many flights."""
 
@@ -786,11 +822,18 @@ class ProfileRef(_Section):
         "its first 65 536 steps), as a share of it, still read as uniform sampling; default 20 %: twice what 9 "
         "significant digits leave on a 10 h record at 1 kHz. The measured jitter is in the reduced document. [-]",
     )
-    duplicates: Literal["drop-exact", "error"] = Field(
+    duplicates: Literal["drop-exact", "keep-first", "keep-last", "error"] = Field(
         "drop-exact",
         description="A sample at the time of the one before (blocks written one after another repeat the joint "
-        "one): drop-exact drops it when it repeats every value (counted in the reduced document) and refuses it "
-        "otherwise; error refuses every repeated time.",
+        "one): drop-exact drops it when it repeats every value (within duplicate_tolerance; counted in the reduced "
+        "document) and refuses it otherwise; keep-first and keep-last keep the first or the last sample at that "
+        "time whatever the values (pandas' words; the largest difference dropped is in the reduced document); "
+        "error refuses every repeated time.",
+    )
+    duplicate_tolerance: DuplicateTolerance | None = Field(
+        None,
+        description="With drop-exact: how far a repeated sample's values may differ from the one before and still "
+        "be dropped as the same (a block written from its formula ends on -4.08e-15 m where the next begins on 0).",
     )
     multirate: Multirate | None = Field(
         None, description="Channels sampled on a clock of their own, interpolated onto the record's grid."
@@ -819,6 +862,13 @@ class ProfileRef(_Section):
 
     @model_validator(mode="after")
     def _sampling(self) -> Self:
+        if self.duplicate_tolerance is not None and self.duplicates != "drop-exact":
+            raise PydanticCustomError(
+                "conflict",
+                "duplicate_tolerance is how far drop-exact's repeats may differ; {policy} keeps one sample whatever "
+                "the values",
+                {"policy": self.duplicates},
+            )
         if self.max_gap is not None and self.resample is None:
             raise PydanticCustomError(
                 "incomplete", "max_gap is the longest hole resample interpolates across: give resample too"

@@ -231,7 +231,7 @@ def test_unreadable_files(tmp_path, name, phrase):
         (BASIC, {"q": 2.0}, {}, "no column"),
         (BASIC, None, {"sampling": Sampling(max_gap=1.0)}, "give resample too"),
         (BASIC, None, {"sampling": Sampling(resample=0.0)}, "resample must be a positive"),
-        (BASIC, None, {"sampling": Sampling(duplicates="keep")}, "drop-exact, error"),
+        (BASIC, None, {"sampling": Sampling(duplicates="keep")}, "drop-exact, keep-first, keep-last, error"),
         (BASIC, None, {"sampling": Sampling(jitter=2.0)}, "jitter must be"),
         (BASIC, None, {"sampling": Sampling(multirate=(("time", "t2"),))}, "not a mapped channel"),
     ],

@@ -9,6 +9,8 @@ fast grid (the readers' stated interpolation).
 
 from __future__ import annotations
 
+import typing
+
 import numpy as np
 import pytest
 
@@ -147,7 +149,8 @@ def test_the_spec_states_the_readers_defaults():
     assert f"{base.STEP_WINDOW:,}".replace(",", " ") in fields["jitter"].description
     assert f"{base.MAX_GAP * 1e3:g} ms" in fields["max_gap"].description
     assert f"{base.GAP_FACTOR:g} times" in fields["max_gap"].description
-    assert fields["duplicates"].default == base.DUPLICATES[0] and set(base.DUPLICATES) == {"drop-exact", "error"}
+    assert fields["duplicates"].default == base.DUPLICATES[0]
+    assert set(base.DUPLICATES) == set(typing.get_args(fields["duplicates"].annotation))
 
 
 def test_check_deep_and_reduce_locate_a_bad_joint_and_a_limit_in_the_segment_files(cli, tmp_path):

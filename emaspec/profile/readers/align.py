@@ -57,6 +57,7 @@ class RecordStats:
     jitter_tolerance: float = 0.0
     duplicates: str = "drop-exact"
     dropped: int = 0
+    differences: dict[str, float] = field(default_factory=dict)  # column -> largest |dropped - kept| [SI]
     largest_step: float = 0.0
     max_gap: float | None = None
     trimmed: float = 0.0
@@ -243,6 +244,11 @@ class RecordStream:
     def _finish(self, clocks: list[Clock]) -> None:
         s = self.stats
         s.dropped = sum(c.stats.dropped for c in clocks)
+        for c in clocks:
+            for role, d in c.stats.differences.items():
+                name = c.columns[role]
+                s.differences[name] = max(s.differences.get(name, 0.0), d)
+        s.differences = dict(sorted(s.differences.items()))
         s.largest_step = max(c.stats.largest_step for c in clocks)
         main = clocks[0].stats
         s.files = dict(main.rows)

@@ -37,7 +37,8 @@ GAP_FACTOR = 1.5  # without resample: a step over 1.5 record steps is a gap (a l
 # of it (Nyquist); or GAP_FACTOR times a clock's own step where that is longer (a slow
 # channel's regular samples are not holes).
 MAX_GAP = 0.05  # [s]
-DUPLICATES = ("drop-exact", "error")  # policies for a sample repeating the time of the one before
+# policies for a sample repeating the time of the one before (pandas' drop_duplicates words)
+DUPLICATES = ("drop-exact", "keep-first", "keep-last", "error")
 MAX_RESAMPLED = 500_000_000  # samples; beyond this a resampled grid would not fit in memory
 # The finest resample grid. Absolutely: the step of 100 kHz, the highest rate emaspec synth
 # writes (emaspec.profile.synth.RATE_RANGE; a test holds them equal) and past any flight
@@ -96,8 +97,12 @@ class Sampling:
     """How a record's time base is read: the spec's ``mission.profiles[]`` fields of the same names.
 
     duplicates: "drop-exact" drops a sample that repeats the time and every value of the one
-    before it (counted); one that repeats the time only is an error naming both rows;
-    "error" refuses any repeated time. jitter [-]: the largest deviation of a step from the
+    before it (counted), each value within ``tolerance``; one that repeats the time only is an
+    error naming both rows; "keep-first" and "keep-last" keep the first or the last of the
+    samples at one time whatever their values; "error" refuses any repeated time. tolerance:
+    role -> the largest difference [SI unit of the role] drop-exact takes for the same value
+    (absolute); relative [-]: or a share of the range (max - min) of the role's values read
+    so far, the pair included. jitter [-]: the largest deviation of a step from the
     record's step, as a share of it, taken as uniform sampling (without resample).
     resample [s]: interpolate every channel onto t0 + k resample; the record's steps may then
     vary, up to max_gap [s] (default MAX_GAP, or GAP_FACTOR times a clock's own step where
@@ -107,6 +112,8 @@ class Sampling:
     """
 
     duplicates: str = "drop-exact"
+    tolerance: tuple[tuple[str, float], ...] = field(default=())
+    relative: float | None = None
     jitter: float = JITTER
     resample: float | None = None
     max_gap: float | None = None

@@ -13,8 +13,12 @@ size. In this order, each failure a ProfileError at the file, column and row:
 2. values finite and within MAGNITUDE (emaspec.profile.readers.validate.check_values);
 3. order: a time below the one before is an error naming both rows; the same time again is
    a duplicate: with ``duplicates: drop-exact`` it is dropped (and counted) when every value
-   repeats too, else an error naming both rows and a column that differs; with ``error``
-   any duplicate is;
+   repeats too (within the tolerance, absolute or a share of the column's range so far), else
+   an error naming both rows, a column that differs and the options that read it; with
+   ``keep-first`` or ``keep-last`` the first or the last sample at that time is kept whatever
+   the values (keep-last holds each part's last sample back until the next part shows whether
+   it repeats: one sample more in memory); with ``error`` any duplicate is; the largest
+   difference between a dropped sample and the kept one is counted per column;
 4. the clock's step h: the mean of its first STEP_WINDOW steps (the chunks are held until
    they are read), and their median m for the gaps;
 5. without resample: a step over GAP_FACTOR m is a gap; a step more than ``jitter`` from h
@@ -30,7 +34,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -56,6 +60,7 @@ class Part:
     row0: int
     keep: np.ndarray | None = None
     before: tuple[str, int] | None = None
+    replaces: bool = False  # keep-last: its first sample replaces the one before (held back, dropped)
 
     @property
     def size(self) -> int:
@@ -89,6 +94,7 @@ class ClockStats:
     last: float = math.nan
     max_gap: float | None = None
     rows: dict[str, int] = field(default_factory=dict)
+    differences: dict[str, float] = field(default_factory=dict)  # role -> largest |dropped - kept| [SI]
 
 
 @dataclass
@@ -130,11 +136,30 @@ class Clock:
         self._last: _Sample | None = None
         self._steps = 0  # steps seen, after duplicates are dropped
         self._window = [0.0, 0]  # sum and count of the steps of the current rate window
+        self._range: dict[str, tuple[float, float]] = {}  # role -> (min, max) read so far (relative tolerance)
+        self._tolerance = dict(sampling.tolerance)
 
     # ---- the stream -------------------------------------------------------------------------
 
     def stream(self, segments: Iterable[tuple[str, Iterable[dict]]]) -> Iterator[Part]:
-        """The checked Parts of (file, its parts) in order: one file, or the segments of one record."""
+        """The checked Parts of (file, its parts) in order: one file, or the segments of one record.
+
+        With keep-last each part's last sample is held back until the next part says whether its
+        first sample replaces it (a repeated time across a chunk or a segment joint)."""
+        if self.sampling.duplicates != "keep-last":
+            yield from self._stream(segments)
+            return
+        held = None
+        for part in self._stream(segments):
+            if held is not None and not part.replaces:
+                yield held
+            head, held = _split_last(part)
+            if head is not None:
+                yield head
+        if held is not None:
+            yield held
+
+    def _stream(self, segments: Iterable[tuple[str, Iterable[dict]]]) -> Iterator[Part]:
         pending: list[tuple[Part, np.ndarray]] = []
         held = 0
         for file, parts in segments:
@@ -250,17 +275,29 @@ class Clock:
         joined = t if last is None else np.concatenate(([last.time], t))
         steps = np.diff(joined)
         # min() first: one cheap pass over millions of good steps, the masks only for a bad chunk
+        policy = self.sampling.duplicates
         if steps.size and not steps.min() > 0.0:
             zero = steps == 0.0
-            conflict, differs = self._conflicts(part, zero) if self.sampling.duplicates == "drop-exact" else (zero, {})
+            if policy == "drop-exact":
+                conflict, differs = self._conflicts(part, zero)
+            else:
+                conflict, differs = (zero if policy == "error" else np.zeros_like(zero)), {}
             bad = (steps < 0.0) | conflict
             if bad.any():
                 k = int(np.argmax(bad))
                 raise self._order_error(part, joined, steps, k, lead, differs.get(k))
-            drop = np.flatnonzero(zero) + lead
-            self.stats.dropped += drop.size
+            at = np.flatnonzero(zero)  # pairs (at, at + 1) of joined: the later is sample at + lead
+            self._differences(part, at)
+            drop = at + lead - 1 if policy == "keep-last" else at + lead
+            if drop.size and drop[0] < 0:  # keep-last: the sample before, held back by stream()
+                part.replaces = True
+                self.stats.samples -= 1
+                drop = drop[1:]
+            self.stats.dropped += at.size
             part.kept(np.delete(np.arange(part.size), drop))
             steps = steps[~zero]
+        if self.sampling.relative is not None:
+            self._extend_range(part)
         if part.size:
             self._last = _Sample(
                 float(part.data["time"][-1]),
@@ -270,18 +307,54 @@ class Clock:
             )
         return steps
 
+    def _joined(self, part: Part, role: str) -> np.ndarray:
+        values = part.data[role]
+        return values if self._last is None else np.concatenate(([self._last.values[role]], values))
+
+    def _limits(self, part: Part, role: str, at: np.ndarray) -> np.ndarray | float:
+        """The largest difference [SI] drop-exact takes for the same value at the pairs ``at``: the stated
+        absolute one, or the relative one times the range of the role's values so far, each pair included."""
+        if role == "phase":
+            return 0.0
+        if self.sampling.relative is None:
+            return self._tolerance.get(role, 0.0)
+        joined = self._joined(part, role)
+        lo, hi = self._range.get(role, (math.inf, -math.inf))
+        low = np.minimum(np.minimum.accumulate(joined), lo)[at + 1]
+        high = np.maximum(np.maximum.accumulate(joined), hi)[at + 1]
+        return self.sampling.relative * (high - low)
+
+    def _extend_range(self, part: Part) -> None:
+        for role, values in part.data.items():
+            if role in ("time", "phase") or not values.size:
+                continue
+            lo, hi = self._range.get(role, (math.inf, -math.inf))
+            self._range[role] = (min(lo, float(values.min())), max(hi, float(values.max())))
+
+    def _differences(self, part: Part, at: np.ndarray) -> None:
+        """The largest |difference| of each value between the samples of the pairs ``at`` (one is dropped)."""
+        for role in part.data:
+            if role in ("time", "phase") or not at.size:
+                continue
+            joined = self._joined(part, role)
+            largest = float(np.max(np.abs(joined[at + 1] - joined[at])))
+            self.stats.differences[role] = max(self.stats.differences.get(role, 0.0), largest)
+
     def _conflicts(self, part: Part, zero: np.ndarray) -> tuple[np.ndarray, dict[int, str]]:
-        """Which zero steps join samples that differ in some value, and the first role that does."""
+        """Which zero steps join samples that differ in some value (beyond the tolerance), and the first
+        role that does."""
         conflict = np.zeros(zero.size, dtype=bool)
         differs: dict[int, str] = {}
         at = np.flatnonzero(zero)
         if not at.size:
             return conflict, differs
-        for role, values in part.data.items():
+        for role in part.data:
             if role == "time":
                 continue
-            joined = values if self._last is None else np.concatenate(([self._last.values[role]], values))
-            unequal = joined[at] != joined[at + 1]
+            joined = self._joined(part, role)
+            unequal = ~(np.abs(joined[at] - joined[at + 1]) <= self._limits(part, role, at))
+            if role == "phase":
+                unequal = joined[at] != joined[at + 1]
             for k in at[unequal]:
                 differs.setdefault(int(k), role)
             conflict[at[unequal]] = True
@@ -301,20 +374,30 @@ class Clock:
             message = f"time decreases: {t_b:.9g} s after {t_a:.9g} s at {there}{joint}"
         elif role is None:
             message = (
-                f"duplicate time {t_b:.9g} s (the same as {there}); duplicates: drop-exact drops a sample that"
-                " repeats every value of the one before"
+                f"duplicate time {t_b:.9g} s (the same as {there}); duplicates: error refuses every repeated time"
+                " (drop-exact, the default, drops a sample that repeats every value of the one before; keep-first"
+                " or keep-last keeps one of them)"
             )
         else:
             name = self.columns[role]
             here, then = (
                 self._shown(role, x) for x in (part.data[role][k + lead], self._value(part, k + lead - 1, role))
             )
+            tolerance = "" if role == "phase" else self._tolerance_said(role)
             message = (
                 f"duplicate time {t_b:.9g} s (the same as {there}) with another value in column '{name}'"
-                f" ({here} here, {then} there): a repeated sample is dropped only when it repeats every value;"
-                " remove one of the two rows"
+                f" ({here} here, {then} there): drop-exact drops a repeated sample only when it repeats every"
+                f" value{tolerance}; give duplicates: keep-first or keep-last to keep one of the two"
+                + ("" if role == "phase" else ", or duplicate_tolerance for values that differ by rounding")
             )
         return ProfileError(part.file, message, self.name, row)
+
+    def _tolerance_said(self, role: str) -> str:
+        if self.sampling.relative is not None:
+            return f" within {self.sampling.relative:g} of the column's range so far"
+        if role in self._tolerance:
+            return f" within {self._tolerance[role]:.6g} (SI)"
+        return ""
 
     def _shown(self, role: str, value) -> str:
         if role == "phase":
@@ -409,6 +492,19 @@ class Clock:
                     f" {_seconds(step)}) to interpolate onto a uniform grid"
                 )
                 raise ProfileError(part.file, message, self.name, part.row(pos - 1 + lead))
+
+
+def _split_last(part: Part) -> tuple[Part | None, Part]:
+    """(the part but its last sample, or None; its last sample as a part of its own)."""
+    n = part.size
+    keep = part.keep if part.keep is not None else np.arange(n)
+    last = Part({r: v[n - 1 :] for r, v in part.data.items()}, part.file, part.row0, keep[n - 1 :], part.before)
+    if n == 1:
+        return None, replace(last, replaces=part.replaces)
+    head = Part({r: v[: n - 1] for r, v in part.data.items()}, part.file, part.row0, keep[: n - 1], part.before)
+    head.replaces = part.replaces
+    last.before = (part.file, part.row(n - 2))
+    return head, last
 
 
 def _present(values: np.ndarray) -> np.ndarray:

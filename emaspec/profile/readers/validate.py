@@ -77,6 +77,11 @@ def check_sampling(file: str, columns: Mapping[str, str], sampling: Sampling | N
     s = Sampling() if sampling is None else sampling
     if s.duplicates not in DUPLICATES:
         raise ProfileError(file, f"duplicates must be one of {', '.join(DUPLICATES)}, not {s.duplicates!r}")
+    tolerances = [v for _, v in s.tolerance] + ([s.relative] if s.relative is not None else [])
+    if not all(is_number(v) and 0.0 <= v < math.inf for v in tolerances):
+        raise ProfileError(file, "a duplicate tolerance must be a finite number at least 0")
+    if tolerances and s.duplicates != "drop-exact":
+        raise ProfileError(file, "a duplicate tolerance is drop-exact's: give duplicates: drop-exact")
     if not (is_number(s.jitter) and 0.0 <= s.jitter <= 1.0):
         raise ProfileError(file, f"jitter must be a share of the step from 0 to 1, not {s.jitter!r}")
     for name in ("resample", "max_gap"):
