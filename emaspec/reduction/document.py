@@ -450,6 +450,7 @@ def reduced_document(
             "thermal_block": max(r.thermal.block for r in entries),
             "thermal_model": models[0][0] if spec.thermal else None,
             "step_thermal_model": "spec" if spec.thermal is not None and eq.thermal_model == "spec" else "envelope",
+            **_spectrum_settings(eq),
         },
         profiles=profiles,
         mission=mission,
@@ -614,6 +615,20 @@ def _dynamic_load(spec: Spec, sums: DynamicLoadSums) -> doc.DynamicLoad | None:
     return doc.DynamicLoad(
         f_rmc=f_rmc, distance=sums.distance, revolutions=turns, rating=f_rmc * (turns / 1e6) ** (1.0 / 3.0)
     )
+
+
+def _spectrum_settings(eq) -> dict:
+    """The load-spectrum settings the spec states (none: the settings as before them, the same bytes)."""
+    out = {}
+    stated = {
+        what: b.model_dump(exclude_defaults=True)
+        for what, b in (("load", eq.rainflow.load), ("stroke", eq.rainflow.stroke))
+    }
+    if any(stated.values()):
+        out["rainflow"] = {k: v for k, v in stated.items() if v}
+    if eq.sn_curve is not None:
+        out["sn_curve"] = eq.sn_curve.model_dump()
+    return out
 
 
 def _cycle_count(count: Rainflow) -> doc.CycleCount:

@@ -860,6 +860,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
             for t in (
                 spectra.spectrum_table(m.cycles.load, "load", lu),
                 spectra.spectrum_table(m.cycles.stroke, "stroke", pu),
+                spectra.load_figures_table(reduced),
             )
             if t is not None
         )

@@ -162,6 +162,41 @@ def spectrum_table(c, what: str, unit: str) -> Table | None:
     )
 
 
+def load_figures_table(reduced) -> Table | None:
+    """The damage-equivalent loads and the Palmgren-Miner damage the spec asks for, over the life and each
+    profile (its flights once each, in a row)."""
+    lu = reduced.load_unit
+    entries = [("life", reduced.mission.cycles)] + [(p.id, p.cycles) for p in reduced.profiles]
+    rows = []
+    for who, cy in entries:
+        if cy is None:
+            continue
+        for e in cy.equivalent_loads:
+            rows.append(
+                (who, f"damage-equivalent load range, m = {_g(e.exponent)}, N_ref = {_g(e.cycles)}", show(e.load, lu))
+            )
+        if cy.miner is not None:
+            share = f"{100 * cy.miner.above_knee:.1f} % above the knee"
+            rows.append((who, "Palmgren-Miner damage against the S-N curve", f"{_g(cy.miner.damage)} ({share})"))
+    if not rows:
+        return None
+    curve = reduced.settings.get("sn_curve")
+    said = ""
+    if curve:
+        below = curve["exponent_below"] if curve["exponent_below"] is not None else curve["exponent"]
+        said = (
+            f"; S-N curve N = {_g(curve['knee_cycles'])} (S / {show(curve['knee_range'], lu)})^-m, m = "
+            f"{_g(curve['exponent'])} above the knee, {_g(below)} below"
+        )
+    return Table(
+        "Load spectrum figures of the actuator load's rainflow count: L_eq = (sum n_i S_i^m / N_ref)^(1/m) over "
+        f"the ranges S_i; D = sum n_i / N(S_i){said}",
+        ("over", "figure", "value"),
+        tuple(rows),
+        informative=True,
+    )
+
+
 def cycles_paragraph(reduced) -> str | None:
     """What the counts are and their bin edges, stated."""
     cy = reduced.mission.cycles
@@ -179,7 +214,8 @@ def cycles_paragraph(reduced) -> str | None:
         )
     return (
         "Informative: the actuator load and stroke are counted in cycles by the rainflow method "
-        f"({ASTM_E1049.ref}, a half cycle counting 0.5), each flight phase as one series in time order and "
-        "each flight as one series, times "
-        f"its flights over the life: {'; '.join(parts)}. The full matrices are in the reduced document."
+        f"({ASTM_E1049.ref}, a half cycle counting 0.5) over the life as one history: each flight as often as it "
+        "occurs, in a row, file after file, the ranges one flight leaves open closing with the next one's (the "
+        "ground-air-ground cycle), those left at the end counted as half cycles; each flight phase as one series "
+        f"in time order: {'; '.join(parts)}. The full matrices are in the reduced document."
     )
