@@ -188,11 +188,13 @@ def _exponent(largest_range: float, largest_mean: float, bins: int = BINS) -> in
 
 
 def _coarsened(hist: np.ndarray, steps: int) -> np.ndarray:
-    """The histogram with bins ``steps`` times twice as wide (range bins k//2, mean bins k//2 + n/4 each time)."""
+    """The histogram with bins ``steps`` times twice as wide (range bins k//2, mean bins (k - n/2)//2 + n/2
+    each time: the bin of the mean floor(m / w) + n/2 becomes floor(m / 2w) + n/2)."""
     n = hist.shape[0]
+    half = n // 2
     for _ in range(min(steps, 64)):
         out = np.zeros_like(hist)
-        np.add.at(out, (np.arange(n)[:, None] // 2, np.arange(n)[None, :] // 2 + n // 4), hist)
+        np.add.at(out, (np.arange(n)[:, None] // 2, (np.arange(n)[None, :] - half) // 2 + half), hist)
         hist = out
     return hist
 

@@ -241,3 +241,17 @@ def test_the_ground_air_ground_cycle_of_a_fleet_is_in_the_matrix(tmp_path):
     assert all(c == 0.5 for f in flights for r, _, c, _, _ in rainflow.extract_cycles(f) if r > 10.0)
     top = int(10.0 / load.width)
     assert _matrix(load)[top:].sum() == sum(gag)
+
+
+@pytest.mark.parametrize("bins", [4, 6, 10, 32, 64])
+def test_any_even_number_of_bins_coarsens_exactly(bins):
+    # a count of the power-of-two width grows its width as cycles come (adjacent bins add up): the
+    # matrix is the package's cycles binned at the final width, for n/2 odd as well as even
+    rng = np.random.default_rng(28)
+    x = _series(rng, 2000) * np.linspace(0.01, 10.0, 2000)  # ranges and means growing: several doublings
+    c = rf.Rainflow(rf.Binning(bins))
+    for lo in range(0, x.size, 100):
+        c.add(x[lo : lo + 100])
+    c.finish()
+    c = c.final()
+    assert np.array_equal(c.hist, _binned(x, c.width, bins))
