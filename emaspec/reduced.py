@@ -229,6 +229,17 @@ class Reading(_Doc):
         "drop-exact", description="The duplicate policy: drop-exact, keep-first, keep-last or error."
     )
     duplicates_dropped: int = Field(0, description="Samples dropped at the time of the one before. [-]")
+    duplicate_tolerance: dict[str, float] = Field(
+        default_factory=dict,
+        exclude_if=lambda v: not v,
+        description="Column -> the largest difference drop-exact takes for the same value (duplicate_tolerance). "
+        "[SI unit of the column]",
+    )
+    duplicate_relative: float | None = Field(
+        None,
+        exclude_if=lambda v: v is None,
+        description="Or that difference as a share of each column's range so far (duplicate_tolerance.relative). [-]",
+    )
     duplicate_differences: dict[str, float] = Field(
         default_factory=dict,
         exclude_if=lambda v: not v,

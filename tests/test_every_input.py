@@ -52,6 +52,22 @@ INFORMATIVE = {
 # Fields with a single valid value, which cannot change within their range.
 SINGLE_VALUED = {("emaspec",): "the format version: this emaspec reads version 1 only"}
 
+
+class _OnSpec:
+    """An addition made on the whole spec's data (its section may be absent): ``fn(data)``."""
+
+    def __init__(self, fn) -> None:
+        self.fn = fn
+
+
+def _ref0(data) -> dict:
+    return data["mission"]["profiles"][0]
+
+
+def _eq(data) -> dict:
+    return data["mission"].setdefault("equivalents", {})
+
+
 # Fields the aileron does not set: a valid value each, and the keys it replaces (alternatives).
 ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
     ("ignore",): (["EMA-ARC-003"], ()),
@@ -83,6 +99,45 @@ ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
         ["profiles/part-1.csv.gz", "profiles/part-2.csv.gz"],
         (("mission", "profiles", 0, "file"),),
     ),
+    # a drop-exact tolerance (the aileron has no repeated time): stated in provenance.reading
+    **{
+        ("mission", "profiles", "*", "duplicate_tolerance", role): (
+            _OnSpec(lambda d, role=role, value=value: _ref0(d).update({"duplicate_tolerance": {role: value}})),
+            (),
+        )
+        for role, value in (("relative", 1e-9), ("position", 1e-9), ("load", 1e-6), ("q", 1e-6), ("alpha", 1e-9))
+    },
+    # the load-spectrum figures and the rainflow bins (issue 23)
+    **{
+        ("mission", "equivalents", "rainflow", what, key): (
+            _OnSpec(lambda d, what=what, key=key, v=v: _eq(d).setdefault("rainflow", {}).update({what: {key: v}})),
+            (),
+        )
+        for what, key, v in [
+            ("load", "bins", 64),
+            ("load", "width", "100 N"),
+            ("stroke", "bins", 16),
+            ("stroke", "width", "0.5 mm"),
+        ]
+    },
+    **{
+        ("mission", "equivalents", "equivalent_loads", "*", key): (
+            _OnSpec(lambda d: _eq(d).update({"equivalent_loads": [{"exponent": 4, "cycles": 10_000_000}]})),
+            (),
+        )
+        for key in ("exponent", "cycles")
+    },
+    **{
+        ("mission", "equivalents", "sn_curve", key): (
+            _OnSpec(
+                lambda d: _eq(d).update(
+                    {"sn_curve": {"exponent": 4, "knee_range": "2 kN", "knee_cycles": 2_000_000, "exponent_below": 7}}
+                )
+            ),
+            (),
+        )
+        for key in ("exponent", "knee_range", "knee_cycles", "exponent_below")
+    },
     ("mission", "equivalents", "step_duration"): ("30 min", ()),
     ("mission", "equivalents", "time_interval"): ("120 s", ()),
     ("mission", "equivalents", "stroke_bins"): (50, ()),
@@ -629,7 +684,9 @@ def _additions_for(base: Base, gpath: tuple):
     def add(data):
         for r in replaces:
             _pop(data, r)
-        if callable(value):  # fields that go together: set on the item they belong to
+        if isinstance(value, _OnSpec):
+            value.fn(data)
+        elif callable(value):  # fields that go together: set on the item they belong to
             value(_get(data, concrete[:-1]))
         else:
             _set(data, concrete, copy.deepcopy(value))

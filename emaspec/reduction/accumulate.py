@@ -515,6 +515,8 @@ def _reading(stats) -> doc.Reading:
     return doc.Reading(
         duplicates=stats.duplicates,
         duplicates_dropped=stats.dropped,
+        duplicate_tolerance=dict(sorted(stats.tolerance.items())),
+        duplicate_relative=stats.relative,
         duplicate_differences={k: v for k, v in stats.differences.items() if v > 0.0},
         jitter=stats.jitter,
         jitter_tolerance=None if stats.resampled else stats.jitter_tolerance,

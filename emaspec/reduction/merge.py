@@ -85,6 +85,8 @@ def merged_reading(readings: list[doc.Reading]) -> doc.Reading:
     return doc.Reading(
         duplicates=first.duplicates,
         duplicates_dropped=sum(r.duplicates_dropped for r in readings),
+        duplicate_tolerance=first.duplicate_tolerance,
+        duplicate_relative=first.duplicate_relative,
         duplicate_differences={
             k: max(r.duplicate_differences.get(k, 0.0) for r in readings)
             for k in sorted({k for r in readings for k in r.duplicate_differences})

@@ -862,6 +862,14 @@ class ProfileRef(_Section):
 
     @model_validator(mode="after")
     def _sampling(self) -> Self:
+        tol = self.duplicate_tolerance
+        mapped = {k for k, v in (self.columns.model_dump() if self.columns else {}).items() if v is not None}
+        mapped |= {"time", "position", "load"}
+        for role in ("q", "alpha"):
+            if tol is not None and getattr(tol, role) is not None and role not in mapped:
+                raise PydanticCustomError(
+                    "incomplete", "duplicate_tolerance.{role} is a column's: columns maps no {role}", {"role": role}
+                )
         if self.duplicate_tolerance is not None and self.duplicates != "drop-exact":
             raise PydanticCustomError(
                 "conflict",

@@ -58,6 +58,8 @@ class RecordStats:
     duplicates: str = "drop-exact"
     dropped: int = 0
     differences: dict[str, float] = field(default_factory=dict)  # column -> largest |dropped - kept| [SI]
+    tolerance: dict[str, float] = field(default_factory=dict)  # column -> drop-exact's absolute tolerance [SI]
+    relative: float | None = None  # or drop-exact's tolerance relative to each column's range [-]
     largest_step: float = 0.0
     max_gap: float | None = None
     trimmed: float = 0.0
@@ -177,6 +179,8 @@ class RecordStream:
             resampled=sampling.resample is not None,
             jitter_tolerance=float(sampling.jitter),
             duplicates=sampling.duplicates,
+            tolerance={self.columns[role]: v for role, v in sampling.tolerance if role in self.columns},
+            relative=sampling.relative,
         )
         self.phases = Phases()  # the phase channel's codes: ``phases.words[code]`` is the label
         self._runs: list[tuple[int, str, int]] = []  # (first sample, file, its row): consecutive rows
