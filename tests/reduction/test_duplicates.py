@@ -132,6 +132,7 @@ def test_a_tolerance_is_drop_exacts_and_takes_one_form():
         ("\n      duplicate_tolerance: {relative: 0.001, load: 1.0}", "not both", 9),
         ("\n      duplicate_tolerance: {}", "give relative", 9),
         ('\n      duplicate_tolerance: {load: "1 N"}', "a number in the column's own unit", 9),
+        ("\n      duplicate_tolerance: {q: 1.0}", "columns maps no q", 7),
     ]:
         parsed = parse_spec_text(base.replace("file: joints.csv", "file: joints.csv" + options), "bench.yaml")
         assert not parsed.ok and len(parsed.problems) == 1, (options, parsed.problems)

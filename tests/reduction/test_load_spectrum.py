@@ -185,3 +185,41 @@ def test_bad_settings_are_refused_where_written(folder):
         parsed = parse_spec_text(text, "s.yaml")
         assert not parsed.ok and said in str(parsed.problems[0]), (figures, parsed.problems)
         assert parsed.problems[0].mark.line == 9, parsed.problems[0].mark
+
+
+def test_the_rendered_document_shows_the_figures(tmp_path):
+    # the aileron with the figures asked for, reduced, written, read back and rendered: the table
+    # shows the reduced document's values (nothing recomputed by the renderer)
+    import shutil
+
+    from emaspec.reduced import to_yaml
+    from emaspec.render import build, load_reduced
+    from emaspec.report.display import _g, show
+    from tests.conftest import SPECS
+
+    shutil.copytree(SPECS / "profiles", tmp_path / "profiles")
+    text = (SPECS / "aileron.yaml").read_text(encoding="utf-8")
+    asked = (
+        "  equivalents:\n    equivalent_loads: [{exponent: 4, cycles: 10000000}]\n"
+        "    sn_curve: {exponent: 5, knee_range: 8 kN, knee_cycles: 2000000}\n"
+    )
+    assert text.count("  equivalents:\n") == 1
+    (tmp_path / "aileron.yaml").write_text(text.replace("  equivalents:\n", asked), encoding="utf-8")
+    d = emaspec.compute_drivers(tmp_path / "aileron.yaml", verify=False)
+    assert d.check.loaded.spec is not None, d.check.findings
+    reduced = reduce_spec(d.check.loaded.spec, tmp_path / "aileron.yaml", d.dynamics)
+    (tmp_path / "r.yaml").write_text(to_yaml(reduced), encoding="utf-8")
+    back = load_reduced(tmp_path / "r.yaml")
+    _, doc = build(tmp_path / "aileron.yaml", reduced=back, figures=False)
+    tables = [t for s in doc.sections for s in (s, *s.subsections) for t in s.tables]
+    (table,) = [t for t in tables if t.title.startswith("Load spectrum figures")]
+    life = back.mission.cycles
+    lu = back.load_unit
+    rows = [tuple(r) for r in table.rows]
+    assert (
+        "life",
+        f"damage-equivalent load range, m = 4, N_ref = {_g(1e7)}",
+        show(life.equivalent_loads[0].load, lu),
+    ) in rows
+    assert any(r[0] == "life" and r[2].startswith(_g(life.miner.damage)) for r in table.rows)
+    assert "m = 5 above the knee, 5 below" in table.title
