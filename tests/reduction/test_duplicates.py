@@ -138,3 +138,18 @@ def test_a_tolerance_is_drop_exacts_and_takes_one_form():
         assert not parsed.ok and len(parsed.problems) == 1, (options, parsed.problems)
         problem = parsed.problems[0]
         assert said in str(problem) and problem.mark.line == line, (options, str(problem), problem.mark)
+
+
+def test_keep_last_holding_a_sample_back_changes_nothing_else(tmp_path):
+    # the record without a repeated time: keep-last's one sample held at each chunk joint gives the
+    # default's document, every figure (chunks of 7 000 rows: eight joints), the policy's name aside
+    from emaspec import reduced as out
+
+    write_csv(tmp_path / "joints.csv", six_blocks(1000.0))
+    a = out.as_data(_reduce(tmp_path, chunk_rows=7000))
+    b = out.as_data(_reduce(tmp_path, "\n      duplicates: keep-last", chunk_rows=7000))
+    for data in (a, b):
+        data.pop("content_sha256")
+        data["spec"] = {}  # the spec's own digest: its text differs
+        assert data["profiles"][0]["provenance"]["reading"].pop("duplicates") in ("drop-exact", "keep-last")
+    assert a == b
