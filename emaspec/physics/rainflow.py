@@ -44,7 +44,12 @@ head up to the first copy's reach of the whole range, then the second copy's tai
 it; joining Q once more, the third copy meets the second's tail exactly as the second met
 the first's (the head below the whole range takes part in nothing, no range exceeds it),
 so Q_3 = Q_2 and C_3 repeats. The count of n copies is n H + C_2 + (n - 2) C_3 (n >= 2),
-without O(n) work; the loop below checks Q_{i+1} = Q_i rather than assuming it.
+without O(n) work; the loop below checks Q_{i+1} = Q_i rather than assuming it. One tie
+needs care: where the whole range recurs exactly (a record that starts and ends on its
+minimum, x = A (1 - cos w t)), each copy would freeze one more pair x, y, x, y of it, and
+the residue would grow with n; such a repeated pair is counted at once as the one cycle it
+becomes in any future (``_compressed``), so Q_2 stays a few points long (tested on random
+records rounded to make ties common, and against the ``rainflow`` package on n copies).
 
 Binning: ``bins`` range bins [k w, (k + 1) w) and ``bins`` mean bins [(k - bins/2) w,
 (k + 1 - bins/2) w) of one width w. By default (32 bins) w = 2^e (SI units), e the least
