@@ -89,25 +89,48 @@ class DynamicLoad(_Doc):
 
 
 class CycleCount(_Doc):
-    """A rainflow count (ASTM E1049-85; half cycles count 0.5), binned: 32 ranges by 32 means of one width."""
+    """A rainflow count (ASTM E1049-85; half cycles count 0.5) of the history (flights in a row, their
+    residues joined), binned: n ranges by n means of one width (n = 32 unless the spec says)."""
 
-    width: float | None = Field(description="Bin width, a power of two in SI units; null without cycles.")
-    range_edges: list[float] = Field(description="Range bin edges, k width for k = 0..32. [N, N*m, m or rad]")
-    mean_edges: list[float] = Field(description="Mean bin edges, (k - 16) width for k = 0..32. [N, N*m, m or rad]")
+    width: float | None = Field(
+        description="Bin width: the spec's (mission.equivalents.rainflow), else a power of two in SI units; null "
+        "without cycles."
+    )
+    range_edges: list[float] = Field(description="Range bin edges, k width for k = 0..n. [N, N*m, m or rad]")
+    mean_edges: list[float] = Field(description="Mean bin edges, (k - n/2) width for k = 0..n. [N, N*m, m or rad]")
     cells: list[list[float]] = Field(
         description="The non-zero cells of the matrix: [range bin, mean bin, cycles], bins from 0."
     )
     cycles: float = Field(description="Cycles in all. [-]")
     spectrum: list[float] = Field(
-        description="Load spectrum: cycles whose range is at least range_edges[k], k = 0..31. [-]"
+        description="Load spectrum: cycles whose range is at least range_edges[k], k = 0..n - 1. [-]"
     )
 
 
+class EquivalentLoadFigure(_Doc):
+    """A damage-equivalent load of the load count: L_eq = (sum n_i S_i^m / N_ref)^(1/m), S_i the ranges."""
+
+    exponent: float = Field(description="Wöhler exponent m. [-]")
+    cycles: float = Field(description="Reference cycles N_ref. [-]")
+    load: float = Field(description="The equivalent load range L_eq. [N or N*m]")
+
+
+class MinerDamage(_Doc):
+    """Palmgren-Miner damage of the load count against the spec's S-N curve (mission.equivalents.sn_curve)."""
+
+    damage: float = Field(description="D = sum n_i / N(S_i); 1 is the predicted failure. [-]")
+    above_knee: float = Field(description="The share of D done by ranges at or above the knee. [-]")
+
+
 class Cycles(_Doc):
-    """Rainflow counts of the actuator load and of the actuator position (stroke)."""
+    """Rainflow counts of the actuator load and of the actuator position (stroke); the load spectrum's
+    figures the spec asks for (mission.equivalents: equivalent_loads, sn_curve)."""
 
     load: CycleCount
     stroke: CycleCount
+    # left out of the document when the spec asks for neither (a document is the same bytes as before them)
+    equivalent_loads: list[EquivalentLoadFigure] = Field(default_factory=list, exclude_if=lambda v: not v)
+    miner: MinerDamage | None = Field(None, exclude_if=lambda v: v is None)
 
 
 class PhaseFigures(_Doc):
@@ -202,8 +225,27 @@ class Reading(_Doc):
     segments) and what the read measured; a profile of several flights: added up (the largest
     jitter and step)."""
 
-    duplicates: str = Field("drop-exact", description="The duplicate policy: drop-exact or error.")
-    duplicates_dropped: int = Field(0, description="Samples dropped as exact repeats of the one before. [-]")
+    duplicates: str = Field(
+        "drop-exact", description="The duplicate policy: drop-exact, keep-first, keep-last or error."
+    )
+    duplicates_dropped: int = Field(0, description="Samples dropped at the time of the one before. [-]")
+    duplicate_tolerance: dict[str, float] = Field(
+        default_factory=dict,
+        exclude_if=lambda v: not v,
+        description="Column -> the largest difference drop-exact takes for the same value (duplicate_tolerance). "
+        "[SI unit of the column]",
+    )
+    duplicate_relative: float | None = Field(
+        None,
+        exclude_if=lambda v: v is None,
+        description="Or that difference as a share of each column's range so far (duplicate_tolerance.relative). [-]",
+    )
+    duplicate_differences: dict[str, float] = Field(
+        default_factory=dict,
+        exclude_if=lambda v: not v,
+        description="Column -> the largest difference between a sample dropped and the one kept at its time (a "
+        "drop-exact tolerance, keep-first or keep-last; none: every repeat was exact). [SI unit of the column]",
+    )
     jitter: float | None = Field(
         None,
         description="Measured: the largest deviation of a sample step from the record's step, as a share of it; "

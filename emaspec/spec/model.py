@@ -745,6 +745,42 @@ def _flight_files(value: Any) -> Any:
     return [{"file": v} if isinstance(v, str) else v for v in value] if isinstance(value, list) else value
 
 
+def _plain_number(value: Any) -> Any:
+    """A number as written (in a column's own unit): never a boolean or a string."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise PydanticCustomError(
+            "number_type",
+            "must be a number in the column's own unit (as units says), got {shown}",
+            {"shown": _shown_value(value)},
+        )
+    return value
+
+
+_Tolerance = Annotated[float, Field(ge=0, allow_inf_nan=False), BeforeValidator(_plain_number)] | None
+
+
+class DuplicateTolerance(_Section):
+    """How far a repeated sample's values may differ and drop-exact still drop it: absolute per column (in the
+    column's own unit, as ``units`` says) or relative to the column's range (max - min of its values so far)."""
+
+    relative: Share | None = Field(None, description="A share of the column's range so far, every column. [-]")
+    position: _Tolerance = Field(None, description="Position column. [unit of the column]")
+    load: _Tolerance = Field(None, description="Load column. [unit of the column]")
+    q: _Tolerance = Field(None, description="Dynamic-pressure column. [unit of the column]")
+    alpha: _Tolerance = Field(None, description="Angle-of-attack column. [unit of the column]")
+
+    @model_validator(mode="after")
+    def _one_form(self) -> Self:
+        given = [k for k in ("position", "load", "q", "alpha") if getattr(self, k) is not None]
+        if self.relative is not None and given:
+            raise PydanticCustomError(
+                "conflict", "give relative (every column) or absolute values per column, not both"
+            )
+        if self.relative is None and not given:
+            raise PydanticCustomError("incomplete", "give relative, or a value for position, load, q or alpha")
+        return self
+
+
 class ProfileRef(_Section):
     """A recorded or simulated mission profile kept by the aircraft maker: one file, or many flights."""
 
@@ -786,11 +822,18 @@ class ProfileRef(_Section):
         "its first 65 536 steps), as a share of it, still read as uniform sampling; default 20 %: twice what 9 "
         "significant digits leave on a 10 h record at 1 kHz. The measured jitter is in the reduced document. [-]",
     )
-    duplicates: Literal["drop-exact", "error"] = Field(
+    duplicates: Literal["drop-exact", "keep-first", "keep-last", "error"] = Field(
         "drop-exact",
         description="A sample at the time of the one before (blocks written one after another repeat the joint "
-        "one): drop-exact drops it when it repeats every value (counted in the reduced document) and refuses it "
-        "otherwise; error refuses every repeated time.",
+        "one): drop-exact drops it when it repeats every value (within duplicate_tolerance; counted in the reduced "
+        "document) and refuses it otherwise; keep-first and keep-last keep the first or the last sample at that "
+        "time whatever the values (pandas' words; the largest difference dropped is in the reduced document); "
+        "error refuses every repeated time.",
+    )
+    duplicate_tolerance: DuplicateTolerance | None = Field(
+        None,
+        description="With drop-exact: how far a repeated sample's values may differ from the one before and still "
+        "be dropped as the same (a block written from its formula ends on -4.08e-15 m where the next begins on 0).",
     )
     multirate: Multirate | None = Field(
         None, description="Channels sampled on a clock of their own, interpolated onto the record's grid."
@@ -819,6 +862,21 @@ class ProfileRef(_Section):
 
     @model_validator(mode="after")
     def _sampling(self) -> Self:
+        tol = self.duplicate_tolerance
+        mapped = {k for k, v in (self.columns.model_dump() if self.columns else {}).items() if v is not None}
+        mapped |= {"time", "position", "load"}
+        for role in ("q", "alpha"):
+            if tol is not None and getattr(tol, role) is not None and role not in mapped:
+                raise PydanticCustomError(
+                    "incomplete", "duplicate_tolerance.{role} is a column's: columns maps no {role}", {"role": role}
+                )
+        if self.duplicate_tolerance is not None and self.duplicates != "drop-exact":
+            raise PydanticCustomError(
+                "conflict",
+                "duplicate_tolerance is how far drop-exact's repeats may differ; {policy} keeps one sample whatever "
+                "the values",
+                {"policy": self.duplicates},
+            )
         if self.max_gap is not None and self.resample is None:
             raise PydanticCustomError(
                 "incomplete", "max_gap is the longest hole resample interpolates across: give resample too"
@@ -836,6 +894,73 @@ class ProfileRef(_Section):
                         "incomplete", "multirate.{role} names a time column, but columns maps no {role}", {"role": role}
                     )
         return self
+
+
+MAX_RAINFLOW_BINS = 1024  # emaspec.physics.rainflow.MAX_BINS: a matrix of 1024 x 1024 cells (8 MB)
+MAX_EQUIVALENT_LOADS = 16  # Wöhler exponents a document lists (a bench asks for three or four)
+Exponent = quantity(u.DIMENSIONLESS, gt=0, le=100)
+
+
+def _even_bins(value: Any) -> Any:
+    if isinstance(value, int) and not isinstance(value, bool) and value % 2:
+        raise PydanticCustomError(
+            "odd_bins", "must be even (as many mean bins either side of zero as range bins), got {n}", {"n": value}
+        )
+    return value
+
+
+class _CycleBins(_Section):
+    """How a rainflow count is binned: ``bins`` range bins of one width, and as many mean bins centred on zero."""
+
+    bins: Annotated[whole(ge=4, le=MAX_RAINFLOW_BINS), BeforeValidator(_even_bins)] = Field(
+        32,
+        description="Range bins, and as many mean bins centred on zero (even, 4 to 1024); default 32. [-]",
+    )
+
+
+class LoadBins(_CycleBins):
+    """The bins of the rainflow count of the actuator load."""
+
+    width: ActuatorLoad | None = Field(
+        None,
+        description="Bin width: range edges k width, mean edges (k - bins/2) width, the same for every flight; a "
+        "larger range goes to the last bin. Default: the least power of two (SI) holding every cycle. [N or N*m]",
+    )
+
+
+class StrokeBins(_CycleBins):
+    """The bins of the rainflow count of the actuator position."""
+
+    width: motion_quantity(u.LENGTH, u.ANGLE, "actuator", gt=0) | None = Field(
+        None,
+        description="Bin width: range edges k width, mean edges (k - bins/2) width, the same for every flight; a "
+        "larger range goes to the last bin. Default: the least power of two (SI) holding every cycle. [m or rad]",
+    )
+
+
+class CycleBinning(_Section):
+    """The rainflow counts' bins, per quantity."""
+
+    load: LoadBins = Field(default_factory=LoadBins, description="Bins of the load count.")
+    stroke: StrokeBins = Field(default_factory=StrokeBins, description="Bins of the stroke count.")
+
+
+class EquivalentLoad(_Section):
+    """A damage-equivalent load asked for: L_eq = (sum n_i S_i^m / N_ref)^(1/m), S_i the load ranges."""
+
+    exponent: Exponent = Field(description="Wöhler exponent m of the S-N curve the load is equivalent on. [-]")
+    cycles: whole(gt=0) = Field(description="Reference cycles N_ref the equivalent range is applied. [-]")
+
+
+class SNCurve(_Section):
+    """An S-N curve of the actuator load range: N = N_k (S / S_k)^(-m) above the knee, (S / S_k)^(-m2) below."""
+
+    exponent: Exponent = Field(description="Slope m above the knee (Basquin exponent). [-]")
+    knee_range: ActuatorLoad = Field(description="Load range S_k of the knee. [N or N*m]")
+    knee_cycles: whole(gt=0) = Field(description="Cycles N_k to failure at the knee range. [-]")
+    exponent_below: Exponent | None = Field(
+        None, description="Slope m2 below the knee (e.g. Haibach's 2 m - 1); default m, one slope. [-]"
+    )
 
 
 class Equivalents(_Section):
@@ -864,6 +989,19 @@ class Equivalents(_Section):
         "spec",
         description="Model the equivalent stall step is computed with: the spec's own (thermal), or the "
         "envelope, the worst over the paper's ranges (fig 22); without a thermal section, the envelope.",
+    )
+    rainflow: CycleBinning = Field(
+        default_factory=CycleBinning, description="Bins of the rainflow counts of load and stroke."
+    )
+    equivalent_loads: list[EquivalentLoad] | None = Field(
+        None,
+        min_length=1,
+        max_length=MAX_EQUIVALENT_LOADS,
+        description="Damage-equivalent loads of the load count to give, each at a Wöhler exponent and reference "
+        "cycles (wetb eq_load, IEC TS 62600-3).",
+    )
+    sn_curve: SNCurve | None = Field(
+        None, description="S-N curve of the load range the Palmgren-Miner damage of the load count is given against."
     )
     sine_id: Identifier | None = Field(None, description="Identifier of the fatigue requirement (the equivalent sine).")
     step_id: Identifier | None = Field(

@@ -57,6 +57,9 @@ class RecordStats:
     jitter_tolerance: float = 0.0
     duplicates: str = "drop-exact"
     dropped: int = 0
+    differences: dict[str, float] = field(default_factory=dict)  # column -> largest |dropped - kept| [SI]
+    tolerance: dict[str, float] = field(default_factory=dict)  # column -> drop-exact's absolute tolerance [SI]
+    relative: float | None = None  # or drop-exact's tolerance relative to each column's range [-]
     largest_step: float = 0.0
     max_gap: float | None = None
     trimmed: float = 0.0
@@ -176,6 +179,8 @@ class RecordStream:
             resampled=sampling.resample is not None,
             jitter_tolerance=float(sampling.jitter),
             duplicates=sampling.duplicates,
+            tolerance={self.columns[role]: v for role, v in sampling.tolerance if role in self.columns},
+            relative=sampling.relative,
         )
         self.phases = Phases()  # the phase channel's codes: ``phases.words[code]`` is the label
         self._runs: list[tuple[int, str, int]] = []  # (first sample, file, its row): consecutive rows
@@ -243,6 +248,11 @@ class RecordStream:
     def _finish(self, clocks: list[Clock]) -> None:
         s = self.stats
         s.dropped = sum(c.stats.dropped for c in clocks)
+        for c in clocks:
+            for role, d in c.stats.differences.items():
+                name = c.columns[role]
+                s.differences[name] = max(s.differences.get(name, 0.0), d)
+        s.differences = dict(sorted(s.differences.items()))
         s.largest_step = max(c.stats.largest_step for c in clocks)
         main = clocks[0].stats
         s.files = dict(main.rows)
