@@ -69,7 +69,8 @@ def _quantity(text: str) -> tuple[float, str]:
 def test_every_requirement_has_rationale_conditions_and_acceptance(docs):
     # before this pass: 26 of the aileron's 29 and all 22 of the TVC's had no acceptance, none had conditions
     counts = {name: len(doc.requirements()) for name, doc in docs.items()}
-    assert counts == {"tvc": 22, "aileron": 29}
+    # the aileron's three hinge limits are covered by its actuator ones: one shall per quantity (item 2)
+    assert counts == {"tvc": 22, "aileron": 26}
     for doc in docs.values():
         for r in doc.requirements():
             for field in ("rationale", "conditions", "acceptance"):
@@ -296,18 +297,14 @@ def test_limit_criteria_state_the_limit_and_where_it_is_measured(docs, yaml_spec
     # stated limits: the criterion's number is the spec's, in the spec's unit or the document's display unit
     cases = {
         "AIL-01-SPEED": (rf"reaches at least {N} mm/s in each direction", _quantity(speed)[0]),
-        "AIL-01-LIM-HINGE-MAX-SPEED": (
-            rf"reaches at least {N} deg/s in each",
-            _quantity(limits["hinge"]["max_speed"])[0],
-        ),
         "AIL-01-LIM-ACT-MAX-LOAD": (rf"Under the load of {N} kN", _quantity(limits["actuator"]["max_load"])[0]),
-        "AIL-01-LIM-HINGE-MAX-LOAD": (rf"Under the hinge moment of {N} kN·m", 1.9),  # "1.9 kN*m" in the spec
         "AIL-01-LIM-ACT-STALL-LOAD": (rf"Under the load of {N} kN", _quantity(limits["actuator"]["stall_load"])[0]),
-        "AIL-01-LIM-HINGE-MAX-ACCELERATION": (
-            rf"reaches at least {N} deg/s² in each",
-            _quantity(limits["hinge"]["max_acceleration"])[0],
-        ),
     }
+    # the hinge's speed, acceleration and moment are covered by the actuator's shalls (one shall per
+    # quantity across frames, issue 20 item 2): no criterion of their own
+    assert not {"AIL-01-LIM-HINGE-MAX-SPEED", "AIL-01-LIM-HINGE-MAX-LOAD", "AIL-01-LIM-HINGE-MAX-ACCELERATION"} & set(
+        reqs
+    )
     for rid, (pattern, stated) in cases.items():
         m = re.search(pattern, reqs[rid].acceptance)
         assert m and _number(m.group(1)) == stated, (rid, reqs[rid].acceptance)

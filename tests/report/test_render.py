@@ -77,6 +77,7 @@ def test_changing_one_requirement_changes_only_its_lines(tmp_path):
         "max acceleration",
         "-LIM-ACT-MAX-",
         "simulation of the saturated model",
+        "*Rationale:* The verified limit",  # the rationale of a limit the verification sets
         "natural frequency",
         "| simulated |",
         "| linear |",
