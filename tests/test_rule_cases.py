@@ -29,7 +29,7 @@ RULE_CASES = Path(__file__).resolve().parent / "rule_cases"
 CASE_FILES = sorted(RULE_CASES.glob("*.yaml"))
 RULE = re.compile(rb"^# rule: (EMA-[A-Z]+-\d{3})\s*$", re.M)
 # refusals of a value that has no meaning in its place: nothing to compare, no number
-WITHOUT_NUMBERS = {"EMA-TRN-004", "EMA-THM-003"}
+WITHOUT_NUMBERS = {"EMA-TRN-004", "EMA-THM-003", "EMA-CMP-009"}
 EXPECT = re.compile(rb"^# expect: (EMA-[A-Z]+-\d{3}) (\d+):(\d+)\s*$", re.M)
 
 

@@ -2,6 +2,7 @@
 
 from emaspec.checks import (  # noqa: F401  (registers the rules)
     architecture_rules,
+    component_rules,
     dynamics_rules,
     kinematics_rules,
     life_rules,

@@ -465,6 +465,193 @@ class Transmission(_Section):
         return self
 
 
+Fixity = Literal["fixed-free", "pinned-pinned", "fixed-pinned", "fixed-fixed"]
+
+
+class Screw(_Section):
+    """The rolling screw's geometry and material (paper section 2, rolling mechanism): whirling, d·n, buckling.
+
+    Without it the document still asks the supplier for the screw speed and the column load the
+    actuator's requirements need (the speed through ``transmission.screw_pitch``); with it, emaspec
+    computes the critical speed and the buckling load and checks them (EMA-CMP-001 to -003).
+    """
+
+    root_diameter: quantity(u.LENGTH, gt=0) | None = Field(
+        None, description="Root (core) diameter d_r of the screw shaft, for its bending stiffness. [m]"
+    )
+    free_length: quantity(u.LENGTH, gt=0) | None = Field(
+        None,
+        description="Unsupported length L between the screw's bearing and the nut at the longest extension "
+        "(the whirling span and the buckling column). [m]",
+    )
+    end_fixity: Fixity | None = Field(
+        None,
+        description="The screw's supports for its whirling speed (catalogue mounting): fixed-free, pinned-pinned, "
+        "fixed-pinned or fixed-fixed.",
+    )
+    column_fixity: Fixity | None = Field(
+        None, description="The column's end conditions for buckling; default end_fixity (rod ends: pinned-pinned)."
+    )
+    youngs_modulus: quantity(u.PRESSURE, gt=0) = Field(
+        206e9, description="Young's modulus E of the screw; default 206 GPa, the catalogues' steel. [Pa]"
+    )
+    density: quantity(u.DENSITY, gt=0) = Field(
+        7850.0, description="Density rho of the screw; default 7850 kg/m^3, steel. [kg/m^3]"
+    )
+    yield_strength: quantity(u.PRESSURE, gt=0) | None = Field(
+        None,
+        description="Yield strength sigma_y of the screw, for Johnson's short-column formula; without it, "
+        "Euler's alone (said so in the document). [Pa]",
+    )
+    speed_factor: quantity(u.FRACTION, gt=0, le=1) = Field(
+        0.8, description="Share of the critical speed the screw may reach; catalogues: 80 %. [-]"
+    )
+    buckling_safety_factor: quantity(u.DIMENSIONLESS, ge=1) = Field(
+        2.0, description="Factor on the transient compressive load against buckling; catalogues: 2. [-]"
+    )
+    nominal_diameter: quantity(u.LENGTH, gt=0) | None = Field(
+        None, description="Nominal (ball or roller pitch-circle) diameter d_0 of the nut, for its d·n. [m]"
+    )
+    max_dn: quantity(u.DN_PRODUCT, gt=0) | None = Field(
+        None,
+        description='The nut\'s d·n limit (recirculation), as catalogues write it: "160000 mm*rpm". [m*rad/s]',
+    )
+
+    @model_validator(mode="after")
+    def _geometry_together(self) -> Self:
+        whirl = (self.root_diameter, self.free_length, self.end_fixity)
+        if any(v is not None for v in whirl) and any(v is None for v in whirl):
+            raise PydanticCustomError(
+                "incomplete", "give root_diameter, free_length and end_fixity together (the whirling span)"
+            )
+        if self.max_dn is not None and self.nominal_diameter is None:
+            raise PydanticCustomError("incomplete", "max_dn is a limit on d_0 n: give nominal_diameter too")
+        if (
+            self.root_diameter is not None
+            and self.nominal_diameter is not None
+            and self.root_diameter >= self.nominal_diameter
+        ):
+            raise PydanticCustomError("incomplete", "root_diameter must be under nominal_diameter (the thread's depth)")
+        return self
+
+
+class RodEnd(_Section):
+    """The rod end, a spherical plain bearing (ISO 12240-1): friction, its flexural torque, transient heating.
+
+    With the transient load, the friction torque mu F d_k / 2 is the flexural torque on the housing
+    (EMA-CMP-004 adds it to the housing stress); the friction energy of the most severe transient
+    heats the bearing (EMA-CMP-005).
+    """
+
+    ball_diameter: quantity(u.LENGTH, gt=0) | None = Field(None, description="Ball (sphere) diameter d_k. [m]")
+    friction_coefficient: quantity(u.DIMENSIONLESS, gt=0, le=1) | None = Field(
+        None, description="Sliding friction coefficient mu of the liner (e.g. 0.05-0.2 for PTFE liners). [-]"
+    )
+    transient_swing: quantity(u.ANGLE, gt=0) | None = Field(
+        None,
+        description="Rotation of the rod end over the most severe transient (under the transient load); default "
+        "the span of the kinematics' hinge range (a full-stroke swing). [rad]",
+    )
+    heat_capacity: quantity(u.THERMAL_CAPACITY, gt=0) | None = Field(
+        None, description="Thermal capacity of the ball and its race heated by the friction energy. [J/K]"
+    )
+    max_temperature: quantity(u.TEMPERATURE, gt=0) | None = Field(
+        None, description="Largest liner temperature allowed (the liner's rating), with heat_capacity. [K]"
+    )
+    ambient_temperature: quantity(u.TEMPERATURE, gt=0) | None = Field(
+        None, description="Temperature the transient starts from; default thermal.ambient_temperature. [K]"
+    )
+
+    @model_validator(mode="after")
+    def _pairs(self) -> Self:
+        if (self.ball_diameter is None) != (self.friction_coefficient is None):
+            raise PydanticCustomError(
+                "incomplete", "give ball_diameter and friction_coefficient together (M = mu F d_k / 2)"
+            )
+        if (self.heat_capacity is None) != (self.max_temperature is None):
+            raise PydanticCustomError(
+                "incomplete", "give heat_capacity and max_temperature together (the transient heating)"
+            )
+        if self.heat_capacity is not None and self.ball_diameter is None:
+            raise PydanticCustomError(
+                "incomplete", "the transient heating takes the friction: give ball_diameter and friction_coefficient"
+            )
+        return self
+
+
+class Housing(_Section):
+    """The housing (static structure) in its most loaded section: yield under the transient load, fatigue.
+
+    The stress F / A + M / Z carries the transient load and the rod end's flexural torque
+    (EMA-CMP-006); the rainflow counts of the mission's load through a Basquin S-N curve, summed
+    by Palmgren-Miner, give the fatigue damage over the life (EMA-CMP-007, check --deep).
+    """
+
+    section_area: quantity(u.AREA, gt=0) | None = Field(None, description="Area A of the most loaded section. [m^2]")
+    section_modulus: quantity(u.SECTION_MODULUS, gt=0) | None = Field(
+        None, description="Elastic section modulus Z = I / c of that section, for the flexural torque. [m^3]"
+    )
+    yield_strength: quantity(u.PRESSURE, gt=0) | None = Field(
+        None, description="Yield strength of the housing's material. [Pa]"
+    )
+    safety_factor: quantity(u.DIMENSIONLESS, ge=1) = Field(
+        1.0,
+        description="Factor on the stress against yield; default 1: no permanent deformation at limit load "
+        "(CS 25.305(a)). [-]",
+    )
+    sn_range: quantity(u.PRESSURE, gt=0) | None = Field(
+        None, description="Basquin S-N curve: the stress range S_ref of its reference point. [Pa]"
+    )
+    sn_cycles: quantity(u.DIMENSIONLESS, gt=0) | None = Field(
+        None, description="Cycles N_ref to failure at sn_range. [-]"
+    )
+    sn_slope: quantity(u.DIMENSIONLESS, gt=0) = Field(
+        5.0, description="Slope m of the S-N curve, N = N_ref (S_ref / S)^m; default 5 (EN 1993-1-9 above 5e6). [-]"
+    )
+    max_damage: quantity(u.DIMENSIONLESS, gt=0, le=1) = Field(
+        1.0, description="Largest Palmgren-Miner damage allowed over the life; default 1. [-]"
+    )
+
+    @model_validator(mode="after")
+    def _together(self) -> Self:
+        if (self.sn_range is None) != (self.sn_cycles is None):
+            raise PydanticCustomError("incomplete", "give sn_range and sn_cycles together (the S-N reference point)")
+        if self.yield_strength is not None and self.section_area is None:
+            raise PydanticCustomError("incomplete", "the stress against yield_strength takes section_area")
+        if self.sn_range is not None and self.section_area is None:
+            raise PydanticCustomError("incomplete", "the stress ranges of the S-N curve take section_area")
+        return self
+
+
+class PowerElectronics(_Section):
+    """The power modules (paper section 2): breakdown voltage, current rating, switching frequency.
+
+    Against the DC bus with its overshoot (EMA-CMP-008), the peak phase current the motor torque
+    needs (paper eq 2; EMA-CMP-009) and the electrical frequency at the maximum speed (EMA-CMP-010).
+    """
+
+    bus_voltage: quantity(u.VOLTAGE, gt=0) | None = Field(
+        None, description="DC-bus voltage U_bus; default motor.max_voltage. [V]"
+    )
+    bus_overshoot: quantity(u.FRACTION, ge=0, le=1) = Field(
+        0.0, description="Overshoot of the bus (commutation spikes, regeneration), a share of U_bus. [-]"
+    )
+    breakdown_voltage: quantity(u.VOLTAGE, gt=0) | None = Field(
+        None, description="Blocking (breakdown) voltage of the modules, V_CES or V_DSS. [V]"
+    )
+    current_rating: quantity(u.CURRENT, gt=0) | None = Field(
+        None, description="The modules' peak (repetitive) current rating. [A]"
+    )
+    switching_frequency: quantity(u.FREQUENCY, gt=0) | None = Field(
+        None, description="PWM switching frequency f_sw. [Hz]"
+    )
+    pole_pairs: whole(gt=0, le=100) | None = Field(None, description="Pole pairs p of the motor. [-]")
+    min_frequency_ratio: quantity(u.DIMENSIONLESS, ge=1) = Field(
+        10.0,
+        description="Least f_sw / f_e at the maximum speed (pulses per electrical period); default 10. [-]",
+    )
+
+
 class Thermal(_Section):
     """Motor thermal filter of the squared load (paper section 4.6, eq 21-22)."""
 
@@ -1040,6 +1227,12 @@ class Spec(_Section):
     limits: Limits | None = None
     motor: Motor | None = None
     transmission: Transmission | None = None
+    screw: Screw | None = Field(None, description="Rolling screw: whirling speed, d·n and buckling (paper section 2).")
+    rod_end: RodEnd | None = Field(None, description="Rod end (spherical plain bearing): friction and heating.")
+    housing: Housing | None = Field(None, description="Housing: stress against yield, fatigue (paper section 2).")
+    power_electronics: PowerElectronics | None = Field(
+        None, description="Power modules: breakdown voltage, current, switching frequency (paper section 2)."
+    )
     thermal: Thermal | None = None
     endurance: Endurance | None = None
     kinematics: Kinematics | None = None

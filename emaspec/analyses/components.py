@@ -1,0 +1,349 @@
+"""Spec -> the component design drivers of paper section 2: screw, rod end, housing, power electronics.
+
+Each driver is a demand the actuator's requirements put on a component and, where the spec
+states the component, its capacity: ``demand <= capacity`` holds, ``margin = capacity / demand - 1``.
+Where the component is not stated the demand is still the requirement the supplier must meet
+(the document writes it); a check compares them only where both are known.
+
+- screw_speed: the screw speed the actuator's largest speed needs, omega_s = 2 pi V / p, against
+  the speed factor times the whirling speed (emaspec.physics.screw, Euler-Bernoulli);
+- screw_dn: d_0 omega_s against the nut's d·n limit;
+- screw_buckling: the buckling safety factor times the transient load (in compression) against
+  the column's buckling load, Euler or Johnson (which applied is said);
+- housing_stress: the safety factor times F / A + M / Z (M: the rod end's friction torque) against
+  the yield strength; without a section, the load and moment the housing must carry;
+- rod_end_heating: the rod end's temperature after the friction energy M theta of the most severe
+  transient (theta: a full-stroke swing) against its liner's limit;
+- pe_voltage: the DC bus with its overshoot against the modules' breakdown voltage;
+- pe_current: the peak phase current T / K_m (paper eq 2) for the motor torque the transient load
+  needs, T = F k / eta, against the modules' rating;
+- pe_frequency: min_frequency_ratio times the electrical frequency p omega / (2 pi) at the motor
+  speed the largest output speed needs, against the switching frequency.
+
+The speed is the largest the requirements ask at the actuator: ``limits.actuator.max_speed``, the
+hinge speed through the kinematics, the dynamics' own (paper eq 8-11) where written at the actuator.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from emaspec.analyses.constraints import parse_path
+from emaspec.analyses.motor import efficiency, output_ratio
+from emaspec.analyses.strength import transient_load
+from emaspec.physics import housing as hs
+from emaspec.physics import motor as motor_phys
+from emaspec.physics import power_electronics as pe
+from emaspec.physics import rod_end as re_
+from emaspec.physics import screw as sc
+from emaspec.spec.model import Spec
+
+
+@dataclass(frozen=True)
+class Demand:
+    """A figure the requirements ask [SI] and where it comes from (a spec path)."""
+
+    value: float
+    source: tuple
+
+
+@dataclass(frozen=True)
+class ComponentDriver:
+    """One component driver: the demand, the stated capacity (None: not stated), their unit and how."""
+
+    name: str
+    demand: float
+    capacity: float | None
+    unit: str  # SI label of demand and capacity
+    source: tuple  # spec path of what sets the demand
+    capacity_path: tuple | None  # spec path of the stated data (where a finding stands)
+    equation: str
+    formula: str = ""  # which formula applied (Euler, Johnson)
+    details: tuple[tuple[str, float, str], ...] = ()  # intermediate figures: (name, SI value, SI unit)
+
+    @property
+    def margin(self) -> float | None:
+        if self.capacity is None or self.demand == 0:
+            return None
+        return self.capacity / self.demand - 1.0
+
+    @property
+    def passed(self) -> bool:
+        return self.capacity is None or self.demand <= self.capacity * (1 + 1e-12)
+
+    def detail(self, name: str) -> float | None:
+        return next((v for n, v, _ in self.details if n == name), None)
+
+
+@dataclass(frozen=True)
+class ComponentsResult:
+    drivers: tuple[ComponentDriver, ...]
+
+    def get(self, name: str) -> ComponentDriver | None:
+        return next((d for d in self.drivers if d.name == name), None)
+
+
+def required_speed(spec: Spec, dynamics=None, kinematics=None) -> Demand | None:
+    """The largest speed the requirements ask at the actuator output [m/s or rad/s], or None."""
+    found: list[Demand] = []
+    lim = spec.limits.actuator if spec.limits else None
+    if lim is not None and lim.max_speed is not None:
+        found.append(Demand(lim.max_speed, ("limits", "actuator", "max_speed")))
+    for d in kinematics.drivers if kinematics else ():
+        if d.name == "actuator_max_speed":
+            found.append(Demand(d.value, parse_path(d.governed_by)))
+    if (
+        dynamics is not None
+        and dynamics.feasible
+        and dynamics.max_speed is not None
+        and spec.dynamics is not None
+        and spec.dynamics.at == "actuator"
+    ):
+        found.append(Demand(dynamics.max_speed.value, parse_path(dynamics.max_speed.governed_by)))
+    return max(found, key=lambda d: d.value) if found else None
+
+
+def _screw(spec: Spec, speed: Demand | None, load) -> list[ComponentDriver]:
+    out = []
+    s, t = spec.screw, spec.transmission
+    lead = t.screw_pitch if t else None
+    factor = s.speed_factor if s else 0.8
+    if speed is not None and lead is not None:
+        n = sc.screw_speed(speed.value, lead)
+        capacity, path, details = None, None, (("screw_speed", n, "rad/s"),)
+        if s is not None and s.root_diameter is not None:
+            w_cr = sc.critical_speed(s.root_diameter, s.free_length, s.end_fixity, s.youngs_modulus, s.density)
+            capacity, path = factor * w_cr, ("screw", "root_diameter")
+            details += (("critical_speed", w_cr, "rad/s"),)
+        out.append(
+            ComponentDriver(
+                "screw_speed",
+                n,
+                capacity,
+                "rad/s",
+                speed.source,
+                path,
+                "omega_s = 2 pi V / p <= k_s omega_cr, omega_cr = lambda^2 / L^2 (d_r / 4) sqrt(E / rho) "
+                "(Euler-Bernoulli whirling; catalogue form of ISO 3408-5 screws)",
+                details=details,
+            )
+        )
+        if s is not None and s.nominal_diameter is not None:
+            out.append(
+                ComponentDriver(
+                    "screw_dn",
+                    sc.dn_product(s.nominal_diameter, n),
+                    s.max_dn,
+                    "m*rad/s",
+                    speed.source,
+                    ("screw", "max_dn") if s.max_dn is not None else None,
+                    "d_0 n <= (d n)_max (the nut's recirculation limit)",
+                    details=(("screw_speed", n, "rad/s"),),
+                )
+            )
+    if load is not None:
+        safety = s.buckling_safety_factor if s else 2.0
+        capacity, path, formula, details = None, None, "", ()
+        if s is not None and s.root_diameter is not None:
+            fixity = s.column_fixity or s.end_fixity
+            capacity, formula = sc.buckling_load(
+                s.root_diameter, s.free_length, fixity, s.youngs_modulus, s.yield_strength
+            )
+            path = ("screw", "root_diameter")
+            details = (
+                ("slenderness", sc.slenderness(s.root_diameter, s.free_length, fixity), "-"),
+                ("euler_load", sc.euler_load(s.root_diameter, s.free_length, fixity, s.youngs_modulus), "N"),
+            )
+            if s.yield_strength is not None:
+                details += (("transition", sc.transition_slenderness(s.youngs_modulus, s.yield_strength), "-"),)
+        out.append(
+            ComponentDriver(
+                "screw_buckling",
+                safety * load.value,
+                capacity,
+                "N",
+                load.source,
+                path,
+                "S F_max <= P_cr: Euler pi^2 E I / (K L)^2, or Johnson A (sigma_y - (sigma_y K L / (2 pi r))^2 / E) "
+                "under the transition slenderness sqrt(2 pi^2 E / sigma_y)",
+                formula=formula,
+                details=(("load", load.value, "N"), ("safety_factor", safety, "-"), *details),
+            )
+        )
+    return out
+
+
+def _friction(spec: Spec, load) -> float | None:
+    r = spec.rod_end
+    if r is None or r.ball_diameter is None or load is None:
+        return None
+    return re_.friction_torque(load.value, r.friction_coefficient, r.ball_diameter)
+
+
+def _swing(spec: Spec, kinematics) -> tuple[float, tuple] | None:
+    r = spec.rod_end
+    if r is not None and r.transient_swing is not None:
+        return r.transient_swing, ("rod_end", "transient_swing")
+    if kinematics is not None and len(kinematics.beta):
+        return float(kinematics.beta.max() - kinematics.beta.min()), tuple(kinematics.range_source)
+    return None
+
+
+def _rod_end(spec: Spec, load, kinematics) -> list[ComponentDriver]:
+    r, m = spec.rod_end, _friction(spec, load)
+    if m is None:
+        return []
+    out = []
+    swing = _swing(spec, kinematics)
+    if swing is not None:
+        energy = re_.friction_energy(m, swing[0])
+        start = r.ambient_temperature
+        if start is None and spec.thermal is not None and spec.thermal.ambient_temperature is not None:
+            start = spec.thermal.ambient_temperature
+        details = (("friction_torque", m, "N*m"), ("swing", swing[0], "rad"), ("energy", energy, "J"))
+        if r.heat_capacity is not None:
+            rise = re_.adiabatic_rise(energy, r.heat_capacity)
+            base = start if start is not None else 293.15
+            out.append(
+                ComponentDriver(
+                    "rod_end_heating",
+                    base + rise,
+                    r.max_temperature,
+                    "K",
+                    load.source,
+                    ("rod_end", "max_temperature"),
+                    "T = T_0 + M theta / C, M = mu F d_k / 2 (ISO 12240-1 friction moment; adiabatic)",
+                    details=(*details, ("rise", rise, "K"), ("start", base, "K")),
+                    formula="" if start is not None else "start 20 degC (no ambient stated)",
+                )
+            )
+        else:
+            out.append(
+                ComponentDriver(
+                    "rod_end_heating",
+                    energy,
+                    None,
+                    "J",
+                    load.source,
+                    None,
+                    "E = M theta, M = mu F d_k / 2 (ISO 12240-1 friction moment)",
+                    details=details,
+                )
+            )
+    return out
+
+
+def _housing(spec: Spec, load) -> list[ComponentDriver]:
+    if load is None:
+        return []
+    h, m = spec.housing, _friction(spec, load)
+    if h is None and m is None:
+        return []  # nothing beyond the transient load itself, which the limits section states
+    moment = m or 0.0
+    details = (("load", load.value, "N"), ("moment", moment, "N*m"))
+    if h is not None and h.section_area is not None:
+        z = h.section_modulus  # without it the axial stress alone (a rod end without friction has no moment)
+        sigma = hs.section_stress(load.value, moment if z else 0.0, h.section_area, z or 1.0)
+        return [
+            ComponentDriver(
+                "housing_stress",
+                h.safety_factor * sigma,
+                h.yield_strength,
+                "Pa",
+                load.source,
+                ("housing", "yield_strength") if h.yield_strength is not None else None,
+                "S (F / A + M / Z) <= sigma_y (Roark 8.1: axial load and bending superposed)",
+                details=(*details, ("stress", sigma, "Pa"), ("safety_factor", h.safety_factor, "-")),
+            )
+        ]
+    return [
+        ComponentDriver(
+            "housing_stress",
+            load.value,
+            None,
+            "N",
+            load.source,
+            None,
+            "F_max with the rod end's flexural torque M = mu F d_k / 2",
+            details=details,
+        )
+    ]
+
+
+def motor_speed_needed(spec: Spec, speed: Demand | None) -> float | None:
+    """The motor speed [rad/s] the largest output speed needs (omega = V / k), or None."""
+    k = output_ratio(spec)
+    if speed is None or k is None:
+        return None
+    return speed.value / k
+
+
+def _power_electronics(spec: Spec, speed: Demand | None, load) -> list[ComponentDriver]:
+    p, m = spec.power_electronics, spec.motor
+    out = []
+    bus = p.bus_voltage if p and p.bus_voltage is not None else (m.max_voltage if m else None)
+    if bus is not None:
+        overshoot = p.bus_overshoot if p else 0.0
+        source = ("power_electronics", "bus_voltage") if p and p.bus_voltage is not None else ("motor", "max_voltage")
+        out.append(
+            ComponentDriver(
+                "pe_voltage",
+                pe.bus_peak_voltage(bus, overshoot),
+                p.breakdown_voltage if p else None,
+                "V",
+                source,
+                ("power_electronics", "breakdown_voltage") if p and p.breakdown_voltage is not None else None,
+                "U_bus (1 + o) <= V_breakdown",
+                details=(("bus", bus, "V"), ("overshoot", overshoot, "-")),
+            )
+        )
+    k = output_ratio(spec)
+    if load is not None and k is not None and m is not None and m.torque_constant is not None:
+        eta, _ = efficiency(spec)
+        torque = motor_phys.motor_torque(load.value, k, eta)
+        out.append(
+            ComponentDriver(
+                "pe_current",
+                pe.phase_current(torque, m.torque_constant),
+                p.current_rating if p else None,
+                "A",
+                load.source,
+                ("power_electronics", "current_rating") if p and p.current_rating is not None else None,
+                "I = T / K_m (paper eq 2), T = F k / eta <= I_rated",
+                details=(("torque", torque, "N*m"),),
+            )
+        )
+    w = motor_speed_needed(spec, speed)
+    source = speed.source if speed is not None else None
+    if w is None and m is not None and m.max_speed is not None:
+        w, source = m.max_speed, ("motor", "max_speed")
+    if p is not None and p.pole_pairs is not None and w is not None:
+        f_e = pe.electrical_frequency(p.pole_pairs, w)
+        out.append(
+            ComponentDriver(
+                "pe_frequency",
+                p.min_frequency_ratio * f_e,
+                p.switching_frequency,
+                "Hz",
+                source,
+                ("power_electronics", "switching_frequency") if p.switching_frequency is not None else None,
+                "r f_e <= f_sw, f_e = p omega / (2 pi)",
+                details=(("electrical_frequency", f_e, "Hz"), ("motor_speed", w, "rad/s")),
+            )
+        )
+    return out
+
+
+def analyse_components(spec: Spec, dynamics=None, kinematics=None) -> ComponentsResult | None:
+    """Every component driver the spec lets emaspec derive; None where there is none."""
+    speed = required_speed(spec, dynamics, kinematics)
+    load = transient_load(spec, kinematics)
+    drivers: list[ComponentDriver] = []
+    if spec.actuator.motion == "linear":
+        drivers += _screw(spec, speed, load)
+        drivers += _rod_end(spec, load, kinematics)
+        drivers += _housing(spec, load)
+    drivers += _power_electronics(spec, speed, load)
+    drivers = [d for d in drivers if math.isfinite(d.demand)]
+    return ComponentsResult(tuple(drivers)) if drivers else None
