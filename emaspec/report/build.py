@@ -25,6 +25,7 @@ from emaspec.analyses.constraints import parse_path, path_text
 from emaspec.reduction import bench
 from emaspec.report import citations, spectra
 from emaspec.report import document_figures as dfig
+from emaspec.report.components import components_section
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.limits import limits_section
 from emaspec.report.model import (
@@ -186,6 +187,7 @@ def build_document(
             _interfaces(b, kin, figures),
             _dynamics(b, dyn, drivers.verification if drivers else None, figures),
             limits_section(b, dyn, kin, reduced),
+            components_section(b, dyn, kin, reduced),
             _mission(b, reduced, figures),
             _endurance(b),
         )

@@ -56,8 +56,21 @@ IEC_60034_1 = Citable(
     "IEC 60034-1:2022, Rotating electrical machines — Part 1: Rating and performance (edition 14.0, 2022)",
 )
 
+ISO_12240_1 = Citable(
+    "ISO 12240-1",
+    "Standard",
+    "ISO 12240-1:1998, Spherical plain bearings — Part 1: Radial spherical plain bearings (first edition, 1998)",
+)
+CIPS_2008 = Citable(
+    "CIPS 2008",
+    "Method",
+    'R. Bayerer, T. Herrmann, T. Licht, J. Lutz, M. Feller, "Model for power cycling lifetime of IGBT modules - '
+    'various factors influencing lifetime", 5th International Conference on Integrated Power Electronics Systems '
+    "(CIPS 2008), Nuremberg, March 2008",
+)
+
 # in the order section 2 lists them
-REGISTRY: tuple[Citable, ...] = (PAPER, ISO_3408_5, ASTM_E1049, IEC_60085, IEC_60034_1)
+REGISTRY: tuple[Citable, ...] = (PAPER, ISO_3408_5, ISO_12240_1, CIPS_2008, ASTM_E1049, IEC_60085, IEC_60034_1)
 
 
 def cited(texts) -> tuple[Citable, ...]:

@@ -1,0 +1,258 @@
+"""The component design drivers of paper section 2 as requirements (emaspec.analyses.components).
+
+One requirement per driver: what the actuator's requirements ask of the screw, the rod end, the
+housing and the power electronics, derived from the mission and the spec whether or not the spec
+states the component; where it does, the rationale gives the stated component's figure and the
+margin (the check, EMA-CMP-001 to -008, stands on the same comparison).
+
+``b`` is the document builder (emaspec.report.build._Builder).
+"""
+
+from __future__ import annotations
+
+import math
+
+from emaspec.analyses.constraints import path_text
+from emaspec.report.citations import ISO_3408_5, ISO_12240_1
+from emaspec.report.display import _g, show, shown_unit
+from emaspec.report.model import Section
+
+RPM = 2.0 * math.pi / 60.0  # [rad/s] per rpm
+
+
+def _shown(si: float, unit: str) -> str:
+    """A component figure in its datasheet unit: rpm, mm·rpm, MPa, degC, kN, V, A, Hz."""
+    if unit == "rad/s":
+        return f"{_g(si / RPM)} rpm"
+    if unit == "m*rad/s":
+        return f"{_g(si / (1e-3 * RPM))} mm·rpm"
+    if unit == "Pa":
+        return f"{_g(si / 1e6)} MPa"
+    if unit == "K":
+        return f"{_g(si - 273.15)} °C"
+    if unit in ("N", "N*m"):
+        return show(si, unit)
+    return f"{_g(si)} {unit}"
+
+
+def _id(b, tag: str) -> str:
+    return f"{b.spec.actuator.id}-CMP-{tag}"
+
+
+def _margin(d) -> str:
+    return f"margin {show(d.margin, '%')}" if d.margin is not None else ""
+
+
+def _screw_speed(b, d):
+    s = b.spec.screw
+    factor = s.speed_factor if s else 0.8
+    n = d.demand
+    critical = n / factor
+    text = (
+        f"The screw shall reach {_shown(n, 'rad/s')} without whirling: its critical (whirling) speed at the "
+        f"longest extension shall be at least {_shown(critical, 'rad/s')}, the screw speed being at most "
+        f"{_g(100 * factor)} % of it."
+    )
+    why = (
+        "Rolling mechanisms: the maximum reachable speed is linked to stability and vibration (paper section 2). "
+        f"Derived from {path_text(d.source)} through the screw lead (n = 2 pi V / p)."
+    )
+    if d.capacity is not None:
+        why += (
+            f" The stated screw (root diameter {show(s.root_diameter, 'm')}, free length {show(s.free_length, 'm')}, "
+            f"{s.end_fixity}) whirls at {_shown(d.detail('critical_speed'), 'rad/s')} (Euler-Bernoulli; the "
+            f"catalogue form of {ISO_3408_5.ref} screws is its 80 %); {_margin(d)}."
+        )
+    return "SCREW-SPEED", text, critical, "rad/s", "critical speed of the screw", why
+
+
+def _screw_dn(b, d):
+    text = (
+        f"The nut shall accept a d·n of at least {_shown(d.demand, 'm*rad/s')} (nominal diameter "
+        f"{show(b.spec.screw.nominal_diameter, 'm')} at {_shown(d.detail('screw_speed'), 'rad/s')})."
+    )
+    why = (
+        "Rolling mechanisms: the maximum reachable speed is linked to centrifugal and inertial forces "
+        f"(paper section 2), the recirculation's d·n limit. Derived from {path_text(d.source)}."
+    )
+    if d.capacity is not None:
+        why += f" The stated nut's limit is {_shown(d.capacity, 'm*rad/s')}; {_margin(d)}."
+    return "SCREW-DN", text, d.demand, "m*rad/s", "d·n of the nut", why
+
+
+def _screw_buckling(b, d):
+    load, factor = d.detail("load"), d.detail("safety_factor")
+    text = (
+        f"The screw and rod column shall carry {_shown(d.demand, 'N')} in compression at the longest extension "
+        f"without buckling ({_g(factor)} times the transient maximum load of {_shown(load, 'N')})."
+    )
+    why = (
+        "Rolling mechanisms: the transient maximum static load is linked to plastic deformation or buckling "
+        f"(paper section 2). The load is {path_text(d.source)}."
+    )
+    if d.capacity is not None:
+        s = b.spec.screw
+        why += (
+            f" The stated column (root diameter {show(s.root_diameter, 'm')}, length {show(s.free_length, 'm')}, "
+            f"{s.column_fixity or s.end_fixity}, slenderness {_g(d.detail('slenderness'))}) buckles at "
+            f"{_shown(d.capacity, 'N')} by {d.formula}'s formula"
+        )
+        if d.formula == "Johnson":
+            why += f" (under the transition slenderness {_g(d.detail('transition'))})"
+        elif s.yield_strength is None:
+            why += " (no yield strength stated: Johnson's short-column check not made)"
+        why += f"; {_margin(d)}."
+    return "SCREW-BUCKLING", text, d.demand, "N", "buckling load of the screw column", why
+
+
+def _rod_end_heating(b, d):
+    swing = math.degrees(d.detail("swing"))
+    energy = d.detail("energy")
+    if d.unit == "J":
+        text = (
+            f"The rod end shall dissipate {_g(energy)} J of friction energy (a {_g(swing)}° swing under the "
+            f"transient maximum load, friction torque {_g(d.detail('friction_torque'))} N·m) without exceeding its "
+            "liner's temperature limit."
+        )
+        value, unit = energy, "J"
+    else:
+        text = (
+            f"The rod end's liner shall withstand at least {_shown(d.demand, 'K')}, the temperature the friction "
+            f"energy of the most severe transient ({_g(energy)} J: a {_g(swing)}° swing under the transient maximum "
+            "load) brings it to."
+        )
+        value, unit = d.demand, "K"
+    why = (
+        "Sliding mechanisms: critical transient temperature for the energy dissipated by friction (paper "
+        f"section 2); friction torque mu F d_k / 2 ({ISO_12240_1.ref}). The load is {path_text(d.source)}."
+    )
+    if d.capacity is not None:
+        why += (
+            f" The stated bearing reaches {_shown(d.demand, 'K')} ({_g(d.detail('rise'))} K from "
+            f"{_shown(d.detail('start'), 'K')}, no heat leaving); {_margin(d)}."
+        )
+    return "ROD-END-HEAT", text, value, unit, "rod-end transient temperature", why
+
+
+def _housing_stress(b, d):
+    load, moment = d.detail("load"), d.detail("moment")
+    bending = f" and the rod end's flexural torque of {_g(moment)} N·m" if moment else ""
+    h = b.spec.housing
+    if d.unit == "N":
+        text = (
+            f"The housing shall carry the transient maximum load of {_shown(load, 'N')}{bending} without a stress "
+            "above its yield strength."
+        )
+        value = load
+    else:
+        text = (
+            f"The housing's material shall have a yield strength of at least {_shown(d.demand, 'Pa')} in its most "
+            f"loaded section, under the transient maximum load of {_shown(load, 'N')}{bending} "
+            f"({_g(h.safety_factor)} times the section's stress)."
+        )
+        value = d.demand
+    why = (
+        "Static structure: transient loading shall not lead to a stress higher than yield strength (paper "
+        f"section 2). The load is {path_text(d.source)}; the moment is the rod end's friction, mu F d_k / 2."
+    )
+    if d.unit == "Pa":
+        why += f" Stated section: {_shown(d.detail('stress'), 'Pa')} (F / A + M / Z)"
+        why += f" against {_shown(d.capacity, 'Pa')}; {_margin(d)}." if d.capacity is not None else "."
+    return "HOUSING-STRESS", text, value, d.unit, "housing stress", why
+
+
+def _pe_voltage(b, d):
+    text = (
+        f"The power modules shall block at least {_g(d.demand)} V: the DC bus of {_g(d.detail('bus'))} V with its "
+        f"{_g(100 * d.detail('overshoot'))} % overshoot."
+    )
+    why = (
+        "Power electronics: the modules' safe operating area is bounded by the breakdown voltage (paper "
+        f"section 2). Bus: {path_text(d.source)}."
+    )
+    if d.capacity is not None:
+        why += f" Stated breakdown voltage {_g(d.capacity)} V; {_margin(d)}."
+    return "PE-VOLTAGE", text, d.demand, "V", "breakdown voltage of the power modules", why
+
+
+def _pe_current(b, d):
+    text = (
+        f"The power modules shall carry a peak phase current of at least {_g(d.demand)} A (the motor torque "
+        f"{_g(d.detail('torque'))} N·m the transient maximum load needs, I = T / K_m)."
+    )
+    why = (
+        "Power electronics: current limit of the modules (paper section 2), the motor's torque balance "
+        f"(paper eq 2). The load is {path_text(d.source)}, driven through the lead, reducer and efficiency."
+    )
+    if d.capacity is not None:
+        why += f" Stated rating {_g(d.capacity)} A; {_margin(d)}."
+    return "PE-CURRENT", text, d.demand, "A", "peak phase current of the power modules", why
+
+
+def _pe_frequency(b, d):
+    p = b.spec.power_electronics
+    text = (
+        f"The switching frequency shall be at least {_g(d.demand)} Hz: {_g(p.min_frequency_ratio)} times the "
+        f"electrical frequency {_g(d.detail('electrical_frequency'))} Hz of the motor at "
+        f"{_shown(d.detail('motor_speed'), 'rad/s')} ({p.pole_pairs} pole pairs)."
+    )
+    why = (
+        "Power electronics: the switching frequency can become critical for high-speed motors (paper section 2). "
+        f"The speed is {path_text(d.source)}, through the lead and reducer."
+    )
+    if d.capacity is not None:
+        why += f" Stated {_g(d.capacity)} Hz; {_margin(d)}."
+    return "PE-FREQUENCY", text, d.demand, "Hz", "switching frequency", why
+
+
+_BUILD = {
+    "screw_speed": _screw_speed,
+    "screw_dn": _screw_dn,
+    "screw_buckling": _screw_buckling,
+    "rod_end_heating": _rod_end_heating,
+    "housing_stress": _housing_stress,
+    "pe_voltage": _pe_voltage,
+    "pe_current": _pe_current,
+    "pe_frequency": _pe_frequency,
+}
+
+
+def components_section(b, dyn, kin, reduced=None) -> Section | None:
+    """The section "Component design drivers" (paper section 2), or None where none can be derived."""
+    from emaspec.analyses.components import analyse_components
+
+    result = analyse_components(b.spec, dyn, kin)
+    if result is None:
+        return None
+    reqs = []
+    for d in result.drivers:
+        tag, text, value, unit, quantity, why = _BUILD[d.name](b, d)
+        shown = _shown(value, unit)
+        reqs.append(
+            b.req(
+                _id(b, tag),
+                d.capacity_path or d.source,
+                text,
+                shown,
+                shown_unit(shown),
+                "at least",
+                why,
+                "analysis",
+                d.equation + (f"; {d.formula}" if d.formula else ""),
+                quantity=quantity,
+                si=value,
+                si_unit=unit,
+                severity=+1,
+                derived_from=tuple(b.cite(path_text(d.source))),
+            )
+        )
+    return Section(
+        "",
+        "Component design drivers",
+        (
+            "What the requirements above ask of the components of paper section 2 (rolling and sliding "
+            "mechanisms, static structure, power electronics), derived whether or not the spec states the "
+            "component; where it does, the rationale gives the stated component's figure and its margin.",
+        ),
+        requirements=tuple(reqs),
+    )
