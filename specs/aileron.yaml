@@ -79,6 +79,36 @@ transmission:
   rod_end_area: 300 mm^2        # 28 kN over it gives 93 MPa
   rod_end_max_pressure: 150 MPa
 
+screw:                          # the roller screw (paper section 2, rolling mechanism): whirling, d·n, buckling
+  root_diameter: 20 mm          # a 25 mm roller screw of 5 mm lead
+  nominal_diameter: 25 mm
+  free_length: 300 mm           # thrust bearing to nut at full extension (70 mm stroke in a ~350 mm body)
+  end_fixity: fixed-pinned      # angular-contact pair at the motor end, nut guided in the tube
+  column_fixity: pinned-pinned  # the column between the two rod ends
+  yield_strength: 800 MPa       # 42CrMo4, quenched and tempered
+  max_dn: 160000 mm*rpm         # a usual recirculation limit of the catalogues
+  # speed_factor 80 % and buckling_safety_factor 2: the catalogues' defaults
+rod_end:                        # spherical plain bearing with a PTFE liner (ISO 12240-1)
+  ball_diameter: 30 mm
+  friction_coefficient: 0.1     # PTFE liners: 0.05-0.15
+  heat_capacity: 80 J/K         # the 30 mm ball (0.11 kg, 51 J/K) and its race
+  max_temperature: 163 degC     # PTFE-lined bearings' rating (AS81820: 325 degF)
+  # the transient swing: the 45 deg hinge range; the ambient: thermal.ambient_temperature
+housing:                        # the body tube at the rod-end attachment
+  section_area: 864 mm^2        # aluminium tube 60 mm x 50 mm
+  section_modulus: 10980 mm^3   # pi (D^4 - d^4) / (32 D)
+  yield_strength: 390 MPa       # 7075-T7351
+  safety_factor: 1.5
+  sn_range: 120 MPa             # Basquin curve of the alloy's notched detail: 120 MPa range at 10^6 cycles
+  sn_cycles: 1000000
+  sn_slope: 5
+power_electronics:
+  breakdown_voltage: 600 V      # the 600 V class usual on a 270 V HVDC bus
+  bus_overshoot: 20 %           # commutation spikes and regenerated energy
+  current_rating: 50 A          # twice the drive's 25 A limit
+  switching_frequency: 16 kHz
+  pole_pairs: 4                 # 10 080 rpm: 672 Hz electrical
+
 thermal:
   model: two_body               # paper eq 22
   time_constant: 15 min         # paper 4.6.1: generally 10-20 min

@@ -26,3 +26,9 @@ dynamics:
     - {from: 0 deg, to: 1.0 deg, response_time: 0.15 s, overshoot: 9 %}
     - {from: 1 deg, to: 4.5 deg, response_time: 0.38 s, overshoot: 6 %}
     - {from: 0 deg, to: 5.5 deg, response_time: 0.571 s, overshoot: 5 %}
+power_electronics:              # not in the paper's tables: a 270 V drive of a direct-drive TVC actuator
+  bus_voltage: 270 V
+  bus_overshoot: 20 %
+  breakdown_voltage: 600 V
+  switching_frequency: 20 kHz
+  pole_pairs: 8                 # a torque motor driving the nozzle at the dynamics' largest speed

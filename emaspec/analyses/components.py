@@ -12,8 +12,12 @@ Where the component is not stated the demand is still the requirement the suppli
   the column's buckling load, Euler or Johnson (which applied is said);
 - housing_stress: the safety factor times F / A + M / Z (M: the rod end's friction torque) against
   the yield strength; without a section, the load and moment the housing must carry;
-- rod_end_heating: the rod end's temperature after the friction energy M theta of the most severe
-  transient (theta: a full-stroke swing) against its liner's limit;
+- housing_fatigue (with a reduced mission): the Palmgren-Miner damage of the mission's rainflow
+  counts of the load (each range bin at its upper edge, over the section area; mean stress not
+  corrected) on the stated Basquin S-N curve, against ``housing.max_damage``; without a curve, the
+  spectrum the housing must withstand;
+- rod_end_heating: the rod end's temperature rise M theta / C from the friction energy of the most
+  severe transient (theta: a full-stroke swing) against its liner's limit less the ambient;
 - pe_voltage: the DC bus with its overshoot against the modules' breakdown voltage;
 - pe_current: the peak phase current T / K_m (paper eq 2) for the motor torque the transient load
   needs, T = F k / eta, against the modules' rating;
@@ -208,13 +212,13 @@ def _rod_end(spec: Spec, load, kinematics) -> list[ComponentDriver]:
             out.append(
                 ComponentDriver(
                     "rod_end_heating",
-                    base + rise,
-                    r.max_temperature,
+                    rise,
+                    r.max_temperature - base,
                     "K",
                     load.source,
                     ("rod_end", "max_temperature"),
-                    "T = T_0 + M theta / C, M = mu F d_k / 2 (ISO 12240-1 friction moment; adiabatic)",
-                    details=(*details, ("rise", rise, "K"), ("start", base, "K")),
+                    "Delta T = M theta / C <= T_max - T_0, M = mu F d_k / 2 (ISO 12240-1 friction moment; adiabatic)",
+                    details=(*details, ("temperature", base + rise, "K"), ("start", base, "K")),
                     formula="" if start is not None else "start 20 degC (no ambient stated)",
                 )
             )
@@ -267,6 +271,45 @@ def _housing(spec: Spec, load) -> list[ComponentDriver]:
             None,
             "F_max with the rod end's flexural torque M = mu F d_k / 2",
             details=details,
+        )
+    ]
+
+
+def _housing_fatigue(spec: Spec, reduction) -> list[ComponentDriver]:
+    """The housing's Palmgren-Miner damage over the life from the mission's rainflow counts of the load."""
+    cycles = reduction.mission.cycles if reduction is not None else None
+    count = cycles.load if cycles is not None else None
+    if count is None or count.width is None or not count.cells:
+        return []
+    h = spec.housing
+    ranges = [(cell[0] + 1) * count.width for cell in count.cells]  # upper edge of each range bin: conservative
+    n = [cell[2] for cell in count.cells]
+    details = (("cycles", count.cycles, "-"), ("largest_range", max(ranges), "N"))
+    if h is None or h.sn_range is None:
+        return [
+            ComponentDriver(
+                "housing_fatigue",
+                count.cycles,
+                None,
+                "-",
+                ("mission", "profiles"),
+                None,
+                "the rainflow count of the mission's load over the life (ASTM E1049-85)",
+                details=details,
+            )
+        ]
+    stress = [r / h.section_area for r in ranges]
+    damage = hs.miner_damage(n, stress, h.sn_range, h.sn_cycles, h.sn_slope)
+    return [
+        ComponentDriver(
+            "housing_fatigue",
+            damage,
+            h.max_damage,
+            "-",
+            ("mission", "profiles"),
+            ("housing", "sn_range"),
+            "D = sum n_i / N(S_i), S_i = Delta F_i / A, N = N_ref (S_ref / S)^m (Basquin, Palmgren-Miner)",
+            details=(*details, ("largest_stress_range", max(stress), "Pa")),
         )
     ]
 
@@ -335,8 +378,12 @@ def _power_electronics(spec: Spec, speed: Demand | None, load) -> list[Component
     return out
 
 
-def analyse_components(spec: Spec, dynamics=None, kinematics=None) -> ComponentsResult | None:
-    """Every component driver the spec lets emaspec derive; None where there is none."""
+def analyse_components(spec: Spec, dynamics=None, kinematics=None, reduction=None) -> ComponentsResult | None:
+    """Every component driver the spec lets emaspec derive; None where there is none.
+
+    ``reduction`` (an emaspec.reduced.ReducedDocument) adds the housing's fatigue from the mission's
+    rainflow counts of the load (check --deep, render with the mission).
+    """
     speed = required_speed(spec, dynamics, kinematics)
     load = transient_load(spec, kinematics)
     drivers: list[ComponentDriver] = []
@@ -344,6 +391,7 @@ def analyse_components(spec: Spec, dynamics=None, kinematics=None) -> Components
         drivers += _screw(spec, speed, load)
         drivers += _rod_end(spec, load, kinematics)
         drivers += _housing(spec, load)
+        drivers += _housing_fatigue(spec, reduction)
     drivers += _power_electronics(spec, speed, load)
     drivers = [d for d in drivers if math.isfinite(d.demand)]
     return ComponentsResult(tuple(drivers)) if drivers else None

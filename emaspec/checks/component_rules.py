@@ -174,8 +174,8 @@ class RodEndHeating(Rule):
                 f"the friction energy {number(d.detail('energy'))} J of a "
                 f"{number(math.degrees(d.detail('swing')))} deg "
                 f"swing under the transient load of {source} (friction torque {number(d.detail('friction_torque'))} "
-                f"N*m) heats the rod end to {shown(d.demand, 'K')}, above rod_end.max_temperature "
-                f"{shown(d.capacity, 'K')}"
+                f"N*m) heats the rod end by {number(d.demand)} K to {shown(d.detail('temperature'), 'K')}, above "
+                f"rod_end.max_temperature {shown(d.detail('start') + d.capacity, 'K')}"
             )
 
         yield from _failing(type(self), ctx, "rod_end_heating", lead)
@@ -210,6 +210,64 @@ class HousingStress(Rule):
             )
 
         yield from _failing(type(self), ctx, "housing_stress", lead)
+
+
+class HousingFatigue(Rule):
+    """The housing's Palmgren-Miner damage from the mission's load spectrum is above the allowed damage (``--deep``).
+
+    Why: paper section 2, static structure: "gradual degradation is linked to fatigue". The
+    mission's rainflow counts of the actuator load over the life (the reduction's, ASTM E1049-85),
+    each range bin taken at its upper edge over ``housing.section_area``, go through the stated
+    Basquin curve N = N_ref (S_ref / S)^m; the damage sum n_i / N(S_i) must stay under
+    ``housing.max_damage``. No mean-stress correction is made (the ranges of a push-pull actuator
+    are nearly centred).
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {travel: [-35 mm, 35 mm]}
+        housing: {section_area: 5 mm^2, sn_range: 100 MPa, sn_cycles: 1000000, sn_slope: 5}
+        mission:
+          profiles:
+            - id: flight
+              file: profiles/aileron-flight.csv.gz
+              count: 20000
+              at: actuator
+              columns: {time: t, position: beta, load: moment}
+              units: {position: mm}
+              adapt: {dynamics: false}
+    """
+
+    code, name, level, stage = "EMA-CMP-010", "components.housing-fatigue", "error", "deep"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        h = ctx.spec.housing
+        if h is None or h.sn_range is None or ctx.spec.actuator.motion != "linear":
+            return
+        reduction = ctx.reduction()
+        if reduction is None:
+            return
+        from emaspec.analyses.components import analyse_components
+
+        result = ctx.analysis(
+            "components deep",
+            lambda: analyse_components(ctx.spec, ctx.dynamics(), ctx.kinematics(), reduction),
+        )
+        d = result.get("housing_fatigue") if result else None
+        if d is None or d.capacity is None or d.passed:
+            return
+        yield self.at(
+            ctx,
+            d.capacity_path,
+            f"the mission's {number(d.detail('cycles'))} load cycles over the life (rainflow, ranges up to "
+            f"{shown(d.detail('largest_range'), 'N')}, {shown(d.detail('largest_stress_range'), 'Pa')} in the "
+            f"section) give a Palmgren-Miner damage of {number(d.demand)} on the stated S-N curve, above "
+            f"housing.max_damage {number(d.capacity)}; margin {100 * d.margin:.1f} %",
+            value=d.demand,
+            limit=d.capacity,
+            unit="-",
+        )
 
 
 class BusVoltage(Rule):

@@ -13,9 +13,9 @@ from __future__ import annotations
 import math
 
 from emaspec.analyses.constraints import path_text
-from emaspec.report.citations import ISO_3408_5, ISO_12240_1
+from emaspec.report.citations import ASTM_E1049, ISO_3408_5, ISO_12240_1
 from emaspec.report.display import _g, show, shown_unit
-from emaspec.report.model import Section
+from emaspec.report.model import Section, Table
 
 RPM = 2.0 * math.pi / 60.0  # [rad/s] per rpm
 
@@ -33,6 +33,12 @@ def _shown(si: float, unit: str) -> str:
     if unit in ("N", "N*m"):
         return show(si, unit)
     return f"{_g(si)} {unit}"
+
+
+def _figure(si: float, unit: str) -> str:
+    if unit == "K":  # a temperature rise
+        return f"{_g(si)} K"
+    return _g(si) if unit == "-" else _shown(si, unit)
 
 
 def _id(b, tag: str) -> str:
@@ -117,19 +123,19 @@ def _rod_end_heating(b, d):
         value, unit = energy, "J"
     else:
         text = (
-            f"The rod end's liner shall withstand at least {_shown(d.demand, 'K')}, the temperature the friction "
-            f"energy of the most severe transient ({_g(energy)} J: a {_g(swing)}° swing under the transient maximum "
-            "load) brings it to."
+            f"The rod end's liner shall withstand at least {_shown(d.detail('temperature'), 'K')}, the temperature "
+            f"the friction energy of the most severe transient ({_g(energy)} J: a {_g(swing)}° swing under the "
+            f"transient maximum load) brings it to from {_shown(d.detail('start'), 'K')}."
         )
-        value, unit = d.demand, "K"
+        value, unit = d.detail("temperature"), "K"
     why = (
         "Sliding mechanisms: critical transient temperature for the energy dissipated by friction (paper "
         f"section 2); friction torque mu F d_k / 2 ({ISO_12240_1.ref}). The load is {path_text(d.source)}."
     )
     if d.capacity is not None:
         why += (
-            f" The stated bearing reaches {_shown(d.demand, 'K')} ({_g(d.detail('rise'))} K from "
-            f"{_shown(d.detail('start'), 'K')}, no heat leaving); {_margin(d)}."
+            f" The stated bearing heats by {_g(d.demand)} K (no heat leaving) where its liner allows "
+            f"{_g(d.capacity)} K; {_margin(d)}."
         )
     return "ROD-END-HEAT", text, value, unit, "rod-end transient temperature", why
 
@@ -159,6 +165,36 @@ def _housing_stress(b, d):
         why += f" Stated section: {_shown(d.detail('stress'), 'Pa')} (F / A + M / Z)"
         why += f" against {_shown(d.capacity, 'Pa')}; {_margin(d)}." if d.capacity is not None else "."
     return "HOUSING-STRESS", text, value, d.unit, "housing stress", why
+
+
+def _housing_fatigue(b, d):
+    h = b.spec.housing
+    cycles, largest = d.detail("cycles"), d.detail("largest_range")
+    if d.capacity is None:
+        text = (
+            f"The housing shall withstand the mission's load spectrum over the life without a fatigue failure: "
+            f"{_g(cycles)} load cycles (rainflow, {ASTM_E1049.ref}), ranges up to {_shown(largest, 'N')}, as the "
+            "rainflow count of the mission profiles section gives them."
+        )
+        value, unit = cycles, "cycles"
+    else:
+        text = (
+            f"The housing's most loaded section shall withstand the mission's {_g(cycles)} load cycles over the life "
+            f"with a Palmgren-Miner damage of at most {_g(h.max_damage)}."
+        )
+        value, unit = h.max_damage, "-"
+    why = (
+        "Static structure: gradual degradation by fatigue (paper section 2). The spectrum is the reduction's "
+        "rainflow count of the actuator load, every profile times its count."
+    )
+    if d.capacity is not None:
+        why += (
+            f" On the stated S-N curve ({_shown(h.sn_range, 'Pa')} at {_g(h.sn_cycles)} cycles, slope "
+            f"{_g(h.sn_slope)}; each range bin at its upper edge, {_shown(d.detail('largest_stress_range'), 'Pa')} "
+            f"the largest) the damage is {_g(d.demand)}; {_margin(d)}."
+        )
+    bound = "at least" if d.capacity is None else "at most"
+    return "HOUSING-FATIGUE", text, value, unit, "housing fatigue", why, bound
 
 
 def _pe_voltage(b, d):
@@ -211,6 +247,7 @@ _BUILD = {
     "screw_buckling": _screw_buckling,
     "rod_end_heating": _rod_end_heating,
     "housing_stress": _housing_stress,
+    "housing_fatigue": _housing_fatigue,
     "pe_voltage": _pe_voltage,
     "pe_current": _pe_current,
     "pe_frequency": _pe_frequency,
@@ -221,13 +258,15 @@ def components_section(b, dyn, kin, reduced=None) -> Section | None:
     """The section "Component design drivers" (paper section 2), or None where none can be derived."""
     from emaspec.analyses.components import analyse_components
 
-    result = analyse_components(b.spec, dyn, kin)
+    result = analyse_components(b.spec, dyn, kin, reduced)
     if result is None:
         return None
-    reqs = []
+    reqs, rows = [], []
     for d in result.drivers:
-        tag, text, value, unit, quantity, why = _BUILD[d.name](b, d)
-        shown = _shown(value, unit)
+        tag, text, value, unit, quantity, why, *bound = _BUILD[d.name](b, d)
+        shown = (
+            _shown(value, unit) if unit not in ("-", "cycles") else _g(value) + (" cycles" if unit == "cycles" else "")
+        )
         reqs.append(
             b.req(
                 _id(b, tag),
@@ -235,16 +274,36 @@ def components_section(b, dyn, kin, reduced=None) -> Section | None:
                 text,
                 shown,
                 shown_unit(shown),
-                "at least",
+                bound[0] if bound else "at least",
                 why,
                 "analysis",
                 d.equation + (f"; {d.formula}" if d.formula else ""),
                 quantity=quantity,
                 si=value,
-                si_unit=unit,
-                severity=+1,
+                si_unit="-" if unit == "cycles" else unit,
+                severity=-1 if bound == ["at most"] else +1,
                 derived_from=tuple(b.cite(path_text(d.source))),
             )
+        )
+        if d.capacity is not None:
+            rows.append(
+                (
+                    _id(b, tag),
+                    _figure(d.demand, d.unit),
+                    f"{_figure(d.capacity, d.unit)} ({path_text(d.capacity_path)})",
+                    show(d.margin, "%"),
+                    d.formula or "—",
+                )
+            )
+    tables = ()
+    if rows:
+        tables = (
+            Table(
+                "Component design drivers against the stated components",
+                ("requirement", "asked", "stated component", "margin", "formula"),
+                tuple(rows),
+                informative=True,
+            ),
         )
     return Section(
         "",
@@ -252,7 +311,9 @@ def components_section(b, dyn, kin, reduced=None) -> Section | None:
         (
             "What the requirements above ask of the components of paper section 2 (rolling and sliding "
             "mechanisms, static structure, power electronics), derived whether or not the spec states the "
-            "component; where it does, the rationale gives the stated component's figure and its margin.",
+            "component; where it does, the table compares the stated component with what is asked, and each "
+            "requirement's rationale says how.",
         ),
+        tables=tables,
         requirements=tuple(reqs),
     )
