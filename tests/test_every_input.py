@@ -54,6 +54,16 @@ SINGLE_VALUED = {("emaspec",): "the format version: this emaspec reads version 1
 
 # Fields the aileron does not set: a valid value each, and the keys it replaces (alternatives).
 ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
+    # the component drivers of paper section 2 (emaspec.analyses.components): defaults the aileron keeps
+    ("screw", "youngs_modulus"): ("200 GPa", ()),
+    ("screw", "density"): ("7800 kg/m^3", ()),
+    ("screw", "speed_factor"): ("70 %", ()),
+    ("screw", "buckling_safety_factor"): (2.5, ()),
+    ("rod_end", "transient_swing"): ("30 deg", ()),
+    ("rod_end", "ambient_temperature"): ("60 degC", ()),
+    ("housing", "max_damage"): (0.5, ()),
+    ("power_electronics", "bus_voltage"): ("300 V", ()),
+    ("power_electronics", "min_frequency_ratio"): (15, ()),
     ("ignore",): (["EMA-ARC-003"], ()),
     ("dynamics", "damping"): (0.8, ()),
     ("dynamics", "harmonic", "bands", "*", "phase", "max"): ("10 deg", ()),
