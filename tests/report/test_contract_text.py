@@ -51,9 +51,11 @@ def test_every_standard_the_text_names_is_listed_with_its_edition_and_only_those
             if kind == "Standard":  # the edition: a year after a colon, or the reapproval
                 assert re.search(r":(19|20)\d\d,|\(reapproved (19|20)\d\d\)", ident), ident
     assert {s for k, s in listed(docs["tvc"]) if k == "Standard"} == set()  # the TVC cites no standard
-    assert [k for k, _ in listed(docs["aileron"]) if k == "Standard"] == ["Standard"] * 4
+    # the rod end's friction moment (issue 22's component drivers) cites ISO 12240-1
+    assert [k for k, _ in listed(docs["aileron"]) if k == "Standard"] == ["Standard"] * 5
     assert {STANDARD.match(s).group(0) for k, s in listed(docs["aileron"]) if k == "Standard"} == {
         "ISO 3408-5",
+        "ISO 12240-1",
         "ASTM E1049-85",
         "IEC 60085",
         "IEC 60034-1",
@@ -93,13 +95,14 @@ def test_the_scope_is_the_specs_own(docs, tmp_path):
     assert scope(docs["tvc"]) == [
         "This specification states the requirements of the Thrust vector control actuator (TVC-01), a rotary "
         "electromechanical actuator, for its supplier. It is issued by Example launcher programme.",
-        "Its requirements (section 3) cover dynamic performance (3.1) and transient limits (3.2).",
+        "Its requirements (section 3) cover dynamic performance (3.1), transient limits (3.2) and component "
+        "design drivers (3.3).",
         "It was compiled by emaspec from the requirement spec tvc.yaml.",
     ]
     ail = scope(docs["aileron"])
     assert ail[2] == (
         "Its requirements (section 3) cover interfaces and kinematics (3.1), dynamic performance (3.2), "
-        "transient limits (3.3), mission profiles (3.4) and endurance (3.5)."
+        "transient limits (3.3), component design drivers (3.4), mission profiles (3.5) and endurance (3.6)."
     )
     assert ail[3] == (
         "It was compiled by emaspec from the requirement spec aileron.yaml; its recorded mission profiles enter "
@@ -225,9 +228,11 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
                 assert t.caption.endswith(" (informative)") is t.informative
     ail = markdown(docs["aileron"], "aileron")
     for caption in (
-        "**Table 9 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 85) "
+        # the component drivers' table (issue 22) is Table 7, before the mission's
+        "**Table 7 — Component design drivers against the stated components (informative)**",
+        "**Table 10 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 85) "
         "(informative)**",
-        "**Table 10 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
+        "**Table 11 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
         "needs (informative)**",
         "**Table 6 — Derived figures (informative)**",
         "**Table 4 — Harmonic performance, demand amplitude 0.1 mm**",
@@ -237,8 +242,8 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
     # ReqIF: the same caption, in the table's XHTML (where StrictDoc keeps its characters) and as the
     # object's LONG-NAME; its identifier (from the title) does not move
     reqif = outputs_for(docs["aileron"], "aileron", "reqif", None)["aileron.reqif"].decode()
-    assert "<xhtml:caption>Table 7 — Mission extremes at the actuator (informative)</xhtml:caption>" in reqif
-    assert 'LONG-NAME="Table 7 — Mission extremes at the actuator (informative)"' in reqif
+    assert "<xhtml:caption>Table 8 — Mission extremes at the actuator (informative)</xhtml:caption>" in reqif
+    assert 'LONG-NAME="Table 8 — Mission extremes at the actuator (informative)"' in reqif
 
 
 def test_every_figure_is_marked_informative():
