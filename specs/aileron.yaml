@@ -108,6 +108,13 @@ power_electronics:
   current_rating: 50 A          # twice the drive's 25 A limit
   switching_frequency: 16 kHz
   pole_pairs: 4                 # 10 080 rpm: 672 Hz electrical
+  threshold_voltage: 1 V        # a 600 V / 50 A IGBT: V_CE0
+  on_resistance: 10 mohm        # and its slope
+  switching_energy: 2 mJ        # E_on + E_off at 50 A, 270 V
+  foster_resistances: [0.05 K/W, 0.25 K/W, 0.4 K/W]   # junction to coolant, the datasheet's Z_th fit
+  foster_time_constants: [2 ms, 50 ms, 0.5 s]
+  # thermal cycling: CIPS 2008 (the default), heating time half the equivalent sine's period,
+  # coolant thermal.ambient_temperature
 
 thermal:
   model: two_body               # paper eq 22

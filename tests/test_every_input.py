@@ -64,6 +64,10 @@ ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
     ("housing", "max_damage"): (0.5, ()),
     ("power_electronics", "bus_voltage"): ("300 V", ()),
     ("power_electronics", "min_frequency_ratio"): (15, ()),
+    ("power_electronics", "coolant_temperature"): ("90 degC", ()),
+    ("power_electronics", "heating_time"): ("3 s", ()),
+    ("power_electronics", "lifetime_model"): ("LESIT", ()),
+    ("power_electronics", "max_damage"): (0.5, ()),
     ("ignore",): (["EMA-ARC-003"], ()),
     ("dynamics", "damping"): (0.8, ()),
     ("dynamics", "harmonic", "bands", "*", "phase", "max"): ("10 deg", ()),
@@ -138,6 +142,18 @@ def _rotary(data):
         data.pop(section)
     data["limits"].pop("actuator")
     _at_hinge(data)
+
+
+@_override(("power_electronics", "foster_resistances"))
+def _foster_resistances(data):
+    # the module's network twice as resistive: the junction swings twice as far
+    data["power_electronics"]["foster_resistances"] = ["0.1 K/W", "0.5 K/W", "0.8 K/W"]
+
+
+@_override(("power_electronics", "foster_time_constants"))
+def _foster_time_constants(data):
+    # a slower last cell: less of its resistance is reached at the heating time
+    data["power_electronics"]["foster_time_constants"] = ["2 ms", "50 ms", "2 s"]
 
 
 @_override(("thermal", "model"))

@@ -21,6 +21,9 @@ Where the component is not stated the demand is still the requirement the suppli
 - pe_voltage: the DC bus with its overshoot against the modules' breakdown voltage;
 - pe_current: the peak phase current T / K_m (paper eq 2) for the motor torque the transient load
   needs, T = F k / eta, against the modules' rating;
+- pe_cycling (with a reduced mission): the junction cycles of the mission's load spectrum through
+  the stated module losses and Foster network, cycles to failure by CIPS 2008 or LESIT, summed by
+  Palmgren-Miner against ``power_electronics.max_damage``; without them, the spectrum of current cycles;
 - pe_frequency: min_frequency_ratio times the electrical frequency p omega / (2 pi) at the motor
   speed the largest output speed needs, against the switching frequency.
 
@@ -314,6 +317,106 @@ def _housing_fatigue(spec: Spec, reduction) -> list[ComponentDriver]:
     ]
 
 
+def _current_per_load(spec: Spec) -> float | None:
+    """c [A/N or A/(N*m)]: the phase current per output load, k / (eta K_m) (paper eq 2), or None."""
+    k, m = output_ratio(spec), spec.motor
+    if k is None or m is None or m.torque_constant is None:
+        return None
+    eta, _ = efficiency(spec)
+    return k / (eta * m.torque_constant)
+
+
+def _current_levels(high: float, low: float) -> tuple[float, float]:
+    """The |I| levels of a load cycle from ``low`` to ``high``: through zero the current swings from 0."""
+    if low < 0.0 < high:
+        return max(abs(high), abs(low)), 0.0
+    return max(abs(high), abs(low)), min(abs(high), abs(low))
+
+
+def _thermal_cycling(spec: Spec, reduction) -> list[ComponentDriver]:
+    """The power modules' junction cycles over the life, from the mission's rainflow counts of the load.
+
+    Each load cycle (range bin at its upper edge, mean at its bin's centre) is a swing of the
+    phase current I = c |F| (paper eq 2, through the transmission) between two levels; a switch
+    carrying each level (the held-load case) dissipates P(I) (V_0 I + r I^2 + switching); the junction
+    swings by (P_hi - P_lo) Z_th(t_on) (the Foster network's single-pulse response at the heating
+    time) from T_cool + P_lo R_th. The lifetime model gives the cycles to failure of each; Miner sums.
+    """
+    cycles = reduction.mission.cycles if reduction is not None else None
+    count = cycles.load if cycles is not None else None
+    c = _current_per_load(spec)
+    if count is None or count.width is None or not count.cells or c is None:
+        return []
+    w = count.width
+    levels = []
+    for ri, mi, n in count.cells:
+        half, mean = (ri + 1) * w / 2.0, (mi - 15.5) * w
+        hi, lo = _current_levels(mean + half, mean - half)
+        levels.append((c * hi, c * lo, n))
+    largest = max(hi for hi, _, _ in levels)
+    details = (("cycles", count.cycles, "-"), ("largest_current", largest, "A"))
+    p = spec.power_electronics
+    if p is None or p.foster_resistances is None:
+        return [
+            ComponentDriver(
+                "pe_cycling",
+                count.cycles,
+                None,
+                "-",
+                ("mission", "profiles"),
+                None,
+                "the rainflow count of the mission's load over the life, as phase-current cycles I = c |F|",
+                details=details,
+            )
+        ]
+    t_on = p.heating_time
+    if t_on is None:
+        f = spec.mission.equivalents.sine_frequency if spec.mission else 0.45
+        t_on = 0.5 / f
+    cool = p.coolant_temperature
+    if cool is None:
+        cool = spec.thermal.ambient_temperature if spec.thermal and spec.thermal.ambient_temperature else 293.15
+    z = pe.foster_impedance(p.foster_resistances, p.foster_time_constants, t_on)
+    r_th = sum(p.foster_resistances)
+
+    def losses(i: float) -> float:
+        return pe.switch_losses(
+            i,
+            p.threshold_voltage or 0.0,
+            p.on_resistance or 0.0,
+            p.switching_frequency or 0.0,
+            p.switching_energy or 0.0,
+            p.current_rating or 1.0,
+        )
+
+    damage, swing_max = 0.0, 0.0
+    for hi, lo, n in levels:
+        p_hi, p_lo = losses(hi), losses(lo)
+        swing = (p_hi - p_lo) * z
+        t_min = cool + p_lo * r_th
+        swing_max = max(swing_max, swing)
+        if swing <= 0:
+            continue
+        if p.lifetime_model == "LESIT":
+            life = pe.lesit_cycles(swing, t_min + swing / 2.0)
+        else:
+            life = pe.cips08_cycles(swing, t_min, t_on)
+        damage += n / life
+    return [
+        ComponentDriver(
+            "pe_cycling",
+            damage,
+            p.max_damage,
+            "-",
+            ("mission", "profiles"),
+            ("power_electronics", "foster_resistances"),
+            "D = sum n_i / N_f(dT_j,i), dT_j = (P(I_hi) - P(I_lo)) Z_th(t_on), P = V_0 I + r I^2 + f_sw E_sw I / I_r",
+            formula={"CIPS2008": "CIPS 2008", "LESIT": "LESIT"}[p.lifetime_model],
+            details=(*details, ("largest_swing", swing_max, "K"), ("heating_time", t_on, "s"), ("coolant", cool, "K")),
+        )
+    ]
+
+
 def motor_speed_needed(spec: Spec, speed: Demand | None) -> float | None:
     """The motor speed [rad/s] the largest output speed needs (omega = V / k), or None."""
     k = output_ratio(spec)
@@ -393,5 +496,6 @@ def analyse_components(spec: Spec, dynamics=None, kinematics=None, reduction=Non
         drivers += _housing(spec, load)
         drivers += _housing_fatigue(spec, reduction)
     drivers += _power_electronics(spec, speed, load)
+    drivers += _thermal_cycling(spec, reduction)
     drivers = [d for d in drivers if math.isfinite(d.demand)]
     return ComponentsResult(tuple(drivers)) if drivers else None

@@ -212,6 +212,18 @@ class HousingStress(Rule):
         yield from _failing(type(self), ctx, "housing_stress", lead)
 
 
+def deep_components(ctx: CheckContext):
+    """The component drivers with the reduced mission (housing fatigue, thermal cycling), once per spec."""
+    from emaspec.analyses.components import analyse_components
+
+    reduction = ctx.reduction()
+    if reduction is None:
+        return None
+    return ctx.analysis(
+        "components deep", lambda: analyse_components(ctx.spec, ctx.dynamics(), ctx.kinematics(), reduction)
+    )
+
+
 class HousingFatigue(Rule):
     """The housing's Palmgren-Miner damage from the mission's load spectrum is above the allowed damage (``--deep``).
 
@@ -245,15 +257,7 @@ class HousingFatigue(Rule):
         h = ctx.spec.housing
         if h is None or h.sn_range is None or ctx.spec.actuator.motion != "linear":
             return
-        reduction = ctx.reduction()
-        if reduction is None:
-            return
-        from emaspec.analyses.components import analyse_components
-
-        result = ctx.analysis(
-            "components deep",
-            lambda: analyse_components(ctx.spec, ctx.dynamics(), ctx.kinematics(), reduction),
-        )
+        result = deep_components(ctx)
         d = result.get("housing_fatigue") if result else None
         if d is None or d.capacity is None or d.passed:
             return
@@ -354,6 +358,61 @@ class SwitchingFrequency(Rule):
             )
 
         yield from _failing(type(self), ctx, "pe_frequency", lead)
+
+
+class ThermalCycling(Rule):
+    """The power modules' Miner damage by junction-temperature cycling over the life is above the allowed (``--deep``).
+
+    Why: paper section 2: the power electronics' "gradual degradation depends on thermo-mechanical
+    cycling". The mission's rainflow counts of the load (the reduction's, over the life) are phase-
+    current cycles I = |F| k / (eta K_m) (paper eq 2); a switch carrying each level dissipates
+    V_0 I + r I^2 + f_sw E_sw I / I_rated, and the junction swings by the loss swing times the
+    stated Foster network's Z_th at the heating time (default half the equivalent sine's period),
+    from the coolant plus the low level's rise. Cycles to failure: CIPS 2008 (Bayerer et al., with
+    dT_j, T_j,min and t_on; its reference 10 A a wire, 600 V, 300 um) or LESIT (dT_j, T_j,mean);
+    the Miner sum must stay under ``power_electronics.max_damage``.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {travel: [-35 mm, 35 mm]}
+        motor: {torque_constant: 0.05 N*m/A}
+        transmission: {screw_pitch: 5 mm}
+        power_electronics: {threshold_voltage: 1 V, on_resistance: 50 mohm, foster_resistances: [1 K/W, 4 K/W],
+                            foster_time_constants: [50 ms, 1 s], coolant_temperature: 70 degC}
+        mission:
+          profiles:
+            - id: flight
+              file: profiles/aileron-flight.csv.gz
+              count: 20000
+              at: actuator
+              columns: {time: t, position: beta, load: moment}
+              units: {position: mm}
+              adapt: {dynamics: false}
+    """
+
+    code, name, level, stage = "EMA-CMP-011", "components.thermal-cycling", "error", "deep"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        p = ctx.spec.power_electronics
+        if p is None or p.foster_resistances is None:
+            return
+        result = deep_components(ctx)
+        d = result.get("pe_cycling") if result else None
+        if d is None or d.capacity is None or d.passed:
+            return
+        yield self.at(
+            ctx,
+            d.capacity_path,
+            f"the mission's {number(d.detail('cycles'))} load cycles over the life (rainflow, phase currents up to "
+            f"{number(d.detail('largest_current'))} A) swing the junction by up to {number(d.detail('largest_swing'))} "
+            f"K (t_on {number(d.detail('heating_time'))} s); by {d.formula} their Miner damage is {number(d.demand)}, "
+            f"above power_electronics.max_damage {number(d.capacity)}; margin {100 * d.margin:.1f} %",
+            value=d.demand,
+            limit=d.capacity,
+            unit="-",
+        )
 
 
 class LinearComponentOnRotary(Rule):

@@ -117,3 +117,27 @@ def coffin_manson_cycles(swing: float, coefficient: float, exponent: float) -> f
     if swing <= 0:
         return math.inf
     return coefficient * swing ** (-exponent)
+
+
+def switch_losses(
+    current: float,
+    threshold_voltage: float = 0.0,
+    on_resistance: float = 0.0,
+    switching_frequency: float = 0.0,
+    switching_energy: float = 0.0,
+    reference_current: float = 1.0,
+) -> float:
+    """P [W] = V_0 |I| + r I^2 + f_sw E_sw |I| / I_ref: one switch carrying the current I [A] (conduction + switching).
+
+    Notes: the conduction model of IGBT/diode datasheets (V_0 [V], r [ohm]); the switching energy E_sw [J]
+    at the reference current I_ref [A], taken linear in the current (the datasheets' E(I) near its rating).
+    A switch carrying I all the time: a held load's (stall), the most severe case of the bridge.
+    """
+    i = abs(current)
+    switching = switching_frequency * switching_energy * i / reference_current if switching_energy else 0.0
+    return threshold_voltage * i + on_resistance * i * i + switching
+
+
+def foster_impedance(resistances, time_constants, t: float) -> float:
+    """Z_th(t) [K/W] = sum R_i (1 - exp(-t / tau_i)): the step response of a Foster network at t [s]."""
+    return float(sum(r * (1.0 - math.exp(-t / tau)) for r, tau in zip(resistances, time_constants, strict=True)))

@@ -68,9 +68,25 @@ CIPS_2008 = Citable(
     'various factors influencing lifetime", 5th International Conference on Integrated Power Electronics Systems '
     "(CIPS 2008), Nuremberg, March 2008",
 )
+LESIT = Citable(
+    "LESIT",
+    "Method",
+    'M. Held, P. Jacob, G. Nicoletti, P. Scacco, M.-H. Poech, "Fast power cycling test for IGBT modules in '
+    'traction application", Proceedings of the International Conference on Power Electronics and Drive '
+    "Systems (PEDS), 1997, pp. 425-430 (the LESIT power-cycling lifetime fit)",
+)
 
 # in the order section 2 lists them
-REGISTRY: tuple[Citable, ...] = (PAPER, ISO_3408_5, ISO_12240_1, CIPS_2008, ASTM_E1049, IEC_60085, IEC_60034_1)
+REGISTRY: tuple[Citable, ...] = (
+    PAPER,
+    ISO_3408_5,
+    ISO_12240_1,
+    CIPS_2008,
+    LESIT,
+    ASTM_E1049,
+    IEC_60085,
+    IEC_60034_1,
+)
 
 
 def cited(texts) -> tuple[Citable, ...]:

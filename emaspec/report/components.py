@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 from emaspec.analyses.constraints import path_text
-from emaspec.report.citations import ASTM_E1049, ISO_3408_5, ISO_12240_1
+from emaspec.report.citations import ASTM_E1049, CIPS_2008, ISO_3408_5, ISO_12240_1, LESIT
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.model import Section, Table
 
@@ -225,6 +225,37 @@ def _pe_current(b, d):
     return "PE-CURRENT", text, d.demand, "A", "peak phase current of the power modules", why
 
 
+def _pe_cycling(b, d):
+    p = b.spec.power_electronics
+    cycles, current = d.detail("cycles"), d.detail("largest_current")
+    if d.capacity is None:
+        text = (
+            f"The power modules shall withstand, by thermo-mechanical cycling, the mission's {_g(cycles)} phase-"
+            f"current cycles over the life (the rainflow count of the load, {ASTM_E1049.ref}; currents up to "
+            f"{_g(current)} A)."
+        )
+        value, unit, bound = cycles, "cycles", "at least"
+    else:
+        text = (
+            f"The power modules shall withstand the mission's junction-temperature cycles over the life ({_g(cycles)} "
+            f"cycles, swings up to {_g(d.detail('largest_swing'))} K at a heating time of "
+            f"{_g(d.detail('heating_time'))} s) with a Palmgren-Miner damage of at most {_g(p.max_damage)}."
+        )
+        value, unit, bound = p.max_damage, "-", "at most"
+    model = CIPS_2008.ref if d.formula == "CIPS 2008" else LESIT.ref
+    why = (
+        "Power electronics: gradual degradation by thermo-mechanical cycling (paper section 2). The cycles are "
+        "the reduction's rainflow count of the actuator load as phase currents I = |F| k / (eta K_m) (paper eq 2)."
+    )
+    if d.capacity is not None:
+        why += (
+            f" Losses V_0 I + r I^2 + f_sw E_sw I / I_rated of a switch carrying each level, through the stated "
+            f"Foster network from {_shown(d.detail('coolant'), 'K')}; cycles to failure by {model}; the damage is "
+            f"{_g(d.demand)}; {_margin(d)}."
+        )
+    return "PE-CYCLING", text, value, unit, "power-module thermal cycling", why, bound
+
+
 def _pe_frequency(b, d):
     p = b.spec.power_electronics
     text = (
@@ -250,6 +281,7 @@ _BUILD = {
     "housing_fatigue": _housing_fatigue,
     "pe_voltage": _pe_voltage,
     "pe_current": _pe_current,
+    "pe_cycling": _pe_cycling,
     "pe_frequency": _pe_frequency,
 }
 

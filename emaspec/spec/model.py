@@ -650,6 +650,57 @@ class PowerElectronics(_Section):
         10.0,
         description="Least f_sw / f_e at the maximum speed (pulses per electrical period); default 10. [-]",
     )
+    threshold_voltage: quantity(u.VOLTAGE, ge=0) | None = Field(
+        None, description="Conduction threshold V_0 of a switch (V_CE0 or diode drop), for its losses. [V]"
+    )
+    on_resistance: quantity(u.RESISTANCE, gt=0) | None = Field(
+        None, description="Conduction slope resistance r of a switch, for its losses V_0 I + r I^2. [ohm]"
+    )
+    switching_energy: quantity(u.ENERGY, gt=0) | None = Field(
+        None,
+        description="E_on + E_off of a switch at current_rating, taken linear in the current: switching losses "
+        "f_sw E_sw I / I_rated. [J]",
+    )
+    foster_resistances: list[quantity(u.THERMAL_RESISTANCE, gt=0)] | None = Field(
+        None, min_length=1, max_length=10, description="Foster network of the module, junction to coolant: R_i. [K/W]"
+    )
+    foster_time_constants: list[quantity(u.TIME, gt=0)] | None = Field(
+        None, min_length=1, max_length=10, description="The Foster cells' tau_i, one per R_i. [s]"
+    )
+    coolant_temperature: quantity(u.TEMPERATURE, gt=0) | None = Field(
+        None, description="Temperature of the module's heat sink; default thermal.ambient_temperature. [K]"
+    )
+    heating_time: quantity(u.TIME, gt=0) | None = Field(
+        None,
+        description="Heating time t_on of a junction cycle; default half the period of the equivalent sine "
+        "(mission.equivalents.sine_frequency). [s]",
+    )
+    lifetime_model: Literal["CIPS2008", "LESIT"] = Field(
+        "CIPS2008",
+        description="Power-cycling lifetime: CIPS 2008 (Bayerer et al.: dT_j, T_j,min, t_on) or LESIT (Held et al. "
+        "1997: dT_j, T_j,mean).",
+    )
+    max_damage: quantity(u.DIMENSIONLESS, gt=0, le=1) = Field(
+        1.0, description="Largest Palmgren-Miner damage of the junction cycles over the life; default 1. [-]"
+    )
+
+    @model_validator(mode="after")
+    def _network(self) -> Self:
+        r, tau = self.foster_resistances, self.foster_time_constants
+        if (r is None) != (tau is None) or (r is not None and len(r) != len(tau)):
+            raise PydanticCustomError(
+                "incomplete", "give foster_resistances and foster_time_constants together, one tau_i per R_i"
+            )
+        if r is not None and self.threshold_voltage is None and self.on_resistance is None:
+            raise PydanticCustomError(
+                "incomplete", "the junction temperature takes the losses: give threshold_voltage or on_resistance"
+            )
+        if self.switching_energy is not None and (self.current_rating is None or self.switching_frequency is None):
+            raise PydanticCustomError(
+                "incomplete",
+                "switching_energy is at current_rating and f_sw: give current_rating and switching_frequency",
+            )
+        return self
 
 
 class Thermal(_Section):

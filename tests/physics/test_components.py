@@ -88,3 +88,13 @@ def test_cips08_by_hand():
 def test_coffin_manson_by_hand():
     # A 1e12, n 5: at 100 K, 1e12 / 1e10 = 100 cycles
     assert pe.coffin_manson_cycles(100.0, 1e12, 5.0) == pytest.approx(100.0)
+
+
+def test_switch_losses_and_foster_impedance_by_hand():
+    # 24 A through V_0 1 V, r 10 mOhm, 2 mJ at 50 A and 16 kHz: 24 + 5.76 + 16e3 * 2e-3 * 24 / 50 = 45.12 W
+    assert pe.switch_losses(24.0, 1.0, 0.01, 16e3, 2e-3, 50.0) == pytest.approx(45.12, rel=1e-12)
+    # Z_th(1 s) of (0.1 K/W, 10 ms) + (0.4 K/W, 1 s): 0.1 (1 - e^-100) + 0.4 (1 - e^-1) = 0.1 + 0.25285 = 0.35285
+    assert pe.foster_impedance((0.1, 0.4), (0.01, 1.0), 1.0) == pytest.approx(0.35285, rel=2e-5)
+    # and the network's junction temperature under held losses agrees with it
+    t = pe.junction_temperature(np.full(1000, 10.0), 0.001, (0.1, 0.4), (0.01, 1.0))
+    assert t[-1] == pytest.approx(10.0 * 0.35285, rel=2e-5)
