@@ -651,6 +651,7 @@ RESISTANCE = Kind("an electrical resistance", "ohm", "0.3 ohm")
 TEMPERATURE = Kind("a temperature", "K", "155 degC")
 DENSITY = Kind("a density", "kg/m**3", "7850 kg/m^3")
 ENERGY = Kind("an energy", "J", "2 mJ")
+WEAR_RATE = Kind("a specific wear rate (worn volume per load and sliding distance)", "m**2/N", "1e-15 m^3/(N*m)")
 SECTION_MODULUS = Kind("a section modulus (a volume)", "m**3", "4300 mm^3")
 # the catalogues' d·n (nut diameter times speed), written "160000 mm*rpm"
 DN_PRODUCT = Kind("a d·n product (diameter times speed)", "m*rad/s", "160000 mm*rpm")

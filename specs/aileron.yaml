@@ -93,6 +93,8 @@ rod_end:                        # spherical plain bearing with a PTFE liner (ISO
   friction_coefficient: 0.1     # PTFE liners: 0.05-0.15
   heat_capacity: 80 J/K         # the 30 mm ball (0.11 kg, 51 J/K) and its race
   max_temperature: 163 degC     # PTFE-lined bearings' rating (AS81820: 325 degF)
+  wear_rate: 1e-15 m^3/(N*m)    # a PTFE fabric liner (1e-16 to 1e-15; emaspec takes values from 1e-15)
+  wear_allowance: 1 mm          # free play the rod end may gain by wear over the life
   # the transient swing: the 45 deg hinge range; the ambient: thermal.ambient_temperature
 housing:                        # the body tube at the rod-end attachment
   section_area: 864 mm^2        # aluminium tube 60 mm x 50 mm

@@ -10,6 +10,9 @@ Where the component is not stated the demand is still the requirement the suppli
 - screw_dn: d_0 omega_s against the nut's d·n limit;
 - screw_buckling: the buckling safety factor times the transient load (in compression) against
   the column's buckling load, Euler or Johnson (which applied is said);
+- rod_end_wear (with a reduced mission and the kinematics): Archard's worn depth k sum p ds over the
+  life (the mission's distance through the mechanism's least ratio, at the ball) against
+  ``rod_end.wear_allowance``; without a wear rate, the wear load sum p ds the liner must take;
 - housing_stress: the safety factor times F / A + M / Z (M: the rod end's friction torque) against
   the yield strength; without a section, the load and moment the housing must carry;
 - housing_fatigue (with a reduced mission): the Palmgren-Miner damage of the mission's rainflow
@@ -239,6 +242,56 @@ def _rod_end(spec: Spec, load, kinematics) -> list[ComponentDriver]:
                 )
             )
     return out
+
+
+def _rod_end_wear(spec: Spec, kinematics, reduction) -> list[ComponentDriver]:
+    """The rod end's Archard wear over the life from the mission's travelled distance (emaspec.physics.rod_end).
+
+    The ball slides d_k / 2 per radian of the rod end's rotation, taken as the surface's: dtheta =
+    dx / lambda, lambda the mechanism's ratio [m/rad] (its least over the hinge range: on the safe side).
+    Under the mean pressure F / A on the projected area A (transmission.rod_end_area), the wear load
+    is sum p ds = d_k / (2 A lambda_min) integral |F| |V| dt, bounded by F_RMC times the distance
+    (the root mean cube is at least the mean: on the safe side, whatever the wear exponents).
+    """
+    r, t = spec.rod_end, spec.transmission
+    dl = reduction.mission.dynamic_load if reduction is not None else None
+    if r is None or r.ball_diameter is None or dl is None or kinematics is None or t is None:
+        return []
+    if t.rod_end_area is None or not len(kinematics.ratio):
+        return []
+    lam = float(min(abs(x) for x in kinematics.ratio))
+    if lam <= 0:
+        return []
+    work = dl.f_rmc * dl.distance  # [N*m] bound of integral |F| |V| dt
+    pressure_distance = r.ball_diameter / (2.0 * t.rod_end_area * lam) * work  # [Pa*m]
+    sliding = r.ball_diameter / 2.0 * dl.distance / lam  # [m] at the ball's surface
+    details = (("sliding", sliding, "m"), ("pressure_distance", pressure_distance, "Pa*m"), ("ratio", lam, "m/rad"))
+    if r.wear_rate is None:
+        return [
+            ComponentDriver(
+                "rod_end_wear",
+                pressure_distance,
+                None,
+                "Pa*m",
+                ("mission", "profiles"),
+                ("rod_end", "wear_allowance") if r.wear_allowance is not None else None,
+                "sum p ds = d_k / (2 A lambda_min) F_RMC x (Archard's wear load)",
+                details=details,
+            )
+        ]
+    depth = re_.archard_wear(r.wear_rate, 1.0, pressure_distance)
+    return [
+        ComponentDriver(
+            "rod_end_wear",
+            depth,
+            r.wear_allowance,
+            "m",
+            ("mission", "profiles"),
+            ("rod_end", "wear_allowance") if r.wear_allowance is not None else None,
+            "h = k sum p ds <= h_allowed, sum p ds = d_k / (2 A lambda_min) F_RMC x (Archard 1953)",
+            details=details,
+        )
+    ]
 
 
 def _housing(spec: Spec, load) -> list[ComponentDriver]:
@@ -494,6 +547,7 @@ def analyse_components(spec: Spec, dynamics=None, kinematics=None, reduction=Non
         drivers += _screw(spec, speed, load)
         drivers += _rod_end(spec, load, kinematics)
         drivers += _housing(spec, load)
+        drivers += _rod_end_wear(spec, kinematics, reduction)
         drivers += _housing_fatigue(spec, reduction)
     drivers += _power_electronics(spec, speed, load)
     drivers += _thermal_cycling(spec, reduction)

@@ -415,6 +415,60 @@ class ThermalCycling(Rule):
         )
 
 
+class RodEndWear(Rule):
+    """The rod end's Archard wear over the life is above its free-play allowance (``--deep``; paper section 2).
+
+    Why: a sliding mechanism's "gradual degradation refers to an amount of wear leading to
+    unacceptable free play". Archard's law gives the worn depth h = k sum p ds: the liner's
+    specific wear rate ``rod_end.wear_rate`` times the wear load, the mean pressure F / A
+    (``transmission.rod_end_area``) over the ball's sliding distance d_k / 2 per radian of the
+    rod end's rotation. The rotation is the mission's travelled distance (the reduction's) through
+    the mechanism's least ratio (on the safe side), and the load's mean over it is bounded by the
+    root mean cube F_RMC. The depth must stay under ``rod_end.wear_allowance``.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          hinge: {travel: [-25 deg, 20 deg]}
+        transmission: {rod_end_area: 300 mm^2, rod_end_max_pressure: 150 MPa}
+        rod_end: {ball_diameter: 30 mm, friction_coefficient: 0.1, wear_rate: 1e-15 m^3/(N*m),
+                  wear_allowance: 0.1 mm}
+        kinematics:
+          three_bar: {hinge_range: [-25 deg, 20 deg], arm: 80 mm, arm_angle: 90 deg, actuator_pivot: [-350 mm, 40 mm]}
+        mission:
+          profiles:
+            - id: flight
+              file: profiles/aileron-flight.csv.gz
+              count: 20000
+              columns: {time: t, position: beta, load: moment}
+              units: {position: deg, load: N*m}
+              adapt: {dynamics: false}
+    """
+
+    code, name, level, stage = "EMA-CMP-012", "components.rod-end-wear", "error", "deep"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        r = ctx.spec.rod_end
+        if r is None or r.wear_rate is None or r.wear_allowance is None:
+            return
+        result = deep_components(ctx)
+        d = result.get("rod_end_wear") if result else None
+        if d is None or d.capacity is None or d.passed:
+            return
+        yield self.at(
+            ctx,
+            d.capacity_path,
+            f"over the life the ball slides {number(d.detail('sliding') / 1e3)} km (the mission's distance through "
+            f"the least ratio {number(d.detail('ratio') * 1e3)} mm/rad) under a wear load of "
+            f"{number(d.detail('pressure_distance') / 1e6)} MPa*m: Archard's depth {number(d.demand * 1e3)} mm, above "
+            f"rod_end.wear_allowance {number(d.capacity * 1e3)} mm; margin {100 * d.margin:.1f} %",
+            value=d.demand,
+            limit=d.capacity,
+            unit="m",
+        )
+
+
 class LinearComponentOnRotary(Rule):
     """A screw, rod end or housing section on a rotary actuator (their loads are forces of a linear one).
 

@@ -30,14 +30,20 @@ def _shown(si: float, unit: str) -> str:
         return f"{_g(si / 1e6)} MPa"
     if unit == "K":
         return f"{_g(si - 273.15)} °C"
-    if unit in ("N", "N*m"):
+    if unit in ("N", "N*m", "m"):
         return show(si, unit)
+    if unit == "Pa*m":
+        return f"{_g(si / 1e6)} MPa·m"
+    if unit == "m^2/N":
+        return f"{_g(si)} m³/(N·m)"
     return f"{_g(si)} {unit}"
 
 
 def _figure(si: float, unit: str) -> str:
     if unit == "K":  # a temperature rise
         return f"{_g(si)} K"
+    if unit == "m":
+        return f"{_g(si * 1e3)} mm"
     return _g(si) if unit == "-" else _shown(si, unit)
 
 
@@ -138,6 +144,40 @@ def _rod_end_heating(b, d):
             f"{_g(d.capacity)} K; {_margin(d)}."
         )
     return "ROD-END-HEAT", text, value, unit, "rod-end transient temperature", why
+
+
+def _rod_end_wear(b, d):
+    r = b.spec.rod_end
+    sliding, wear_load = d.detail("sliding"), d.detail("pressure_distance")
+    if d.unit == "m":
+        text = (
+            f"The rod end shall gain at most {show(r.wear_allowance, 'm')} of free play by wear over the life."
+            if r.wear_allowance is not None
+            else f"The rod end shall accept {show(d.demand, 'm')} of wear over the life without unacceptable free play."
+        )
+        value, unit = (r.wear_allowance if r.wear_allowance is not None else d.demand), "m"
+        bound = "at most" if r.wear_allowance is not None else "at least"
+    elif r.wear_allowance is not None:
+        text = (
+            f"The rod end's liner shall have a specific wear rate of at most "
+            f"{_g(r.wear_allowance / wear_load)} m³/(N·m): {show(r.wear_allowance, 'm')} of free play over the life "
+            f"under a wear load of {_g(wear_load / 1e6)} MPa·m ({_g(sliding / 1e3)} km of sliding)."
+        )
+        value, unit, bound = r.wear_allowance / wear_load, "m^2/N", "at most"
+    else:
+        text = (
+            f"The rod end shall take a wear load of {_g(wear_load / 1e6)} MPa·m over the life "
+            f"({_g(sliding / 1e3)} km of sliding at the ball) without unacceptable free play."
+        )
+        value, unit, bound = wear_load, "Pa*m", "at least"
+    why = (
+        "Sliding mechanisms: gradual wear leading to free play (paper section 2); Archard's law, the pressure on the "
+        "projected area times the sliding at the ball, the mission's distance through the least ratio of the "
+        "mechanism, its mean load bounded by F_RMC."
+    )
+    if d.unit == "m" and d.capacity is not None:
+        why += f" Stated liner: {_g(d.demand * 1e3)} mm worn; {_margin(d)}."
+    return "ROD-END-WEAR", text, value, unit, "rod-end wear", why, bound
 
 
 def _housing_stress(b, d):
@@ -277,6 +317,7 @@ _BUILD = {
     "screw_dn": _screw_dn,
     "screw_buckling": _screw_buckling,
     "rod_end_heating": _rod_end_heating,
+    "rod_end_wear": _rod_end_wear,
     "housing_stress": _housing_stress,
     "housing_fatigue": _housing_fatigue,
     "pe_voltage": _pe_voltage,

@@ -561,6 +561,14 @@ class RodEnd(_Section):
     ambient_temperature: quantity(u.TEMPERATURE, gt=0) | None = Field(
         None, description="Temperature the transient starts from; default thermal.ambient_temperature. [K]"
     )
+    wear_rate: quantity(u.WEAR_RATE, gt=0) | None = Field(
+        None,
+        description="Specific wear rate k of the liner (Archard: worn depth h = k p s), e.g. 1e-15 m^3/(N*m) "
+        "for a PTFE fabric liner. [m^2/N]",
+    )
+    wear_allowance: quantity(u.LENGTH, gt=0) | None = Field(
+        None, description="Free play the rod end may gain by wear over the life (its worn depth). [m]"
+    )
 
     @model_validator(mode="after")
     def _pairs(self) -> Self:
