@@ -16,6 +16,7 @@ from emaspec.analyses.constraints import path_text
 from emaspec.report.citations import ASTM_E1049, CIPS_2008, ISO_3408_5, ISO_12240_1, LESIT
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.model import Section, Table
+from emaspec.spec import ids
 
 RPM = 2.0 * math.pi / 60.0  # [rad/s] per rpm
 
@@ -48,7 +49,7 @@ def _figure(si: float, unit: str) -> str:
 
 
 def _id(b, tag: str) -> str:
-    return f"{b.spec.actuator.id}-CMP-{tag}"
+    return ids.component_id(b.spec, tag)
 
 
 def _margin(d) -> str:

@@ -15,6 +15,9 @@ add). Derived identifiers are the actuator id and a readable form of the spec pa
   ``-TRN-ROD-END``): the part limits against the transient load; the rolling screw's dynamic
   load rating the mission's life needs (root mean cube load, emaspec.report.spectra) ->
   ``AIL-01-TRN-DYNAMIC-LOAD``;
+- the component design drivers of paper section 2 -> ``AIL-01-CMP-SCREW-SPEED`` (``-SCREW-DN``,
+  ``-SCREW-BUCKLING``, ``-ROD-END-HEAT``, ``-ROD-END-WEAR``, ``-HOUSING-STRESS``, ``-HOUSING-FATIGUE``,
+  ``-PE-VOLTAGE``, ``-PE-CURRENT``, ``-PE-CYCLING``, ``-PE-FREQUENCY``), whether derived or checked;
 - ``endurance.life_flights`` -> ``AIL-01-LIFE-FLIGHTS``; the mission's equivalent profiles ->
   ``AIL-01-MIS-FATIGUE`` and ``AIL-01-MIS-THERMAL`` (or ``mission.equivalents.sine_id``/``step_id``).
 
@@ -115,6 +118,27 @@ def dynamic_load_id(spec: Spec) -> str:
     return f"{spec.actuator.id}-TRN-DYNAMIC-LOAD"
 
 
+# the component design drivers of paper section 2 (emaspec.report.components) and the section each is about
+COMPONENT_TAGS = {
+    "SCREW-SPEED": ("screw",),
+    "SCREW-DN": ("screw",),
+    "SCREW-BUCKLING": ("screw",),
+    "ROD-END-HEAT": ("rod_end",),
+    "ROD-END-WEAR": ("rod_end",),
+    "HOUSING-STRESS": ("housing",),
+    "HOUSING-FATIGUE": ("housing",),
+    "PE-VOLTAGE": ("power_electronics",),
+    "PE-CURRENT": ("power_electronics",),
+    "PE-CYCLING": ("power_electronics",),
+    "PE-FREQUENCY": ("power_electronics",),
+}
+
+
+def component_id(spec: Spec, tag: str) -> str:
+    """A component design driver (``tag`` of COMPONENT_TAGS) as a requirement: ``AIL-01-CMP-SCREW-SPEED``."""
+    return f"{spec.actuator.id}-CMP-{tag}"
+
+
 def requirement_ids(spec: Spec) -> Iterator[RequirementId]:
     """Every identifier the document of ``spec`` can carry, in spec order (derived ones included)."""
     d = spec.dynamics
@@ -154,3 +178,5 @@ def requirement_ids(spec: Spec) -> Iterator[RequirementId]:
             given = getattr(spec.mission.equivalents, f"{what}_id") is not None
             yield RequirementId(path, mission_id(spec, what), given, path)
         yield RequirementId(("mission", "profiles"), dynamic_load_id(spec), False, ("mission", "profiles"))
+    for tag, path in COMPONENT_TAGS.items():
+        yield RequirementId(path, component_id(spec, tag), False, path)
