@@ -126,6 +126,7 @@ thermal:
   rest_share: 50 %              # on-ground preparation, paper 4.6.2
   ambient_temperature: 70 degC  # hot-day operating temperature outside the pressurised zone
   resistance: 2.5 K/W           # winding to ambient: 0.9 N*m nominal = 9 A, 40.5 W, 101 K rise (class F)
+  transient_duration: 20 s      # the most severe transient: the stall load driven from rest (a jammed neighbour surface)
 
 endurance:
   life_flights: 20000

@@ -27,6 +27,9 @@ Where the component is not stated the demand is still the requirement the suppli
 - pe_cycling (with a reduced mission): the junction cycles of the mission's load spectrum through
   the stated module losses and Foster network, cycles to failure by CIPS 2008 or LESIT, summed by
   Palmgren-Miner against ``power_electronics.max_damage``; without them, the spectrum of current cycles;
+- coil_transient: the winding's temperature after the transient maximum load driven for
+  ``thermal.transient_duration`` from rest at the ambient, through the spec's thermal model, against
+  the insulation limit (the mission's own heating is EMA-THM-002's);
 - pe_frequency: min_frequency_ratio times the electrical frequency p omega / (2 pi) at the motor
   speed the largest output speed needs, against the switching frequency.
 
@@ -470,6 +473,62 @@ def _thermal_cycling(spec: Spec, reduction) -> list[ComponentDriver]:
     ]
 
 
+def _winding_model(spec: Spec):
+    """The spec's own winding thermal model (paper eq 21-22), or None."""
+    from emaspec.physics import thermal
+
+    th = spec.thermal
+    if th is None:
+        return None
+    if th.model == "one_body":
+        return thermal.one_body(th.time_constant)
+    if th.time_constant is not None:
+        return thermal.two_body(th.time_constant, th.k_R, th.k_C)
+    return thermal.two_body_rc(th.R1, th.R2, th.C1, th.C2)
+
+
+def _coil_transient(spec: Spec, load) -> list[ComponentDriver]:
+    """The winding's temperature at the end of the most severe transient (paper section 2, electric motor).
+
+    The transient maximum load driven (T = F k / eta) for ``thermal.transient_duration`` from rest at
+    the ambient: copper losses P = R I^2, I = T / K_m, through the stated thermal model,
+    T_w = T_amb + R_th P s(t_d), s the model's unit step response (emaspec.physics.thermal).
+    """
+    from emaspec.analyses.motor import thermal_resistance, winding_limit
+    from emaspec.physics import thermal
+
+    th, m = spec.thermal, spec.motor
+    if th is None or th.transient_duration is None or m is None or load is None:
+        return []
+    k, limit, r_th = output_ratio(spec), winding_limit(spec), thermal_resistance(spec)
+    if k is None or None in (m.torque_constant, m.winding_resistance, th.ambient_temperature, r_th):
+        return []
+    eta, _ = efficiency(spec)
+    torque = motor_phys.motor_torque(load.value, k, eta)
+    losses = motor_phys.copper_losses(torque, m.torque_constant, m.winding_resistance)
+    share = float(thermal.step_response(_winding_model(spec), th.transient_duration))
+    rise = r_th * losses * share
+    return [
+        ComponentDriver(
+            "coil_transient",
+            rise,
+            limit.value - th.ambient_temperature if limit else None,
+            "K",
+            load.source,
+            limit.path if limit else None,
+            "T_w - T_amb = R_th R I^2 s(t_d) <= T_limit - T_amb, I = T / K_m, T = F k / eta (paper eq 2, eq 21-22)",
+            details=(
+                ("torque", torque, "N*m"),
+                ("losses", losses, "W"),
+                ("duration", th.transient_duration, "s"),
+                ("share", share, "-"),
+                ("temperature", th.ambient_temperature + rise, "K"),
+                ("ambient", th.ambient_temperature, "K"),
+            ),
+        )
+    ]
+
+
 def motor_speed_needed(spec: Spec, speed: Demand | None) -> float | None:
     """The motor speed [rad/s] the largest output speed needs (omega = V / k), or None."""
     k = output_ratio(spec)
@@ -551,5 +610,6 @@ def analyse_components(spec: Spec, dynamics=None, kinematics=None, reduction=Non
         drivers += _housing_fatigue(spec, reduction)
     drivers += _power_electronics(spec, speed, load)
     drivers += _thermal_cycling(spec, reduction)
+    drivers += _coil_transient(spec, load)
     drivers = [d for d in drivers if math.isfinite(d.demand)]
     return ComponentsResult(tuple(drivers)) if drivers else None

@@ -469,6 +469,43 @@ class RodEndWear(Rule):
         )
 
 
+class CoilTransient(Rule):
+    """The motor coil's temperature after the most severe transient is above its insulation limit (paper section 2).
+
+    Why: "transient temperature of the coil should not exceed insulator limit". The transient is the
+    transient maximum load (as EMA-TRN-001) driven for ``thermal.transient_duration`` from rest at
+    ``thermal.ambient_temperature``: the motor torque F k / eta, the copper losses R I^2
+    (I = T / K_m, paper eq 2), through the spec's winding model (one or two bodies, paper eq 21-22)
+    and its resistance R_th. The limit is ``max_winding_temperature`` or the insulation class's
+    (IEC 60085 less the IEC 60034-1 hot-spot allowance). The mission's own heating, from its
+    equivalent stall step, is EMA-THM-002's.
+
+    Failing example:
+        emaspec: 1
+        actuator: {id: A, name: Aileron, motion: linear}
+        limits:
+          actuator: {max_load: 28 kN}
+        motor: {torque_constant: 0.1 N*m/A, winding_resistance: 0.5 ohm, insulation_class: F}
+        transmission: {screw_pitch: 5 mm, reducer_ratio: 12, efficiency: 90 %}
+        thermal: {model: one_body, time_constant: 15 min, ambient_temperature: 70 degC, resistance: 2.5 K/W,
+                  transient_duration: 10 min}
+    """
+
+    code, name, level, stage = "EMA-CMP-013", "components.coil-transient", "error", "analysis"
+
+    def check(self, ctx: CheckContext) -> Iterator[Finding]:
+        def lead(d, source):
+            return (
+                f"driving the transient load of {source} for {number(d.detail('duration'))} s from rest "
+                f"({number(d.detail('torque'))} N*m, {number(d.detail('losses'))} W of copper losses) takes the "
+                f"winding to {shown(d.detail('temperature'), 'K')}, above its limit "
+                f"{shown(d.detail('ambient') + d.capacity, 'K')} (a rise of {number(d.demand)} K for "
+                f"{number(d.capacity)} K)"
+            )
+
+        yield from _failing(type(self), ctx, "coil_transient", lead)
+
+
 class LinearComponentOnRotary(Rule):
     """A screw, rod end or housing section on a rotary actuator (their loads are forces of a linear one).
 

@@ -114,7 +114,9 @@ class MotorDataUnused(Rule):
     (``thermal.resistance``, or ``R1`` and ``R2``) and the copper losses; the continuous
     duty (``motor.nominal_torque``, the losses, the temperature) comes from the reduced
     mission, so it needs ``mission`` and a way to reflect the load to the motor (the screw
-    lead of a linear actuator). The finding names what is missing.
+    lead of a linear actuator); the losses and the temperature serve the most severe transient
+    too (``thermal.transient_duration``, EMA-CMP-013), which needs no mission. The finding names
+    what is missing.
 
     Failing example:
         emaspec: 1
@@ -133,7 +135,11 @@ class MotorDataUnused(Rule):
         duty = [] if spec.mission else ["mission"]
         if not reflect:
             duty.append("transmission.screw_pitch")
-        losses = duty + (["motor.torque_constant"] if m is None or m.torque_constant is None else [])
+        # the copper losses and the winding temperature also serve the most severe transient (EMA-CMP-013)
+        transient = th is not None and th.transient_duration is not None
+        heat = [] if spec.mission or transient else ["mission"]
+        heat += [] if reflect else ["transmission.screw_pitch"]
+        losses = heat + (["motor.torque_constant"] if m is None or m.torque_constant is None else [])
         losses += ["motor.winding_resistance"] if m is None or m.winding_resistance is None else []
         has_rth = th is not None and (th.resistance is not None or th.R1 is not None)
         has_limit = m is not None and (m.insulation_class is not None or m.max_winding_temperature is not None)
@@ -147,7 +153,7 @@ class MotorDataUnused(Rule):
             for key in ("insulation_class", "max_winding_temperature"):
                 if getattr(m, key) is not None:
                     given.append((("motor", key), temperature, "the winding temperature"))
-        for key in ("ambient_temperature", "resistance"):
+        for key in ("ambient_temperature", "resistance", "transient_duration"):
             if th is not None and getattr(th, key) is not None:
                 given.append((("thermal", key), temperature, "the winding temperature"))
         for path, missing, what in given:

@@ -238,6 +238,25 @@ def _housing_fatigue(b, d):
     return "HOUSING-FATIGUE", text, value, unit, "housing fatigue", why, bound
 
 
+def _coil_transient(b, d):
+    duration = d.detail("duration")
+    limit_k = d.detail("ambient") + d.capacity if d.capacity is not None else None
+    limit = f" of at most {_shown(limit_k, 'K')}" if limit_k is not None else ""
+    text = (
+        f"The motor winding shall keep a temperature{limit} while the actuator drives its transient maximum load "
+        f"for {_g(duration)} s from rest at the ambient temperature (the most severe transient)."
+    )
+    why = (
+        "Electric motor: the coil's transient temperature shall not exceed the insulation's limit (paper section "
+        f"2). The load is {path_text(d.source)}: {_g(d.detail('torque'))} N·m at the motor, "
+        f"{_g(d.detail('losses'))} W of copper losses through the spec's thermal model (paper eq 21-22), which "
+        f"gives {_shown(d.detail('temperature'), 'K')} (a rise of {_g(d.demand)} K)"
+    )
+    why += f"; {_margin(d)}." if d.capacity is not None else "."
+    value = limit_k if limit_k is not None else d.detail("temperature")
+    return "COIL-TRANSIENT", text, value, "K", "winding transient temperature", why, "at most"
+
+
 def _pe_voltage(b, d):
     text = (
         f"The power modules shall block at least {_g(d.demand)} V: the DC bus of {_g(d.detail('bus'))} V with its "
@@ -321,6 +340,7 @@ _BUILD = {
     "rod_end_wear": _rod_end_wear,
     "housing_stress": _housing_stress,
     "housing_fatigue": _housing_fatigue,
+    "coil_transient": _coil_transient,
     "pe_voltage": _pe_voltage,
     "pe_current": _pe_current,
     "pe_cycling": _pe_cycling,

@@ -17,7 +17,7 @@ add). Derived identifiers are the actuator id and a readable form of the spec pa
   ``AIL-01-TRN-DYNAMIC-LOAD``;
 - the component design drivers of paper section 2 -> ``AIL-01-CMP-SCREW-SPEED`` (``-SCREW-DN``,
   ``-SCREW-BUCKLING``, ``-ROD-END-HEAT``, ``-ROD-END-WEAR``, ``-HOUSING-STRESS``, ``-HOUSING-FATIGUE``,
-  ``-PE-VOLTAGE``, ``-PE-CURRENT``, ``-PE-CYCLING``, ``-PE-FREQUENCY``), whether derived or checked;
+  ``-PE-VOLTAGE``, ``-PE-CURRENT``, ``-PE-CYCLING``, ``-PE-FREQUENCY``, ``-COIL-TRANSIENT``), derived or checked;
 - ``endurance.life_flights`` -> ``AIL-01-LIFE-FLIGHTS``; the mission's equivalent profiles ->
   ``AIL-01-MIS-FATIGUE`` and ``AIL-01-MIS-THERMAL`` (or ``mission.equivalents.sine_id``/``step_id``).
 
@@ -131,6 +131,7 @@ COMPONENT_TAGS = {
     "PE-CURRENT": ("power_electronics",),
     "PE-CYCLING": ("power_electronics",),
     "PE-FREQUENCY": ("power_electronics",),
+    "COIL-TRANSIENT": ("thermal", "transient_duration"),
 }
 
 

@@ -741,6 +741,11 @@ class Thermal(_Section):
         description="Start each flight cold, or from the periodic state of repeated flights with their rest; "
         "default periodic when rest_time or rest_share is stated (a rest only matters between flights), else cold.",
     )
+    transient_duration: quantity(u.TIME, gt=0, le=MAX_STEP_DURATION) | None = Field(
+        None,
+        description="Duration of the most severe transient: the transient maximum load driven from rest at the "
+        "ambient temperature, for the coil's transient temperature against its insulation (EMA-CMP-013). [s]",
+    )
 
     @model_validator(mode="after")
     def _parameters_complete(self) -> Self:

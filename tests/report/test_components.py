@@ -105,3 +105,24 @@ def test_a_rotary_actuator_refuses_the_linear_sections(tmp_path, section):
     path.write_text(f"emaspec: 1\nactuator: {{id: R, name: Rudder, motion: rotary}}\n{section}: {body}\n")
     report = check_file(path, CheckOptions(use_config=False))
     assert [(f.code, f.line) for f in report.findings if f.code == "EMA-CMP-009"] == [("EMA-CMP-009", 3)]
+
+
+def test_coil_transient_by_hand(tmp_path):
+    from emaspec.analyses.components import analyse_components
+    from emaspec.checks.loading import load_spec
+
+    # 28 kN driven through 5 mm / 12 at 90 %: 2.063 N*m, 20.63 A, 0.5 ohm: 212.8 W; one body of 900 s for
+    # 600 s: 1 - exp(-2/3) = 0.48658; 2.5 K/W * 212.8 W * 0.48658 = 258.9 K (tolerance: 4 digits of the hand
+    # figures); the class F limit 145 degC leaves 75 K from 70 degC
+    path = tmp_path / "c.yaml"
+    path.write_text(
+        BASE.replace(
+            "motor: {torque_constant: 0.1 N*m/A, max_voltage: 270 V}",
+            "motor: {torque_constant: 0.1 N*m/A, winding_resistance: 0.5 ohm, insulation_class: F}",
+        )
+        + "thermal: {model: one_body, time_constant: 15 min, ambient_temperature: 70 degC, resistance: 2.5 K/W,\n"
+        "          transient_duration: 10 min}\n"
+    )
+    d = analyse_components(load_spec(path).spec).get("coil_transient")
+    assert d.demand == pytest.approx(258.9, rel=2e-4)
+    assert d.capacity == pytest.approx(75.0)
