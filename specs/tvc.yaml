@@ -26,9 +26,8 @@ dynamics:
     - {from: 0 deg, to: 1.0 deg, response_time: 0.15 s, overshoot: 9 %}
     - {from: 1 deg, to: 4.5 deg, response_time: 0.38 s, overshoot: 6 %}
     - {from: 0 deg, to: 5.5 deg, response_time: 0.571 s, overshoot: 5 %}
-power_electronics:              # not in the paper's tables: a 270 V drive of a direct-drive TVC actuator
+power_electronics:              # not in the paper's tables: the 270 V drive of the TVC actuator
   bus_voltage: 270 V
-  bus_overshoot: 20 %
+  bus_overshoot: 20 %           # commutation spikes and the energy the nozzle's load regenerates
   breakdown_voltage: 600 V
-  switching_frequency: 20 kHz
-  pole_pairs: 8                 # a torque motor driving the nozzle at the dynamics' largest speed
+  # no motor or reducer in the paper's TVC tables: the current and the switching frequency need them

@@ -88,8 +88,9 @@ def test_strictdoc_imports_every_requirement_and_heading(shipped, tmp_path):
 
 
 def test_revision_2_changes_only_the_changed_requirement(tmp_path):
-    # the aileron with a faster actuator speed: only that requirement's text changes; every other
-    # requirement, its text and its place come through the same
+    # the aileron with a faster actuator speed: only that requirement's text changes, and those of the
+    # component drivers derived from it (the screw speed, the nut's d·n, the switching frequency:
+    # issue 22); every other requirement, its text and its place come through the same
     shutil.copytree(SPECS, tmp_path / "specs")
     spec = tmp_path / "specs" / "aileron.yaml"
     _, rev1 = build(spec)
@@ -103,5 +104,5 @@ def test_revision_2_changes_only_the_changed_requirement(tmp_path):
     b = _requirements(_import(rev2, tmp_path, "rev2"))
     assert list(a) == list(b)
     changed = {uid for uid in a if (_text(a[uid]), a[uid].context.ng_level) != (_text(b[uid]), b[uid].context.ng_level)}
-    assert changed == {"AIL-01-SPEED"}
+    assert changed == {"AIL-01-SPEED", "AIL-01-CMP-SCREW-SPEED", "AIL-01-CMP-SCREW-DN", "AIL-01-CMP-PE-FREQUENCY"}
     assert "75 mm/s" in _text(b["AIL-01-SPEED"])
