@@ -4,6 +4,7 @@ sample step of 10^6 s."""
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -70,7 +71,7 @@ def test_a_hinge_moment_all_zero_or_subnormal(tmp_path, load, said):
     assert ("EMA-MIS-006" in check.stdout) == (said is not None) and (said is None or said in check.stdout)
     assert "least-torque" not in check.stdout
     reduce = _run("reduce", "--no-config", str(spec), "-o", str(tmp_path / "r.yaml"), cwd=tmp_path)
-    assert reduce.returncode == 0 and reduce.stderr == ""
+    assert reduce.returncode == 0 and reduce.stderr == f"wrote {tmp_path / 'r.yaml'}\n"  # and no warning
     assert "torque_margin: null" in (tmp_path / "r.yaml").read_text()
 
 
@@ -89,7 +90,7 @@ def test_a_position_that_never_moves_warns_nothing_on_stderr(tmp_path):
     assert _run("check", "--deep", "--strict", "--no-config", str(spec), cwd=tmp_path).returncode == 1
     out = tmp_path / "r.yaml"
     reduce = _run("reduce", "--no-config", str(spec), "-o", str(out), cwd=tmp_path)
-    assert reduce.returncode == 0 and reduce.stderr == ""
+    assert reduce.returncode == 0 and reduce.stderr == f"wrote {out}\n"  # and no warning
     text = out.read_text()
     # undefined for a still record, and said so as nothing: no sine (zero damage), no least-torque ratio
     assert "equivalent_sine: null" in text and "least_torque_ratio: null" in text and "stroke_used: 0.0" in text
@@ -140,7 +141,8 @@ def test_a_zero_load_renders_with_a_stated_dynamic_load_rating(tmp_path):
     spec = _case(tmp_path, T, MOVING, np.zeros(T.size), rated)
     out = tmp_path / "doc.md"
     run = _run("render", "--no-config", str(spec), "-o", str(out), cwd=tmp_path)
-    assert run.returncode == 0 and run.stderr == f"wrote {out}\n"
+    assert run.returncode == 0  # the summary counts the document, its figures and test profiles
+    assert re.fullmatch(rf"wrote \d+ files to {re.escape(str(tmp_path))}/: 1 document x 1 format, .+\n", run.stderr)
     assert "of at least 0 N" in out.read_text()
     (tmp_path / "b").mkdir()
     other = _case(tmp_path / "b", T, MOVING, 1000.0 * np.sin(3 * T), rated)
