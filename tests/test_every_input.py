@@ -70,6 +70,20 @@ def _eq(data) -> dict:
 
 # Fields the aileron does not set: a valid value each, and the keys it replaces (alternatives).
 ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
+    # the component drivers of paper section 2 (emaspec.analyses.components): defaults the aileron keeps
+    ("screw", "youngs_modulus"): ("200 GPa", ()),
+    ("screw", "density"): ("7800 kg/m^3", ()),
+    ("screw", "speed_factor"): ("70 %", ()),
+    ("screw", "buckling_safety_factor"): (2.5, ()),
+    ("rod_end", "transient_swing"): ("30 deg", ()),
+    ("rod_end", "ambient_temperature"): ("60 degC", ()),
+    ("housing", "max_damage"): (0.5, ()),
+    ("power_electronics", "bus_voltage"): ("300 V", ()),
+    ("power_electronics", "min_frequency_ratio"): (15, ()),
+    ("power_electronics", "coolant_temperature"): ("90 degC", ()),
+    ("power_electronics", "heating_time"): ("3 s", ()),
+    ("power_electronics", "lifetime_model"): ("LESIT", ()),
+    ("power_electronics", "max_damage"): (0.5, ()),
     ("ignore",): (["EMA-ARC-003"], ()),
     ("dynamics", "damping"): (0.8, ()),
     ("dynamics", "harmonic", "bands", "*", "phase", "max"): ("10 deg", ()),
@@ -183,6 +197,18 @@ def _rotary(data):
         data.pop(section)
     data["limits"].pop("actuator")
     _at_hinge(data)
+
+
+@_override(("power_electronics", "foster_resistances"))
+def _foster_resistances(data):
+    # the module's network twice as resistive: the junction swings twice as far
+    data["power_electronics"]["foster_resistances"] = ["0.1 K/W", "0.5 K/W", "0.8 K/W"]
+
+
+@_override(("power_electronics", "foster_time_constants"))
+def _foster_time_constants(data):
+    # a slower last cell: less of its resistance is reached at the heating time
+    data["power_electronics"]["foster_time_constants"] = ["2 ms", "50 ms", "2 s"]
 
 
 @_override(("thermal", "model"))

@@ -62,8 +62,38 @@ IEC_60068_1 = Citable(
     "atmospheric conditions for measurements and tests)",
 )
 
+ISO_12240_1 = Citable(
+    "ISO 12240-1",
+    "Standard",
+    "ISO 12240-1:1998, Spherical plain bearings — Part 1: Radial spherical plain bearings (first edition, 1998)",
+)
+CIPS_2008 = Citable(
+    "CIPS 2008",
+    "Method",
+    'R. Bayerer, T. Herrmann, T. Licht, J. Lutz, M. Feller, "Model for power cycling lifetime of IGBT modules - '
+    'various factors influencing lifetime", 5th International Conference on Integrated Power Electronics Systems '
+    "(CIPS 2008), Nuremberg, March 2008",
+)
+LESIT = Citable(
+    "LESIT",
+    "Method",
+    'M. Held, P. Jacob, G. Nicoletti, P. Scacco, M.-H. Poech, "Fast power cycling test for IGBT modules in '
+    'traction application", Proceedings of the International Conference on Power Electronics and Drive '
+    "Systems (PEDS), 1997, pp. 425-430 (the LESIT power-cycling lifetime fit)",
+)
+
 # in the order section 2 lists them
-REGISTRY: tuple[Citable, ...] = (PAPER, ISO_3408_5, ASTM_E1049, IEC_60085, IEC_60034_1, IEC_60068_1)
+REGISTRY: tuple[Citable, ...] = (
+    PAPER,
+    ISO_3408_5,
+    ISO_12240_1,
+    CIPS_2008,
+    LESIT,
+    ASTM_E1049,
+    IEC_60085,
+    IEC_60034_1,
+    IEC_60068_1,
+)
 
 
 def cited(texts) -> tuple[Citable, ...]:

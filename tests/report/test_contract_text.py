@@ -52,9 +52,11 @@ def test_every_standard_the_text_names_is_listed_with_its_edition_and_only_those
                 assert re.search(r":(19|20)\d\d,|\(reapproved (19|20)\d\d\)", ident), ident
     # the TVC cites one standard: the atmospheric conditions its tests are made at (section 4)
     assert {STANDARD.match(s).group(0) for k, s in listed(docs["tvc"]) if k == "Standard"} == {"IEC 60068-1"}
-    assert [k for k, _ in listed(docs["aileron"]) if k == "Standard"] == ["Standard"] * 5
+    # the rod end's friction moment (issue 22's component drivers) cites ISO 12240-1
+    assert [k for k, _ in listed(docs["aileron"]) if k == "Standard"] == ["Standard"] * 6
     assert {STANDARD.match(s).group(0) for k, s in listed(docs["aileron"]) if k == "Standard"} == {
         "ISO 3408-5",
+        "ISO 12240-1",
         "ASTM E1049-85",
         "IEC 60085",
         "IEC 60034-1",
@@ -95,13 +97,14 @@ def test_the_scope_is_the_specs_own(docs, tmp_path):
     assert scope(docs["tvc"]) == [
         "This specification states the requirements of the Thrust vector control actuator (TVC-01), a rotary "
         "electromechanical actuator, for its supplier. It is issued by Example launcher programme.",
-        "Its requirements (section 3) cover dynamic performance (3.1) and transient limits (3.2).",
+        "Its requirements (section 3) cover dynamic performance (3.1), transient limits (3.2) and component "
+        "design drivers (3.3).",
         "It was compiled by emaspec from the requirement spec tvc.yaml.",
     ]
     ail = scope(docs["aileron"])
     assert ail[2] == (
         "Its requirements (section 3) cover interfaces and kinematics (3.1), dynamic performance (3.2), "
-        "transient limits (3.3), mission profiles (3.4) and endurance (3.5)."
+        "transient limits (3.3), component design drivers (3.4), mission profiles (3.5) and endurance (3.6)."
     )
     assert ail[3] == (
         "It was compiled by emaspec from the requirement spec aileron.yaml; its recorded mission profiles enter "
@@ -231,9 +234,11 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
     # Table 7 is the transient limits' margins of the dynamic requirements at the normative pair
     for caption in (
         "**Table 7 — Margins of the dynamic requirements at the normative speed and acceleration (informative)**",
-        "**Table 10 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 85) "
+        # the component drivers' table (issue 22) follows it, before the mission's
+        "**Table 8 — Component design drivers against the stated components (informative)**",
+        "**Table 11 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 85) "
         "(informative)**",
-        "**Table 11 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
+        "**Table 12 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
         "needs (informative)**",
         "**Table 6 — Derived figures (informative)**",
         "**Table 4 — Harmonic performance, demand amplitude 0.1 mm**",
@@ -243,8 +248,8 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
     # ReqIF: the same caption, in the table's XHTML (where StrictDoc keeps its characters) and as the
     # object's LONG-NAME; its identifier (from the title) does not move
     reqif = outputs_for(docs["aileron"], "aileron", "reqif", None)["aileron.reqif"].decode()
-    assert "<xhtml:caption>Table 8 — Mission extremes at the actuator (informative)</xhtml:caption>" in reqif
-    assert 'LONG-NAME="Table 8 — Mission extremes at the actuator (informative)"' in reqif
+    assert "<xhtml:caption>Table 9 — Mission extremes at the actuator (informative)</xhtml:caption>" in reqif
+    assert 'LONG-NAME="Table 9 — Mission extremes at the actuator (informative)"' in reqif
 
 
 def test_every_figure_is_marked_informative():
