@@ -23,10 +23,24 @@ further configuration; and the service there must greet as a Dask scheduler does
 HANDSHAKE_TIMEOUT, before dask.distributed is handed the address (probe): Dask reads the
 length of the peer's first message from its first 8 bytes and allocates it, so a service
 that answers with other bytes made it ask for exabytes (MemoryError).
+
+A running cluster's workers must run this emaspec: before the first task, every worker
+answers with its identity (identity: emaspec's version, a digest of the package's files,
+Python's, numpy's, numba's and pyarrow's versions, any of which changes the numbers) and
+whether it sees the spec's folder at the same absolute path; a worker that differs stops
+the run before any work (UsageError naming the worker and what differs).
+
+A worker lost mid-run (killed, out of memory, its machine gone): the scheduler hands the
+file it was reducing to another worker (Dask's ``distributed.scheduler.allowed-failures``,
+3 by default), and since a file's result depends only on the file, the document is the
+serial one byte for byte. A file whose workers die more often than that is named and the
+run stops (exit 2, nothing written); so it does when no worker is left for NO_WORKER_TIMEOUT,
+or the scheduler is lost.
 """
 
 from __future__ import annotations
 
+import functools
 import os
 from collections import deque
 from collections.abc import Callable, Iterator
@@ -37,6 +51,9 @@ from emaspec.errors import EmaspecError, UsageError
 WINDOW_PER_WORKER = 2  # tasks in flight a worker: one running, one queued
 HANDSHAKE_TIMEOUT = 10.0  # [s] to connect to a running scheduler and read its greeting
 MAX_HANDSHAKE = 1 << 20  # [bytes] a scheduler's greeting is a small msgpack message (about 200 bytes)
+NO_WORKER_TIMEOUT = 120.0  # [s] a running cluster without a worker: the run stops
+POLL = 1.0  # [s] how often a wait on a task looks at the cluster's workers
+IDENTITY_TIMEOUT = 60.0  # [s] for every worker to answer the identity check (a cold worker imports numpy)
 ADDRESS_FORM = "tcp://HOST:PORT (or HOST:PORT)"
 
 
@@ -151,6 +168,115 @@ def probe(address: str, timeout: float | None = None) -> None:
         raise UsageError(f"{where}: not a Dask scheduler: its greeting is not Dask frames") from None
 
 
+PACKAGE_FILES = (".py", ".txt")  # what the package's digest covers: its code and the units' definitions
+
+
+@functools.cache
+def package_digest() -> str:
+    """sha256 (hex, 16 digits) of emaspec's own files: their paths and bytes, in sorted order.
+
+    Two installs of the same version with different code (an editable tree, a patched wheel)
+    differ here; ``__pycache__`` and templates (not read by a reduction) are not covered.
+    """
+    import hashlib
+
+    import emaspec
+
+    root = Path(emaspec.__file__).resolve().parent
+    h = hashlib.sha256()
+    for path in sorted(q for q in root.rglob("*") if q.suffix in PACKAGE_FILES and "__pycache__" not in q.parts):
+        h.update(path.relative_to(root).as_posix().encode() + b"\0")
+        h.update(path.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def identity(folder: str | None = None) -> dict:
+    """What a worker must share with the client: the versions that change a reduction's numbers and the
+    package's digest (package_digest); with ``folder``, whether that folder is a directory here."""
+    import sys
+    from importlib.metadata import PackageNotFoundError, version
+
+    import emaspec
+
+    def installed(name: str) -> str:
+        try:
+            return version(name)
+        except PackageNotFoundError:
+            return "not installed"
+
+    found = {
+        "emaspec": emaspec.__version__,
+        "digest": package_digest(),
+        "python": ".".join(map(str, sys.version_info[:3])),
+        **{name: installed(name) for name in ("numpy", "numba", "pyarrow")},
+    }
+    if folder is not None:
+        found["folder"] = os.path.isdir(folder)
+    return found
+
+
+# Sent to the workers by value (a module name no worker can import, so cloudpickle ships the code):
+# a worker without emaspec, or with one that has no identity(), still answers.
+_REMOTE_IDENTITY = """
+def remote_identity(folder):
+    import sys
+    try:
+        import emaspec
+    except ImportError as exc:
+        return {"emaspec": f"not importable ({exc})", "python": ".".join(map(str, sys.version_info[:3]))}
+    try:
+        from emaspec.reduction.parallel import identity
+    except ImportError:
+        return {"emaspec": getattr(emaspec, "__version__", "unknown"), "digest": "no identity()"}
+    return identity(folder)
+"""
+
+
+def _remote_identity():
+    namespace = {"__name__": "emaspec_worker_identity"}
+    exec(compile(_REMOTE_IDENTITY, "<emaspec identity>", "exec"), namespace)
+    fn = namespace["remote_identity"]
+    fn.__module__ = "emaspec_worker_identity"  # not importable: pickled by value
+    return fn
+
+
+def check_workers(client, folder: Path, address: str) -> None:
+    """Every worker of the cluster at ``address`` runs this emaspec and sees ``folder``; UsageError otherwise.
+
+    One line a differing worker (at most three named, then how many more), saying what differs.
+    """
+    mine = identity()
+    try:
+        answers = client.run(_remote_identity(), str(folder), on_error="return", wait=True)
+    except Exception as exc:  # the scheduler went away, a worker's comm failed
+        raise UsageError(f"--scheduler {address}: the workers did not answer the version check: {exc}") from None
+    if not answers:
+        raise UsageError(f"--scheduler {address}: the cluster has no worker (start one: dask worker {address})")
+    problems, why = [], set()
+    for worker, theirs in sorted(answers.items()):
+        if isinstance(theirs, BaseException):
+            problems.append(f"worker {worker}: the version check failed: {type(theirs).__name__}: {theirs}")
+            continue
+        differ = [
+            f"{key} {theirs.get(key, 'unknown')} (here {value})"
+            for key, value in mine.items()
+            if theirs.get(key) != value
+        ]
+        if differ:
+            problems.append(f"worker {worker} runs {', '.join(differ)}")
+            why.add("every worker needs the same emaspec (and numpy, numba, pyarrow, Python) as the client")
+        elif not theirs.get("folder"):
+            problems.append(f"worker {worker} does not see {folder}")
+            why.add("the workers read the files at the client's paths (a shared file system)")
+    if problems:
+        more = [f"and {len(problems) - 3} more"] if len(problems) > 3 else []
+        raise UsageError(f"--scheduler {address}: " + "; ".join(problems[:3] + more) + ": " + "; ".join(sorted(why)))
+
+
+def _address(workers: int | None, scheduler: str | None) -> str | None:
+    return scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") if workers is None else None
+
+
 def _client(workers: int | None, scheduler: str | None, files: int = 1):
     try:
         from distributed import Client, LocalCluster
@@ -158,7 +284,7 @@ def _client(workers: int | None, scheduler: str | None, files: int = 1):
         raise UsageError(
             "parallel reduction needs dask.distributed, which is not installed (pip install 'emaspec[parallel]')"
         ) from None
-    address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") if workers is None else None
+    address = _address(workers, scheduler)
     if address:
         probe(address)
         try:
@@ -187,6 +313,10 @@ def reduce_files(
 
     client, cluster = _client(workers, scheduler, len(files))
     try:
+        address = _address(workers, scheduler)
+        if address:  # the workers read the files where the client sees them: an absolute folder
+            folder = Path(os.path.abspath(folder))
+            check_workers(client, folder, address)
         n_workers = max(1, len(client.scheduler_info().get("workers", {})) or worker_count(workers or 1, len(files)))
         window = WINDOW_PER_WORKER * n_workers
         pending: deque = deque()
@@ -203,13 +333,13 @@ def reduce_files(
         while pending:
             f, future = pending.popleft()
             try:
-                result = future.result()
+                result = _wait(client, future, f.name, address)
             except EmaspecError as exc:
                 _cancel(client, pending)
                 raise UsageError(str(exc)) from None
             except Exception as exc:  # a worker died, or something it raised that is not ours
                 _cancel(client, pending)
-                raise UsageError(f"{f.name}: the worker failed: {type(exc).__name__}: {exc}") from None
+                raise UsageError(f"{f.name}: {_failure(exc)}; the run stopped, nothing written") from None
             submit()
             if progress:
                 progress(result.stream.samples, 1)
@@ -220,6 +350,50 @@ def reduce_files(
             cluster.close()
 
 
+def _wait(client, future, name: str, address: str | None):
+    """``future``'s result; on a running cluster, a UsageError naming ``name`` once no worker is left for
+    NO_WORKER_TIMEOUT (Dask would wait for one for ever)."""
+    if not address:
+        return future.result()
+    import time
+
+    from distributed import TimeoutError as DaskTimeout
+
+    alone_since = None
+    while True:
+        try:
+            return future.result(timeout=POLL)
+        except (TimeoutError, DaskTimeout):
+            pass
+        if client.status != "running":
+            raise UsageError(f"{name}: the connection to the Dask scheduler at {address} was lost; nothing written")
+        workers = client.scheduler_info().get("workers", {})
+        if workers:
+            alone_since = None
+        elif alone_since is None:
+            alone_since = time.monotonic()
+        elif time.monotonic() - alone_since > NO_WORKER_TIMEOUT:
+            raise UsageError(
+                f"{name}: no Dask worker left on the cluster at {address} for {NO_WORKER_TIMEOUT:g} s; the run"
+                " stopped, nothing written"
+            )
+
+
+def _failure(exc: BaseException) -> str:
+    """A task's failure in words: a file whose workers kept dying (Dask's KilledWorker), or what was raised."""
+    if type(exc).__name__ == "KilledWorker":
+        return (
+            "every worker that reduced it died (as many times as the scheduler's distributed.scheduler."
+            "allowed-failures allows)"
+        )
+    if type(exc).__name__ == "CancelledError":
+        return "the task was cancelled (the scheduler or the client lost it)"
+    return f"the worker failed: {type(exc).__name__}: {exc}"
+
+
 def _cancel(client, pending: deque) -> None:
-    client.cancel([future for _, future in pending])
+    try:
+        client.cancel([future for _, future in pending])
+    except Exception:  # the scheduler is gone: nothing left to cancel
+        pass
     pending.clear()
