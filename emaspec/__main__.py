@@ -42,6 +42,9 @@ def main() -> None:
                 gc.disable()
             interrupt.exit_quickly()  # where the check left the teardown nothing to do (the shipped specs)
             return commands.run_check(args)
+        from emaspec import jit
+
+        jit.skip_blas_check()  # about 0.2 s of scipy.linalg numba would import for no kernel of ours
         from emaspec.cli import run
 
         return run()

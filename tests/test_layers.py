@@ -16,7 +16,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "emaspec"
 
 #: lowest first; the packages of one layer do not import each other upward either
 LAYERS = (
-    ("errors", "units", "fileio", "interrupt", "transaction", "sourcedate"),
+    ("errors", "units", "fileio", "interrupt", "transaction", "sourcedate", "jit"),
     ("physics", "spec", "reduced"),  # reduced: the `emaspec_reduced: 1` document's model, a file format as the spec is
     ("profile",),  # readers, validation, synthetic flights: handed what they need, never an analysis
     ("analyses",),

@@ -23,25 +23,42 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from emaspec import reduced as doc
 from emaspec.errors import UsageError
-from emaspec.profile.readers.base import CHUNK_ROWS
-from emaspec.reduction.accumulate import ProfileResult, accumulate_profile, damage_laws
-from emaspec.reduction.bench import BENCH_FILES, test_profile_files, write_test_profiles
-from emaspec.reduction.document import (
-    ThermalPick,
-    file_thermal,
-    reduced_document,
-    rest_time,
-    thermal_models,
-    thermal_start,
-)
-from emaspec.reduction.merge import Life, ProfileMerge
-from emaspec.reduction.transform import ProfileStream
-from emaspec.spec.model import ProfileRef, Spec
+
+if TYPE_CHECKING:
+    from emaspec import reduced as doc
+    from emaspec.reduction.accumulate import ProfileResult
+    from emaspec.reduction.transform import ProfileStream
+    from emaspec.spec.model import ProfileRef, Spec
+
+# The stages are imported where they are used, not with this package: the accumulation
+# imports numba and the compiled kernels, the document the reduced document's models, the
+# readers pyarrow (benchmarks/cold_start.py: what `emaspec reduce` imports before it reads;
+# tests/reduction/test_cold_imports.py holds the list).
+CHUNK_ROWS = 120_000  # emaspec.profile.readers.base.CHUNK_ROWS (tests/reduction/test_cold_imports.py: equal)
+
+_LAZY = {
+    "BENCH_FILES": "emaspec.reduction.bench",
+    "test_profile_files": "emaspec.reduction.bench",
+    "write_test_profiles": "emaspec.reduction.bench",
+    "ProfileResult": "emaspec.reduction.accumulate",
+    "damage_laws": "emaspec.reduction.accumulate",
+    "rest_time": "emaspec.reduction.document",
+    "thermal_models": "emaspec.reduction.document",
+    "thermal_start": "emaspec.reduction.document",
+}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'emaspec.reduction' has no attribute {name!r}")
 
 
 def stroke_range(spec: Spec) -> tuple[float, float]:
@@ -49,6 +66,8 @@ def stroke_range(spec: Spec) -> tuple[float, float]:
     limits = spec.limits.actuator if spec.limits else None
     if limits and limits.travel:
         return limits.travel
+    import numpy as np
+
     from emaspec.analyses.kinematics import analyse_kinematics
 
     k = analyse_kinematics(spec)
@@ -84,6 +103,7 @@ def profile_stream(
     load model and filter limits handed in."""
     from emaspec.analyses.kinematics import linkage
     from emaspec.analyses.load import load_model
+    from emaspec.reduction.transform import ProfileStream
 
     limits = filter_limits(spec, dynamics, limits)
     return ProfileStream(
@@ -109,6 +129,8 @@ def reduce_file(
     The task of a worker: everything it needs comes in its arguments, and what it returns is
     small (no sample). ``limits`` are the dynamic filter's (filter_limits, found once).
     """
+    from emaspec.reduction.accumulate import accumulate_profile
+    from emaspec.reduction.document import file_thermal, thermal_models
     from emaspec.reduction.heap import release_freed_memory
 
     release_freed_memory()
@@ -132,6 +154,7 @@ def reduce_profile(
 ) -> ProfileResult:
     """Every file of one profile, each once, merged (emaspec.reduction.merge)."""
     from emaspec.profile.files import profile_files
+    from emaspec.reduction.merge import ProfileMerge
 
     index = spec.mission.profiles.index(ref)
     limits = filter_limits(spec, dynamics, limits)
@@ -202,6 +225,10 @@ def reduce_spec(
         from emaspec.reduction.parallel import reduce_files
 
         results = reduce_files(spec, folder, files, args, workers, scheduler, progress)
+    from emaspec import reduced as doc
+    from emaspec.reduction.document import ThermalPick, reduced_document
+    from emaspec.reduction.merge import Life, ProfileMerge
+
     life, pick = Life(), ThermalPick()
     entries: list[ProfileResult] = []
     current, index = None, None
@@ -236,6 +263,7 @@ def motor_duty_of(spec: Spec, document: doc.ReducedDocument):
     the paper's envelope) and the equivalent stall step, filtered by the spec's model.
     """
     from emaspec.analyses.motor import motor_duty
+    from emaspec.reduction.document import thermal_models
 
     if not document.profiles:
         return None

@@ -1,0 +1,77 @@
+"""numba's start in an emaspec process: its checks of scipy skipped, since no emaspec kernel calls scipy.
+
+The first compiled kernel a process loads (from numba's cache or compiled) makes numba load
+every implementation it has (``CPUContext.load_additional_registries``), numba.np.arraymath
+among them, whose import checks that a BLAS is there for ``np.dot`` by importing
+``scipy.linalg.cython_blas``: the whole of scipy.linalg, about 0.2 s of a reduction's start
+(benchmarks/cold_start.py) for a library none of emaspec's kernels calls (they are loops:
+emaspec/physics/*_kernel.py, rainflow.py, emaspec/reduction/kernel.py; a kernel that did would
+fail to compile, so the suite would say). numba's own import checks scipy's version the same
+way (``import scipy``, 0.03-0.1 s), for the same BLAS.
+
+skip_blas_check() makes that one import find scipy (or scipy.linalg, when scipy is already
+imported) absent while those two modules execute, which numba takes as "no
+BLAS" (``_HAVE_BLAS = False``: np.dot and np.linalg unavailable *inside numba-compiled code*
+of this process); scipy.linalg itself imports as usual before and after (MAT files read
+through scipy.io). It is for the command line's process only (emaspec.__main__), never
+done on import of the library: a notebook that uses emaspec may compile its own np.dot.
+"""
+
+from __future__ import annotations
+
+import importlib.abc
+import importlib.machinery
+import sys
+
+_TARGETS = ("numba", "numba.np.arraymath")  # numba's version check of scipy; its BLAS check
+
+
+class _Finder(importlib.abc.MetaPathFinder):
+    """Finds numba and numba.np.arraymath as the path finder does, and executes them with scipy hidden."""
+
+    def find_spec(self, name, path, target=None):
+        if name not in _TARGETS:
+            return None
+        if all(t in sys.modules or t == name for t in _TARGETS):
+            _remove()
+        spec = importlib.machinery.PathFinder.find_spec(name, path, target)
+        # scipy itself when it is not imported yet (its own start is 0.05-0.1 s), else scipy.linalg
+        hidden = "scipy" if "scipy" not in sys.modules else "scipy.linalg"
+        if spec is None or spec.loader is None or hidden in sys.modules:
+            return spec  # already imported for another reason: nothing to save, nothing hidden
+        spec.loader = _HidingLoader(spec.loader, hidden)
+        return spec
+
+
+class _HidingLoader(importlib.abc.Loader):
+    def __init__(self, loader, hidden: str) -> None:
+        self.loader = loader
+        self.hidden = hidden
+
+    def __getattr__(self, name: str):  # the rest of the loader's protocol (resources, source): the real one's
+        return getattr(self.loader, name)
+
+    def create_module(self, spec):
+        return self.loader.create_module(spec)
+
+    def exec_module(self, module) -> None:
+        sys.modules[self.hidden] = None  # import scipy.linalg.cython_blas -> ImportError -> _HAVE_BLAS = False
+        try:
+            self.loader.exec_module(module)
+        finally:
+            if sys.modules.get(self.hidden, 0) is None:
+                del sys.modules[self.hidden]
+
+
+_FINDER = _Finder()
+
+
+def _remove() -> None:
+    if _FINDER in sys.meta_path:
+        sys.meta_path.remove(_FINDER)
+
+
+def skip_blas_check() -> None:
+    """Skip numba's BLAS check in this process (before numba loads its implementations; else nothing)."""
+    if _TARGETS[-1] not in sys.modules and _FINDER not in sys.meta_path:
+        sys.meta_path.insert(0, _FINDER)
