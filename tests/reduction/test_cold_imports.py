@@ -133,3 +133,13 @@ def test_the_chunk_size_is_the_readers():
     from emaspec.profile.readers import base
 
     assert reduction.CHUNK_ROWS == base.CHUNK_ROWS
+
+
+def test_the_warm_up_reduces_its_flights_past_the_fronts_prefilter(tmp_path):
+    """`python -m emaspec.reduction.warmup` (the first run's compilation paid once after installing)."""
+    from emaspec.checks.loading import load_spec
+    from emaspec.reduction import warmup
+
+    (tmp_path / "spec.yaml").write_text(warmup.SPEC)
+    assert not [f for f in load_spec(tmp_path / "spec.yaml").findings if f.level == "error"]
+    assert warmup.warm_up(tmp_path) > 2 * 10_000  # two flights, each past the fronts' prefilter (10 000 points)
