@@ -142,6 +142,10 @@ def main(argv: list[str] | None = None) -> int:
                 codes[name].add(code)
 
     figures = {name: _stats(times[name]) for name in commands}
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from host import header
+
+    host = header()
     ratio = figures["emaspec"]["median_s"] / figures["yamllint"]["median_s"]
     met = figures["emaspec"]["median_s"] < args.target
     emaspec_ok = codes["emaspec"] == {0}
@@ -153,6 +157,7 @@ def main(argv: list[str] | None = None) -> int:
             "platform": platform.platform(),
             "loadavg_before": load_before,
         },
+        "host": host,
         "root": str(ROOT),
         "specs": specs,
         "runs": args.runs,
@@ -171,6 +176,7 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(result, indent=2))
     else:
         m = result["machine"]
+        print(host)
         print(f"{len(specs)} spec(s): {' '.join(specs)}")
         print(f"{args.runs} interleaved runs each after {args.warmup} warm-up(s)", end="; ")
         print(f"nproc {m['nproc']}, python {m['python']}", end="; ")

@@ -16,8 +16,15 @@ printed. numba's on-disk cache is warmed once first (a user's second run). Cases
   1 kHz, the aileron spec: 3-bar, filter, load columns);
 - ``sizes``: peak memory of 10 M, 30 M and 100 M samples at the actuator (flat is the target);
 - ``csv``: the 10 M actuator record as CSV, beside a bare pyarrow CSV read of the same file;
-- ``fleet``: 20 flights of 1 M samples, serial and with ``--workers 2`` (a local Dask
-  cluster), and 1 000 flights of 100 k samples (memory flat in the number of flights).
+- ``fleet``: 20 flights of 1 M samples (``--flight-samples``), serial and with ``--workers 2`` (a
+  local Dask cluster), and 1 000 flights of 100 k samples (memory flat in the number of flights);
+- ``cluster``: the 20 flights serially and through ``--scheduler`` on a multi-process cluster
+  started for the case (a `dask scheduler` and two `dask worker` processes on 127.0.0.1, killed
+  after), and the throughput per worker against the serial run's.
+
+Each row also gives the CPU time (user + system) and the cores it kept busy (CPU / wall). The
+host (CPU model, SIMD level, numba's target CPU and its cache's: benchmarks/host.py) heads the
+output and the table.
 
 The files are written once into ``--dir`` (default: a temporary folder, removed after).
 ``--baseline BIN`` (another install's bin folder, e.g. a clone of main's venv) runs each
@@ -27,8 +34,10 @@ emaspec command with that install too, interleaved: before and after in the same
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import shutil
+import signal
 import statistics
 import subprocess
 import sys
@@ -95,16 +104,17 @@ def _spec(folder: Path, name: str, profiles: list[tuple[str, str, int]]) -> Path
 ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 
 
-def _timed(command: list[str]) -> tuple[float, float]:
-    """(wall [s], peak RSS [MB]) of a fresh process (GNU time's maximum resident set size)."""
+def _timed(command: list[str]) -> tuple[float, float, float]:
+    """(wall [s], peak RSS [MB], CPU user+system [s]) of a fresh process (GNU time)."""
     start = time.perf_counter()
     proc = subprocess.run(
-        ["/usr/bin/time", "-f", "%M", *command], capture_output=True, text=True, cwd=ROOT, check=False, env=ENV
+        ["/usr/bin/time", "-f", "%M %U %S", *command], capture_output=True, text=True, cwd=ROOT, check=False, env=ENV
     )
     wall = time.perf_counter() - start
     if proc.returncode != 0:
         raise SystemExit(f"{' '.join(command)} failed:\n{proc.stdout}\n{proc.stderr}")
-    return wall, int(proc.stderr.strip().splitlines()[-1]) / 1024.0
+    rss, user, system = proc.stderr.strip().splitlines()[-1].split()
+    return wall, int(rss) / 1024.0, float(user) + float(system)
 
 
 def _emaspec(*args: str) -> list[str]:
@@ -129,15 +139,58 @@ def _measure(rows: list, label: str, commands: dict[str, list[str]], runs: int) 
             if command[0] == str(BIN / "emaspec"):
                 commands[f"{name} [baseline]"] = [str(BASELINE / "emaspec"), *command[1:]]
     walls = {k: [] for k in commands}
+    cpus = {k: [] for k in commands}
     rss = dict.fromkeys(commands, 0.0)
     for _ in range(runs):
         for name, command in commands.items():
-            wall, peak = _timed(command)
+            wall, peak, cpu = _timed(command)
             walls[name].append(wall)
+            cpus[name].append(cpu)
             rss[name] = max(rss[name], peak)
     for name in commands:
-        rows.append((label, name, statistics.median(walls[name]), rss[name], walls[name]))
-        print(f"  {label:<28} {name:<34} {statistics.median(walls[name]):7.2f} s  {rss[name]:7.0f} MB", flush=True)
+        wall, cpu = statistics.median(walls[name]), statistics.median(cpus[name])
+        rows.append((label, name, wall, rss[name], walls[name], cpu))
+        line = f"  {label:<28} {name:<34} {wall:7.2f} s  {rss[name]:7.0f} MB"
+        print(f"{line}  CPU {cpu:6.2f} s ({cpu / wall:4.2f} cores)", flush=True)
+
+
+@contextlib.contextmanager
+def _cluster(folder: Path, workers: int):
+    """A `dask scheduler` and ``workers`` `dask worker` processes (one thread each, no nanny) on 127.0.0.1:
+    its address; every process group killed, by pid, on the way out."""
+    import json
+
+    procs = []
+    address_file = folder / "scheduler.json"
+    address_file.unlink(missing_ok=True)
+
+    def start(*args: str) -> None:
+        procs.append(subprocess.Popen([sys.executable, "-m", "dask", *args], stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL, env=ENV | {"OMP_NUM_THREADS": "1"},
+                                      start_new_session=True))  # fmt: skip
+
+    try:
+        start("scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard", "--scheduler-file",
+              str(address_file))  # fmt: skip
+        deadline = time.monotonic() + 60
+        while not (address_file.exists() and address_file.read_text().strip()):
+            if time.monotonic() > deadline:
+                raise SystemExit("the dask scheduler did not start within 60 s")
+            time.sleep(0.1)
+        address = json.loads(address_file.read_text())["address"]
+        for i in range(workers):
+            start("worker", address, "--nthreads", "1", "--no-nanny", "--no-dashboard", "--name", f"w{i}",
+                  "--host", "127.0.0.1", "--death-timeout", "60")  # fmt: skip
+        from distributed import Client
+
+        with Client(address, timeout="30s") as client:
+            client.wait_for_workers(workers, timeout=60)
+        yield address
+    finally:
+        for proc in procs:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=10)
 
 
 def main() -> int:
@@ -146,10 +199,16 @@ def main() -> int:
     parser.add_argument("--cases", default="actuator,hinge,sizes,csv,fleet")
     parser.add_argument("--dir", type=Path, default=None, help="keep the generated files here")
     parser.add_argument("--baseline", type=Path, default=None, help="bin folder of another install to run beside")
+    parser.add_argument("--flight-samples", type=int, default=1_000_000, help="a flight's samples (fleet, cluster)")
     args = parser.parse_args()
     global BASELINE
     BASELINE = args.baseline
     cases = set(args.cases.split(","))
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from host import header
+
+    host = header()
+    print(host, flush=True)
     folder = args.dir or Path(tempfile.mkdtemp(prefix="emaspec-bench-"))
     folder.mkdir(parents=True, exist_ok=True)
     rows: list = []
@@ -215,17 +274,37 @@ def main() -> int:
                 {"emaspec reduce": _emaspec("reduce", str(spec), "-o", out), "bare pyarrow CSV read": bare},
                 args.runs,
             )
-        if "fleet" in cases:
-            fleet = folder / "fleet"
+        n = args.flight_samples
+        fleet = folder / f"fleet{n}"
+        if cases & {"fleet", "cluster"}:
             fleet.mkdir(exist_ok=True)
             for i in range(20):
                 path = fleet / f"flight{i:02d}.parquet"
                 if not path.exists():
-                    _write_actuator(path, 1_000_000, seed=100 + i)
-            spec = _spec(folder, "fleet.yaml", [("fleet", "files: [fleet/flight*.parquet]", 1)])
+                    _write_actuator(path, n, seed=100 + i)
+            spec = _spec(folder, "fleet.yaml", [("fleet", f"files: [{fleet.name}/flight*.parquet]", 1)])
+        if "cluster" in cases:
+            with _cluster(folder, 2) as address:
+                # the workers import emaspec and load its kernels at their first task: one untimed run
+                _timed(_emaspec("reduce", str(spec), "-o", out, "--scheduler", address))
+                _measure(
+                    rows,
+                    f"20 flights of {n / 1e6:g} M",
+                    {
+                        "emaspec reduce (serial)": _emaspec("reduce", str(spec), "-o", out),
+                        "emaspec reduce --scheduler (2 worker processes)": _emaspec(
+                            "reduce", str(spec), "-o", out, "--scheduler", address
+                        ),
+                    },
+                    args.runs,
+                )
+            serial, remote = rows[-2], rows[-1]
+            print(f"  throughput per worker: {20 / remote[2] / 2:.2f} flights/s against the serial run's "
+                  f"{20 / serial[2]:.2f} ({20 / remote[2] / 2 / (20 / serial[2]):.2f}x)")  # fmt: skip
+        if "fleet" in cases:
             _measure(
                 rows,
-                "20 flights of 1 M",
+                f"20 flights of {n / 1e6:g} M",
                 {
                     "emaspec reduce (serial)": _emaspec("reduce", str(spec), "-o", out),
                     "emaspec reduce --workers 2": _emaspec("reduce", str(spec), "-o", out, "--workers", "2"),
@@ -243,9 +322,9 @@ def main() -> int:
     finally:
         if args.dir is None:
             shutil.rmtree(folder, ignore_errors=True)
-    print("\n| work | command | median wall | peak RSS |\n|---|---|---|---|")
-    for label, name, wall, rss, _ in rows:
-        print(f"| {label} | {name} | {wall:.2f} s | {rss:.0f} MB |")
+    print(f"\n{host}\n\n| work | command | median wall | peak RSS | CPU (cores busy) |\n|---|---|---|---|---|")
+    for label, name, wall, rss, _, cpu in rows:
+        print(f"| {label} | {name} | {wall:.2f} s | {rss:.0f} MB | {cpu:.2f} s ({cpu / wall:.2f}) |")
     return 0
 
 
