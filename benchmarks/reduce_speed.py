@@ -292,13 +292,16 @@ def main() -> int:
                     f"20 flights of {n / 1e6:g} M",
                     {
                         "emaspec reduce (serial)": _emaspec("reduce", str(spec), "-o", out),
+                        "emaspec reduce --workers 2 (threads)": _emaspec(
+                            "reduce", str(spec), "-o", out, "--workers", "2"
+                        ),
                         "emaspec reduce --scheduler (2 worker processes)": _emaspec(
                             "reduce", str(spec), "-o", out, "--scheduler", address
                         ),
                     },
                     args.runs,
                 )
-            serial, remote = rows[-2], rows[-1]
+            serial, remote = rows[-3], rows[-1]
             print(f"  throughput per worker: {20 / remote[2] / 2:.2f} flights/s against the serial run's "
                   f"{20 / serial[2]:.2f} ({20 / remote[2] / 2 / (20 / serial[2]):.2f}x)")  # fmt: skip
         if "fleet" in cases:
