@@ -245,11 +245,24 @@ def check_workers(client, folder: Path, address: str) -> None:
 
     One line a differing worker (at most three named, then how many more), saying what differs.
     """
+    import threading
+
     mine = identity()
-    try:
-        answers = client.run(_remote_identity(), str(folder), on_error="return", wait=True)
-    except Exception as exc:  # the scheduler went away, a worker's comm failed
-        raise UsageError(f"--scheduler {address}: the workers did not answer the version check: {exc}") from None
+    box: dict = {}
+
+    def ask() -> None:
+        try:
+            box["answers"] = client.run(_remote_identity(), str(folder), on_error="return", wait=True)
+        except Exception as exc:  # the scheduler went away, a worker's comm failed
+            box["error"] = exc
+
+    asking = threading.Thread(target=ask, daemon=True)  # client.run has no time limit of its own
+    asking.start()
+    asking.join(IDENTITY_TIMEOUT)
+    if "answers" not in box:
+        why = f": {box['error']}" if "error" in box else f" within {IDENTITY_TIMEOUT:g} s"
+        raise UsageError(f"--scheduler {address}: the workers did not answer the version check{why}")
+    answers = box["answers"]
     if not answers:
         raise UsageError(f"--scheduler {address}: the cluster has no worker (start one: dask worker {address})")
     problems, why = [], set()
@@ -365,9 +378,9 @@ def _wait(client, future, name: str, address: str | None):
             return future.result(timeout=POLL)
         except (TimeoutError, DaskTimeout):
             pass
-        if client.status != "running":
+        if client.status in ("closing", "closed", "failed"):  # "connecting": reconnecting, Dask's own time limit
             raise UsageError(f"{name}: the connection to the Dask scheduler at {address} was lost; nothing written")
-        workers = client.scheduler_info().get("workers", {})
+        workers = client.scheduler_info().get("workers", {}) if client.status == "running" else {}
         if workers:
             alone_since = None
         elif alone_since is None:
