@@ -78,16 +78,16 @@ mission:
 
 def warm_up(folder: Path) -> int:
     """Reduce the warm-up spec's two flights in ``folder``; the samples reduced."""
-    from emaspec.checks.loading import load_spec
     from emaspec.errors import UsageError
     from emaspec.profile.synth import write_flight
     from emaspec.reduction import reduce_spec
+    from emaspec.spec.load import parse_spec
 
     path = folder / "warmup.yaml"
     path.write_text(SPEC, encoding="utf-8")
-    loaded = load_spec(path)
+    loaded = parse_spec(path)
     if loaded.spec is None:  # pragma: no cover - the spec above is tested to load
-        raise UsageError(f"the warm-up spec does not load: {loaded.findings[0]}")
+        raise UsageError(f"the warm-up spec does not load: {loaded.problems[0]}")
     samples = 0
     for name in ("flight.parquet", "flight.csv"):  # 12 000 samples: past the fronts' prefilter
         samples += write_flight(loaded.spec, folder / name, rate=10.0, seed=7, scale=0.27)
