@@ -217,3 +217,24 @@ def test_the_identity_is_the_versions_and_a_digest_of_the_package(tmp_path):
     assert mine["folder"] is True and len(mine["digest"]) == 16
     assert parallel.identity(str(tmp_path / "missing"))["folder"] is False
     assert set(mine) == {"emaspec", "digest", "python", "numpy", "numba", "pyarrow", "folder"}
+
+
+def test_a_scheduler_without_workers_is_refused_in_one_line(cli, fleet, tmp_path):
+    alone = Cluster(tmp_path)
+    address_file = tmp_path / "alone.json"
+    try:
+        alone.start(
+            "alone", "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+            "--scheduler-file", str(address_file),
+        )  # fmt: skip
+        deadline = time.monotonic() + START_TIMEOUT
+        while not (address_file.exists() and address_file.read_text().strip()) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        time.sleep(0.1)
+        address = json.loads(address_file.read_text())["address"]
+        run = _reduce(cli, fleet, "alone.yaml", "--scheduler", address)
+    finally:
+        for name in list(alone.processes):
+            alone.kill(name)
+    assert run.code == 2 and not (fleet / "alone.yaml").exists()
+    assert run.err == f"emaspec: --scheduler {address}: the cluster has no worker (start one: dask worker {address})\n"
