@@ -9,8 +9,9 @@ emaspec/physics/*_kernel.py, rainflow.py, emaspec/reduction/kernel.py; a kernel 
 fail to compile, so the suite would say). numba's own import checks scipy's version the same
 way (``import scipy``, 0.03-0.1 s), for the same BLAS.
 
-skip_blas_check() makes that one import find scipy (or scipy.linalg, when scipy is already
-imported) absent while those two modules execute, which numba takes as "no
+skip_blas_check() makes scipy's modules not imported yet absent for the thread that executes
+those two modules, while it does (scipy.linalg.cython_blas at least: scipy imported already
+costs nothing more), which numba takes as "no
 BLAS" (``_HAVE_BLAS = False``: np.dot and np.linalg unavailable *inside numba-compiled code*
 of this process); scipy.linalg itself imports as usual before and after (MAT files read
 through scipy.io). It is for the command line's process only (emaspec.__main__), never
@@ -22,31 +23,31 @@ from __future__ import annotations
 import importlib.abc
 import importlib.machinery
 import sys
+import threading
 
 _TARGETS = ("numba", "numba.np.arraymath")  # numba's version check of scipy; its BLAS check
+_HIDING: set[int] = set()  # the threads executing one of _TARGETS: scipy is absent for them alone
 
 
 class _Finder(importlib.abc.MetaPathFinder):
-    """Finds numba and numba.np.arraymath as the path finder does, and executes them with scipy hidden."""
+    """Finds numba and numba.np.arraymath as the path finder does and executes them with scipy hidden
+    from the thread that executes them (another thread importing scipy meanwhile gets it as usual)."""
 
     def find_spec(self, name, path, target=None):
+        if (name == "scipy" or name.startswith("scipy.")) and threading.get_ident() in _HIDING:
+            raise ModuleNotFoundError(f"{name} hidden from numba's start (emaspec.jit)", name=name)
         if name not in _TARGETS:
             return None
-        if all(t in sys.modules or t == name for t in _TARGETS):
-            _remove()
         spec = importlib.machinery.PathFinder.find_spec(name, path, target)
-        # scipy itself when it is not imported yet (its own start is 0.05-0.1 s), else scipy.linalg
-        hidden = "scipy" if "scipy" not in sys.modules else "scipy.linalg"
-        if spec is None or spec.loader is None or hidden in sys.modules:
-            return spec  # already imported for another reason: nothing to save, nothing hidden
-        spec.loader = _HidingLoader(spec.loader, hidden)
+        if spec is None or spec.loader is None:
+            return spec
+        spec.loader = _HidingLoader(spec.loader)
         return spec
 
 
 class _HidingLoader(importlib.abc.Loader):
-    def __init__(self, loader, hidden: str) -> None:
+    def __init__(self, loader) -> None:
         self.loader = loader
-        self.hidden = hidden
 
     def __getattr__(self, name: str):  # the rest of the loader's protocol (resources, source): the real one's
         return getattr(self.loader, name)
@@ -55,23 +56,20 @@ class _HidingLoader(importlib.abc.Loader):
         return self.loader.create_module(spec)
 
     def exec_module(self, module) -> None:
-        sys.modules[self.hidden] = None  # import scipy.linalg.cython_blas -> ImportError -> _HAVE_BLAS = False
+        me = threading.get_ident()
+        _HIDING.add(me)  # import scipy.linalg.cython_blas -> ImportError -> _HAVE_BLAS = False
         try:
             self.loader.exec_module(module)
         finally:
-            if sys.modules.get(self.hidden, 0) is None:
-                del sys.modules[self.hidden]
+            _HIDING.discard(me)
+            if all(t in sys.modules for t in _TARGETS) and _FINDER in sys.meta_path:
+                sys.meta_path.remove(_FINDER)
 
 
 _FINDER = _Finder()
 
 
-def _remove() -> None:
-    if _FINDER in sys.meta_path:
-        sys.meta_path.remove(_FINDER)
-
-
 def skip_blas_check() -> None:
-    """Skip numba's BLAS check in this process (before numba loads its implementations; else nothing)."""
+    """Skip numba's scipy checks in this process (before numba loads its implementations; else nothing)."""
     if _TARGETS[-1] not in sys.modules and _FINDER not in sys.meta_path:
         sys.meta_path.insert(0, _FINDER)

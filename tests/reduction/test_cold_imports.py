@@ -121,6 +121,7 @@ def test_numba_without_its_scipy_checks_still_compiles_and_scipy_still_imports()
         "f = numba.njit(lambda a: a.sum())\n"
         "assert f(np.ones(3)) == 3.0\n"
         "import numba.np.arraymath as m; assert not m._HAVE_BLAS\n"
+        "assert jit._FINDER not in sys.meta_path  # both of numba's checks done: the finder is gone\n"
         "import scipy.linalg, scipy.io; assert scipy.linalg.cython_blas\n"
         "print('ok')\n"
     )
