@@ -26,7 +26,7 @@ from emaspec.reduction import bench
 from emaspec.report import acceptance, citations, spectra
 from emaspec.report import document_figures as dfig
 from emaspec.report.components import components_section
-from emaspec.report.display import _g, show, shown_unit
+from emaspec.report.display import _g, damage_integral, show, shown_unit
 from emaspec.report.limits import limits_section
 from emaspec.report.model import (
     ATTACHMENTS_TABLE,
@@ -470,8 +470,8 @@ def _applicable(
             rows.append(
                 (
                     f"Mission profile {p.id}",
-                    f"{p.provenance.samples} samples, {show(p.provenance.duration, 's')}, "
-                    f"{p.provenance.count} occurrences over the life (reduced; not attached)",
+                    f"{bench.grouped(p.provenance.samples)} samples, {show(p.provenance.duration, 's')}, "
+                    f"{bench.grouped(p.provenance.count)} occurrences over the life (reduced; not attached)",
                 )
             )
     paras = ()
@@ -510,7 +510,7 @@ def _interfaces(b: _Builder, kin, figures: bool) -> Section | None:
     ):
         v = getattr(m, key, None)
         if v is not None:
-            rows.append((key.replace("_", " "), show(v, unit)))
+            rows.append((key.replace("_", " ") + (" (dimensionless)" if unit == "-" else ""), show(v, unit)))
     if getattr(m, "actuator_pivot", None):
         rows.append(("actuator pivot", f"({show(m.actuator_pivot[0], 'm')}, {show(m.actuator_pivot[1], 'm')})"))
     figs = []
@@ -676,7 +676,7 @@ def _derived(b: _Builder, dyn, verification, unit, figures: bool = True) -> Sect
             used = f" ({what} {ids.limit_id(b.spec, frame, drv.name)})"
         rows.append(
             (
-                drv.name.replace("_", " "),
+                drv.name.replace("_", " ") + (" (dimensionless)" if unit_of == "-" else ""),
                 show(drv.value, unit_of),
                 b.cite_text(drv.governed_by) + used,
                 tuple(cands[:-1]),
@@ -692,7 +692,9 @@ def _derived(b: _Builder, dyn, verification, unit, figures: bool = True) -> Sect
     if verification is not None and not verification.unresolved:
         paras.append("Informative: " + _verified_limits(b, verification, unit))
         if figures:
-            figs = tuple(f for f in (dfig.pass_region_figure(verification, unit, verification.stated),) if f)
+            figs = tuple(
+                f for f in (dfig.pass_region_figure(verification, unit, verification.stated, cite=b.cite_text),) if f
+            )
     return Section(
         "",
         "Derived model (informative)",
@@ -760,8 +762,8 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     pu, lu = reduced.position_unit, reduced.load_unit
     reqs, paras, tables, figs = [], [], [], []
     paras.append(
-        f"The mission over the life ({m.life_count} flights) is represented by the equivalent simplified "
-        "profiles below: they cause the same rolling fatigue and the same motor overheat as the recorded "
+        f"The mission over the life ({bench.grouped(m.life_count)} flights) is represented by the equivalent "
+        "simplified profiles below: they cause the same rolling fatigue and the same motor overheat as the recorded "
         "flights, which are not supplied. Each is supplied as a time series beside this document."
     )
     path = ("mission", "profiles")
@@ -852,30 +854,27 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     tables.append(
         Table(
             "Damage over the life (paper eq 17-18)",
-            ("integral", "Q+", "Q-"),
-            (
+            ("integral", "Q+ (load > 0)", "Q- (load < 0)"),
+            tuple(
                 (
-                    f"rolling fatigue (j = {_g(m.fatigue.j)}, k = {_g(m.fatigue.k)})",
-                    _g(m.fatigue.q_plus),
-                    _g(m.fatigue.q_minus),
-                ),
-                (f"wear (j = {_g(m.wear.j)}, k = {_g(m.wear.k)})", _g(m.wear.q_plus), _g(m.wear.q_minus)),
+                    f"{what} (j = {_g(q.j)}, k = {_g(q.k)})",
+                    damage_integral(q.q_plus, q.j, q.k, lu, pu),
+                    damage_integral(q.q_minus, q.j, q.k, lu, pu),
+                )
+                for what, q in (("rolling fatigue", m.fatigue), ("wear", m.wear))
             ),
             informative=True,
         )
     )
     if m.severe_points is not None and m.severe_points.force:
-        sp = m.severe_points
-        # the heaviest first: the points a motor is most likely sized on (all are in the reduced document)
-        points = sorted(zip(sp.acceleration, sp.force, sp.speed, strict=True), key=lambda p: (-abs(p[1]), -abs(p[0])))
+        shown = spectra.severe_points(m.severe_points)
         rows = tuple(
             (str(i + 1), show(a, f"{pu}/s^2"), show(f, lu), show(v, f"{pu}/s"))
-            for i, (a, f, v) in enumerate(points[:40])
+            for i, (a, f, v) in enumerate(shown.listed)
         )
         tables.append(
             Table(
-                f"Severe points for motor checks (Pareto fronts, paper eq 19; the {len(rows)} of largest load "
-                f"of {len(points)})",
+                f"Severe points for motor checks (Pareto fronts, paper eq 19; {shown.listed_words})",
                 ("#", "acceleration", "load", "speed"),
                 rows,
                 informative=True,
@@ -1150,7 +1149,7 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
                 (
                     Table(
                         "Technologies",
-                        ("technology", "ratios", "feasible", "lightest motor", "mass"),
+                        ("technology", "ratios [-]", "feasible ratios [-]", "lightest motor", "mass"),
                         tuple(rows),
                         informative=True,
                     ),

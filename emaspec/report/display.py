@@ -1,17 +1,50 @@
-"""Display units of the document: SI inside, degrees, millimetres, kN and % at the edge."""
+"""Display units and the one number format of the document: SI inside, degrees, millimetres, kN and % at the edge.
+
+Every number the document prints goes through ``_g`` (or ``grouped`` for a count): four
+significant digits, the digits of the integer part grouped by threes with a thin space
+(20 000, 4 485 s; SI brochure 5.4.4), and a power of ten written as such, never as e-notation
+(1.56 × 10¹⁴): Unicode superscripts, which every output (Markdown, HTML, Typst, ReqIF) shows
+as they are, and which read the same in a figure.
+"""
 
 from __future__ import annotations
 
 import math
 
 DEG = 180.0 / math.pi
+THIN = "\u2009"  # the group separator (a thin space)
+_SUPERSCRIPT = str.maketrans("0123456789-+", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺")
+
+
+def superscript(n: int | str) -> str:
+    """An integer exponent in superscript digits: -9 -> "⁻⁹"."""
+    return str(n).translate(_SUPERSCRIPT)
+
+
+def grouped(n: int) -> str:
+    """A whole number (a count) with its digits grouped by threes: 44850 -> "44 850"."""
+    return f"{int(n):,}".replace(",", THIN)
 
 
 def _g(x: float, digits: int = 4) -> str:
-    """4 significant digits, without an exponent between 1e-3 and 1e9 (thousands grouped by a thin space)."""
-    if x != 0 and 1e3 <= abs(x) < 1e9:
-        return f"{round(float(f'{x:.{digits}g}')):,}".replace(",", "\u2009")
-    return f"{x:.{digits}g}"
+    """``x`` to ``digits`` significant digits: plain from 1e-4 to 1e9 (the integer part grouped
+    by a thin space from 1 000), else a mantissa times a power of ten (1.56 × 10¹⁴)."""
+    x = float(x)
+    if not math.isfinite(x):
+        return "∞" if x > 0 else "−∞" if x < 0 else "not a number"
+    if x == 0:
+        return "0"
+    if 1e-4 <= abs(x) < 1e9:
+        text = f"{x:.{digits}g}"
+        if "e" not in text and abs(float(text)) < 1e3:
+            return text
+        rounded = float(f"{x:.{digits}g}")  # 999.96 -> 1000, 12345 -> 12340
+        if abs(rounded) < 1e9:
+            return grouped(round(rounded))
+    mantissa, exponent = f"{x:.{digits - 1}e}".split("e")
+    if "." in mantissa:
+        mantissa = mantissa.rstrip("0").rstrip(".")
+    return f"{mantissa} × 10{superscript(int(exponent))}"
 
 
 def show(value: float, unit: str) -> str:
@@ -33,6 +66,28 @@ def show(value: float, unit: str) -> str:
     if unit == "-":
         return _g(value)
     return f"{_g(value)} {unit.replace('*', '·')}"
+
+
+def damage_integral(q: float, j: float, k: float, load_unit: str, position_unit: str) -> str:
+    """A damage integral Q = integral |F|^j |V|^k dt (paper eq 17) with its unit, e.g. "156 000 kN³·m".
+
+    ``q`` is in load_unit^j (position_unit/s)^k s (emaspec.physics.fatigue), N³·m for rolling
+    fatigue of a linear actuator (j = 3, k = 1). The load is shown in kN (kN·m) where that keeps
+    the number below 10⁹ and at least 1, so the powers of ten stay out of the text.
+    """
+    load = "N·m" if load_unit.replace(" ", "") in ("N*m", "N·m", "Nm") else load_unit
+    # [position/s]^k [s] = position^k s^(1 - k): "m" for k = 1
+    motion = position_unit if k == 1 else f"{position_unit}{_exp(k)}·s{_exp(1 - k)}"
+    value = q
+    if load in ("N", "N·m") and j > 0 and abs(q) >= 1e9 and abs(q) / 1e3**j >= 1:
+        value, load = q / 1e3**j, "k" + load
+    shown = load if j == 1 else f"({load}){_exp(j)}" if "·" in load else f"{load}{_exp(j)}"
+    return f"{_g(value)} {shown}·{motion}"
+
+
+def _exp(x: float) -> str:
+    """An exponent: superscript digits where it is an integer, else "^" and its digits."""
+    return superscript(int(x)) if float(x).is_integer() else f"^{_g(x)}"
 
 
 def shown_unit(shown: str) -> str:

@@ -1,6 +1,6 @@
 """The document's figures: analyses' figure data drawn by emaspec.report.figures (paper figs 7-22).
 
-Called by the document builder; every format renders the same PNG bytes. The data is
+Called by the document builder; every format renders the same SVG bytes. The data is
 computed here, the drawing is a function of emaspec.report.figures and that data, handed
 to emaspec.report.drawing (drawn at once, or by a worker process while the run goes on).
 """
@@ -14,8 +14,10 @@ from emaspec.report.model import Figure
 
 
 def figure(ident: str, title: str, draw, *args, **kwargs) -> Figure:
-    """The figure ``ident``: ``draw(*args, **kwargs)`` (a function of emaspec.report.figures) gives its PNG."""
-    return Figure(ident, title, f"{ident}.png", drawing.draw(draw, *args, **kwargs))
+    """The figure ``ident``: ``draw(*args, **kwargs)`` (a function of emaspec.report.figures) gives its SVG."""
+    from emaspec.report import figures as fg
+
+    return Figure(ident, title, f"{ident}.svg", drawing.draw(fg.svg, draw, *args, **kwargs), "svg")
 
 
 def dynamic_figures(spec, dyn, unit, harmonic: bool, limits: tuple[float, float] | None = None) -> list[Figure]:
@@ -47,18 +49,29 @@ def dynamic_figures(spec, dyn, unit, harmonic: bool, limits: tuple[float, float]
         if traces:
             title = "Saturated model's step responses against their limits (paper fig 7)"
             title += ", with the verified speed and acceleration limits" if limits else ", at the paper's bounds"
-            out.append(figure("fig-steps", title, fg.step_traces, traces, unit))
+            from emaspec.spec import ids
+
+            names = tuple(ids.step_id(spec, t.index, "time") for t in traces)
+            out.append(figure("fig-steps", title, fg.step_traces, traces, unit, names))
     return [f for f in out if f is not None]
 
 
-def pass_region_figure(verification, unit: str, stated=None, note: str = "") -> Figure | None:
-    """The saturated model's pass region over (V, A) with the paper's bounds and the least pair."""
+def pass_region_figure(verification, unit: str, stated=None, note: str = "", cite=None) -> Figure | None:
+    """The saturated model's pass region over (V, A) with the paper's bounds and the least pair.
+
+    ``cite``: a spec path -> the requirement identifiers it names (the document builder's
+    ``cite_text``), for the legend of the requirements that bound the region.
+    """
+    import dataclasses
+
     from emaspec.analyses import dynamics_figures as df
     from emaspec.report import figures as fg
 
     data = df.pass_region_map(verification, stated, note)
     if data is None:
         return None
+    if cite is not None:
+        data = dataclasses.replace(data, boundaries=tuple((cite(path), mask) for path, mask in data.boundaries))
     return figure(
         "fig-pass-region",
         "Speed and acceleration limits with which the saturated model meets every requirement (paper fig 7)",
@@ -116,8 +129,9 @@ def mission_figures(reduced) -> list[Figure]:
     if m.thermal_series is not None:
         ts = m.thermal_series
         title = f"Filtered square load, worst case ({ts.model})"
-        if ts.step_time:
-            title += f", and the equivalent stall step ({ts.step_model})"
+        if ts.step_time:  # the model named once where the step goes through the same one
+            same = ts.step_model == ts.model
+            title += ", and the equivalent stall step" + (" through the same model" if same else f" ({ts.step_model})")
         step_t = np.asarray(ts.step_time) if ts.step_time else None
         step_y = np.asarray(ts.step_filtered_square_load) if ts.step_time else None
         series = (np.asarray(ts.time), np.asarray(ts.filtered_square_load), step_t, step_y)
@@ -197,8 +211,11 @@ def architecture_figures(spec, arch, reduced) -> list[Figure]:
         per = 2 * math.pi / arch.output_per_rev  # motor radians per output unit at ratio 1
         sp = reduced.mission.severe_points if reduced is not None else None
         if sp is not None and sp.force:
-            a, f, v = np.asarray(sp.acceleration), np.asarray(sp.force), np.asarray(sp.speed)
-            what = "the mission's severe points"
+            from emaspec.report.spectra import severe_points
+
+            points = severe_points(sp).points  # all of them: those the table lists and the rest
+            a, f, v = (np.array([p[i] for p in points]) for i in range(3))
+            what = f"the mission's {len(points)} severe points"
         else:
             a = np.array([arch.acceleration.value if arch.acceleration else 0.0])
             f, v = np.array([arch.force.value]), np.array([arch.speed.value])

@@ -3,7 +3,7 @@
 Drawing (matplotlib) is most of a document's time, and each figure is independent of the
 others and of everything computed after its data. Inside ``workers(n)``, every figure the
 document builder asks for is handed to a pool of ``n`` processes and the builder goes on
-(the next section, the next spec's analyses); ``finished(doc)`` then waits for the PNGs.
+(the next section, the next spec's analyses); ``finished(doc)`` then waits for the figures.
 Outside it, a figure is drawn at once, here. The pool is the standard library's: a run
 draws a handful of small figures, not the fleets' data (those go to Dask). The workers
 are started by a fork server that has imported matplotlib once, so neither this process
@@ -55,7 +55,7 @@ def default_workers(load: float | None = None) -> int:
 
 
 def draw(fn: Callable[..., bytes], *args, **kwargs) -> bytes | Future:
-    """``fn(*args, **kwargs)``, a figure's PNG bytes: drawn now, or a Future of them inside ``workers``."""
+    """``fn(*args, **kwargs)``, a figure's bytes: drawn now, or a Future of them inside ``workers``."""
     pool = _POOL.get()
     if pool is None:
         return fn(*args, **kwargs)
@@ -83,21 +83,21 @@ def workers(n: int) -> Iterator[None]:
 
 
 def finished(doc):
-    """``doc`` (an emaspec.report.model.Document) with every figure's PNG drawn: waits for the workers."""
+    """``doc`` (an emaspec.report.model.Document) with every figure drawn: waits for the workers."""
     from emaspec.report.model import Section
 
     def section(s: Section) -> Section:
-        figures = tuple(dataclasses.replace(f, png=_result(f.png)) for f in s.figures)
+        figures = tuple(dataclasses.replace(f, data=_result(f.data)) for f in s.figures)
         return dataclasses.replace(s, figures=figures, subsections=tuple(section(x) for x in s.subsections))
 
     return dataclasses.replace(doc, sections=tuple(section(s) for s in doc.sections))
 
 
-def _result(png: bytes | Future) -> bytes:
-    if not isinstance(png, Future):
-        return png
+def _result(data: bytes | Future) -> bytes:
+    if not isinstance(data, Future):
+        return data
     try:
-        return png.result()
+        return data.result()
     except BrokenProcessPool:
         raise UsageError("a figure could not be drawn: its worker process ended (out of memory?)") from None
 

@@ -1,12 +1,17 @@
-"""Figure data -> PNG bytes (the document's figures; paper figs 8, 9, 16-20, 22).
+"""Figure data -> PNG or SVG bytes (the document's figures; paper figs 8, 9, 16-20, 22).
 
 Every function takes figure data emaspec has already computed (SI, see
 emaspec.analyses.dynamics_figures, .kinematics, .architecture and the reduced document)
 and returns the bytes of a PNG drawn with matplotlib's Agg canvas: no pyplot, no GUI,
-no state left behind. The output is deterministic: the same input gives the same bytes
-(matplotlib's default style whatever the user's matplotlibrc, fixed size and dpi, no
-"Software" or date metadata). Axes carry display units: degrees for angles, mm for
-small lengths, Hz, kN above 1 kN, dB for gains, minutes or hours for long times.
+no state left behind. ``svg(function, ...)`` has it return an SVG instead: vector
+graphics, readable at any zoom, its text drawn as paths (so a PDF that embeds it has no
+text of its own from the figure: a search of the PDF finds the document's text only).
+The document uses SVG; ``emaspec drivers --figures`` writes a PNG. The output is
+deterministic: the same input gives the same bytes (matplotlib's default style whatever
+the user's matplotlibrc, fixed size and dpi, no "Software", "Creator" or date metadata, a
+fixed SVG hash salt for its element ids). Axes carry display units: degrees for angles, mm
+for small lengths, Hz, kN above 1 kN, dB for gains, minutes or hours for long times;
+numbers are written as the document writes them (emaspec.report.display).
 
 Only the document renderer imports this module; ``emaspec check`` never does.
 """
@@ -14,17 +19,20 @@ Only the document renderer imports this module; ``emaspec check`` never does.
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import io
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 
 import numpy as np
+
+from emaspec.report.display import _g
 
 DPI = 150
 SIZE = (7.0, 3.6)  # [in]: 1050 x 540 px
 TALL = (7.0, 5.0)  # two stacked axes (Bode): 1050 x 750 px
 PAD = 4.0  # [pt] between what a figure carries and its edge
-MAX_CURVES = 50  # Van de Straete: at most this many point curves
+MAX_CURVES = 200  # Van de Straete: at most this many point curves (a mission has about a hundred)
 RPM = 60.0 / (2.0 * math.pi)  # rad/s -> rpm
 
 _STYLE = {
@@ -40,7 +48,11 @@ _STYLE = {
     "lines.linewidth": 1.4,
     "legend.framealpha": 0.9,
     "hatch.linewidth": 0.6,
+    "svg.fonttype": "path",  # text as paths: the same glyphs whatever fonts the reader has
+    "svg.hashsalt": "emaspec",  # element ids from a fixed salt: the same bytes every run
 }
+FORMATS = ("png", "svg")
+_FORMAT: contextvars.ContextVar[str] = contextvars.ContextVar("emaspec_figure_format", default="png")
 _BOUND = "tab:red"  # requirement lines
 _GREY = "0.55"
 
@@ -118,10 +130,23 @@ def _labels_minor(axis) -> bool:
     return True
 
 
+def svg(draw: Callable[..., bytes], *args, **kwargs) -> bytes:
+    """``draw(*args, **kwargs)`` (a function of this module) as SVG instead of PNG."""
+    token = _FORMAT.set("svg")
+    try:
+        return draw(*args, **kwargs)
+    finally:
+        _FORMAT.reset(token)
+
+
 def _png(fig) -> bytes:
+    """The figure's bytes: a PNG, or an SVG inside ``svg``."""
     _fit(fig)
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
+    if _FORMAT.get() == "svg":
+        fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
+    else:
+        fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
     return buf.getvalue()
 
 
@@ -179,8 +204,8 @@ def _empty(ax, text: str) -> None:
 
 
 def _fmt(x: float) -> str:
-    """3 significant digits, a true minus sign."""
-    return f"{x:.3g}".replace("-", "−")
+    """3 significant digits as the document writes them (grouped, no e-notation), a true minus sign."""
+    return _g(x, 3).replace("-", "−")
 
 
 def _si(x: float, unit: str) -> str:
@@ -328,10 +353,11 @@ def operating_area(a, position_unit: str) -> bytes:
         return _png(fig)
 
 
-def step_traces(traces: Sequence, position_unit: str) -> bytes:
+def step_traces(traces: Sequence, position_unit: str, names: Sequence[str] | None = None) -> bytes:
     """Each step's position over time [s], normalised to its step (0 -> 1), with the 95-105 %
     band, the response time required (vertical line) and the allowed overshoot (horizontal
-    line), one colour a step. ``traces``: emaspec.analyses.dynamics_figures.StepTrace list.
+    line), one colour a step. ``traces``: emaspec.analyses.dynamics_figures.StepTrace list;
+    ``names``: each trace's name in the legend (its requirement's identifier), else "step n".
     """
     with _style():
         fig = _figure()
@@ -342,12 +368,13 @@ def step_traces(traces: Sequence, position_unit: str) -> bytes:
         colours = [f"C{i % 10}" for i in range(len(traces))]
         t_end = max((float(np.max(t.time)) for t in traces if len(t.time)), default=1.0)
         ax.axhspan(0.95, 1.05, color="0.88", linewidth=0, label="95–105 % band")
-        for trace, colour in zip(traces, colours, strict=True):
+        for k, (trace, colour) in enumerate(zip(traces, colours, strict=True)):
             size = trace.x_to - trace.x_from
             if size == 0:
                 continue
             y = (np.asarray(trace.position, dtype=float) - trace.x_from) / size
-            label = f"step {trace.index + 1}: {_fmt(trace.x_from * factor)} → {_fmt(trace.x_to * factor)} {unit}"
+            name = _plain(names[k]) if names is not None else f"step {trace.index + 1}"
+            label = f"{name}: {_fmt(trace.x_from * factor)} → {_fmt(trace.x_to * factor)} {unit}"
             ax.plot(np.asarray(trace.time, dtype=float), y, color=colour, label=label)
             ax.axvline(trace.response_time, color=colour, linestyle="--", linewidth=1.0)
             if trace.overshoot is not None:
@@ -362,11 +389,6 @@ def step_traces(traces: Sequence, position_unit: str) -> bytes:
         ax.set_title("Step responses of the saturated model")
         _outside_legend(ax)
         return _png(fig)
-
-
-def _log_edges(centres: np.ndarray) -> np.ndarray:
-    """Cell edges of log-spaced centres: geometric midpoints, the ends mirrored."""
-    return np.exp(_cell_edges(np.log(np.asarray(centres, dtype=float))))
 
 
 def pass_region(m, position_unit: str) -> bytes:
@@ -385,14 +407,16 @@ def pass_region(m, position_unit: str) -> bytes:
         a = np.asarray(m.accelerations, dtype=float) * factor
         ax.set_xscale("log")
         ax.set_yscale("log")
-        shade = np.ma.masked_where(~np.asarray(m.together, dtype=bool), np.ones(m.together.shape))
-        ax.pcolormesh(_log_edges(v), _log_edges(a), shade, cmap="Greens", vmin=0.0, vmax=2.5, shading="flat")
-        handles = [Patch(facecolor=(0.63, 0.85, 0.61), label="every requirement met")]
+        green = (0.63, 0.85, 0.61)
+        together = np.asarray(m.together, dtype=bool)
+        if together.any():  # one filled contour (as the boundaries are drawn), not a cell each: a small SVG
+            ax.contourf(v, a, together.astype(float), levels=[0.5, 1.5], colors=[green])
+        handles = [Patch(facecolor=green, label="every requirement met")]
         for n, (path, mask) in enumerate(m.boundaries):
             colour = f"C{n % 10}"
             if np.ptp(mask.astype(float)) > 0:
                 ax.contour(v, a, mask.astype(float), levels=[0.5], colors=[colour], linewidths=1.2)
-            handles.append(ax.plot([], [], color=colour, linewidth=1.2, label=path)[0])
+            handles.append(ax.plot([], [], color=colour, linewidth=1.2, label=_plain(path))[0])
         vp, ap = m.paper[0] * factor, m.paper[1] * factor
         k = np.geomspace(min(v[0] / vp, a[0] / ap), max(v[-1] / vp, a[-1] / ap), 50)
         handles.append(
@@ -725,7 +749,11 @@ def van_de_straete(a, f, v, t_star: float, w_star: float, *, n_star=None) -> byt
         for k, i in enumerate(pick):
             torque = _positive(np.abs(ns * a[i] + f[i] / ns))
             speed = _positive(ns * abs(v[i]))
-            label = f"severe points ({pick.size} of {n})" if k == 0 else None
+            label = (
+                (f"severe points (all {n})" if pick.size == n else f"severe points ({pick.size} of {n})")
+                if k == 0
+                else None
+            )
             ax.loglog(speed, torque, color="tab:blue", alpha=0.45, linewidth=0.9, label=label)
             xs.append(speed)
             ys.append(torque)

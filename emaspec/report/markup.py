@@ -51,14 +51,34 @@ def escape_markdown(text: str) -> str:
 _TYPST_SPECIAL = re.compile(r"([\\#*_`$<>@\[\]~/=+\-.])")
 
 
+# a spec path (``dynamics.harmonic.bands[0].gain.min``): at least three names joined by dots; a file
+# name (``aileron.yaml``) or a version has fewer, and never breaks
+_PATH = re.compile(r"[A-Za-z_][\w-]*(?:\[\d+\])*(?:\.[A-Za-z_][\w-]*(?:\[\d+\])*){2,}")
+# where a line may break inside a spec path: after a dot that a name follows
+_PATH_BREAK = re.compile(r"(?<=\.)(?=[A-Za-z_])")
+# a line-break opportunity that prints nothing: a space too thin to see, which a PDF's text layer
+# does not carry (a zero-width space would be there, and a search across it fails)
+TYPST_BREAK = "#h(0.01pt)"
+
+
 def escape_typst(text: str) -> str:
     """Plain text as Typst markup that typesets as that text.
 
-    A zero-width space after a dot or bracket that a letter follows lets a long spec path
-    (``dynamics.harmonic.bands[0].gain.min``) wrap in a narrow table column; numbers keep theirs.
+    A long spec path (``dynamics.harmonic.bands[0].gain.min``) may wrap after its dots in a
+    narrow table column (TYPST_BREAK: nothing in the PDF's text); nothing else gains a break.
     """
-    t = _TYPST_SPECIAL.sub(r"\\\1", one_line(text))
-    return re.sub(r"(\\[.\]])(?=[A-Za-z_])", "\\1\u200b", t)
+    t = one_line(text)
+    out, at = [], 0
+    for m in _PATH.finditer(t):
+        out.append(_escape_typst(t[at : m.start()]))
+        out.append(TYPST_BREAK.join(_escape_typst(part) for part in _PATH_BREAK.split(m.group(0))))
+        at = m.end()
+    out.append(_escape_typst(t[at:]))
+    return "".join(out)
+
+
+def _escape_typst(text: str) -> str:
+    return _TYPST_SPECIAL.sub(r"\\\1", text)
 
 
 def escape_typst_string(text: str) -> str:

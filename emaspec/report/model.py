@@ -87,16 +87,26 @@ class Table:
         return f"Table {self.number} — {title}" if self.number else title
 
 
+FIGURE_MEDIA = {"svg": "image/svg+xml", "png": "image/png"}
+
+
 @dataclass(frozen=True)
 class Figure:
-    """A figure: ``name`` is its file name (PNG) beside the document; ``png`` its bytes."""
+    """A figure: ``name`` is its file name beside the document (``fig-bode.svg``), ``data`` its bytes
+    in ``format`` ("svg", vector graphics, or "png")."""
 
     id: str
     title: str
     name: str
-    png: bytes = field(repr=False)
+    data: bytes = field(repr=False)
+    format: str = "svg"
     number: int = 0
     informative: bool = True  # a figure draws an analysis: never a requirement
+
+    @property
+    def media_type(self) -> str:
+        """The file's media type, for a data URI (HTML)."""
+        return FIGURE_MEDIA[self.format]
 
     @property
     def caption(self) -> str:

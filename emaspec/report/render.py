@@ -107,12 +107,12 @@ def _render(name: str, doc: Document, template_dir: Path | None, figure_file=lam
 
 
 def figure_files(doc: Document, stem: str) -> dict[str, bytes]:
-    """The figures' PNG files beside a document, named after its stem (``tvc.fig-bode.png``)."""
-    return {f"{stem}.{f.name}": f.png for f in doc.figures()}
+    """The figures' files beside a document, named after its stem (``tvc.fig-bode.svg``)."""
+    return {f"{stem}.{f.name}": f.data for f in doc.figures()}
 
 
 def markdown(doc: Document, stem: str, template_dir: Path | None = None) -> tuple[str, dict[str, bytes]]:
-    """Markdown text and its figure files {file name: PNG}, named after the document's stem."""
+    """Markdown text and its figure files {file name: SVG bytes}, named after the document's stem."""
     return _render("document.md.j2", doc, template_dir, lambda f: f"{stem}.{f.name}"), figure_files(doc, stem)
 
 

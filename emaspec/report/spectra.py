@@ -17,11 +17,12 @@ revolutions L then need C_a >= F_RMC (L / 10^6)^(1/3): the reduced document's ``
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from emaspec.reduced import SIGNIFICANT
 from emaspec.reduction import bench
 from emaspec.report.citations import ASTM_E1049, ISO_3408_5
-from emaspec.report.display import _g, show, shown_unit
+from emaspec.report.display import _g, show, shown_unit, superscript
 from emaspec.report.model import Requirement, Table
 from emaspec.spec import ids
 
@@ -39,13 +40,13 @@ def count(cycles: float) -> str:
 
 
 def width_text(width: float, unit: str) -> str:
-    """A bin width (a power of two in SI units) in the display unit and exactly, e.g. "0.9766 mm (2^-10 m)"."""
+    """A bin width (a power of two in SI units) in the display unit and exactly, e.g. "0.9766 mm (2⁻¹⁰ m)"."""
     # the written reduced document rounds every number to SIGNIFICANT digits (2^-9 m is 0.00195312
     # there): the power of two it was is the one that rounds to the same digits
     exponent = round(math.log2(width))
     si = unit.replace("*", "·")
     same = f"{2.0**exponent:.{SIGNIFICANT}g}" == f"{width:.{SIGNIFICANT}g}"
-    exact = f"2^{exponent} {si}" if same else f"{width:.{SIGNIFICANT}g} {si}"
+    exact = f"2{superscript(exponent)} {si}" if same else f"{_g(width, SIGNIFICANT)} {si}"
     return f"{show(width, unit)} ({exact})"
 
 
@@ -76,13 +77,13 @@ def dynamic_load_requirement(b, reduced, derived_from: tuple[str, ...]) -> Requi
     return b.req(
         ids.dynamic_load_id(b.spec),
         ("mission", "profiles"),
-        f"The rolling screw shall have a basic dynamic load rating C_a (the catalogue value for 10^6 "
+        f"The rolling screw shall have a basic dynamic load rating C_a (the catalogue value for 10⁶ "
         f"revolutions at 90 % reliability, {ISO_3408_5.ref}) of at least {limit}: the life's {turns} screw "
         f"revolutions under the equivalent dynamic load F_RMC = {show(dl.f_rmc, lu)}.",
         limit,
         shown_unit(limit),
         "at least",
-        "Rolling fatigue of the screw over the mission's life (L10 = (C_a / F_RMC)^3 10^6 revolutions); F_RMC "
+        "Rolling fatigue of the screw over the mission's life (L10 = (C_a / F_RMC)³ 10⁶ revolutions); F_RMC "
         f"is the root mean cube of the actuator load over the {distance(dl.distance, reduced.position_unit)} "
         f"travelled.{stated}",
         "analysis",
@@ -131,7 +132,7 @@ def dynamic_load_table(reduced) -> Table | None:
         return None
     return Table(
         "Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it needs",
-        ("over", "flights", "distance", "revolutions", "F_RMC", "C_a needed"),
+        ("over", "flights [-]", "distance", "screw revolutions [-]", "F_RMC", "C_a needed"),
         tuple(rows),
         informative=True,
     )
@@ -156,7 +157,7 @@ def spectrum_table(c, what: str, unit: str) -> Table | None:
     return Table(
         f"Rainflow count of the actuator {what} over the life by range ({ASTM_E1049.ref}; bins of "
         f"{width_text(c.width, unit)})",
-        ("range", "cycles", "cycles of at least this range"),
+        ("range", "cycles [-]", "cycles of at least this range [-]"),
         rows,
         informative=True,
     )
@@ -219,3 +220,29 @@ def cycles_paragraph(reduced) -> str | None:
         "ground-air-ground cycle), those left at the end counted as half cycles; each flight phase as one series "
         f"in time order: {'; '.join(parts)}. The full matrices are in the reduced document."
     )
+
+
+SEVERE_POINTS_LISTED = 40  # rows of the severe points' table (all are drawn, and in the reduced document)
+
+
+@dataclass(frozen=True)
+class SeverePoints:
+    """The mission's severe points (acceleration, force, speed) [SI], heaviest first: the table lists
+    ``listed``, the Van de Straete figure draws ``points`` (all of them). The one place their counts come from."""
+
+    points: tuple[tuple[float, float, float], ...]
+    listed: tuple[tuple[float, float, float], ...]
+
+    @property
+    def listed_words(self) -> str:
+        """What the table lists, in words: "the 40 of largest load of 85", or "all 12"."""
+        if len(self.listed) == len(self.points):
+            return f"all {len(self.points)}"
+        return f"the {len(self.listed)} of largest load of {len(self.points)}"
+
+
+def severe_points(sp) -> SeverePoints:
+    """The reduced document's severe points (Pareto fronts, paper eq 19), the heaviest first: the points
+    a motor is most likely sized on; ties by the larger acceleration."""
+    points = sorted(zip(sp.acceleration, sp.force, sp.speed, strict=True), key=lambda p: (-abs(p[1]), -abs(p[0])))
+    return SeverePoints(tuple(points), tuple(points[:SEVERE_POINTS_LISTED]))

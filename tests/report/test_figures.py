@@ -168,8 +168,10 @@ def test_van_de_straete(aileron):
     a, f, v = (np.asarray(x, dtype=float) for x in (sp.acceleration, sp.force, sp.speed))
     j = spec.motor.rotor_inertia
     t_star, w_star = spec.motor.peak_torque / math.sqrt(j), math.sqrt(j) * spec.motor.max_speed
-    assert a.size > F.MAX_CURVES  # the cap applies
+    assert a.size <= F.MAX_CURVES  # every severe point of the mission is drawn (its table lists the heaviest)
     _check(lambda: F.van_de_straete(a * per, f / per, v * per, t_star, w_star))
+    many = F.MAX_CURVES // a.size + 1  # the cap applies: as many points again, repeated
+    _check(lambda: F.van_de_straete(*(np.tile(x, many) for x in (a * per, f / per, v * per)), t_star, w_star))
     # one point, with a range given
     _check(lambda: F.van_de_straete([a[0] * per], [f[0] / per], [v[0] * per], t_star, w_star, n_star=(1e-3, 1.0)))
 

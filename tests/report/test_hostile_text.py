@@ -96,7 +96,7 @@ def test_html_forges_nothing(hostile):
     assert "&lt;script&gt;alert(1)&lt;/script&gt;" in page
     # links: only the table of contents' own anchors; images: only the figures' data URIs
     assert all(h.startswith("#") for h in re.findall(r'href="([^"]*)"', page))
-    assert all(s.startswith("data:image/png;base64,") for s in re.findall(r'src="([^"]*)"', page))
+    assert all(s.startswith("data:image/svg+xml;base64,") for s in re.findall(r'src="([^"]*)"', page))
     assert "default-src 'none'" in page  # and a content security policy, in case
 
 

@@ -17,7 +17,7 @@ from emaspec.reduced import to_yaml
 from emaspec.reduction import reduce_spec
 from emaspec.render import build, load_reduced, outputs_for
 from emaspec.report import spectra
-from emaspec.report.display import _g, show
+from emaspec.report.display import _g, show, superscript
 from emaspec.report.markup import escape_markdown
 from emaspec.spec.ids import requirement_ids
 from tests.conftest import SPECS
@@ -109,7 +109,7 @@ def test_spectrum_tables_to_the_digit(written, what, unit):
     assert [number(r[2]) for r in t.rows] == [c["spectrum"][k] for k in sorted(by_range)]
     assert number(t.rows[0][2]) == c["cycles"]  # the spectrum's first edge (0) counts every cycle
     # the bin width stated exactly (a power of two in SI units)
-    assert f"(2^{int(math.log2(c['width']))} {unit})" in t.title
+    assert f"(2{superscript(int(math.log2(c['width'])))} {unit})" in t.title
 
 
 def test_bin_edges_are_stated(written):
@@ -127,8 +127,8 @@ def test_count_is_exact():
     assert spectra.count(3.5) == "3.5"
     assert spectra.count(1234567.0) == "1\u2009234\u2009567"
     assert spectra.count(0.5) == "0.5"
-    assert spectra.width_text(2.0**-9, "m") == "1.953 mm (2^-9 m)"
-    assert spectra.width_text(1024.0, "N") == "1.024 kN (2^10 N)"
+    assert spectra.width_text(2.0**-9, "m") == "1.953 mm (2⁻⁹ m)"
+    assert spectra.width_text(1024.0, "N") == "1.024 kN (2¹⁰ N)"
 
 
 def test_no_rating_without_revolutions(written):
