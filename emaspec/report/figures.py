@@ -757,8 +757,11 @@ def van_de_straete(a, f, v, t_star: float, w_star: float, *, n_star=None) -> byt
             ax.loglog(speed, torque, color="tab:blue", alpha=0.45, linewidth=0.9, label=label)
             xs.append(speed)
             ys.append(torque)
-        ax.axhline(t_star, color=_BOUND, linewidth=1.6, label=f"motor $T^*$ = {_fmt(t_star)}")
-        ax.axvline(w_star, color=_BOUND, linewidth=1.6, linestyle="--", label=f"motor $W^*$ = {_fmt(w_star)}")
+        root = r"$\sqrt{\mathrm{kg\,m^2}}$"
+        ax.axhline(t_star, color=_BOUND, linewidth=1.6, label=f"motor $T^*$ = {_fmt(t_star)} N·m/{root}")
+        ax.axvline(
+            w_star, color=_BOUND, linewidth=1.6, linestyle="--", label=f"motor $W^*$ = {_fmt(w_star)} rad/s·{root}"
+        )
         allx = np.concatenate([x[np.isfinite(x)] for x in xs] + [np.array([w_star])])
         ally = np.concatenate([y[np.isfinite(y)] for y in ys] + [np.array([t_star])])
         # keep the view near the motor's rectangle: at most 3 decades below and 1 above its limits

@@ -28,8 +28,12 @@ FORMATS = ("markdown", "typst", "html", "xhtml")
 
 
 def one_line(text: str) -> str:
-    """Every run of white space (newlines included) one space: text can never start a new line."""
-    return re.sub(r"\s+", " ", str(text))
+    """Every run of white space (newlines included) one space: text can never start a new line.
+
+    The spaces that join on one line (the thin space grouping a number's digits, the no-break
+    spaces) are kept: "20 000" is one number, not two words.
+    """
+    return re.sub(r"[^\S\u2009\u202f\u00a0]+", " ", str(text))
 
 
 _MD_INLINE = re.compile(r"([\\`*_{}\[\]<>#+!|~&$^@])")
@@ -78,7 +82,12 @@ def escape_typst(text: str) -> str:
 
 
 def _escape_typst(text: str) -> str:
-    return _TYPST_SPECIAL.sub(r"\\\1", text)
+    # a digit group's thin space as a narrow no-break one: the same width, and a number never
+    # breaks across lines or stretches with the justification
+    return _DIGIT_GROUP.sub("\u202f", _TYPST_SPECIAL.sub(r"\\\1", text))
+
+
+_DIGIT_GROUP = re.compile(r"(?<=\d)\u2009(?=\d)")
 
 
 def escape_typst_string(text: str) -> str:

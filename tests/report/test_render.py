@@ -129,10 +129,10 @@ def test_template_dir_overrides_by_name(cli, tmp_path):
 
 def test_an_output_that_is_not_a_regular_file_is_refused_and_nothing_written(cli, tmp_path):
     # a folder stands where a figure goes: refused before anything is written (never replaced)
-    (tmp_path / "tvc.fig-steps.png").mkdir()
+    (tmp_path / "tvc.fig-steps.svg").mkdir()
     run = cli("render", str(SPECS / "tvc.yaml"), "-o", str(tmp_path / "tvc.md"))
     assert run.code == 2 and "not a regular file" in run.err
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["tvc.fig-steps.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["tvc.fig-steps.svg"]
 
 
 @pytest.fixture(scope="module")

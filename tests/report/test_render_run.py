@@ -78,9 +78,9 @@ def test_several_specs_each_own_their_figures(cli, tmp_path):
     run = cli("render", str(SPECS / "tvc.yaml"), str(SPECS / "aileron.yaml"), "-o", str(out), "-f", "typst,md")
     assert run.code == 0, run.err
     tvc, ail = (out / "tvc.typ").read_text(), (out / "aileron.typ").read_text()
-    assert 'image("tvc.fig-bode.png"' in tvc and 'image("aileron.fig-bode.png"' in ail
+    assert 'image("tvc.fig-bode.svg"' in tvc and 'image("aileron.fig-bode.svg"' in ail
     assert "aileron.fig" not in tvc and "tvc.fig" not in ail
-    assert (out / "tvc.fig-bode.png").read_bytes() != (out / "aileron.fig-bode.png").read_bytes()
+    assert (out / "tvc.fig-bode.svg").read_bytes() != (out / "aileron.fig-bode.svg").read_bytes()
     # the test profiles the aileron's verification matrix cites are beside it
     md = (out / "aileron.md").read_text()
     for name in ("aileron.equivalent_sine.csv", "aileron.equivalent_step.csv", "aileron.test_profiles.yaml"):
@@ -180,7 +180,7 @@ def test_jobs_give_the_same_bytes(cli, tmp_path):
         out = tmp_path / jobs
         assert cli("render", str(SPECS / "tvc.yaml"), "-o", str(out), "-f", "md", "--jobs", jobs).code == 0
         written[jobs] = {p.name: p.read_bytes() for p in sorted(out.iterdir())}
-    assert any(name.endswith(".png") for name in written["1"])
+    assert any(name.endswith(".svg") for name in written["1"])
     assert written["1"] == written["2"]
     assert cli("render", str(SPECS / "tvc.yaml"), "-o", str(tmp_path / "0"), "--jobs", "0").code == 2
 
