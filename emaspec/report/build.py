@@ -854,7 +854,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     tables.append(
         Table(
             "Damage over the life (paper eq 17-18)",
-            ("integral", "Q+ (load > 0)", "Q- (load < 0)"),
+            ("integral", "Q+", "Q-"),
             tuple(
                 (
                     f"{what} (j = {_g(q.j)}, k = {_g(q.k)})",
