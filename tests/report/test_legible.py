@@ -89,7 +89,9 @@ def test_no_e_notation_in_any_document_text(texts):
 
 def test_counts_are_grouped(texts):
     md = texts["aileron"]["markdown"]
-    counted = re.findall(r"(?<![\d\u2009.,])(?<!\d )(\d[\d\u2009]*) (samples|flights|cycles|occurrences|revolutions)\b", md)
+    # a number (not the tail of one written with plain spaces in the spec's own text) and what it counts
+    count = r"(?<![\d\u2009.,])(?<!\d )(\d[\d\u2009]*) (samples|flights|cycles|occurrences|revolutions)\b"
+    counted = re.findall(count, md)
     assert counted
     for number, _what in counted:
         assert number == display.grouped(int(number.replace("\u2009", ""))), number
