@@ -17,8 +17,9 @@ from emaspec.report.model import plain
 from tests.conftest import SPECS
 
 NAMES = ("tvc", "aileron")
-# a number in e-notation (1.56e+14, 2e-05), as Python's "g" format writes one
-E_NOTATION = re.compile(r"\d(?:\.\d+)?e\\?[+-]?\d")
+# a number in e-notation as Python's "g" format writes one (1.56e+14, 2e-05; Markdown escapes the "+"):
+# the sign is what tells it from a hexadecimal digest's digits (the attachments' SHA-256)
+E_NOTATION = re.compile(r"\d(?:\.\d+)?e\\?[+-]\d")
 # a table cell that is a bare number or a range of two (no unit): "0.7797", "20 000", "1–25", "1.5 × 10⁹"
 NUMBER = r"[-−+]?\d[\d\u2009]*(?:\.\d+)?(?: × 10[⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+)?"
 BARE = re.compile(rf"{NUMBER}(?:–{NUMBER})?")
