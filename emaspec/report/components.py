@@ -45,7 +45,8 @@ def _figure(si: float, unit: str) -> str:
         return f"{_g(si)} K"
     if unit == "m":
         return f"{_g(si * 1e3)} mm"
-    return _g(si) if unit == "-" else _shown(si, unit)
+    # a table cell: a dimensionless figure (a Miner damage) says so, beside the others' units
+    return f"{_g(si)} (dimensionless)" if unit == "-" else _shown(si, unit)
 
 
 def _id(b, tag: str) -> str:

@@ -109,7 +109,7 @@ def test_every_numeric_column_says_its_unit(docs):
                     continue
                 for row in t.rows:
                     cell = plain(row[c])
-                    if BARE.fullmatch(cell):
+                    if BARE.fullmatch(cell.split(" (", 1)[0]) and not UNIT.search(cell):
                         assert UNIT.search(plain(row[0])), (name, t.caption, header, cell)
 
 
