@@ -469,6 +469,27 @@ class MotorDuty(_Doc):
     temperature_margin: float | None = Field(None, description="temperature_limit - peak_temperature. [K]")
 
 
+class JunctionClass(_Doc):
+    """One class of junction-temperature cycles: swing and mean bins (emaspec.physics.junction)."""
+
+    swing: float = Field(description="Upper edge of the swing class dT_j. [K]")
+    mean: float = Field(description="Centre of the mean-temperature class T_j,mean. [K]")
+    cycles: float = Field(description="Cycles of the class over the life. [-]")
+    heating_time: float = Field(description="Longest heating time t_on of the class's cycles. [s]")
+
+
+class JunctionCycles(_Doc):
+    """The power module's junction temperature over the mission: its rainflow count over the life and the
+    stated lifetime model's Palmgren-Miner damage (emaspec.physics.junction)."""
+
+    model: str = Field(description="Lifetime model: CIPS2008, LESIT or CoffinManson.")
+    damage: float = Field(description="Palmgren-Miner damage over the life, sum n / N_f. [-]")
+    cycles: float = Field(description="Cycles over the life (half cycles as 0.5). [-]")
+    highest: float = Field(description="Hottest junction temperature. [K]")
+    coolant: float = Field(description="Coolant temperature, the junction at rest. [K]")
+    classes: list[JunctionClass] = Field(description="The classes of the largest swings, largest first.")
+
+
 class MissionReduction(_Doc):
     """The whole mission over the life: every profile times its count."""
 
@@ -487,6 +508,9 @@ class MissionReduction(_Doc):
     motor: MotorDuty | None = None
     dynamic_load: DynamicLoad | None = None
     cycles: Cycles | None = Field(None, description="Every profile's counts times its count.")
+    junction: JunctionCycles | None = Field(
+        None, exclude_if=lambda v: v is None, description="The power module's junction cycles over the life."
+    )
 
 
 class ReducedDocument(_Doc):

@@ -24,9 +24,10 @@ Where the component is not stated the demand is still the requirement the suppli
 - pe_voltage: the DC bus with its overshoot against the modules' breakdown voltage;
 - pe_current: the peak phase current T / K_m (paper eq 2) for the motor torque the transient load
   needs, T = F k / eta, against the modules' rating;
-- pe_cycling (with a reduced mission): the junction cycles of the mission's load spectrum through
-  the stated module losses and Foster network, cycles to failure by CIPS 2008 or LESIT, summed by
-  Palmgren-Miner against ``power_electronics.max_damage``; without them, the spectrum of current cycles;
+- pe_cycling (with a reduced mission): the rainflow cycles of the mission's junction-temperature
+  history (the reduction's, emaspec.physics.junction: current, losses, the stated Foster network),
+  cycles to failure by CIPS 2008, LESIT or Coffin-Manson, summed by Palmgren-Miner against
+  ``power_electronics.max_damage``; without a network, the spectrum of current cycles;
 - coil_transient: the winding's temperature after the transient maximum load driven for
   ``thermal.transient_duration`` from rest at the ambient, through the spec's thermal model, against
   the insulation limit (the mission's own heating is EMA-THM-002's);
@@ -74,6 +75,8 @@ class ComponentDriver:
     equation: str
     formula: str = ""  # which formula applied (Euler, Johnson)
     details: tuple[tuple[str, float, str], ...] = ()  # intermediate figures: (name, SI value, SI unit)
+    # junction cycle classes: (dT_j [K], T_j mean [K], cycles, longest t_on [s])
+    classes: tuple[tuple[float, float, float, float], ...] = ()
 
     @property
     def margin(self) -> float | None:
@@ -389,8 +392,94 @@ def _current_levels(high: float, low: float) -> tuple[float, float]:
     return max(abs(high), abs(low)), min(abs(high), abs(low))
 
 
+def coolant_temperature(spec: Spec) -> float:
+    """T_c [K]: power_electronics.coolant_temperature, else thermal.ambient_temperature, else 20 degC."""
+    p = spec.power_electronics
+    if p is not None and p.coolant_temperature is not None:
+        return p.coolant_temperature
+    if spec.thermal is not None and spec.thermal.ambient_temperature is not None:
+        return spec.thermal.ambient_temperature
+    return 293.15
+
+
+def junction_model(spec: Spec):
+    """The module's junction model over the mission (emaspec.physics.junction.JunctionModel), or None.
+
+    Needs the Foster network, the motor's K_m and the transmission's ratio (paper eq 2: I = T / K_m,
+    T = |F| k / eta + J |a| / k); the rotor inertia where stated.
+    """
+    from emaspec.physics.junction import JunctionModel
+
+    p, m, k = spec.power_electronics, spec.motor, output_ratio(spec)
+    if p is None or p.foster_resistances is None or k is None or m is None or m.torque_constant is None:
+        return None
+    eta, _ = efficiency(spec)
+    inertia = m.rotor_inertia or 0.0
+    switching = 0.0
+    if p.switching_energy:
+        switching = p.switching_frequency * p.switching_energy / p.current_rating
+    params = ()
+    if p.lifetime_model == "CoffinManson":
+        params = (p.coffin_manson_coefficient, p.coffin_manson_exponent)
+    return JunctionModel(
+        per_load=k / (eta * m.torque_constant),
+        per_accel=inertia / (k * m.torque_constant),
+        v0=p.threshold_voltage or 0.0,
+        r_on=p.on_resistance or 0.0,
+        switching=switching,
+        resistances=tuple(p.foster_resistances),
+        time_constants=tuple(p.foster_time_constants),
+        coolant=coolant_temperature(spec),
+        model=p.lifetime_model,
+        params=params,
+    )
+
+
 def _thermal_cycling(spec: Spec, reduction) -> list[ComponentDriver]:
-    """The power modules' junction cycles over the life, from the mission's rainflow counts of the load.
+    """The power modules' junction cycles over the life, from the junction-temperature history of the mission.
+
+    The reduction streamed each flight's load and acceleration through the module (emaspec.physics.junction:
+    phase current by paper eq 2, switch losses, the Foster network's exact recursion) and counted its
+    reversals by rainflow over the life (each profile's count, residues joined in the mission's order),
+    cycles to failure by the stated lifetime model with each cycle's dT_j, T_j mean or minimum and heating
+    time. Without a Foster network (no history), the load's rainflow count as current cycles (the
+    single-pulse path below).
+    """
+    j = reduction.mission.junction if reduction is not None else None
+    p = spec.power_electronics
+    if j is None or p is None:
+        return single_pulse_cycling(spec, reduction)
+    top = j.classes[0] if j.classes else None
+    details = (
+        ("cycles", j.cycles, "-"),
+        ("largest_swing", top.swing if top else 0.0, "K"),
+        ("largest_swing_cycles", top.cycles if top else 0.0, "-"),
+        ("largest_swing_mean", top.mean if top else j.coolant, "K"),
+        ("heating_time", top.heating_time if top else 0.0, "s"),
+        ("highest", j.highest, "K"),
+        ("coolant", j.coolant, "K"),
+    )
+    formula = {"CIPS2008": "CIPS 2008", "LESIT": "LESIT", "CoffinManson": "Coffin-Manson"}[j.model]
+    return [
+        ComponentDriver(
+            "pe_cycling",
+            j.damage,
+            p.max_damage,
+            "-",
+            ("mission", "profiles"),
+            ("power_electronics", "foster_resistances"),
+            "D = sum n_i / N_f(dT_j,i, T_j,i, t_on,i) over the rainflow cycles of T_j(t) = T_c + sum T_i, "
+            "T_i[k+1] = T_i[k] e^(-dt/tau_i) + R_i P[k] (1 - e^(-dt/tau_i)), P = V_0 I + r I^2 + f_sw E_sw I / I_r, "
+            "I = (|F| k / eta + J |a| / k) / K_m",
+            formula=formula,
+            details=details,
+            classes=tuple((c.swing, c.mean, c.cycles, c.heating_time) for c in j.classes),
+        )
+    ]
+
+
+def single_pulse_cycling(spec: Spec, reduction) -> list[ComponentDriver]:
+    """The single-pulse estimate of the junction cycles (a cross-check of the streamed history, no longer the driver).
 
     Each load cycle (range bin at its upper edge, mean at its bin's centre) is a swing of the
     phase current I = c |F| (paper eq 2, through the transmission) between two levels; a switch
@@ -455,6 +544,8 @@ def _thermal_cycling(spec: Spec, reduction) -> list[ComponentDriver]:
             continue
         if p.lifetime_model == "LESIT":
             life = pe.lesit_cycles(swing, t_min + swing / 2.0)
+        elif p.lifetime_model == "CoffinManson":
+            life = pe.coffin_manson_cycles(swing, p.coffin_manson_coefficient, p.coffin_manson_exponent)
         else:
             life = pe.cips08_cycles(swing, t_min, t_on)
         damage += n / life
@@ -467,7 +558,7 @@ def _thermal_cycling(spec: Spec, reduction) -> list[ComponentDriver]:
             ("mission", "profiles"),
             ("power_electronics", "foster_resistances"),
             "D = sum n_i / N_f(dT_j,i), dT_j = (P(I_hi) - P(I_lo)) Z_th(t_on), P = V_0 I + r I^2 + f_sw E_sw I / I_r",
-            formula={"CIPS2008": "CIPS 2008", "LESIT": "LESIT"}[p.lifetime_model],
+            formula={"CIPS2008": "CIPS 2008", "LESIT": "LESIT", "CoffinManson": "Coffin-Manson"}[p.lifetime_model],
             details=(*details, ("largest_swing", swing_max, "K"), ("heating_time", t_on, "s"), ("coolant", cool, "K")),
         )
     ]

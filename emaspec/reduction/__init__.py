@@ -129,6 +129,7 @@ def reduce_file(
     The task of a worker: everything it needs comes in its arguments, and what it returns is
     small (no sample). ``limits`` are the dynamic filter's (filter_limits, found once).
     """
+    from emaspec.analyses.components import junction_model
     from emaspec.reduction.accumulate import accumulate_profile
     from emaspec.reduction.document import file_thermal, thermal_models
     from emaspec.reduction.heap import release_freed_memory
@@ -137,7 +138,8 @@ def reduce_file(
     ref = spec.mission.profiles[index]
     stream = profile_stream(spec, ref, folder, dynamics, chunk_rows, limits, allow_outside, name)
     fastest = min(tc for _, model in thermal_models(spec) for tc in model.time_constants)
-    r = accumulate_profile(spec, ref, stream, stroke_range(spec), progress, fastest, name, count)
+    junction = junction_model(spec)
+    r = accumulate_profile(spec, ref, stream, stroke_range(spec), progress, fastest, name, count, junction)
     r.thermal = file_thermal(spec, r)
     return r
 

@@ -12,7 +12,10 @@ across profiles (emaspec.reduction.merge):
   at most (h / tau)^2 / 12 of the change of F^2 within it; the block h is chosen from the
   fastest time constant filtered so that this stays under 1e-6, at most 1 s, and the last
   partial block keeps its own length);
-- the severe points (paper eq 19): Pareto fronts of (|a|, |F|) and the fastest point.
+- the severe points (paper eq 19): Pareto fronts of (|a|, |F|) and the fastest point;
+- with a power module's junction model, the junction temperature's rainflow count and Miner
+  damage (emaspec.physics.junction: the losses of the current the load and acceleration need,
+  through the module's Foster network; only its reversals are kept).
 """
 
 from __future__ import annotations
@@ -320,6 +323,7 @@ class ProfileResult:
     load_cycles: Rainflow
     stroke_cycles: Rainflow
     thermal: object | None = None
+    junction: object | None = None  # the junction-temperature count (emaspec.physics.junction.JunctionCount)
     files: tuple = ()  # a merged profile: the provenance of each of its files (doc.FileProvenance)
     segments: tuple = ()  # a flight in several files: its doc.SegmentProvenance, in order
     reading: object | None = None  # how the record was read and what the read measured (doc.Reading)
@@ -334,13 +338,14 @@ def accumulate_profile(
     fastest: float = math.inf,
     name: str | None = None,
     count: int | None = None,
+    junction=None,
 ) -> ProfileResult:
     """One streaming pass over a file of a profile: every partial result of the module docstring.
 
     ``stroke`` [m or rad] is the range the damage is binned over (about zero deflection);
     ``fastest`` [s] the fastest time constant of the thermal models, which sets the block;
     ``name`` and ``count`` the flight's file (or its segments; default: the profile's one flight)
-    and its occurrences.
+    and its occurrences; ``junction`` the power module's JunctionModel (emaspec.physics.junction) or None.
     The per-sample work is one compiled loop a chunk (emaspec.reduction.kernel); the file's
     digest is computed in a thread beside the read, not in a second pass after it.
     """
@@ -363,6 +368,11 @@ def accumulate_profile(
     load_cycles, stroke_cycles = new_counts(spec)
     phase_cycles: list[tuple[Rainflow, Rainflow]] = []
     severe = _Severe()
+    junction_count = None
+    if junction is not None:
+        from emaspec.physics.junction import JunctionCount
+
+        junction_count = JunctionCount(junction)
     heat = None
     heat_state = np.zeros(5)
     no_phase = None
@@ -431,7 +441,8 @@ def accumulate_profile(
             rows += c.t.size
             if done:
                 heat.blocks.append(blocks[:done])
-            behind.submit(_count_and_front, c, codes, load_cycles, stroke_cycles, phase_cycles, severe)
+            counts = (load_cycles, stroke_cycles, phase_cycles, severe, junction_count, stream.step)
+            behind.submit(_count_and_front, c, codes, *counts)
             if progress:
                 progress(c.t.size)
         behind.wait()
@@ -441,6 +452,8 @@ def accumulate_profile(
     heat.sum_sq, heat.samples = float(heat_state[3]), int(heat_state[4])
     for cycles in (load_cycles, stroke_cycles, *(x for pair in phase_cycles for x in pair)):
         cycles.finish()
+    if junction_count is not None:
+        junction_count.finish()
     fat = DamageSums((preload, fj, fk), time_edges, stroke_edges, total[:2], by_time[:2], by_stroke[:2])
     wear = DamageSums((preload, wj, wk), time_edges, stroke_edges, total[2:], by_time[2:], by_stroke[2:])
     totals = {
@@ -484,6 +497,7 @@ def accumulate_profile(
         stroke_cycles,
         segments=segments if len(segments) > 1 else (),
         reading=_reading(stats),
+        junction=junction_count,
     )
 
 
@@ -636,9 +650,11 @@ class _Behind:
             raise self._error
 
 
-def _count_and_front(c, codes, load_cycles, stroke_cycles, phase_cycles, severe) -> None:
+def _count_and_front(c, codes, load_cycles, stroke_cycles, phase_cycles, severe, junction, step) -> None:
     _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles)
     severe.add(c.a, c.load, c.v)
+    if junction is not None:
+        junction.add(c.load, c.a, step)
 
 
 def _count_cycles(c, codes, load_cycles, stroke_cycles, phase_cycles) -> None:

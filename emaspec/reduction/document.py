@@ -433,6 +433,7 @@ def reduced_document(
         van_de_straete=vds,
         dynamic_load=_dynamic_load(spec, life.dynamic_load),
         cycles=_cycles(spec, life.load_cycles, life.stroke_cycles),
+        junction=_junction(life.junction),
     )
     rotary = spec.actuator.motion == "rotary"
     return doc.ReducedDocument(
@@ -629,6 +630,25 @@ def _spectrum_settings(eq) -> dict:
     if eq.sn_curve is not None:
         out["sn_curve"] = eq.sn_curve.model_dump()
     return out
+
+
+JUNCTION_CLASSES = 12  # the document's table of the largest junction cycle classes
+
+
+def _junction(count) -> doc.JunctionCycles | None:
+    """The junction count over the life as its document entry (the residue ended as half cycles)."""
+    if count is None:
+        return None
+    count = count.final()
+    rows = count.classes()[:JUNCTION_CLASSES]
+    return doc.JunctionCycles(
+        model=count.model.model,
+        damage=count.damage,
+        cycles=count.cycles,
+        highest=count.highest,
+        coolant=count.model.coolant,
+        classes=[doc.JunctionClass(swing=a, mean=b, cycles=n, heating_time=t) for a, b, n, t in rows],
+    )
 
 
 def _cycle_count(count: Rainflow) -> doc.CycleCount:

@@ -51,7 +51,7 @@ def _phase_merge(a: _PhaseTotals, b: _PhaseTotals) -> _PhaseTotals:
     )
 
 
-def _then(a: Rainflow | None, b: Rainflow | None) -> Rainflow | None:
+def _then(a, b):
     """Count ``a``, then ``b``: the residues joined in this order (emaspec.physics.rainflow)."""
     return b if a is None else a if b is None else a.merge(b)
 
@@ -135,6 +135,7 @@ class ProfileMerge:
             dynamic_load=out.dynamic_load.merge(r.dynamic_load),
             load_cycles=out.load_cycles.merge(r.load_cycles),
             stroke_cycles=out.stroke_cycles.merge(r.stroke_cycles),
+            junction=_then(out.junction, r.junction),
             stream=StreamInfo(
                 out.stream.samples + r.stream.samples,
                 out.stream.step,
@@ -174,6 +175,7 @@ class Life:
     dynamic_load: DynamicLoadSums = field(default_factory=lambda: DynamicLoadSums(0.0, 0.0))
     load_cycles: Rainflow | None = None
     stroke_cycles: Rainflow | None = None
+    junction: object | None = None  # the junction-temperature count over the life (emaspec.physics.junction)
     count: int = 0
     # severe points (paper eq 19): acceleration, load, speed at the actuator, and the profile of each
     acceleration: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -192,6 +194,8 @@ class Life:
         # the file's flight r.count times in a row, after the files before it: residues joined in order
         self.load_cycles = _then(self.load_cycles, r.load_cycles.repeated(r.count))
         self.stroke_cycles = _then(self.stroke_cycles, r.stroke_cycles.repeated(r.count))
+        if r.junction is not None:
+            self.junction = _then(self.junction, r.junction.repeated(r.count))
         self.count += r.count
         self._severe(r)
 

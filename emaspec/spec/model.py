@@ -683,10 +683,16 @@ class PowerElectronics(_Section):
         description="Heating time t_on of a junction cycle; default half the period of the equivalent sine "
         "(mission.equivalents.sine_frequency). [s]",
     )
-    lifetime_model: Literal["CIPS2008", "LESIT"] = Field(
+    lifetime_model: Literal["CIPS2008", "LESIT", "CoffinManson"] = Field(
         "CIPS2008",
-        description="Power-cycling lifetime: CIPS 2008 (Bayerer et al.: dT_j, T_j,min, t_on) or LESIT (Held et al. "
-        "1997: dT_j, T_j,mean).",
+        description="Power-cycling lifetime: CIPS 2008 (Bayerer et al.: dT_j, T_j,min, t_on), LESIT (Held et al. "
+        "1997: dT_j, T_j,mean) or Coffin-Manson (N_f = A dT_j^-n: coffin_manson_coefficient, _exponent).",
+    )
+    coffin_manson_coefficient: quantity(u.DIMENSIONLESS, gt=0) | None = Field(
+        None, description="Coffin-Manson A: the cycles to failure at a swing of 1 K, N_f = A dT_j^-n. [-]"
+    )
+    coffin_manson_exponent: quantity(u.DIMENSIONLESS, gt=0) | None = Field(
+        None, description="Coffin-Manson exponent n of N_f = A dT_j^-n (dT_j in K). [-]"
     )
     max_damage: quantity(u.DIMENSIONLESS, gt=0, le=1) = Field(
         1.0, description="Largest Palmgren-Miner damage of the junction cycles over the life; default 1. [-]"
@@ -702,6 +708,11 @@ class PowerElectronics(_Section):
         if r is not None and self.threshold_voltage is None and self.on_resistance is None:
             raise PydanticCustomError(
                 "incomplete", "the junction temperature takes the losses: give threshold_voltage or on_resistance"
+            )
+        cm = (self.coffin_manson_coefficient, self.coffin_manson_exponent)
+        if self.lifetime_model == "CoffinManson" and None in cm:
+            raise PydanticCustomError(
+                "incomplete", "lifetime_model CoffinManson takes coffin_manson_coefficient and coffin_manson_exponent"
             )
         if self.switching_energy is not None and (self.current_rating is None or self.switching_frequency is None):
             raise PydanticCustomError(

@@ -1,0 +1,442 @@
+"""The power module's junction temperature over a mission and its thermal cycles (paper section 2).
+
+The paper: "gradual degradation depends on thermo-mechanical cycling". The junction temperature
+history is streamed, sample by sample, and only its reversals are kept:
+
+- current: I = |T| / K_m (paper eq 2's torque balance, T = K_m I), the motor torque
+  T = |F| k / eta + J |a| / k for the output load F [N or N*m] and acceleration a through the
+  transmission (k [m/rad], eta [-]; emaspec.physics.motor) and the rotor inertia J [kg*m^2]. The load's
+  sign convention is not the power flow's, so both terms add as magnitudes: on the safe side.
+- losses of the most loaded switch: P = V_0 I + r I^2 + f_sw E_sw I / I_ref [W]
+  (emaspec.physics.power_electronics.switch_losses): one switch carrying I all the time, the held
+  load's case; at speed the phase current alternates at p omega / (2 pi) and a switch's mean loss is
+  lower, so this bounds it.
+- junction: the Foster network, each cell integrated exactly for losses held over the step (ZOH):
+  T_i[k+1] = T_i[k] e^(-dt/tau_i) + R_i P[k] (1 - e^(-dt/tau_i)); T_j = T_c + sum T_i, T_c the
+  coolant [K]. Each flight starts at rest (T_i = 0): the ground time between flights is hours, the
+  network's slowest tau seconds. The rest point at the flight's start is the series' first point,
+  so the cool-down between flights is the joint of two flights' residues.
+- cycles: rainflow (ASTM E1049-85, emaspec.physics.rainflow's three-point rule with its residues
+  kept open across flights) on (T_j, t) reversals: a cycle of points (x1, t1), (x2, t2) has the swing
+  dT_j = |x2 - x1| [K], the mean (x1 + x2) / 2, the minimum min(x1, x2) and the heating time
+  t_on = |t2 - t1| [s], half the cycle's duration (the rise from one extreme to the other).
+- cycles to failure N_f by the stated lifetime model (emaspec.physics.power_electronics: CIPS 2008
+  with dT_j, T_j,min and t_on; LESIT with dT_j and T_j,mean; Coffin-Manson A dT^-n), and
+  Palmgren-Miner D = sum n_i / N_f,i, summed in the cycles' order (the same bits for any chunking).
+
+CIPS 2008's heating time is held at its fit's upper edge, 15 s (Bayerer et al. tested 1-15 s): a
+cycle's half duration can be a flight (the rest-to-peak swing), but the junction settles in a few of
+the network's slowest tau, and the fit's t_on^-0.463 extrapolated to hours would make the heating
+time, not the swing, decide the damage.
+
+Bounded memory: the state is the Foster cells, the last sample and direction, and the rainflow
+stack of (T_j, t) reversals; the history itself is never kept. A flight's count merges with the
+next one's in the mission's order (``merge``) and repeats ``n`` times (``repeated``) as
+emaspec.physics.rainflow's counts do.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from emaspec.physics.power_electronics import BOLTZMANN, CIPS08, LESIT
+
+MODELS = {"CIPS2008": 0, "LESIT": 1, "CoffinManson": 2}
+CIPS_HEATING = (0.0, 15.0)  # [s] the heating times CIPS 2008 takes: its fit's upper edge (module docstring)
+SWING_BIN = 1.0  # [K] width of the swing classes of the cycle table
+MEAN_BIN = 5.0  # [K] width of the mean-temperature classes
+SWING_BINS = 256  # swings of 256 K and more go to the last class
+# state slots
+J_N, J_X, J_T, J_D, J_SIZE, J_FLOOR, J_DAMAGE, J_TMAX, J_TMIN, J_LAST_T = range(10)
+STATE_SIZE = 10
+
+
+@dataclass(frozen=True)
+class JunctionModel:
+    """What turns an output load into a junction temperature: the current per load, the losses, the network.
+
+    ``per_load`` [A/N or A/(N*m)] = k / (eta K_m); ``per_accel`` [A s^2/m or A s^2/rad] = J / (k K_m);
+    losses ``v0`` [V], ``r_on`` [ohm], ``switching`` [W/A] = f_sw E_sw / I_ref; the Foster cells
+    ``resistances`` [K/W], ``time_constants`` [s]; ``coolant`` [K]; the lifetime ``model`` (MODELS)
+    with ``params`` (CIPS 2008: wire current [A], voltage class [V], wire diameter [m]; Coffin-Manson:
+    A [-], n [-]).
+    """
+
+    per_load: float
+    per_accel: float
+    v0: float
+    r_on: float
+    switching: float
+    resistances: tuple[float, ...]
+    time_constants: tuple[float, ...]
+    coolant: float
+    model: str = "CIPS2008"
+    params: tuple[float, ...] = ()
+
+    def constants(self) -> np.ndarray:
+        """The kernel's constants: model code, then its coefficients (module docstring)."""
+        if self.model == "CIPS2008":
+            wire, volts, diam = self.params or (10.0, 600.0, 300e-6)
+            c = CIPS08
+            factor = c["K"] * wire ** c["b4"] * (volts / 100.0) ** c["b5"] * (diam * 1e6) ** c["b6"]
+            return np.array([0.0, factor, c["b1"], c["b2"], c["b3"]])
+        if self.model == "LESIT":
+            return np.array([1.0, LESIT["A"], LESIT["alpha"], LESIT["Ea"] / BOLTZMANN, 0.0])
+        a, n = self.params
+        return np.array([2.0, a, -n, 0.0, 0.0])
+
+
+@njit(cache=True, inline="always")
+def _life(c, swing, mean, low, t_on):  # pragma: no cover - compiled
+    """N_f [-] of one cycle by the model of ``c`` (JunctionModel.constants)."""
+    if swing <= 0.0:
+        return math.inf
+    if c[0] == 0.0:  # CIPS 2008: K dT^b1 exp(b2 / T_min) t_on^b3 (I^b4 V^b5 D^b6 in c[1])
+        return c[1] * swing ** c[2] * math.exp(c[3] / low) * min(t_on, 15.0) ** c[4]
+    if c[0] == 1.0:  # LESIT: A dT^alpha exp(E_a / (k_B T_m))
+        return c[1] * swing ** c[2] * math.exp(c[3] / mean)
+    return c[1] * swing ** c[2]  # Coffin-Manson A dT^-n
+
+
+@njit(cache=True, inline="always")
+def _push(p, tp, sv, st, size, floor, c, out, k, state):  # pragma: no cover - compiled
+    """Push reversal (p, tp); count what the three-point rule closes (full cycles only: the starting
+    point is frozen, emaspec.physics.rainflow's ``hold``). Cycles go to out[:, k]; damage to the state."""
+    sv[size] = p
+    st[size] = tp
+    size += 1
+    while size - floor >= 3:
+        x1, x2, x3 = sv[size - 3], sv[size - 2], sv[size - 1]
+        y = abs(x2 - x1)
+        if abs(x3 - x2) < y:
+            break
+        if size - floor == 3:
+            floor += 1
+            continue
+        t_on = abs(st[size - 2] - st[size - 3])
+        mean = 0.5 * (x1 + x2)
+        low = min(x1, x2)
+        state[J_DAMAGE] += 1.0 / _life(c, y, mean, low, t_on)
+        out[0, k] = y
+        out[1, k] = mean
+        out[2, k] = t_on
+        out[3, k] = 1.0
+        k += 1
+        sv[size - 3] = x3
+        st[size - 3] = st[size - 1]
+        size -= 2
+    return size, floor, k
+
+
+@njit(cache=True, nogil=True)
+def _feed(load, accel, k0, dt, m, res, decay, cells, c, sv, st, state, out):  # pragma: no cover - compiled
+    """Samples of the output load [N] and acceleration into the junction temperature and its count.
+
+    m: per_load, per_accel, v0, r_on, switching, coolant. The losses of the record's sample k (k0 before
+    this chunk) are held over [k dt, (k + 1) dt]; T_j at the step's end is the series' point then.
+    """
+    k = 0
+    n = state[J_N]
+    x = state[J_X]
+    tx = state[J_T]
+    d = state[J_D]
+    size = int(state[J_SIZE])
+    floor = int(state[J_FLOOR])
+    tmax = state[J_TMAX]
+    tmin = state[J_TMIN]
+    for j in range(load.shape[0]):
+        i = m[0] * abs(load[j]) + m[1] * abs(accel[j])
+        p = m[2] * i + m[3] * i * i + m[4] * i
+        y = m[5]
+        for q in range(cells.shape[0]):
+            cells[q] = cells[q] * decay[q] + res[q] * p * (1.0 - decay[q])
+            y += cells[q]
+        ty = (k0 + j + 1.0) * dt
+        tmax = max(tmax, y)
+        tmin = min(tmin, y)
+        if n == 1.0:  # the first point (the rest point) is a reversal
+            size, floor, k = _push(x, tx, sv, st, size, floor, c, out, k, state)
+            d = y - x
+            x, tx = y, ty
+            n = 2.0
+            continue
+        if y != x:  # a plateau is no reversal: the candidate keeps its first sample's time
+            step = y - x
+            if d * step < 0.0:
+                size, floor, k = _push(x, tx, sv, st, size, floor, c, out, k, state)
+            x, tx, d = y, ty, step
+    state[J_N] = n
+    state[J_X] = x
+    state[J_T] = tx
+    state[J_D] = d
+    state[J_SIZE] = size
+    state[J_FLOOR] = floor
+    state[J_TMAX] = tmax
+    state[J_TMIN] = tmin
+    return k
+
+
+@njit(cache=True, nogil=True)
+def _closed(values, times, c, state, out):  # pragma: no cover - compiled
+    """Residue points (joined in order) as samples into an empty count: the cycles they close, the
+    rest frozen; the reversals taken again (a joint that is no reversal goes)."""
+    sv = np.empty(values.shape[0] + 2)
+    st = np.empty(values.shape[0] + 2)
+    k, size, floor = 0, 0, 0
+    x, tx, d = values[0], times[0], 0.0
+    first = True
+    for j in range(1, values.shape[0]):
+        y = values[j]
+        if y == x:
+            continue
+        step = y - x
+        if first:
+            size, floor, k = _push(x, tx, sv, st, size, floor, c, out, k, state)
+            first = False
+        elif d * step < 0.0:
+            size, floor, k = _push(x, tx, sv, st, size, floor, c, out, k, state)
+        x, tx, d = y, times[j], step
+    size, floor, k = _push(x, tx, sv, st, size, floor, c, out, k, state)
+    return k, sv[:size].copy(), st[:size].copy()
+
+
+@dataclass(eq=False)
+class JunctionCount:
+    """A streamed junction-temperature count of one flight, or of flights merged in order (module docstring).
+
+    ``damage`` [-] of the closed cycles, ``hist`` [swing class, mean class] cycles (SWING_BIN,
+    MEAN_BIN wide from 0 K), ``longest`` [s] the largest heating time per class; ``residue`` the open
+    reversals (T_j [K], t [s] from the start of the record), ``duration`` [s] of the record.
+    """
+
+    model: JunctionModel
+    damage: float = 0.0
+    hist: dict = field(default_factory=dict)  # (swing class, mean class) -> [cycles, longest t_on]
+    residue: tuple[np.ndarray, np.ndarray] = field(default_factory=lambda: (np.zeros(0), np.zeros(0)))
+    duration: float = 0.0
+    highest: float = -math.inf  # [K] hottest junction
+    lowest: float = math.inf
+    finished: bool = False
+    _state: np.ndarray | None = field(default=None, repr=False)
+    _cells: np.ndarray | None = field(default=None, repr=False)
+    _sv: np.ndarray = field(default_factory=lambda: np.zeros(64), repr=False)
+    _st: np.ndarray = field(default_factory=lambda: np.zeros(64), repr=False)
+    _steps: int = 0  # samples so far: times are k dt from the integer k (the same for any chunking)
+    _dt: float = 0.0
+
+    def add(self, load: np.ndarray, accel: np.ndarray, dt: float) -> None:
+        """The next samples of one flight (any chunk size): the output load and acceleration, step dt [s]."""
+        m = self.model
+        if self._state is None:
+            self._state = np.zeros(STATE_SIZE)
+            self._state[J_N], self._state[J_X] = 1.0, m.coolant  # the rest point at t = 0
+            self._state[J_TMAX], self._state[J_TMIN] = m.coolant, m.coolant
+            self._cells = np.zeros(len(m.resistances))
+        load = np.ascontiguousarray(load, dtype=np.float64)
+        accel = np.ascontiguousarray(accel, dtype=np.float64)
+        if load.size == 0:
+            return
+        size = int(self._state[J_SIZE])
+        need = size + load.size + 3
+        if self._sv.size < need:
+            n = max(need, 2 * self._sv.size)
+            sv, st = np.empty(n), np.empty(n)
+            sv[:size], st[:size] = self._sv[:size], self._st[:size]
+            self._sv, self._st = sv, st
+        tau = np.array(m.time_constants)
+        coeffs = np.array([m.per_load, m.per_accel, m.v0, m.r_on, m.switching, m.coolant])
+        out = np.empty((4, load.size + 2))
+        k = _feed(
+            load,
+            accel,
+            float(self._steps),
+            dt,
+            coeffs,
+            np.array(m.resistances),
+            np.exp(-dt / tau),
+            self._cells,
+            m.constants(),
+            self._sv,
+            self._st,
+            self._state,
+            out,
+        )
+        self._steps += load.size
+        self._dt = dt
+        self._bin(out[:, :k])
+
+    def finish(self) -> None:
+        """The flight's end: its last point a reversal; the residue stays open (``merge``, ``final``)."""
+        if self.finished:
+            return
+        s = self._state
+        if s is not None:
+            out = np.empty((4, 4))
+            size, floor = int(s[J_SIZE]), int(s[J_FLOOR])
+            c = self.model.constants()
+            size, floor, k = _push_py(s[J_X], s[J_T], self._sv, self._st, size, floor, c, out, s)
+            self._bin(out[:, :k])
+            self.residue, pairs = _compressed(self._sv[:size].copy(), self._st[:size].copy(), c)
+            self._bin(pairs)
+            self.damage = float(s[J_DAMAGE]) + _damage(pairs, c)
+            self.highest, self.lowest = float(s[J_TMAX]), float(s[J_TMIN])
+        self.duration = (self._steps + 1) * self._dt  # the next record's rest point one step after the last sample
+        self._sv = self._st = np.zeros(0)
+        self.finished = True
+
+    def _bin(self, cycles: np.ndarray) -> None:
+        if cycles.shape[1] == 0:
+            return
+        i = np.minimum((cycles[0] / SWING_BIN).astype(np.int64), SWING_BINS - 1)
+        j = np.floor(cycles[1] / MEAN_BIN).astype(np.int64)
+        keys, where = np.unique(np.stack((i, j)), axis=1, return_inverse=True)
+        where = where.ravel()
+        n = np.zeros(keys.shape[1])
+        longest = np.zeros(keys.shape[1])
+        np.add.at(n, where, cycles[3])  # counts 1 and 0.5: exact sums whatever the grouping
+        np.maximum.at(longest, where, cycles[2])
+        for (a, b), cn, cl in zip(keys.T.tolist(), n.tolist(), longest.tolist(), strict=True):
+            cell = self.hist.setdefault((a, b), [0.0, 0.0])
+            cell[0] += cn
+            cell[1] = max(cell[1], cl)
+
+    def _copy(self, damage: float, hist: dict) -> JunctionCount:
+        out = JunctionCount(self.model, damage, {k: list(v) for k, v in hist.items()}, finished=True)
+        return out
+
+    def _joined(self, other: JunctionCount, factor: float) -> JunctionCount:
+        out = self._copy(self.damage + factor * other.damage, self.hist)
+        for key, (n, t) in other.hist.items():
+            cell = out.hist.setdefault(key, [0.0, 0.0])
+            cell[0] += factor * n
+            cell[1] = max(cell[1], t)
+        out.highest, out.lowest = max(self.highest, other.highest), min(self.lowest, other.lowest)
+        return out
+
+    def _close(self, values: np.ndarray, times: np.ndarray) -> tuple[float, np.ndarray, tuple]:
+        """(damage, cycles, residue) of residue points joined in order."""
+        state = np.zeros(STATE_SIZE)
+        out = np.empty((4, values.size + 2))
+        c = self.model.constants()
+        k, rv, rt = _closed(values, times, c, state, out)
+        (rv, rt), pairs = _compressed(rv, rt, c)
+        return float(state[J_DAMAGE]) + _damage(pairs, c), np.concatenate((out[:, :k], pairs), axis=1), (rv, rt)
+
+    def merge(self, other: JunctionCount) -> JunctionCount:
+        """This record, then ``other`` (both finished): the count of the two in a row."""
+        out = self._joined(other, 1.0)
+        out.duration = self.duration + other.duration
+        (av, at), (bv, bt) = self.residue, other.residue
+        if av.size and bv.size:
+            joined = np.concatenate((at, bt + self.duration))
+            damage, cycles, out.residue = self._close(np.concatenate((av, bv)), joined)
+            out.damage += damage
+            out._bin(cycles)
+        else:
+            out.residue = (av, at) if av.size else (bv, bt + self.duration)
+        return out
+
+    def repeated(self, n: int) -> JunctionCount:
+        """The record ``n`` times in a row: n times its cycles, and what its residue closes with itself.
+
+        As emaspec.physics.rainflow.Rainflow.repeated: from the copy whose join leaves the residue's
+        values unchanged on, each further copy closes the same cycles (the same swings, means and heating
+        times: they lie between one copy's tail and the next's head); the residue's tail then moves
+        one record later a copy (its points whose time moved).
+        """
+        n = int(n)
+        out = self._joined(self._copy(0.0, {}), 0.0)
+        out.damage, out.hist = self.damage * n, {k: [v[0] * n, v[1]] for k, v in self.hist.items()}
+        out.duration, out.residue = self.duration * n, self.residue
+        if n < 2 or self.residue[0].size < 2:
+            return out
+        (rv, rt), (qv, qt) = self.residue, self.residue
+        done, span = 1, self.duration
+        while done < n:
+            damage, cycles, (av, at) = self._close(np.concatenate((qv, rv)), np.concatenate((qt, rt + done * span)))
+            stable = np.array_equal(av, qv)
+            if not stable and done > 8:  # the derivation says two copies; never loop n times
+                raise RuntimeError(f"the junction residue of a record repeated {done} times is still changing")
+            times = (n - done) if stable else 1
+            if stable:
+                at = at + (at - qt > 0.5 * span) * ((times - 1) * span)
+            out.damage += damage * times
+            once = self._copy(0.0, {})
+            once._bin(cycles)
+            for key, (c, t) in once.hist.items():
+                cell = out.hist.setdefault(key, [0.0, 0.0])
+                cell[0] += c * times
+                cell[1] = max(cell[1], t)
+            done += times
+            qv, qt = av, at
+        out.residue = (qv, qt)
+        return out
+
+    def final(self) -> JunctionCount:
+        """The end of the life: the residue's ranges as half cycles."""
+        out = self._joined(self._copy(0.0, {}), 0.0)
+        out.duration = self.duration
+        v, t = self.residue
+        if v.size >= 2:
+            swing, mean = np.abs(np.diff(v)), 0.5 * (v[:-1] + v[1:])
+            low, t_on = np.minimum(v[:-1], v[1:]), np.abs(np.diff(t))
+            c = self.model.constants()
+            for s, mn, lo, tn in zip(swing.tolist(), mean.tolist(), low.tolist(), t_on.tolist(), strict=True):
+                out.damage += 0.5 / life(c, s, mn, lo, tn)
+            out._bin(np.stack((swing, mean, t_on, np.full(swing.size, 0.5))))
+        out.residue = (np.zeros(0), np.zeros(0))
+        return out
+
+    def classes(self) -> list[tuple[float, float, float, float]]:
+        """(swing class upper edge [K], mean class centre [K], cycles, longest t_on [s]), largest swing first."""
+        rows = [((a + 1) * SWING_BIN, (b + 0.5) * MEAN_BIN, n, t) for (a, b), (n, t) in self.hist.items()]
+        return sorted(rows, key=lambda r: (-r[0], r[1]))
+
+    @property
+    def cycles(self) -> float:
+        return float(sum(v[0] for v in self.hist.values()))
+
+
+def life(c, swing: float, mean: float, low: float, t_on: float) -> float:
+    """N_f [-] of one cycle (the kernel's formula, in Python): dT_j, T_j,mean, T_j,min [K], t_on [s]."""
+    return float(_life(np.asarray(c, dtype=float), swing, mean, low, t_on))
+
+
+def _compressed(values: np.ndarray, times: np.ndarray, c) -> tuple[tuple[np.ndarray, np.ndarray], np.ndarray]:
+    """The residue with each repeated pair x, y, x, y kept once, each pair taken out a full cycle (its
+    swing, mean and heating time |t_y - t_x|): emaspec.physics.rainflow._compressed, with times.
+    Where the whole range recurs exactly (every flight starts at rest, at the coolant), a residue of
+    bounded length however many times a record repeats."""
+    v: list[float] = []
+    t: list[float] = []
+    pairs: list[tuple[float, float, float, float]] = []
+    for p, tp in zip(values.tolist(), times.tolist(), strict=True):
+        v.append(p)
+        t.append(tp)
+        if len(v) >= 4 and v[-1] == v[-3] and v[-2] == v[-4]:
+            x, y = v.pop(), v.pop()
+            tx, ty = t.pop(), t.pop()
+            pairs.append((abs(y - x), 0.5 * (x + y), abs(tx - ty), 1.0))
+    cycles = np.array(pairs, dtype=float).reshape(-1, 4).T
+    return (np.array(v), np.array(t)), cycles
+
+
+def _damage(cycles: np.ndarray, c) -> float:
+    """sum n / N_f of cycles (rows swing, mean, t_on, count); the minimum is mean - swing / 2."""
+    total = 0.0
+    for s, m, tn, n in cycles.T.tolist():
+        total += n / life(c, s, m, m - 0.5 * s, tn)
+    return total
+
+
+def _push_py(p, tp, sv, st, size, floor, c, out, state):
+    return _push_last(p, tp, sv, st, size, floor, c, out, state)
+
+
+@njit(cache=True)
+def _push_last(p, tp, sv, st, size, floor, c, out, state):  # pragma: no cover - compiled
+    return _push(p, tp, sv, st, size, floor, c, out, 0, state)
