@@ -445,7 +445,7 @@ def _thermal_cycling(spec: Spec, reduction) -> list[ComponentDriver]:
     time. Without a Foster network (no history), the load's rainflow count as current cycles (the
     single-pulse path below).
     """
-    j = reduction.mission.junction if reduction is not None else None
+    j = getattr(reduction.mission, "junction", None) if reduction is not None else None
     p = spec.power_electronics
     if j is None or p is None:
         return single_pulse_cycling(spec, reduction)

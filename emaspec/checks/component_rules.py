@@ -364,12 +364,14 @@ class ThermalCycling(Rule):
     """The power modules' Miner damage by junction-temperature cycling over the life is above the allowed (``--deep``).
 
     Why: paper section 2: the power electronics' "gradual degradation depends on thermo-mechanical
-    cycling". The mission's rainflow counts of the load (the reduction's, over the life) are phase-
-    current cycles I = |F| k / (eta K_m) (paper eq 2); a switch carrying each level dissipates
-    V_0 I + r I^2 + f_sw E_sw I / I_rated, and the junction swings by the loss swing times the
-    stated Foster network's Z_th at the heating time (default half the equivalent sine's period),
-    from the coolant plus the low level's rise. Cycles to failure: CIPS 2008 (Bayerer et al., with
-    dT_j, T_j,min and t_on; its reference 10 A a wire, 600 V, 300 um) or LESIT (dT_j, T_j,mean);
+    cycling". The reduction streams every flight of the mission through the module: the phase
+    current I = (|F| k / eta + J |a| / k) / K_m of each sample (paper eq 2), the losses
+    V_0 I + r I^2 + f_sw E_sw I / I_rated of a switch carrying it, the junction temperature through
+    the stated Foster network (the exact recursion per cell, from the coolant), its reversals
+    counted by rainflow over the life (each profile's count, residues joined in the mission's order)
+    with each cycle's swing, mean, minimum and heating time (half the cycle's duration). Cycles to
+    failure: CIPS 2008 (Bayerer et al., with dT_j, T_j,min and t_on held within its 15 s; its
+    reference 10 A a wire, 600 V, 300 um), LESIT (dT_j, T_j,mean) or Coffin-Manson (A dT_j^-n);
     the Miner sum must stay under ``power_electronics.max_damage``.
 
     Failing example:
@@ -402,13 +404,15 @@ class ThermalCycling(Rule):
         d = result.get("pe_cycling") if result else None
         if d is None or d.capacity is None or d.passed:
             return
+        high = d.detail("highest")  # the streamed history's; a reduced document without it: the single-pulse estimate
+        hottest = f", hottest {number(high - 273.15)} degC" if high is not None else ""
         yield self.at(
             ctx,
             d.capacity_path,
-            f"the mission's {number(d.detail('cycles'))} load cycles over the life (rainflow, phase currents up to "
-            f"{number(d.detail('largest_current'))} A) swing the junction by up to {number(d.detail('largest_swing'))} "
-            f"K (t_on {number(d.detail('heating_time'))} s); by {d.formula} their Miner damage is {number(d.demand)}, "
-            f"above power_electronics.max_damage {number(d.capacity)}; margin {100 * d.margin:.1f} %",
+            f"the mission's junction temperature swings {number(d.detail('cycles'))} cycles over the life (rainflow; "
+            f"up to {number(d.detail('largest_swing'))} K{hottest}); "
+            f"by {d.formula} their Miner damage is {number(d.demand)}, above power_electronics.max_damage "
+            f"{number(d.capacity)}; margin {100 * d.margin:.1f} %",
             value=d.demand,
             limit=d.capacity,
             unit="-",

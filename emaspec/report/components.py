@@ -287,7 +287,10 @@ def _pe_current(b, d):
 
 def _pe_cycling(b, d):
     p = b.spec.power_electronics
-    cycles, current = d.detail("cycles"), d.detail("largest_current")
+    cycles = d.detail("cycles")
+    if d.classes:
+        return _junction_cycling(b, d, p)
+    current = d.detail("largest_current")
     if d.capacity is None:
         text = (
             f"The power modules shall withstand, by thermo-mechanical cycling, the mission's {_g(cycles)} phase-"
@@ -314,6 +317,40 @@ def _pe_cycling(b, d):
             f"{_g(d.demand)}; {_margin(d)}."
         )
     return "PE-CYCLING", text, value, unit, "power-module thermal cycling", why, bound
+
+
+def _junction_cycling(b, d, p):
+    """The requirement from the mission's junction-temperature history (its largest swing class)."""
+    n, swing = d.detail("largest_swing_cycles"), d.detail("largest_swing")
+    mean, t_on = d.detail("largest_swing_mean"), d.detail("heating_time")
+    text = (
+        f"The power modules shall withstand {_g(n)} junction cycles of dT_j = {_g(swing)} K at T_j,mean = "
+        f"{_shown(mean, 'K')} (heating time up to {_g(t_on)} s), with the mission's other junction cycles over the "
+        f"life ({_g(d.detail('cycles'))} in all; the table of the largest classes), at a Palmgren-Miner damage of "
+        f"at most {_g(p.max_damage)}."
+    )
+    model = {"CIPS 2008": CIPS_2008.ref, "LESIT": LESIT.ref}.get(d.formula, "Coffin-Manson N_f = A dT_j^-n")
+    why = (
+        "Power electronics: gradual degradation by thermo-mechanical cycling (paper section 2). The junction "
+        "temperature of the mission, streamed by the reduction: the phase current I = (|F| k / eta + J |a| / k) / K_m "
+        "(paper eq 2) of every sample, the losses V_0 I + r I^2 + f_sw E_sw I / I_rated of a switch carrying it, "
+        f"through the stated Foster network from {_shown(d.detail('coolant'), 'K')} (exact per step; up to "
+        f"{_shown(d.detail('highest'), 'K')}); its swings counted by rainflow ({ASTM_E1049.ref}) with their mean and "
+        f"heating time over the life; cycles to failure by {model}; the Miner damage is {_g(d.demand)}"
+        + (f"; {_margin(d)}." if d.capacity is not None else ".")
+    )
+    return "PE-CYCLING", text, p.max_damage, "-", "power-module thermal cycling", why, "at most"
+
+
+def junction_table(d) -> Table:
+    """The largest classes of the mission's junction cycles (swing, mean, cycles over the life, heating time)."""
+    rows = tuple((f"{_g(swing)} K", _shown(mean, "K"), _g(n), f"{_g(t_on)} s") for swing, mean, n, t_on in d.classes)
+    return Table(
+        "Junction-temperature cycles over the life, largest swings (classes 1 K wide, up to the edge; means 5 K)",
+        ("dT_j", "T_j,mean", "cycles", "longest heating time"),
+        rows,
+        informative=True,
+    )
 
 
 def _pe_frequency(b, d):
@@ -390,8 +427,11 @@ def components_section(b, dyn, kin, reduced=None) -> Section | None:
                 )
             )
     tables = ()
+    cycling = result.get("pe_cycling")
+    if cycling is not None and cycling.classes:
+        tables += (junction_table(cycling),)
     if rows:
-        tables = (
+        tables += (
             Table(
                 "Component design drivers against the stated components",
                 ("requirement", "asked", "stated component", "margin", "formula"),
