@@ -47,8 +47,10 @@ from emaspec.physics.power_electronics import BOLTZMANN, CIPS08, LESIT
 
 MODELS = {"CIPS2008": 0, "LESIT": 1, "CoffinManson": 2}
 CIPS_HEATING = (0.0, 15.0)  # [s] the heating times CIPS 2008 takes: its fit's upper edge (module docstring)
+_CIPS_MAX = CIPS_HEATING[1]
 SWING_BIN = 1.0  # [K] width of the swing classes of the cycle table
-MEAN_BIN = 5.0  # [K] width of the mean-temperature classes
+MEAN_BIN = 5.0  # [K] width of the mean-temperature classes, from 0 degC (the datasheets' degC)
+ZERO_CELSIUS = 273.15  # [K]
 SWING_BINS = 256  # swings of 256 K and more go to the last class
 # state slots
 J_N, J_X, J_T, J_D, J_SIZE, J_FLOOR, J_DAMAGE, J_TMAX, J_TMIN, J_LAST_T = range(10)
@@ -96,7 +98,7 @@ def _life(c, swing, mean, low, t_on):  # pragma: no cover - compiled
     if swing <= 0.0:
         return math.inf
     if c[0] == 0.0:  # CIPS 2008: K dT^b1 exp(b2 / T_min) t_on^b3 (I^b4 V^b5 D^b6 in c[1])
-        return c[1] * swing ** c[2] * math.exp(c[3] / low) * min(t_on, 15.0) ** c[4]
+        return c[1] * swing ** c[2] * math.exp(c[3] / low) * min(t_on, _CIPS_MAX) ** c[4]
     if c[0] == 1.0:  # LESIT: A dT^alpha exp(E_a / (k_B T_m))
         return c[1] * swing ** c[2] * math.exp(c[3] / mean)
     return c[1] * swing ** c[2]  # Coffin-Manson A dT^-n
@@ -208,8 +210,8 @@ def _closed(values, times, c, state, out):  # pragma: no cover - compiled
 class JunctionCount:
     """A streamed junction-temperature count of one flight, or of flights merged in order (module docstring).
 
-    ``damage`` [-] of the closed cycles, ``hist`` [swing class, mean class] cycles (SWING_BIN,
-    MEAN_BIN wide from 0 K), ``longest`` [s] the largest heating time per class; ``residue`` the open
+    ``damage`` [-] of the closed cycles, ``hist`` [swing class, mean class] cycles (SWING_BIN wide
+    from 0 K, MEAN_BIN wide from 0 degC), ``longest`` [s] the largest heating time per class; ``residue`` the open
     reversals (T_j [K], t [s] from the start of the record), ``duration`` [s] of the record.
     """
 
@@ -292,7 +294,7 @@ class JunctionCount:
         if cycles.shape[1] == 0:
             return
         i = np.minimum((cycles[0] / SWING_BIN).astype(np.int64), SWING_BINS - 1)
-        j = np.floor(cycles[1] / MEAN_BIN).astype(np.int64)
+        j = np.floor((cycles[1] - ZERO_CELSIUS) / MEAN_BIN).astype(np.int64)
         keys, where = np.unique(np.stack((i, j)), axis=1, return_inverse=True)
         where = where.ravel()
         n = np.zeros(keys.shape[1])
@@ -393,7 +395,9 @@ class JunctionCount:
 
     def classes(self) -> list[tuple[float, float, float, float]]:
         """(swing class upper edge [K], mean class centre [K], cycles, longest t_on [s]), largest swing first."""
-        rows = [((a + 1) * SWING_BIN, (b + 0.5) * MEAN_BIN, n, t) for (a, b), (n, t) in self.hist.items()]
+        rows = [
+            ((a + 1) * SWING_BIN, ZERO_CELSIUS + (b + 0.5) * MEAN_BIN, n, t) for (a, b), (n, t) in self.hist.items()
+        ]
         return sorted(rows, key=lambda r: (-r[0], r[1]))
 
     @property

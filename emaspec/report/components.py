@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 from emaspec.analyses.constraints import path_text
+from emaspec.physics.junction import CIPS_HEATING
 from emaspec.report.citations import ASTM_E1049, CIPS_2008, ISO_3408_5, ISO_12240_1, LESIT
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.model import Section, Table
@@ -323,9 +324,12 @@ def _junction_cycling(b, d, p):
     """The requirement from the mission's junction-temperature history (its largest swing class)."""
     n, swing = d.detail("largest_swing_cycles"), d.detail("largest_swing")
     mean, t_on = d.detail("largest_swing_mean"), d.detail("heating_time")
+    heating = f"heating time up to {_g(t_on)} s"
+    if d.formula == "CIPS 2008" and t_on > CIPS_HEATING[1]:
+        heating = f"half-cycle duration up to {_g(t_on)} s, taken as {_g(CIPS_HEATING[1])} s by {CIPS_2008.ref}"
     text = (
         f"The power modules shall withstand {_g(n)} junction cycles of dT_j = {_g(swing)} K at T_j,mean = "
-        f"{_shown(mean, 'K')} (heating time up to {_g(t_on)} s), with the mission's other junction cycles over the "
+        f"{_shown(mean, 'K')} ({heating}), with the mission's other junction cycles over the "
         f"life ({_g(d.detail('cycles'))} in all; the table of the largest classes), at a Palmgren-Miner damage of "
         f"at most {_g(p.max_damage)}."
     )
@@ -347,7 +351,7 @@ def junction_table(d) -> Table:
     rows = tuple((f"{_g(swing)} K", _shown(mean, "K"), _g(n), f"{_g(t_on)} s") for swing, mean, n, t_on in d.classes)
     return Table(
         "Junction-temperature cycles over the life, largest swings (classes 1 K wide, up to the edge; means 5 K)",
-        ("dT_j", "T_j,mean", "cycles", "longest heating time"),
+        ("dT_j", "T_j,mean", "cycles", "longest half-cycle duration"),
         rows,
         informative=True,
     )

@@ -54,7 +54,11 @@ def test_square_wave_swing_closed_form():
     # cycles = periods: the full ones and the residue's two half cycles (the rest point to the first
     # peak, and the last cooling) once the history ends; exact (counts of 1 and 0.5)
     assert b.final().cycles == 200.0
-    assert b.classes()[0][:3] == (43.0, 322.5, 199.0)  # 1 K class up to 43 K, mean 300 + R P / 2 = 325 in [320, 325)
+    # the 1 K class up to 43 K; the mean 300 + R P / 2 = 325 K = 51.85 degC in the 5 K class [50, 55) degC
+    swing, mean, n, t_on = b.classes()[0]
+    assert (swing, n) == (43.0, 199.0)
+    assert mean == pytest.approx(273.15 + 52.5, abs=1e-12)
+    assert t_on == pytest.approx(T / 2, abs=1e-12)  # the heating time, from the integer sample times
 
 
 def test_square_wave_lifetime_models():

@@ -126,3 +126,24 @@ def test_coil_transient_by_hand(tmp_path):
     d = analyse_components(load_spec(path).spec).get("coil_transient")
     assert d.demand == pytest.approx(258.9, rel=2e-4)
     assert d.capacity == pytest.approx(75.0)
+
+
+def test_aileron_thermal_cycling_from_the_junction_history():
+    # specs/aileron.yaml states its module (1 V + 10 mOhm, 2 mJ at 50 A and 16 kHz, three Foster cells):
+    # the reduction streams its flight through it, 20 000 times over the life. Reference: this
+    # implementation's figures (the physics is hand-checked on the square wave of
+    # tests/physics/test_power_junction.py); what holds by construction: a finite, positive damage, the
+    # largest class's mean between the coolant (70 degC) and the hottest junction, and 20 000 flights'
+    # ground-air-ground cycles (each flight starts at rest) in the largest class
+    from pathlib import Path
+
+    from emaspec.render import build
+
+    report, doc = build(Path(__file__).parents[2] / "specs" / "aileron.yaml", figures=False)
+    section = _section(doc)
+    req = next(r for r in section.requirements if r.id.endswith("PE-CYCLING"))
+    assert "shall withstand 20\u2009000 junction cycles of dT_j = 15 K at T_j,mean = 77.5 °C" in req.text
+    assert "the Miner damage is 0.0001466" in req.rationale  # 4 digits as the document shows them
+    table = next(t for t in section.tables if t.title.startswith("Junction-temperature cycles"))
+    assert table.rows[0][:3] == ("15 K", "77.5 °C", "20\u2009000")
+    assert 3 <= len(table.rows) <= 12

@@ -1,7 +1,8 @@
 # rule: EMA-CMP-011
-# expect: EMA-CMP-011 11:89
+# expect: EMA-CMP-011 12:89
 # deep
-# 20 A phase-current cycles through 0.05 N*m/A, 1 V + 50 mOhm, 1 + 4 K/W: swings to 140 K, CIPS 2008 damage 1.6.
+# the flight streamed through 0.05 N*m/A, 1 V + 50 mOhm, 1 + 4 K/W: the junction swings up to 168 K
+# (hottest 238 degC), CIPS 2008 damage 5.8 over the life (the single-pulse estimate: 140 K, 1.6).
 emaspec: 1
 actuator: {id: A, name: Aileron, motion: linear}
 limits:

@@ -1,7 +1,8 @@
 # rule: EMA-CMP-011
 # expect: none
 # deep
-# the same cycles through a tenth of the network (0.05 + 0.2 K/W): swings of 7 K, damage 2.6e-6.
+# the same flight through a twentieth of the network (0.05 + 0.2 K/W): swings up to 9 K, damage 1.0e-5
+# (the single-pulse estimate: 7 K, 2.6e-6).
 emaspec: 1
 actuator: {id: A, name: Aileron, motion: linear}
 limits:
