@@ -680,8 +680,8 @@ class PowerElectronics(_Section):
     )
     heating_time: quantity(u.TIME, gt=0) | None = Field(
         None,
-        description="Heating time t_on of a junction cycle; default half the period of the equivalent sine "
-        "(mission.equivalents.sine_frequency). [s]",
+        description="Heating time t_on of the single-pulse estimate (a reduced document without the junction "
+        "history); default half the period of the equivalent sine. The streamed history takes each cycle's own. [s]",
     )
     lifetime_model: Literal["CIPS2008", "LESIT", "CoffinManson"] = Field(
         "CIPS2008",
