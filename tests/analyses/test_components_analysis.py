@@ -85,3 +85,28 @@ def test_rod_end_wear_by_hand(tmp_path):
     d = analyse_components(spec, kinematics=kin, reduction=_reduction([[1, 16, 1.0]])).get("rod_end_wear")
     assert d.demand == pytest.approx(1e-15 * 0.03 / (2 * 300e-6 * lam) * 4000 * 1e5, rel=1e-12)
     assert 0.065 < lam < 0.075  # the aileron's 3-bar: its least ratio near 69 mm/rad (the spec's comment)
+
+
+def test_thermal_cycling_reads_the_streamed_junction_history(tmp_path):
+    # a reduction carrying the junction history (emaspec.reduced.JunctionCycles): the driver is its damage
+    # against max_damage, its largest class the requirement's figures (exact: read, not computed)
+    spec = _spec(
+        tmp_path,
+        "power_electronics: {threshold_voltage: 1 V, foster_resistances: [0.5 K/W], foster_time_constants: [1 s],\n"
+        "                    max_damage: 0.5}\n",
+    )
+    junction = SimpleNamespace(
+        model="LESIT",
+        damage=0.25,
+        cycles=1234.0,
+        highest=400.0,
+        coolant=333.15,
+        classes=[SimpleNamespace(swing=30.0, mean=352.65, cycles=100.0, heating_time=2.0)],
+    )
+    reduction = _reduction([[9, 21, 1000.0]])
+    reduction.mission.junction = junction
+    d = analyse_components(spec, reduction=reduction).get("pe_cycling")
+    assert (d.demand, d.capacity, d.formula) == (0.25, 0.5, "LESIT")
+    assert d.margin == 1.0
+    assert d.detail("largest_swing") == 30.0 and d.detail("largest_swing_cycles") == 100.0
+    assert d.classes == ((30.0, 352.65, 100.0, 2.0),)

@@ -122,3 +122,15 @@ def test_memory_is_reversals_only():
     # a long monotone-then-flat record leaves a residue of a few points, not its samples
     c = _count(np.r_[np.linspace(0, 10, 50_000), np.full(50_000, 10.0)])
     assert c.residue[0].size <= 3
+
+
+def test_the_streamed_junction_is_the_reference_recursion():
+    # emaspec.physics.power_electronics.junction_temperature (the per-step recursion, tested on its own)
+    # and the streamed count run the same exact ZOH recursion: the same hottest junction, three cells
+    # (tolerance 1e-12: the same operations, summed in the same cell order)
+    load = _noisy(3000)
+    model = JunctionModel(1.0, 0.0, 1.0, 0.01, 0.0, (0.05, 0.25, 0.4), (2e-3, 5e-2, 0.5), COOLANT, "LESIT", ())
+    losses = np.array([pe.switch_losses(i, 1.0, 0.01) for i in np.abs(load)])
+    tj = pe.junction_temperature(losses, DT, model.resistances, model.time_constants, COOLANT)
+    c = _count(load, model)
+    assert c.highest == pytest.approx(float(tj.max()), rel=1e-12)

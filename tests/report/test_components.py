@@ -139,7 +139,7 @@ def test_aileron_thermal_cycling_from_the_junction_history():
 
     from emaspec.render import build
 
-    report, doc = build(Path(__file__).parents[2] / "specs" / "aileron.yaml", figures=False)
+    _, doc = build(Path(__file__).parents[2] / "specs" / "aileron.yaml", figures=False)
     section = _section(doc)
     req = next(r for r in section.requirements if r.id.endswith("PE-CYCLING"))
     assert "shall withstand 20\u2009000 junction cycles of dT_j = 15 K at T_j,mean = 77.5 °C" in req.text
