@@ -350,7 +350,8 @@ def junction_table(d) -> Table:
     """The largest classes of the mission's junction cycles (swing, mean, cycles over the life, heating time)."""
     rows = tuple((f"{_g(swing)} K", _shown(mean, "K"), _g(n), f"{_g(t_on)} s") for swing, mean, n, t_on in d.classes)
     return Table(
-        "Junction-temperature cycles over the life, largest swings (classes 1 K wide, up to the edge; means 5 K)",
+        "Junction-temperature cycles over the life, largest swings (swing classes 1 K wide, shown by their upper "
+        "edge; mean classes 5 °C wide, by their centre)",
         ("dT_j", "T_j,mean", "cycles", "longest half-cycle duration"),
         rows,
         informative=True,
