@@ -280,7 +280,7 @@ class JunctionCount:
             out = np.empty((4, 4))
             size, floor = int(s[J_SIZE]), int(s[J_FLOOR])
             c = self.model.constants()
-            size, floor, k = _push_py(s[J_X], s[J_T], self._sv, self._st, size, floor, c, out, s)
+            size, floor, k = _push_last(s[J_X], s[J_T], self._sv, self._st, size, floor, c, out, s)
             self._bin(out[:, :k])
             self.residue, pairs = _compressed(self._sv[:size].copy(), self._st[:size].copy(), c)
             self._bin(pairs)
@@ -307,8 +307,7 @@ class JunctionCount:
             cell[1] = max(cell[1], cl)
 
     def _copy(self, damage: float, hist: dict) -> JunctionCount:
-        out = JunctionCount(self.model, damage, {k: list(v) for k, v in hist.items()}, finished=True)
-        return out
+        return JunctionCount(self.model, damage, {k: list(v) for k, v in hist.items()}, finished=True)
 
     def _joined(self, other: JunctionCount, factor: float) -> JunctionCount:
         out = self._copy(self.damage + factor * other.damage, self.hist)
@@ -437,10 +436,7 @@ def _damage(cycles: np.ndarray, c) -> float:
     return total
 
 
-def _push_py(p, tp, sv, st, size, floor, c, out, state):
-    return _push_last(p, tp, sv, st, size, floor, c, out, state)
-
-
 @njit(cache=True)
 def _push_last(p, tp, sv, st, size, floor, c, out, state):  # pragma: no cover - compiled
+    """The record's last point pushed as a reversal (JunctionCount.finish)."""
     return _push(p, tp, sv, st, size, floor, c, out, 0, state)

@@ -11,8 +11,8 @@ once, on the host that will run the reductions (each machine of a Dask cluster t
 reduces two small synthetic flights that go through every stage (the dynamic filter and its
 verification's step and sine simulations, the 3-bar at the hinge with phases and the load
 model, Parquet and CSV, the damage integrals, rainflow counts, the severe-point fronts past
-their prefilter's 10 000 points, the thermal envelope), in a temporary folder, and prints
-the time it took. Exit 0 once done; 2 when a stage failed (the message says which).
+their prefilter's 10 000 points, the thermal envelope, the power module's junction count), in
+a temporary folder, and prints the time it took. Exit 0 once done; 2 when a stage failed (the message says which).
 """
 
 from __future__ import annotations
@@ -42,6 +42,8 @@ limits:
 motor: {torque_constant: 0.1 N*m/A, max_current: 25 A, rotor_inertia: 1.5e-5 kg*m^2, max_voltage: 270 V,
         peak_torque: 2.5 N*m, nominal_torque: 0.9 N*m, max_speed: 12000 rpm, winding_resistance: 0.5 ohm}
 transmission: {screw_pitch: 5 mm, reducer_ratio: 12, efficiency: 90 %, preload: 0 N}
+power_electronics: {threshold_voltage: 1 V, on_resistance: 10 mohm, foster_resistances: [0.05 K/W, 0.4 K/W],
+                    foster_time_constants: [2 ms, 0.5 s]}
 thermal: {model: two_body, time_constant: 15 min, k_R: 0.5, k_C: 0.25, rest_share: 50 %}
 endurance: {life_flights: 20, flight_duration: 75 min, fatigue: {j: 3, k: 1}, wear: {j: 1, k: 1}}
 kinematics:
