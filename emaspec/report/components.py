@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 from emaspec.analyses.constraints import path_text
+from emaspec.physics.junction import CIPS_HEATING
 from emaspec.report.citations import ASTM_E1049, CIPS_2008, ISO_3408_5, ISO_12240_1, LESIT
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.model import Section, Table
@@ -288,7 +289,10 @@ def _pe_current(b, d):
 
 def _pe_cycling(b, d):
     p = b.spec.power_electronics
-    cycles, current = d.detail("cycles"), d.detail("largest_current")
+    cycles = d.detail("cycles")
+    if d.classes:
+        return _junction_cycling(b, d, p)
+    current = d.detail("largest_current")
     if d.capacity is None:
         text = (
             f"The power modules shall withstand, by thermo-mechanical cycling, the mission's {_g(cycles)} phase-"
@@ -315,6 +319,44 @@ def _pe_cycling(b, d):
             f"{_g(d.demand)}; {_margin(d)}."
         )
     return "PE-CYCLING", text, value, unit, "power-module thermal cycling", why, bound
+
+
+def _junction_cycling(b, d, p):
+    """The requirement from the mission's junction-temperature history (its largest swing class)."""
+    n, swing = d.detail("largest_swing_cycles"), d.detail("largest_swing")
+    mean, t_on = d.detail("largest_swing_mean"), d.detail("heating_time")
+    heating = f"heating time up to {_g(t_on)} s"
+    if d.formula == "CIPS 2008" and t_on > CIPS_HEATING[1]:
+        heating = f"half-cycle duration up to {_g(t_on)} s, taken as {_g(CIPS_HEATING[1])} s by {CIPS_2008.ref}"
+    text = (
+        f"The power modules shall withstand {_g(n)} junction cycles of dT_j = {_g(swing)} K at T_j,mean = "
+        f"{_shown(mean, 'K')} ({heating}), with the mission's other junction cycles over the "
+        f"life ({_g(d.detail('cycles'))} in all; the table of the largest classes), at a Palmgren-Miner damage of "
+        f"at most {_g(p.max_damage)}."
+    )
+    model = {"CIPS 2008": CIPS_2008.ref, "LESIT": LESIT.ref}.get(d.formula, "Coffin-Manson N_f = A dT_j^-n")
+    why = (
+        "Power electronics: gradual degradation by thermo-mechanical cycling (paper section 2). The junction "
+        "temperature of the mission, streamed by the reduction: the phase current I = (|F| k / eta + J |a| / k) / K_m "
+        "(paper eq 2) of every sample, the losses V_0 I + r I^2 + f_sw E_sw I / I_rated of a switch carrying it, "
+        f"through the stated Foster network from {_shown(d.detail('coolant'), 'K')} (exact per step; up to "
+        f"{_shown(d.detail('highest'), 'K')}); its swings counted by rainflow ({ASTM_E1049.ref}) with their mean and "
+        f"heating time over the life; cycles to failure by {model}; the Miner damage is {_g(d.demand)}"
+        + (f"; {_margin(d)}." if d.capacity is not None else ".")
+    )
+    return "PE-CYCLING", text, p.max_damage, "-", "power-module thermal cycling", why, "at most"
+
+
+def junction_table(d) -> Table:
+    """The largest classes of the mission's junction cycles (swing, mean, cycles over the life, heating time)."""
+    rows = tuple((f"{_g(swing)} K", _shown(mean, "K"), _g(n), f"{_g(t_on)} s") for swing, mean, n, t_on in d.classes)
+    return Table(
+        "Junction-temperature cycles over the life, largest swings (swing classes 1 K wide, shown by their upper "
+        "edge; mean classes 5 °C wide, by their centre)",
+        ("dT_j", "T_j,mean", "cycles", "longest half-cycle duration"),
+        rows,
+        informative=True,
+    )
 
 
 def _pe_frequency(b, d):
@@ -391,8 +433,11 @@ def components_section(b, dyn, kin, reduced=None) -> Section | None:
                 )
             )
     tables = ()
+    cycling = result.get("pe_cycling")
+    if cycling is not None and cycling.classes:
+        tables += (junction_table(cycling),)
     if rows:
-        tables = (
+        tables += (
             Table(
                 "Component design drivers against the stated components",
                 ("requirement", "asked", "stated component", "margin", "formula"),
