@@ -1,6 +1,7 @@
 """``emaspec compare``: two specs as a requirements diff, with the severity of each change (paper 4.1.2).
 
-Both specs are compiled to their documents; their requirements are paired by their full
+Both specs are compiled to their documents, by the build ``emaspec render`` runs (figures off,
+so the values compared are the ones the documents state); their requirements are paired by their full
 identifier (emaspec.spec.ids) and reported as added, removed or changed, the old and the new
 value in the document's units, with the direction of each change: a requirement states which
 way is more demanding (``Requirement.severity``: a larger speed, life or load, a shorter
@@ -57,21 +58,20 @@ class Compiled:
 
 
 def compile_spec(path: str | os.PathLike, reduce: bool = True, use_config: bool = True) -> Compiled:
-    """Check, derive and (unless ``reduce`` is False) reduce one spec, and build its document without figures,
-    as ``emaspec compare`` does with its defaults (``path``: ``str`` or ``os.PathLike``)."""
-    from emaspec.fileio import sha256_of
-    from emaspec.reduction import reduce_spec
-    from emaspec.report.build import build_document
-    from emaspec.runner import CheckOptions, compute_drivers
+    """Check, derive, verify and (unless ``reduce`` is False) reduce one spec, and build its document
+    without figures, as ``emaspec compare`` does with its defaults (``path``: ``str`` or ``os.PathLike``).
 
-    path = Path(path)
-    d = compute_drivers(path, CheckOptions(use_config=use_config), verify=False)
-    if any(f.level == "error" for f in d.check.findings) or d.check.loaded.spec is None:
-        return Compiled(None, d.check, None)
-    spec = d.check.loaded.spec
-    reduced = reduce_spec(spec, path, d.dynamics) if reduce and spec.mission is not None else None
-    doc = build_document(spec, d.check.loaded.source, path.name, sha256_of(path), d, reduced, figures=False)
-    return Compiled(doc, d.check, spec)
+    The very build ``emaspec render`` runs (emaspec.render.build), figures off: the time-domain
+    verification included (about a second a spec), so the speed and acceleration compared are the
+    document's normative ones (the least pair the saturated model meets strictly,
+    emaspec.report.limits), never the unverified paper bounds, and the mission is filtered with the
+    limits render filters it with."""
+    from emaspec.render import build
+
+    report, doc = build(Path(path), reduce=reduce, use_config=use_config, figures=False)
+    if doc is None or report.loaded.spec is None:
+        return Compiled(None, report, None)
+    return Compiled(doc, report, report.loaded.spec)
 
 
 def _direction(req_a, req_b) -> tuple[str, str]:

@@ -21,6 +21,27 @@ def _changes(cli, a, b, *extra):
     return {c["id"]: c for c in json.loads(run.out)["changes"]}, run
 
 
+def _rendered_requirements(cli, tmp_path, spec) -> dict[str, str]:
+    """{id: value as stated} of the document ``emaspec render`` writes for ``spec`` (its JSON)."""
+    out = tmp_path / "rendered" / f"{spec.stem}.json"
+    run = cli("render", str(spec), "-o", str(out))
+    assert run.code == 0, run.err
+    found = {}
+
+    def walk(node):
+        if isinstance(node, dict):
+            if "requirements" in node:
+                found.update({r["id"]: r["value"] or r["text"] for r in node["requirements"]})
+            for value in node.values():
+                walk(value)
+        elif isinstance(node, list):
+            for value in node:
+                walk(value)
+
+    walk(json.loads(out.read_text()))
+    return found
+
+
 def test_a_shorter_response_time_is_more_severe(cli, tmp_path):
     b = _spec(
         tmp_path, "b.yaml", (SPECS / "tvc.yaml").read_text().replace("response_time: 0.12 s", "response_time: 0.10 s")
@@ -28,14 +49,43 @@ def test_a_shorter_response_time_is_more_severe(cli, tmp_path):
     changes, _ = _changes(cli, SPECS / "tvc.yaml", b)
     c = changes["TVC-01-STEP-1-TIME"]
     assert (c["kind"], c["a"], c["b"], c["severity"]) == ("changed", "0.12 s", "0.1 s", "more severe")
-    # what derives from it changes too: the acceleration the steps need (eq 10: 4 * 0.5 deg / (0.1 s)^2
-    # = 200 deg/s^2, above the harmonic table's 193.4), a requirement, and the model's figure, informative
-    acc = changes["TVC-01-LIM-ACT-MAX-ACCELERATION"]
-    assert (acc["a"], acc["b"], acc["severity"]) == ("193.4 deg/s²", "200 deg/s²", "more severe")
+    # what derives from it changes too. The paper's bound (eq 10: 4 * 0.5 deg / (0.1 s)^2 = 200 deg/s^2,
+    # above the harmonic table's 193.4) is the model's figure, informative; the speed and acceleration
+    # requirements are each document's verified least pair (emaspec.report.limits), as render states them
     assert not changes["model.max_acceleration"]["normative"] and "model.natural_frequency" not in changes
+    model = changes["model.max_acceleration"]
+    assert (model["a"], model["b"]) == ("193.4 deg/s²", "200 deg/s²")
+    stated_a, stated_b = (
+        _rendered_requirements(cli, tmp_path / "a", SPECS / "tvc.yaml"),
+        _rendered_requirements(cli, tmp_path / "b", b),
+    )
+    for key in ("TVC-01-LIM-ACT-MAX-SPEED", "TVC-01-LIM-ACT-MAX-ACCELERATION"):
+        assert (changes[key]["a"], changes[key]["b"]) == (stated_a[key], stated_b[key])
+    # TVC's document states 189 deg/s^2 (the paper's 193.4 is informative): compare says the same
+    assert changes["TVC-01-LIM-ACT-MAX-ACCELERATION"]["a"] == "189 deg/s²"
+    # the least pair slides along the boundary TVC-01-STEP-4-TIME draws (the pass region is not
+    # monotone): a faster least speed, a lower least acceleration, each judged on its own
+    assert changes["TVC-01-LIM-ACT-MAX-SPEED"]["severity"] == "more severe"
     assert cli("compare", str(SPECS / "tvc.yaml"), str(b), "--no-reduce", "--fail-if-more-severe").code == 1
     same = cli("compare", str(SPECS / "tvc.yaml"), str(SPECS / "tvc.yaml"), "--no-reduce", "--fail-if-more-severe")
     assert same.code == 0 and "0 requirements differ (none)" in same.out
+
+
+def test_compare_compares_what_the_rendered_document_states(cli, tmp_path):
+    # issue 20 items 1-2: the normative speed and acceleration come from the time-domain verification;
+    # compare once compiled its documents unverified (TVC's acceleration 193.4 deg/s^2 against the
+    # document's 189). Now it compiles the document render writes: for each shipped spec, the very
+    # JSON render writes (byte for byte), and every requirement's stated value
+    from emaspec.compare import compile_spec
+    from emaspec.report.render import document_json
+
+    for name in ("tvc.yaml", "aileron.yaml"):
+        spec = SPECS / name
+        compiled = compile_spec(spec)
+        stated = _rendered_requirements(cli, tmp_path / spec.stem, spec)
+        assert {r.id: r.value or r.text for r in compiled.document.requirements()} == stated
+        rendered = (tmp_path / spec.stem / "rendered" / f"{spec.stem}.json").read_text()
+        assert document_json(compiled.document) == rendered
 
 
 def test_life_limits_and_motor_changes_are_reported_in_the_specs_units(cli, tmp_path):

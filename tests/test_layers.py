@@ -24,8 +24,9 @@ LAYERS = (
     ("checks",),
     ("runner",),
     ("model",),  # the specified actuator as an FMU and a python-control system (issue 21)
-    ("output", "report", "compare"),
+    ("output", "report"),
     ("render",),
+    ("compare",),  # compiles each spec by render's own build (the documents it compares are render's)
     ("commands",),  # the commands' shared steps, and check without typer (the program's fast path)
     ("cli", "__main__"),
 )
