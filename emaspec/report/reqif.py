@@ -25,7 +25,10 @@ StrictDoc import it as a document and not as a bag of objects:
   ``Size`` in bytes and ``SHA-256``; each requirement carries its ``Test conditions`` and
   ``Acceptance criterion``;
 - SPEC-RELATIONS carry the traceability: "Derived from" (a requirement to the ones it is
-  derived from), "Covered by" and "Governs" (a candidate to its requirement);
+  derived from), "Covered by" and "Governs" (a candidate to its requirement), and "Informs"
+  (an informative candidate to the requirement it is shown beside: the paper's bound the
+  verification fails, a filtered mission's extreme; the requirement does not cover it, so no
+  "Covered by" claims it does);
 - no attribute is empty (an attribute without a value is left out), CREATION-TIME and every
   LAST-CHANGE are the document's date.
 
@@ -100,7 +103,12 @@ ATTACHMENT_ATTRIBUTES = (
     ("size", "Size", False),  # bytes, a number: ASCII
     ("sha256", "SHA-256", False),  # 64 hex digits: ASCII
 )
-RELATION_TYPES = (("derived-from", "Derived from"), ("covered-by", "Covered by"), ("governs", "Governs"))
+RELATION_TYPES = (
+    ("derived-from", "Derived from"),
+    ("covered-by", "Covered by"),
+    ("governs", "Governs"),
+    ("informs", "Informs"),  # an informative candidate: shown beside the requirement, never covered by it
+)
 
 # xsd:dateTime (XML Schema 1.0): date, "T", time, optional fraction and optional time zone.
 _DATETIME = re.compile(r"-?\d{4,}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}(\.\d+)?(Z|[+-]\d{2}:\d{2})?")
@@ -317,7 +325,7 @@ def render_reqif(doc: Document, creation_time: str) -> str:
             relations.extend(("derived-from", r.id, target) for target in r.derived_from)
         for c in section.candidates:
             children.append(_leaf(c.id, "candidate", c.id, _candidate_values(c), hierarchy=ids.make("hierarchy", c.id)))
-            relations.append(("governs" if c.governs else "covered-by", c.id, c.requirement))
+            relations.append((_candidate_relation(c), c.id, c.requirement))
         children += [node(sub, where) for sub in section.subsections]
         return _Node(ids.unique("hierarchy", "section", *where), section_id, tuple(children))
 
@@ -448,6 +456,11 @@ def _attachment_values(a: Attachment) -> dict:
     text = f"{a.name}: {a.description}." if a.description else a.name
     values = {"text": text, "file": a.name, "size": str(a.size), "sha256": a.sha256}
     return _typed(ATTACHMENT_ATTRIBUTES, values)
+
+
+def _candidate_relation(c: Candidate) -> str:
+    """The relation of a candidate to its requirement, as its status says: governs, informs, covered by."""
+    return "governs" if c.governs else "informs" if c.informative else "covered-by"
 
 
 def _candidate_values(c: Candidate) -> dict:

@@ -400,3 +400,56 @@ def test_string_attributes_are_ascii_and_free_text_xhtml():
     assert values["Quantity"] == "<xhtml:div>least gain, 0–1 Hz</xhtml:div>"
     assert values["ReqIF.Name"] == "X-1" and values["Value"] == "1740120"
     _validate_against_schema(xml)
+
+
+def _relations(bundle) -> set[tuple[str, str, str]]:
+    """(source, target, relation type LONG-NAME) of every SPEC-RELATION."""
+    return {
+        (r.source, r.target, bundle.lookup.get_spec_type_by_ref(r.relation_type_ref).long_name)
+        for r in _content(bundle).spec_relations or []
+    }
+
+
+def test_an_informative_candidate_informs_its_requirement_and_claims_no_coverage():
+    # issue 20 items 1-2: the paper's bound the verification fails, or a filtered mission's extreme, is
+    # shown beside the requirement for information; the requirement does not cover it, so its relation
+    # is "Informs", never "Covered by" (which says the requirement's value meets it)
+    from emaspec.report.model import Candidate
+
+    def cand(cid, **kw):
+        return Candidate(cid, "TVC-01-R002", "force", "12 kN", "x", "stated", **kw)
+
+    annex = Section(
+        "A",
+        "Derivation",
+        candidates=(
+            cand("C-GOV", governs=True),
+            cand("C-COV", governs=False),
+            cand("C-INF", governs=False, informative=True),
+        ),
+    )
+    doc = dataclasses.replace(_document(), sections=(*_document().sections, annex))
+    xml = render_reqif(doc, T)
+    _validate_against_schema(xml)
+    relations = _relations(reqif_parser.ReqIFParser.parse_from_string(xml))
+    assert {r for r in relations if r[0].startswith("C-")} == {
+        ("C-GOV", "TVC-01-R002", "Governs"),
+        ("C-COV", "TVC-01-R002", "Covered by"),
+        ("C-INF", "TVC-01-R002", "Informs"),
+    }
+
+
+@pytest.mark.parametrize("name", ["tvc.yaml", "aileron.yaml"])
+def test_the_shipped_documents_informative_candidates_claim_no_coverage(name):
+    # the documents render writes (figures off, as the ReqIF has none): every informative candidate
+    # (TVC's paper bounds, the aileron's filtered mission extremes) informs, and is covered by nothing
+    from emaspec.render import build
+    from tests.conftest import SPECS
+
+    _, doc = build(SPECS / name, figures=False)
+    relations = _relations(reqif_parser.ReqIFParser.parse_from_string(render_reqif(doc, T)))
+    informative = [c for c in doc.candidates() if c.informative]
+    assert informative  # both documents have some: else the test proves nothing
+    for c in doc.candidates():
+        kind = "Governs" if c.governs else "Informs" if c.informative else "Covered by"
+        assert {(s, t, k) for s, t, k in relations if s == c.id} == {(c.id, c.requirement, kind)}

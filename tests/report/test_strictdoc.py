@@ -114,3 +114,16 @@ def test_revision_2_changes_only_the_changed_requirement(tmp_path):
         "AIL-01-CMP-PE-FREQUENCY",
     }
     assert "75 mm/s" in _text(b["AIL-01-SPEED"])
+
+
+def test_an_informative_candidate_comes_through_as_informs_never_covered_by(shipped, tmp_path):
+    # the derivation annex's candidates keep their relation's role in StrictDoc: an informative one
+    # (a paper bound the verification fails, a filtered mission's extreme) "Informs" its requirement
+    name, doc = shipped
+    imported = _import(doc, tmp_path, name)
+    nodes = {n.reserved_uid: n for n in _nodes(imported.section_contents) if n.node_type == "CANDIDATE"}
+    assert list(nodes) == [c.id for c in doc.candidates()]
+    assert any(c.informative for c in doc.candidates())
+    for c in doc.candidates():
+        role = "Governs" if c.governs else "Informs" if c.informative else "Covered by"
+        assert {(ref.ref_uid, ref.role) for ref in nodes[c.id].relations} == {(c.requirement, role)}
