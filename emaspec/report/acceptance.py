@@ -89,6 +89,34 @@ def complete(sections: tuple[Section, ...], spec, reduced=None) -> tuple[Section
     return tuple(visit(s) for s in sections)
 
 
+def cite_reference_model(
+    sections: tuple[Section, ...], spec, model_file: str, frames: tuple[str, ...]
+) -> tuple[Section, ...]:
+    """``sections`` with each dynamic requirement's test conditions naming ``model_file`` as its reference
+    model (``render --with-fmu``, emaspec.report.model_attachment): every harmonic band and step
+    requirement, and the speed and acceleration limits in ``frames`` (those the model's outputs give:
+    its loop's frame, and the other one through its kinematics)."""
+    paths = {x.id: x.path for x in ids.requirement_ids(spec)}
+    sentence = f"The reference model {model_file} (attached, section 4) gives the expected response to this demand."
+
+    def dynamic(r: Requirement) -> bool:
+        path = paths.get(r.id)
+        if not path:
+            return False
+        if path[0] == "dynamics":
+            return path[1] in ("harmonic", "steps")
+        return path[0] == "limits" and path[1] in frames and path[2] in ("max_speed", "max_acceleration")
+
+    def visit(s: Section) -> Section:
+        done = tuple(
+            dataclasses.replace(r, conditions=f"{r.conditions} {sentence}".strip()) if dynamic(r) else r
+            for r in s.requirements
+        )
+        return dataclasses.replace(s, requirements=done, subsections=tuple(visit(x) for x in s.subsections))
+
+    return tuple(visit(s) for s in sections)
+
+
 class _Context:
     def __init__(self, spec, reduced, reqs: list[Requirement]) -> None:
         self.spec, self.reduced = spec, reduced

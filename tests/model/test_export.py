@@ -150,9 +150,154 @@ def test_render_with_fmu_attaches_it_and_names_it_in_section_3(tmp_path):
     text = next(out.glob("*.json")).read_text()
     assert f"SHA-256 {hashlib.sha256(fmu.read_bytes()).hexdigest()}" in text
     assert "reference model of the dynamic requirements" in text
+    # listed in section 4 with the other files supplied beside the document (issue 21 item 3)
+    (listed,) = __import__("json").loads(text)["attachments"]
+    assert (listed["file"], listed["sha256"]) == ("TVC-01.fmu", hashlib.sha256(fmu.read_bytes()).hexdigest())
     plain = tmp_path / "plain"
     render_run([SPECS / "tvc.yaml"], [plain], ["json"])  # without the option: no FMU, no compile
     assert not list(plain.glob("*.fmu"))
+    assert "reference model" not in next(plain.glob("*.json")).read_text()
+
+
+CITED = "The reference model {} (attached, section 4) gives the expected response to this demand."
+
+
+def _dynamic_ids(spec, frames) -> set[str]:
+    """The requirements the FMU is the reference model of: harmonic bands, steps, speed and acceleration limits."""
+    from emaspec.spec import ids
+
+    out = set()
+    for x in ids.requirement_ids(spec):
+        p = x.path
+        if (p[0] == "dynamics" and p[1] in ("harmonic", "steps")) or (
+            p[0] == "limits" and p[1] in frames and p[2] in ("max_speed", "max_acceleration")
+        ):
+            out.add(x.id)
+    return out
+
+
+@needs_compiler
+@pytest.mark.parametrize("name", ["tvc", "aileron"])
+def test_attached_fmu_is_cited_by_every_dynamic_requirement_in_every_format(tmp_path, name):
+    # issue 21 item 3: "the verification matrix may cite it": each dynamic requirement's test conditions name
+    # the FMU as the model that gives the expected response, in every format (the matrix of Markdown, HTML and
+    # Typst, the requirement's field in JSON and ReqIF); the others are untouched
+    import json
+
+    from emaspec.render import build, outputs_for
+    from emaspec.report.markup import inline
+
+    report, doc = build(SPECS / f"{name}.yaml", figures=False, with_fmu=True)
+    spec = report.loaded.spec
+    (fmu,) = [a for a in doc.attachments if a.name.endswith(".fmu")]
+    sentence = CITED.format(fmu.name)
+    frames = ("actuator", "hinge") if spec.kinematics is not None else (spec.dynamics.at,)
+    dynamic = _dynamic_ids(spec, frames)
+    reqs = doc.requirements()
+    cited = {r.id for r in reqs if sentence in r.conditions}
+    assert cited == dynamic & {r.id for r in reqs} and cited
+    assert not [r.id for r in reqs if "reference model" in r.acceptance + r.rationale]
+    files = {}
+    for fmt in ("markdown", "html", "typst", "json", "reqif"):
+        files.update(outputs_for(doc, name, fmt, None))
+    md = files[f"{name}.md"].decode()
+    rows = [line for line in md.splitlines() if line.startswith("| ") and sentence in line]
+    assert sorted(row.split(" | ", 1)[0].removeprefix("| ") for row in rows) == sorted(cited)  # the matrix rows
+    # escaped as each format escapes; the ReqIF holds it twice a requirement: its Test conditions and the matrix
+    for suffix, fmt, times in ((".html", "html", 1), (".typ", "typst", 1), (".reqif", "xhtml", 2)):
+        assert files[f"{name}{suffix}"].decode().count(str(inline(fmt, sentence))) == times * len(cited), suffix
+    stated = {}
+
+    def walk(node):
+        if isinstance(node, dict):
+            for r in node.get("requirements", ()):
+                stated[r["id"]] = r["conditions"]
+            for value in node.values():
+                walk(value)
+        elif isinstance(node, list):
+            for value in node:
+                walk(value)
+
+    walk(json.loads(files[f"{name}.json"]))
+    assert {rid for rid, c in stated.items() if sentence in c} == cited
+    # the FMU is listed in section 4 beside the other attachments, with its SHA-256
+    assert fmu.sha256 in md.replace(" ", "") and f"| {fmu.name} | the specified actuator as an FMU" in md
+
+
+@needs_compiler
+@pytest.mark.parametrize("name", ["tvc", "aileron"])
+def test_attached_fmu_has_the_documents_limits_and_meets_the_steps_it_is_cited_for(tmp_path, name):
+    # the FMU the document cites carries the speed and acceleration its shalls state (the normative pair,
+    # emaspec.report.limits), not the unraised verified least pair: TVC's least pair meets TVC-01-STEP-4-TIME
+    # only within a sample (0.5710866 s against 0.571 s, issue 20 item 1), the document's 189 deg/s^2 strictly.
+    # Reference: each step requirement's own bound, strictly (no tolerance): the model the matrix cites for the
+    # expected response meets the requirement it is cited for.
+    import fmpy
+    from fmpy import read_model_description
+
+    from emaspec.analyses.simulated import step_duration
+    from emaspec.model import model_of_file
+    from emaspec.model.control import _inverse
+    from emaspec.physics import saturated as sat
+    from emaspec.render import build
+    from emaspec.report.model_attachment import with_document_limits
+    from emaspec.spec import ids
+    from tests.model.conftest import CoSim
+
+    report, doc = build(SPECS / f"{name}.yaml", figures=False, with_fmu=True)
+    spec = report.loaded.spec
+    (fmu,) = [a for a in doc.attachments if a.name.endswith(".fmu")]
+    path = tmp_path / fmu.name
+    path.write_bytes(fmu.data)
+    md = read_model_description(str(path))
+    start = {v.name: float(v.start) for v in md.modelVariables if v.name in ("speed_limit", "acceleration_limit")}
+    by_id = {r.id: r for r in doc.requirements()}
+    frame = spec.dynamics.at
+    stated = [by_id[ids.limit_id(spec, frame, k)].si for k in ("max_speed", "max_acceleration")]
+    assert [start["speed_limit"], start["acceleration_limit"]] == stated  # repr of a double: exact
+    model = with_document_limits(model_of_file(SPECS / f"{name}.yaml"), doc, spec)
+    assert (model.speed_limit.value, model.acceleration_limit.value) == tuple(stated)
+    b = __import__("types").SimpleNamespace(
+        md=md,
+        unzipped=fmpy.extract(str(path), str(tmp_path / "unzipped")),
+        vr={v.name: v.valueReference for v in md.modelVariables},
+    )
+    loop = sat.Loop(model.wn.value, model.xi.value, *stated)
+    dt = model.step
+    for step in spec.dynamics.steps:
+        cs = CoSim(b)
+        demand = _inverse(model, step.to) if model.demand_frame == "hinge" and model.frame == "actuator" else step.to
+        cs.start(initial_position=step.from_, demand=demand)
+        target = cs.get("actuator_demand")[0] if "actuator_demand" in b.vr else step.to
+        got = cs.run(round(step_duration(step, loop) / dt), dt)
+        cs.close()
+        metrics = sat.step_metrics(got, step.from_, target, dt)
+        assert metrics.response_time <= step.response_time, (step, metrics)
+        if step.overshoot is not None:
+            assert metrics.overshoot <= step.overshoot, (step, metrics)
+
+
+@needs_compiler
+def test_attach_changes_only_the_citations_the_sentence_and_the_list(tmp_path):
+    # without --with-fmu the document is what it was; with it, the aileron's Markdown (whose section 4 lists
+    # its test profiles already) differs by the matrix rows of the dynamic requirements (the citation added),
+    # section 3's sentence and the FMU's row in the list of attachments, and by nothing else
+    import difflib
+
+    from emaspec.render import build, outputs_for
+
+    _, plain = build(SPECS / "aileron.yaml", figures=False)
+    _, with_fmu = build(SPECS / "aileron.yaml", figures=False, with_fmu=True)
+    (fmu,) = [a for a in with_fmu.attachments if a.name.endswith(".fmu")]
+    a = outputs_for(plain, "aileron", "markdown", None)["aileron.md"].decode().splitlines()
+    b = outputs_for(with_fmu, "aileron", "markdown", None)["aileron.md"].decode().splitlines()
+    sentence = " " + CITED.format(fmu.name)
+    removed = [x[1:] for x in difflib.unified_diff(a, b, n=0, lineterm="") if x[:1] == "-" and x[:3] != "---"]
+    added = [x[1:] for x in difflib.unified_diff(a, b, n=0, lineterm="") if x[:1] == "+" and x[:3] != "+++"]
+    assert removed and [x.replace(sentence, "") for x in added if sentence in x] == removed
+    others = [x for x in added if sentence not in x and x]  # and the blank line after the new paragraph
+    assert len(others) == 2
+    assert others[0].startswith(f"The attached FMU {fmu.name} (FMI 2.0") and others[1].startswith(f"| {fmu.name} |")
 
 
 @pytest.mark.skipif(__import__("shutil").which("cmake") is None, reason="fmpy's build tool runs cmake")
