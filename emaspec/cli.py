@@ -242,7 +242,7 @@ def drivers(
     try:
         if figures is not None and no_verify:
             raise UsageError("--figures draws the time-domain verification: it cannot go with --no-verify")
-        docs, failed, texts, checked = [], [], [], []
+        docs, failed, texts, checked, drawn = [], [], [], [], 0
         options = commands.options(no_config, config, allow_outside=allow_outside)
         plots = [] if figures is None else [figures / f"{spec.stem}.pass-region.png" for spec in specs]
         from emaspec.fileio import refuse_leaving_tree
@@ -273,7 +273,7 @@ def drivers(
                 )
                 if figures is not None:
                     commands.make_folder(figures)
-                    out.write_pass_region(result, figures / f"{spec.stem}.pass-region.png", allow_outside)
+                    drawn += out.write_pass_region(result, figures / f"{spec.stem}.pass-region.png", allow_outside)
         if failed:
             texts.append(render(Report(tuple(failed)), "json" if fmt is DriversFormat.json else "text"))
         if docs:
@@ -282,6 +282,8 @@ def drivers(
         commands.emit("".join(texts), output, allow_outside)
     except EmaspecError as exc:
         raise _fail(exc) from None
+    figures_said = f"{drawn} pass-region figure{'s' * (drawn != 1)} to {figures}/" if drawn else None
+    _wrote(output, figures_said)
     raise typer.Exit(1 if failed else 0)
 
 
@@ -760,6 +762,7 @@ def compare(
         commands.emit(writer(str(a), str(b), changes), output)
     except EmaspecError as exc:
         raise _fail(exc) from None
+    _wrote(output)
     worse = cmp.more_severe(changes)
     if fail_if_more_severe and worse:
         for c in worse:

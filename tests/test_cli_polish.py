@@ -187,3 +187,24 @@ def test_the_readme_precommit_snippet_names_a_rev_pre_commit_accepts():
     ids = {h["id"] for h in yaml.safe_load((ROOT / ".pre-commit-hooks.yaml").read_text(encoding="utf-8"))}
     assert hook["id"] in ids
     assert "<" not in block  # no placeholder the user must guess at but the clone's own place
+
+
+def test_drivers_and_compare_say_what_they_wrote(cli, tmp_path):
+    # as render, reduce and schema: "wrote FILE" on stderr once the output is in place, nothing when the
+    # output is standard output (the output is the text then)
+    out = tmp_path / "drivers.txt"
+    run = cli("drivers", "--no-verify", "-o", str(out), str(SPECS / "tvc.yaml"))
+    assert (run.code, run.err, run.out) == (0, f"wrote {out}\n", "") and out.read_text().startswith(str(SPECS))
+    run = cli("drivers", "--no-verify", str(SPECS / "tvc.yaml"))
+    assert run.code == 0 and run.err == "" and run.out
+    # the pass-region figures are said too, counted
+    figs = tmp_path / "figs"
+    run = cli("drivers", "-o", str(out), "--figures", str(figs), str(SPECS / "tvc.yaml"))
+    assert run.code == 0 and run.err == f"wrote {out}, 1 pass-region figure to {figs}/\n"
+    assert (figs / "tvc.pass-region.png").is_file()
+    diff = tmp_path / "diff.md"
+    tvc = str(SPECS / "tvc.yaml")
+    run = cli("compare", tvc, tvc, "--no-reduce", "-f", "markdown", "-o", str(diff))
+    assert (run.code, run.err, run.out) == (0, f"wrote {diff}\n", "") and diff.read_text().startswith("### ")
+    run = cli("compare", tvc, tvc, "--no-reduce")
+    assert run.code == 0 and run.err == "" and "0 requirements differ" in run.out
