@@ -61,8 +61,9 @@ def test_a_shorter_response_time_is_more_severe(cli, tmp_path):
     )
     for key in ("TVC-01-LIM-ACT-MAX-SPEED", "TVC-01-LIM-ACT-MAX-ACCELERATION"):
         assert (changes[key]["a"], changes[key]["b"]) == (stated_a[key], stated_b[key])
-    # TVC's document states 189 deg/s^2 (the paper's 193.4 is informative): compare says the same
-    assert changes["TVC-01-LIM-ACT-MAX-ACCELERATION"]["a"] == "189 deg/s²"
+    # TVC's document states 189.1 deg/s^2, the verified pair rounded up (the paper's 193.4 is informative):
+    # compare says the same
+    assert changes["TVC-01-LIM-ACT-MAX-ACCELERATION"]["a"] == "189.1 deg/s²"
     # the least pair slides along the boundary TVC-01-STEP-4-TIME draws (the pass region is not
     # monotone): a faster least speed, a lower least acceleration, each judged on its own
     assert changes["TVC-01-LIM-ACT-MAX-SPEED"]["severity"] == "more severe"

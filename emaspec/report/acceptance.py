@@ -51,7 +51,7 @@ SETTLED_PERIODS, MEASURED_PERIODS = 3, 5  # of each frequency point: discarded, 
 
 # a spec path in free text: "limits.actuator.max_speed", "dynamics.steps[1]", "mission.profiles"
 _PATH = re.compile(
-    r"\b(?:dynamics|limits|mission|transmission|endurance|kinematics|thermal|motor|load|actuator)"
+    r"\b(?:dynamics|limits|mission|transmission|endurance|kinematics|thermal|motor|load|actuator|power_electronics)"
     r"(?:\.[A-Za-z_][A-Za-z0-9_]*|\[\d+\])+"
 )
 _PATH_WORDS = {
@@ -178,9 +178,17 @@ class _Context:
         if not path or path[0] != "dynamics":
             return ""
         if path[1] == "harmonic":
+            # what a bound guards depends on its side: a least gain or phase is the bandwidth the loop needs, a
+            # largest gain the resonance it must not see (a lower bandwidth never breaks a gain maximum)
+            why = {
+                ("gain", "min"): "a lower gain (less bandwidth) would cost it tracking and stability margin",
+                ("gain", "max"): "a higher gain (a resonance peak) would cost it stability margin",
+                ("phase", "min"): "more phase lag (less bandwidth) would cost it phase margin",
+                ("phase", "max"): "a phase lead beyond it would change the loop the controller was tuned for",
+            }[(path[4], path[5])]
             return (
                 f"{who} (Bode table, paper 4.1.1): the control loop that commands the actuator is designed for this "
-                f"{path[4]} over the band, so a lower bandwidth would cost it stability margin or tracking."
+                f"{path[4]} over the band, so {why}."
             )
         if path[-1] == "overshoot":
             return (

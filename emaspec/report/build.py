@@ -460,6 +460,11 @@ def document_texts(sections) -> list[str]:
     return out
 
 
+def _whole(n) -> str:
+    """A count as the document writes numbers: thousands grouped by a thin space (Definitions, section 1.1)."""
+    return bench.grouped(int(n)) if isinstance(n, (int, float)) and float(n).is_integer() else str(n)
+
+
 def _applicable(
     spec_file: str, reduced, reduced_note: str | None = None, cited: tuple[citations.Citable, ...] = ()
 ) -> Section:
@@ -470,8 +475,8 @@ def _applicable(
             rows.append(
                 (
                     f"Mission profile {p.id}",
-                    f"{p.provenance.samples} samples, {show(p.provenance.duration, 's')}, "
-                    f"{p.provenance.count} occurrences over the life (reduced; not attached)",
+                    f"{_whole(p.provenance.samples)} samples, {show(p.provenance.duration, 's')}, "
+                    f"{_whole(p.provenance.count)} occurrences over the life (reduced; not attached)",
                 )
             )
     paras = ()
@@ -1035,17 +1040,22 @@ def _verified_limits(b: _Builder, v, unit: str) -> str:
     p = v.limits
     if p is None:
         return "No pair of speed and acceleration limits lets the saturated model (paper fig 7) meet every requirement."
-    missed = next((c for c in v.checks if not c.strict), None)
-    at_paper = "meets every requirement" if missed is None else f"misses {b.cite_text(missed.path)}"
+    missed = list(dict.fromkeys(b.cite_text(c.path) for c in v.checks if not c.strict))
+    at_paper = "meets every requirement" if not missed else f"misses {' and '.join(missed)}"
+    # the least pair is a pass within the simulation's tolerances (a sample of a response time): say which
+    # requirement it meets only so, as the transient limits' rationale says it misses it strictly there
+    loose = list(dict.fromkeys(b.cite_text(c.path) for c in p.checks if c.passed and not c.strict))
+    within = f", within the tolerances of a pass ({' and '.join(loose)} only so)," if loose else ""
     return (
         f"A time-domain simulation of the saturated model (paper fig 7) {at_paper} at these speed and "
         f"acceleration bounds (paper eq 8-11). Over a grid of limits it meets every "
-        f"requirement from {show(p.speed, f'{unit}/s')} and "
+        f"requirement{within} from {show(p.speed, f'{unit}/s')} and "
         f"{show(p.acceleration, f'{unit}/s^2')} ({_g(p.speed_factor)} and {_g(p.acceleration_factor)} times "
         f"these bounds), the least pair by the largest of the two factors: below it the speed limit misses "
         f"{b.cite_text(p.speed_bounded_by)} and the acceleration limit {b.cite_text(p.acceleration_bounded_by)}. "
         "The transient limits (section 3) state the speed and acceleration from this verified pair, raised "
-        "where the model meets a requirement with it only within a tolerance of the simulation."
+        "where the model meets a requirement with it only within a tolerance of the simulation, and rounded up "
+        "to the digits shown where rounding would take them below it."
     )
 
 
@@ -1176,7 +1186,14 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
                 "Derivation annex",
                 (
                     "Every candidate value of the transient limits that have more than one, or that are "
-                    "derived: the one that governs the requirement, and the others, which it covers.",
+                    "derived: the one that governs the requirement, and the others, which it covers"
+                    + (
+                        "; an informative one (a bound the saturated model misses, or a mission's extreme that "
+                        "only reflects the limits it was filtered with) is shown beside the requirement, which "
+                        "does not cover it."
+                        if any(c.informative for c in listed)
+                        else "."
+                    ),
                 ),
                 (
                     Table(

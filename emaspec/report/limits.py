@@ -32,7 +32,7 @@ import math
 import re
 
 from emaspec.analyses.constraints import parse_path, path_text
-from emaspec.report.display import _g, show, shown_unit
+from emaspec.report.display import DEG, _g, show, shown_unit
 from emaspec.report.model import Candidate, Requirement, Section, Table
 from emaspec.spec import ids
 
@@ -242,24 +242,52 @@ def _normative_pair(b, dyn, v, frame: str, groups) -> list[str]:
     why = f"with {show(vs, f'{unit}/s')} and {show(va, f'{unit}/s^2')} it misses {b.cite_text(found.missed)}"
     cite = tuple(b.cite(found.missed))
     path = parse_path(found.missed) if found.missed else ("dynamics",)
+    # the values as the document shows them (four significant digits) are what a supplier builds to: rounded
+    # up, and verified there (strictly), never rounded below what the model needs
+    speed, accel, checks = _shown_pair(spec, dyn, found, unit)
+    rounded = (
+        f"; the pair rounded up to the four significant digits shown ({show(speed, f'{unit}/s')} and "
+        f"{show(accel, f'{unit}/s^2')}), with which it meets them strictly too"
+    )
+    hows = {}
     if "speed" in found.raised:
-        how = f"raised by a common factor until the saturated model meets every dynamic requirement strictly; {why}"
-        groups[(frame, "max_speed")].append(_Cand(found.speed, RAISED, how, False, cite, path=path))
+        hows["max_speed"] = (
+            f"raised by a common factor until the saturated model meets every dynamic requirement strictly; {why}"
+        )
     if found.raised:
-        how = (
+        hows["max_acceleration"] = (
             f"the least acceleration with which the saturated model (paper fig 7) meets every dynamic requirement "
             f"strictly at {show(found.speed, f'{unit}/s')}; {why}"
         )
-        groups[(frame, "max_acceleration")].append(_Cand(found.acceleration, RAISED, how, False, cite, path=path))
-    least = found.raised == "" and floors["max_speed"].source == floors["max_acceleration"].source == VERIFIED
-    simulated = [c for c in found.checks if c.method == "simulated"] or list(found.checks)
+    for key, value, exact in (("max_speed", speed, found.speed), ("max_acceleration", accel, found.acceleration)):
+        floor = floors[key]
+        if key not in hows and value > floor.value:  # the floor itself, only rounded up
+            u = shown_unit(show(floor.value, f"{unit}/s" if key == "max_speed" else f"{unit}/s^2"))
+            hows[key] = (
+                f"{_g(_in_shown(floor.value, unit, key), 7)} {u} ({floor.derivation}) rounded up to the four "
+                "significant digits shown, with which the saturated model (paper fig 7) meets every dynamic "
+                "requirement strictly"
+            )
+        elif key in hows and value > exact:
+            hows[key] += rounded
+        if key in hows:
+            raised = key != "max_speed" or "speed" in found.raised or found.raised == ""
+            cand_cite, cand_path = (cite, path) if found.raised and raised else (floor.derived_from, floor.path)
+            groups[(frame, key)].append(_Cand(value, RAISED, hows[key], False, cand_cite, path=cand_path))
+    rounded_up = speed > found.speed or accel > found.acceleration
+    least = (
+        found.raised == ""
+        and not rounded_up
+        and floors["max_speed"].source == floors["max_acceleration"].source == VERIFIED
+    )
+    simulated = [c for c in checks if c.method == "simulated"] or list(checks)
     margin = min(simulated, key=_relative)
     what = (
         "the least pair of limits with which the saturated model (paper fig 7) meets every dynamic requirement"
         if least
         else "a pair of limits with which the saturated model (paper fig 7) meets every dynamic requirement"
     )
-    pair_words = f"{show(found.speed, f'{unit}/s')} and {show(found.acceleration, f'{unit}/s^2')}"
+    pair_words = f"{show(speed, f'{unit}/s')} and {show(accel, f'{unit}/s^2')}"
     paras = [
         f"{speed_id} and {accel_id} ({pair_words}) are {what} strictly, at or above every other source's value: "
         f"with no tolerance of the simulation, the least margin of a simulated requirement is "
@@ -268,7 +296,45 @@ def _normative_pair(b, dyn, v, frame: str, groups) -> list[str]:
         "the dynamic requirements (steps, harmonic table) is verified by test with the supplier's own speed and "
         "acceleration limits."
     ]
-    return paras, _margins_table(b, found.checks)
+    return paras, _margins_table(b, checks)
+
+
+def _in_shown(value: float, unit: str, key: str) -> float:
+    """A speed or acceleration [SI] in the document's display unit (deg/s, mm/s^2...)."""
+    return value * (DEG if unit == "rad" else 1e3)
+
+
+def _round_up(value: float, unit: str, key: str) -> float:
+    """``value`` [SI] rounded up to the four significant digits show() gives it in its display unit, in SI."""
+    x = _in_shown(value, unit, key)
+    if not math.isfinite(x) or x <= 0:
+        return value
+    step = 10.0 ** (math.floor(math.log10(x)) - 3)
+    up = math.ceil(round(x / step, 6)) * step
+    return value if up <= x else up / _in_shown(1.0, unit, key)
+
+
+def _shown_pair(spec, dyn, found, unit: str):
+    """(V, A, checks): ``found``'s pair rounded up to the digits the document shows, where the saturated
+    model still meets every dynamic requirement strictly there (the region is not monotone: else the
+    pair is raised from the rounded floors and rounded again, a few times at most)."""
+    from emaspec.analyses.simulated import Simulator
+    from emaspec.analyses.verification import normative_pair
+
+    sim = Simulator(spec, dyn)
+    pair = found
+    for _ in range(4):
+        speed, accel = _round_up(pair.speed, unit, "max_speed"), _round_up(pair.acceleration, unit, "max_acceleration")
+        if (speed, accel) == (pair.speed, pair.acceleration):
+            return speed, accel, pair.checks
+        checks = tuple(sim.checks(speed, accel))
+        if all(c.strict for c in checks):
+            return speed, accel, checks
+        again = normative_pair(spec, dyn, speed, accel)
+        if again is None:
+            break
+        pair = again
+    return found.speed, found.acceleration, found.checks  # pragma: no cover - no rounded pair passes
 
 
 def _margins_table(b, checks) -> Table:
@@ -429,7 +495,9 @@ def _limit_requirement(b, item: _Built, built: dict) -> Requirement:
     if gov.stated:
         rationale = "Stated by the aircraft maker."
     elif gov.source in (VERIFIED, RAISED):
-        rationale = f"The verified limit: {gov.derivation} (section 3.1, derived model)."
+        # the derived model is a subsection of the dynamic performance, whose number depends on the sections
+        # before it (3.1 without an interfaces section, 3.2 with one): named by its titles
+        rationale = f"The verified limit: {gov.derivation} (Dynamic performance, Derived model)."
     else:
         rationale = f"Derived from {b.cite_text(gov.source)} ({gov.derivation})."
     if others:
@@ -572,7 +640,8 @@ def part_limits(b, kin) -> list[Requirement]:
     result = analyse_strength(b.spec, kin)
     if result is None:
         return []
-    load = f"{show(result.load.value, 'N')} ({path_text(result.load.source)})"
+    # the load's requirement by its identifier: a shall sentence carries IDs, its spec path is in the trace annex
+    load = f"{show(result.load.value, 'N')} ({b.cite_text(path_text(result.load.source))})"
     text = {
         "static_load": (
             "The rolling parts of the transmission shall have a static load rating of at least {limit}, above "

@@ -69,8 +69,9 @@ def _quantity(text: str) -> tuple[float, str]:
 def test_every_requirement_has_rationale_conditions_and_acceptance(docs):
     # before this pass: 26 of the aileron's 29 and all 22 of the TVC's had no acceptance, none had conditions
     counts = {name: len(doc.requirements()) for name, doc in docs.items()}
-    # the aileron's three hinge limits are covered by its actuator ones: one shall per quantity (item 2)
-    assert counts == {"tvc": 22, "aileron": 26}
+    # the aileron's three hinge limits are covered by its actuator ones: one shall per quantity (item 2);
+    # and the component design drivers of issue 22 (section 3.3: TVC's 1, the aileron's 12) are requirements too
+    assert counts == {"tvc": 22 + 1, "aileron": 26 + 12}
     for doc in docs.values():
         for r in doc.requirements():
             for field in ("rationale", "conditions", "acceptance"):

@@ -70,6 +70,33 @@ def test_no_normative_value_fails_its_own_verification(shipped):
         assert _normative(doc, "hinge" if at == "actuator" else "actuator") == {}, name
 
 
+def _as_shown(value: str) -> float:
+    """A displayed speed or acceleration ("9.609 deg/s", "1\u2009050 mm/s²") back in SI."""
+    number, unit = value.replace("\u2009", "").split(" ", 1)
+    return float(number) * {"deg/s": DEG, "deg/s²": DEG, "mm/s": 1e-3, "mm/s²": 1e-3}[unit]
+
+
+def test_the_values_as_shown_meet_the_verification_too(shipped):
+    # a supplier builds to the value the shall prints, four significant digits: it is rounded up, never
+    # down, and the verification is re-run at it. TVC's pair once printed 9.608 deg/s and 189 deg/s^2
+    # (9.608487 and 189.04 rounded down): there the saturated model misses TVC-01-STEP-4-TIME (0.5710222 s
+    # against 0.571 s, emaspec.analyses.simulated, strict)
+    spec, _ = shipped["tvc"]
+    missed = Simulator(spec, analyse_dynamics(spec)).checks(9.608 * DEG, 189 * DEG)
+    assert [c.path for c in missed if not c.strict] == ["dynamics.steps[3].response_time"]
+    for name, (spec, doc) in shipped.items():
+        place = "hinge" if spec.dynamics.at == "hinge" else "actuator output"
+        by = {r.quantity: r for r in doc.requirements()}
+        speed, accel = by[f"speed at the {place}"], by[f"acceleration at the {place}"]
+        shown = _as_shown(speed.value), _as_shown(accel.value)
+        assert shown == pytest.approx((speed.si, accel.si), rel=1e-12), name  # the SI value is the one shown
+        assert shown[0] >= speed.si * (1 - 1e-12) and shown[1] >= accel.si * (1 - 1e-12)
+        checks = Simulator(spec, analyse_dynamics(spec)).checks(*shown)
+        assert checks and all(c.strict for c in checks), [
+            (c.path, c.simulated, c.limit) for c in checks if not c.strict
+        ]
+
+
 def test_tvc_states_the_verified_pair_not_the_papers_bounds(shipped):
     # the paper's bounds (13.33 deg/s, 193.4 deg/s^2: paper 4.1.2, eq 8-11) miss TVC-01-STEP-2 in the
     # saturated model (0.191 s against 0.15 s, issue 20): informative, never normative
@@ -81,7 +108,9 @@ def test_tvc_states_the_verified_pair_not_the_papers_bounds(shipped):
     speed = [c for c in doc.candidates() if c.requirement == "TVC-01-LIM-ACT-MAX-SPEED"]
     paper = next(c for c in speed if c.value == "13.33 deg/s")
     assert not paper.governs and paper.informative and "TVC-01-STEP-2-TIME" in paper.derivation
-    assert next(c for c in speed if c.governs).source == limits.VERIFIED
+    # the verified least speed (9.608487 deg/s), rounded up to the four digits the document shows (9.609)
+    governs = next(c for c in speed if c.governs)
+    assert governs.source == limits.RAISED and governs.value == "9.609 deg/s" and "9.608487 deg/s" in governs.derivation
     # every dynamic requirement's margin there is printed, in an informative table
     table = next(t for s in doc.all_sections() for t in s.tables if t.title == limits.MARGINS_TITLE)
     assert table.informative and len(table.rows) == 20  # 4 steps x 2 + 4 bands x 3 bounds
