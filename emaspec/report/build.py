@@ -58,6 +58,10 @@ def paragraphs(text: str) -> tuple[str, ...]:
     return tuple(one_line(p) for p in re.split(r"\n\s*\n", str(text)) if p.strip())
 
 
+# a band's or a step's requirement path in free text (a filter's note): cited by identifier
+_DYNAMIC_PATH = re.compile(r"\bdynamics\.(?:harmonic\.bands|steps)\[\d+\](?:\.[A-Za-z_]\w*)+")
+
+
 class _Builder:
     def __init__(self, spec: Spec, source, file: str, stem: str) -> None:
         self.spec, self.source, self.file, self.stem = spec, source, file, stem
@@ -132,6 +136,11 @@ class _Builder:
         except (IndexError, TypeError, AttributeError):
             return []
         return []
+
+    def cite_paths(self, text: str) -> str:
+        """``text`` with each dynamic requirement's spec path in it (``dynamics.steps[1].response_time``) named by
+        its identifier, as the document names requirements outside the traceability annex."""
+        return _DYNAMIC_PATH.sub(lambda m: self.cite_text(m.group(0)), text)
 
     def cite_text(self, source: str) -> str:
         """A candidate's source for a reader: requirement identifiers where it has some, else in words."""
@@ -765,7 +774,7 @@ def _mission(b: _Builder, reduced, figures: bool) -> Section | None:
     pu, lu = reduced.position_unit, reduced.load_unit
     reqs, paras, tables, figs = [], [], [], []
     paras.append(
-        f"The mission over the life ({m.life_count} flights) is represented by the equivalent simplified "
+        f"The mission over the life ({_whole(m.life_count)} flights) is represented by the equivalent simplified "
         "profiles below: they cause the same rolling fatigue and the same motor overheat as the recorded "
         "flights, which are not supplied. Each is supplied as a time series beside this document."
     )
@@ -993,7 +1002,7 @@ def _candidate_source(b: _Builder, c: Candidate) -> str:
 # ---- 4, 5, 6 ---------------------------------------------------------------------------------
 
 
-def _filtered(reduced) -> str:
+def _filtered(b: _Builder, reduced) -> str:
     """How the recorded profiles were adapted: through the model, with which limits, or as recorded."""
     filtered = [p for p in reduced.profiles if p.adaptation.dynamics_filtered]
     if not filtered:
@@ -1007,11 +1016,11 @@ def _filtered(reduced) -> str:
         unit = "rad" if filtered[0].provenance.at == "hinge" or reduced.position_unit == "rad" else "m"
         where = "at the hinge" if filtered[0].provenance.at == "hinge" else "at the actuator"
         if f.speed_limit is None:
-            limits = f", with no speed or acceleration limit ({f.note})"
+            limits = f", with no speed or acceleration limit ({b.cite_paths(f.note)})"
         else:
             limits = (
                 f", with the limits {show(f.speed_limit, f'{unit}/s')} and {show(f.acceleration_limit, f'{unit}/s^2')} "
-                f"{where} ({f.note})"
+                f"{where} ({b.cite_paths(f.note)})"
             )
     some = (
         "Recorded profiles were"
@@ -1118,7 +1127,7 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
             "saturations (paper figs 6, 7)."
         )
     if reduced is not None:
-        assumptions.append(_filtered(reduced))
+        assumptions.append(_filtered(b, reduced))
     if assumptions:
         subs.append(Section("6.1", "Assumptions", tuple(assumptions)))
     if arch is not None:

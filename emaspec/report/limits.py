@@ -109,7 +109,7 @@ def limits_section(b, dyn, kin, reduced, verification=None) -> Section | None:
         )
         add("actuator", key, _Cand(d.value, d.governed_by, how, False, tuple(b.cite(d.governed_by))))
     if reduced is not None:
-        filtered = _filter_words(reduced)
+        filtered = _filter_words(b, reduced)
         ext = reduced.mission.extremes
         for key, loc in (
             ("max_load", ext.max_force),
@@ -203,7 +203,7 @@ def _dynamic_candidates(b, dyn, v, frame: str, add) -> None:
         add(frame, key, _Cand(value, VERIFIED, how, False, tuple(b.cite(bounded)) if bounded else (), path=path))
 
 
-def _filter_words(reduced) -> str | None:
+def _filter_words(b, reduced) -> str | None:
     """How the reduced mission was filtered, where with finite limits: "with V and A at the hinge (note)"."""
     filtered = [p for p in reduced.profiles if p.adaptation.dynamics_filtered and p.adaptation.dynamic_filter]
     if not filtered or filtered[0].adaptation.dynamic_filter.speed_limit is None:
@@ -212,7 +212,8 @@ def _filter_words(reduced) -> str | None:
     hinge = filtered[0].provenance.at == "hinge"
     unit = "rad" if hinge or reduced.position_unit == "rad" else "m"
     where = "at the hinge" if hinge else "at the actuator"
-    return f"with {show(f.speed_limit, f'{unit}/s')} and {show(f.acceleration_limit, f'{unit}/s^2')} {where} ({f.note})"
+    pair = f"{show(f.speed_limit, f'{unit}/s')} and {show(f.acceleration_limit, f'{unit}/s^2')}"
+    return f"with {pair} {where} ({b.cite_paths(f.note)})"
 
 
 def _normative_pair(b, dyn, v, frame: str, groups) -> list[str]:
