@@ -66,7 +66,8 @@ def sine_acceptance(cycles: int) -> str:
 def step_acceptance(duration: float | None = None, winding_limit: float | None = None) -> str:
     """The pass/fail criterion of a thermally equivalent stall step of ``duration`` [s], the winding held to
     ``winding_limit`` [K] where the reduced document states one."""
-    held = f"the whole {duration:g} s" if duration is not None else "the whole step"
+    shown = grouped(int(duration)) if duration is not None and float(duration).is_integer() else f"{duration:g}"
+    held = f"the whole {shown} s" if duration is not None else "the whole step"
     winding = (
         f"the motor winding stays at or below {winding_limit - 273.15:g} °C and every other part within its "
         "temperature rating"

@@ -144,7 +144,9 @@ def _rod_end_heating(b, d):
             f" The stated bearing heats by {_g(d.demand)} K (no heat leaving) where its liner allows "
             f"{_g(d.capacity)} K; {_margin(d)}."
         )
-    return "ROD-END-HEAT", text, value, unit, "rod-end transient temperature", why
+    # what the bound is on: the liner's rating (at least), never the temperature it reaches (which is at most it)
+    quantity = "rod-end liner's friction energy capacity" if unit == "J" else "rod-end liner's temperature rating"
+    return "ROD-END-HEAT", text, value, unit, quantity, why
 
 
 def _rod_end_wear(b, d):
@@ -205,7 +207,9 @@ def _housing_stress(b, d):
     if d.unit == "Pa":
         why += f" Stated section: {_shown(d.detail('stress'), 'Pa')} (F / A + M / Z)"
         why += f" against {_shown(d.capacity, 'Pa')}; {_margin(d)}." if d.capacity is not None else "."
-    return "HOUSING-STRESS", text, value, d.unit, "housing stress", why
+    # the bound is on the capacity (at least): the material's yield strength, or the load the housing carries
+    quantity = "housing material's yield strength" if d.unit == "Pa" else "housing's load capacity"
+    return "HOUSING-STRESS", text, value, d.unit, quantity, why
 
 
 def _housing_fatigue(b, d):

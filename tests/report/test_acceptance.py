@@ -373,7 +373,7 @@ def test_mission_criteria_state_the_plan_s_profile(docs):
     m = re.search(
         rf"for the whole {N} s from a cold start; the motor winding stays at or below {N} °C", thermal.acceptance
     )
-    assert m and float(m.group(1)) == step["duration"]
+    assert m and _number(m.group(1)) == step["duration"]  # grouped as the document writes numbers (2 400)
     # the winding limit the shall states (insulation class F: 155 °C less 10 K)
     assert f"winding temperature of {m.group(2)} °C" in thermal.text and float(m.group(2)) == 145
     assert math.isclose(
