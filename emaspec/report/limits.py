@@ -266,8 +266,9 @@ def _normative_pair(b, dyn, v, frame: str, groups) -> list[str]:
             u = shown_unit(show(floor.value, f"{unit}/s" if key == "max_speed" else f"{unit}/s^2"))
             hows[key] = (
                 f"{_g(_in_shown(floor.value, unit, key), 7)} {u} ({floor.derivation}) rounded up to the four "
-                "significant digits shown, with which the saturated model (paper fig 7) meets every dynamic "
-                "requirement strictly"
+                f"significant digits shown: with the pair {show(speed, f'{unit}/s')} and "
+                f"{show(accel, f'{unit}/s^2')} the saturated model (paper fig 7) meets every dynamic requirement "
+                "strictly"
             )
         elif key in hows and value > exact:
             hows[key] += rounded
