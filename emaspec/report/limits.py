@@ -11,7 +11,10 @@ verification supports them (emaspec.analyses.verification): the verified least p
 saturated model (paper fig 7) is the dynamic requirements' candidate, never the paper's
 bounds (eq 8-11), which the model can miss (informative in the annex); the pair the
 document makes normative is raised until the model meets every dynamic requirement
-strictly with it (``normative_pair``). The pass region is not monotone, so these are
+strictly with it (``normative_pair``), then rounded up to the four significant digits the
+document shows and simulated again there (``_shown_pair``: a supplier builds to the printed
+value, and TVC's 9.608487 deg/s and 189.04 deg/s² printed as 9.608 and 189 miss
+TVC-01-STEP-4-TIME). The pass region is not monotone, so these are
 capability minima: compliance with the steps and the harmonic table is verified with the
 supplier's own limits. ``document.requirements: pass-region`` adds the region as a joint
 requirement, a table. A mission extreme of a profile filtered through the model with
