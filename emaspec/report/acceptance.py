@@ -51,7 +51,7 @@ SETTLED_PERIODS, MEASURED_PERIODS = 3, 5  # of each frequency point: discarded, 
 
 # a spec path in free text: "limits.actuator.max_speed", "dynamics.steps[1]", "mission.profiles"
 _PATH = re.compile(
-    r"\b(?:dynamics|limits|mission|transmission|endurance|kinematics|thermal|motor|load|actuator)"
+    r"\b(?:dynamics|limits|mission|transmission|endurance|kinematics|thermal|motor|load|actuator|power_electronics)"
     r"(?:\.[A-Za-z_][A-Za-z0-9_]*|\[\d+\])+"
 )
 _PATH_WORDS = {
@@ -85,6 +85,34 @@ def complete(sections: tuple[Section, ...], spec, reduced=None) -> tuple[Section
         done = tuple(ctx.complete(r) for r in s.requirements)
         subs = tuple(visit(x) for x in s.subsections)
         return dataclasses.replace(s, requirements=done, subsections=subs)
+
+    return tuple(visit(s) for s in sections)
+
+
+def cite_reference_model(
+    sections: tuple[Section, ...], spec, model_file: str, frames: tuple[str, ...]
+) -> tuple[Section, ...]:
+    """``sections`` with each dynamic requirement's test conditions naming ``model_file`` as its reference
+    model (``render --with-fmu``, emaspec.report.model_attachment): every harmonic band and step
+    requirement, and the speed and acceleration limits in ``frames`` (those the model's outputs give:
+    its loop's frame, and the other one through its kinematics)."""
+    paths = {x.id: x.path for x in ids.requirement_ids(spec)}
+    sentence = f"The reference model {model_file} (attached, section 4) gives the expected response to this demand."
+
+    def dynamic(r: Requirement) -> bool:
+        path = paths.get(r.id)
+        if not path:
+            return False
+        if path[0] == "dynamics":
+            return path[1] in ("harmonic", "steps")
+        return path[0] == "limits" and path[1] in frames and path[2] in ("max_speed", "max_acceleration")
+
+    def visit(s: Section) -> Section:
+        done = tuple(
+            dataclasses.replace(r, conditions=f"{r.conditions} {sentence}".strip()) if dynamic(r) else r
+            for r in s.requirements
+        )
+        return dataclasses.replace(s, requirements=done, subsections=tuple(visit(x) for x in s.subsections))
 
     return tuple(visit(s) for s in sections)
 
@@ -150,9 +178,17 @@ class _Context:
         if not path or path[0] != "dynamics":
             return ""
         if path[1] == "harmonic":
+            # what a bound guards depends on its side: a least gain or phase is the bandwidth the loop needs, a
+            # largest gain the resonance it must not see (a lower bandwidth never breaks a gain maximum)
+            why = {
+                ("gain", "min"): "a lower gain (less bandwidth) would cost it tracking and stability margin",
+                ("gain", "max"): "a higher gain (a resonance peak) would cost it stability margin",
+                ("phase", "min"): "more phase lag (less bandwidth) would cost it phase margin",
+                ("phase", "max"): "a phase lead beyond it would change the loop the controller was tuned for",
+            }[(path[4], path[5])]
             return (
                 f"{who} (Bode table, paper 4.1.1): the control loop that commands the actuator is designed for this "
-                f"{path[4]} over the band, so a lower bandwidth would cost it stability margin or tracking."
+                f"{path[4]} over the band, so {why}."
             )
         if path[-1] == "overshoot":
             return (

@@ -58,6 +58,10 @@ def paragraphs(text: str) -> tuple[str, ...]:
     return tuple(one_line(p) for p in re.split(r"\n\s*\n", str(text)) if p.strip())
 
 
+# a band's or a step's requirement path in free text (a filter's note): cited by identifier
+_DYNAMIC_PATH = re.compile(r"\bdynamics\.(?:harmonic\.bands|steps)\[\d+\](?:\.[A-Za-z_]\w*)+")
+
+
 class _Builder:
     def __init__(self, spec: Spec, source, file: str, stem: str) -> None:
         self.spec, self.source, self.file, self.stem = spec, source, file, stem
@@ -132,6 +136,11 @@ class _Builder:
         except (IndexError, TypeError, AttributeError):
             return []
         return []
+
+    def cite_paths(self, text: str) -> str:
+        """``text`` with each dynamic requirement's spec path in it (``dynamics.steps[1].response_time``) named by
+        its identifier, as the document names requirements outside the traceability annex."""
+        return _DYNAMIC_PATH.sub(lambda m: self.cite_text(m.group(0)), text)
 
     def cite_text(self, source: str) -> str:
         """A candidate's source for a reader: requirement identifiers where it has some, else in words."""
@@ -987,7 +996,7 @@ def _candidate_source(b: _Builder, c: Candidate) -> str:
 # ---- 4, 5, 6 ---------------------------------------------------------------------------------
 
 
-def _filtered(reduced) -> str:
+def _filtered(b: _Builder, reduced) -> str:
     """How the recorded profiles were adapted: through the model, with which limits, or as recorded."""
     filtered = [p for p in reduced.profiles if p.adaptation.dynamics_filtered]
     if not filtered:
@@ -1001,11 +1010,11 @@ def _filtered(reduced) -> str:
         unit = "rad" if filtered[0].provenance.at == "hinge" or reduced.position_unit == "rad" else "m"
         where = "at the hinge" if filtered[0].provenance.at == "hinge" else "at the actuator"
         if f.speed_limit is None:
-            limits = f", with no speed or acceleration limit ({f.note})"
+            limits = f", with no speed or acceleration limit ({b.cite_paths(f.note)})"
         else:
             limits = (
                 f", with the limits {show(f.speed_limit, f'{unit}/s')} and {show(f.acceleration_limit, f'{unit}/s^2')} "
-                f"{where} ({f.note})"
+                f"{where} ({b.cite_paths(f.note)})"
             )
     some = (
         "Recorded profiles were"
@@ -1034,17 +1043,22 @@ def _verified_limits(b: _Builder, v, unit: str) -> str:
     p = v.limits
     if p is None:
         return "No pair of speed and acceleration limits lets the saturated model (paper fig 7) meet every requirement."
-    missed = next((c for c in v.checks if not c.strict), None)
-    at_paper = "meets every requirement" if missed is None else f"misses {b.cite_text(missed.path)}"
+    missed = list(dict.fromkeys(b.cite_text(c.path) for c in v.checks if not c.strict))
+    at_paper = "meets every requirement" if not missed else f"misses {' and '.join(missed)}"
+    # the least pair is a pass within the simulation's tolerances (a sample of a response time): say which
+    # requirement it meets only so, as the transient limits' rationale says it misses it strictly there
+    loose = list(dict.fromkeys(b.cite_text(c.path) for c in p.checks if c.passed and not c.strict))
+    within = f", within the tolerances of a pass ({' and '.join(loose)} only so)," if loose else ""
     return (
         f"A time-domain simulation of the saturated model (paper fig 7) {at_paper} at these speed and "
         f"acceleration bounds (paper eq 8-11). Over a grid of limits it meets every "
-        f"requirement from {show(p.speed, f'{unit}/s')} and "
+        f"requirement{within} from {show(p.speed, f'{unit}/s')} and "
         f"{show(p.acceleration, f'{unit}/s^2')} ({_g(p.speed_factor)} and {_g(p.acceleration_factor)} times "
         f"these bounds), the least pair by the largest of the two factors: below it the speed limit misses "
         f"{b.cite_text(p.speed_bounded_by)} and the acceleration limit {b.cite_text(p.acceleration_bounded_by)}. "
         "The transient limits (section 3) state the speed and acceleration from this verified pair, raised "
-        "where the model meets a requirement with it only within a tolerance of the simulation."
+        "where the model meets a requirement with it only within a tolerance of the simulation, and rounded up "
+        "to the digits shown where rounding would take them below it."
     )
 
 
@@ -1107,7 +1121,7 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
             "saturations (paper figs 6, 7)."
         )
     if reduced is not None:
-        assumptions.append(_filtered(reduced))
+        assumptions.append(_filtered(b, reduced))
     if assumptions:
         subs.append(Section("6.1", "Assumptions", tuple(assumptions)))
     if arch is not None:
@@ -1175,7 +1189,14 @@ def _notes(b: _Builder, dyn, kin, arch, reduced, reqs, figures) -> Section:
                 "Derivation annex",
                 (
                     "Every candidate value of the transient limits that have more than one, or that are "
-                    "derived: the one that governs the requirement, and the others, which it covers.",
+                    "derived: the one that governs the requirement, and the others, which it covers"
+                    + (
+                        "; an informative one (a bound the saturated model misses, or a mission's extreme that "
+                        "only reflects the limits it was filtered with) is shown beside the requirement, which "
+                        "does not cover it."
+                        if any(c.informative for c in listed)
+                        else "."
+                    ),
                 ),
                 (
                     Table(

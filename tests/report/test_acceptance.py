@@ -69,8 +69,9 @@ def _quantity(text: str) -> tuple[float, str]:
 def test_every_requirement_has_rationale_conditions_and_acceptance(docs):
     # before this pass: 26 of the aileron's 29 and all 22 of the TVC's had no acceptance, none had conditions
     counts = {name: len(doc.requirements()) for name, doc in docs.items()}
-    # the aileron's three hinge limits are covered by its actuator ones: one shall per quantity (item 2)
-    assert counts == {"tvc": 22, "aileron": 26}
+    # the aileron's three hinge limits are covered by its actuator ones: one shall per quantity (item 2);
+    # and the component design drivers of issue 22 (section 3.3: TVC's 1, the aileron's 12) are requirements too
+    assert counts == {"tvc": 22 + 1, "aileron": 26 + 12}
     for doc in docs.values():
         for r in doc.requirements():
             for field in ("rationale", "conditions", "acceptance"):
@@ -372,7 +373,7 @@ def test_mission_criteria_state_the_plan_s_profile(docs):
     m = re.search(
         rf"for the whole {N} s from a cold start; the motor winding stays at or below {N} °C", thermal.acceptance
     )
-    assert m and float(m.group(1)) == step["duration"]
+    assert m and _number(m.group(1)) == step["duration"]  # grouped as the document writes numbers (2 400)
     # the winding limit the shall states (insulation class F: 155 °C less 10 K)
     assert f"winding temperature of {m.group(2)} °C" in thermal.text and float(m.group(2)) == 145
     assert math.isclose(
