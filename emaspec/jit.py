@@ -38,11 +38,23 @@ class _Finder(importlib.abc.MetaPathFinder):
             raise ModuleNotFoundError(f"{name} hidden from numba's start (emaspec.jit)", name=name)
         if name not in _TARGETS:
             return None
-        spec = importlib.machinery.PathFinder.find_spec(name, path, target)
+        spec = self._next_spec(name, path, target)
         if spec is None or spec.loader is None:
             return spec
         spec.loader = _HidingLoader(spec.loader)
         return spec
+
+    def _next_spec(self, name, path, target):
+        """The spec the finders after this one give (another import hook, an editable install's, the path
+        finder): this finder only wraps what they find, it never finds a module they would not."""
+        finders = sys.meta_path
+        after = finders[finders.index(self) + 1 :] if self in finders else [importlib.machinery.PathFinder]
+        for finder in after:
+            find = getattr(finder, "find_spec", None)
+            spec = find(name, path, target) if find is not None else None
+            if spec is not None:
+                return spec
+        return None
 
 
 class _HidingLoader(importlib.abc.Loader):

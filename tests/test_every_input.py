@@ -161,6 +161,10 @@ ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
     ("mission", "equivalents", "step_id"): ("AIL-01-STALL", ()),
     ("document", "title"): ("Aileron EMA requirements", ()),
     ("document", "scope"): ("For the supplier consultation of the outboard aileron.", ()),
+    # the pass region as the joint normative speed and acceleration requirement (issue 20 item 1)
+    ("document", "requirements"): ("pass-region", ()),
+    ("power_electronics", "coffin_manson_coefficient"): (_OnSpec(lambda data: _coffin_manson(data)), ()),
+    ("power_electronics", "coffin_manson_exponent"): (_OnSpec(lambda data: _coffin_manson(data, exponent=4)), ()),
     ("architecture", "screw_pitch"): ("4 mm", ()),
     ("architecture", "inertia_threshold"): ("0.5 %", ()),
 }
@@ -209,6 +213,12 @@ def _foster_resistances(data):
 def _foster_time_constants(data):
     # a slower last cell: less of its resistance is reached at the heating time
     data["power_electronics"]["foster_time_constants"] = ["2 ms", "50 ms", "2 s"]
+
+
+def _coffin_manson(data, exponent=5):
+    # the module's life by Coffin-Manson, N_f = A dT_j^-n, in place of CIPS 2008 (both fields go together)
+    pe = data["power_electronics"]
+    pe.update({"lifetime_model": "CoffinManson", "coffin_manson_coefficient": 1e9, "coffin_manson_exponent": exponent})
 
 
 @_override(("thermal", "model"))

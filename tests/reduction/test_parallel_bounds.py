@@ -61,7 +61,10 @@ def test_workers_1024_on_four_files_says_what_it_started_and_gives_the_serial_by
     assert serial.code == 0, serial.err
     run = cli("reduce", "--no-config", str(fleet / "spec.yaml"), "--workers", "1024", "-o", str(fleet / "par.yaml"))
     assert run.code == 0
-    assert run.err == "emaspec: --workers 1024: 2 workers started, at most one a file (4) and one a core (2)\n"
+    assert run.err == (
+        "emaspec: --workers 1024: 2 workers started, at most one a file (4) and one a core (2)\n"
+        f"wrote {fleet / 'par.yaml'}\n"  # as render, synth and init say what they wrote
+    )
     assert (fleet / "par.yaml").read_bytes() == (fleet / "serial.yaml").read_bytes()
 
 

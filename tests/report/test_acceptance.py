@@ -147,9 +147,14 @@ def test_the_pdf_prints_them(docs, tmp_path):
     pdf = tmp_path / "tvc.pdf"
     pdf.write_bytes(outputs_for(doc, "tvc", "pdf", None)["tvc.pdf"])
     text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True).stdout
-    flat = " ".join(text.split())
+    flat = " ".join(text.split()).replace("\u2019", "'")  # Typst sets an apostrophe as a typographic one
     for r in doc.requirements():
-        assert flat.count(r.id) >= 3, r.id  # the shall, the matrix, the trace
+        # an ID that wraps at one of its hyphens in a narrow cell comes out of pdftotext without that
+        # hyphen (it takes a line-end hyphen for hyphenation): the ID is printed whole, the text layer
+        # joins it; counted either way (a known limit of the PDF search, said in the README)
+        wrapped = {r.id[:i] + r.id[i + 1 :] for i, ch in enumerate(r.id) if ch == "-"}
+        found = flat.count(r.id) + sum(flat.count(w) for w in wrapped)
+        assert found >= 3, r.id  # the shall, the matrix, the trace
         assert " ".join(r.acceptance.split()[:6]) in flat, r.id
     assert flat.count("Rationale:") == len(doc.requirements())
 
