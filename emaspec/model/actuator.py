@@ -218,8 +218,14 @@ def build_model(
     else:
         if verification is not None and verification.limits is not None:
             pair = verification.limits
-            speed = Sourced(pair.speed, _source(table, pair.speed_bounded_by), "verified least pair")
-            accel = Sourced(pair.acceleration, _source(table, pair.acceleration_bounded_by), "verified least pair")
+            # the least pair meets some requirement only within the simulation's tolerance (TVC's
+            # STEP-4-TIME, 0.5710866 s against 0.571 s): the model carries it raised until every
+            # requirement is met strictly, as the document's normative pair is (issue 20 item 1)
+            strict = ver.normative_pair(spec, dynamics, pair.speed, pair.acceleration)
+            v, a = (strict.speed, strict.acceleration) if strict is not None else (pair.speed, pair.acceleration)
+            how = "verified least pair, met strictly" if strict is not None else "verified least pair"
+            speed = Sourced(v, _source(table, pair.speed_bounded_by), how)
+            accel = Sourced(a, _source(table, pair.acceleration_bounded_by), how)
             source = "verified"
         else:
             fl = ver.filter_limits(spec, dynamics, verification)

@@ -45,6 +45,14 @@ def _loop(b, speed=None, acceleration=None):
     )
 
 
+def _model_checks(b):
+    """emaspec's own checks at the model's limits (the verified least pair raised until strict, or the
+    stated pair): what the FMU must reproduce."""
+    from emaspec.analyses.simulated import Simulator
+
+    return tuple(Simulator(b.spec, b.dynamics).checks(b.model.speed_limit.value, b.model.acceleration_limit.value))
+
+
 def _demand(b, target: float) -> float:
     """The demand input that asks the loop for ``target`` (through the inverse kinematics for a hinge demand)."""
     m = b.model
@@ -84,10 +92,10 @@ def _step_run(b, step, speed=None, acceleration=None):
 
 @pytest.mark.parametrize("name", EVERY)
 def test_cs_steps_reproduce_emaspec_and_its_verdicts(every, name):
-    """Every step requirement at the verified pair: positions to 1e-9 of the step; metrics and pass/miss as drivers'."""
+    """Every step requirement at the model's pair: positions to 1e-9 of the step; metrics and pass/miss as drivers'."""
     b = every[name]
     dt = b.model.step
-    checks = {c.path: c for c in b.verification.limits.checks}
+    checks = {c.path: c for c in _model_checks(b)}
     for i, step in enumerate(b.spec.dynamics.steps):
         got, target, ref = _step_run(b, step)
         size = abs(step.to - step.from_)
@@ -171,7 +179,7 @@ def test_cs_top_harmonic_point_meets_what_drivers_says(built, name):
     cs.close()
     gain, phase = sat.first_harmonic(got, amp, top.omega, dt, 2)
     f = top.omega / (2 * math.pi)
-    for c in b.verification.limits.checks:
+    for c in _model_checks(b):
         if c.frequency is None or abs(c.frequency - f) > 1e-12:
             continue
         value, tol = (gain, GAIN_RTOL * c.limit) if c.quantity == "gain" else (phase, PHASE_ATOL)
