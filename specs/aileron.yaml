@@ -87,7 +87,8 @@ screw:                          # the roller screw (paper section 2, rolling mec
   column_fixity: pinned-pinned  # the column between the two rod ends
   yield_strength: 800 MPa       # 42CrMo4, quenched and tempered
   max_dn: 160000 mm*rpm         # a usual recirculation limit of the catalogues
-  # speed_factor 80 % and buckling_safety_factor 2: the catalogues' defaults
+  buckling_safety_factor: 1.5    # the factor of safety on limit loads (CS 25.303)
+  # speed_factor 80 %: the catalogues' default
 rod_end:                        # spherical plain bearing with a PTFE liner (ISO 12240-1)
   ball_diameter: 30 mm
   friction_coefficient: 0.1     # PTFE liners: 0.05-0.15

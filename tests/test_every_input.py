@@ -74,7 +74,6 @@ ADDITIONS: dict[tuple, tuple[object, tuple[tuple, ...]]] = {
     ("screw", "youngs_modulus"): ("200 GPa", ()),
     ("screw", "density"): ("7800 kg/m^3", ()),
     ("screw", "speed_factor"): ("70 %", ()),
-    ("screw", "buckling_safety_factor"): (2.5, ()),
     ("rod_end", "transient_swing"): ("30 deg", ()),
     ("rod_end", "ambient_temperature"): ("60 degC", ()),
     ("housing", "max_damage"): (0.5, ()),

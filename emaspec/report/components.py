@@ -117,6 +117,14 @@ def _screw_buckling(b, d):
         elif s.yield_strength is None:
             why += " (no yield strength stated: Johnson's short-column check not made)"
         why += f"; {_margin(d)}."
+    stated = b.spec.transmission.buckling_load if b.spec.transmission else None
+    if stated is not None:  # the stated rod rating: this requirement's, not a second shall (one a quantity)
+        margin = show(stated / d.demand - 1.0, "%")
+        verdict = "meets it" if stated >= d.demand else "falls short of it"
+        why += (
+            f" The stated buckling load of the rod at full extension, {_shown(stated, 'N')}, {verdict}: "
+            f"margin {margin}."
+        )
     return "SCREW-BUCKLING", text, d.demand, "N", "buckling load of the screw column", why
 
 
@@ -357,7 +365,7 @@ def junction_table(d) -> Table:
     return Table(
         "Junction-temperature cycles over the life, largest swings (swing classes 1 K wide, shown by their upper "
         "edge; mean classes 5 °C wide, by their centre)",
-        ("dT_j", "T_j,mean", "cycles", "longest half-cycle duration"),
+        ("dT_j", "T_j,mean", "cycles [-]", "longest half-cycle duration"),
         rows,
         informative=True,
     )

@@ -669,7 +669,12 @@ def part_limits(b, kin) -> list[Requirement]:
         ),
     }
     reqs = []
+    # the column's buckling has one shall: the component driver's (emaspec.report.components, S times the
+    # transient load), which names the stated buckling load and its margin; not a second one here
+    column = _column_driven(b.spec, kin)
     for part in result.parts:
+        if part.name == "buckling" and column:
+            continue
         sentence, why, quantity = text[part.name]
         unit = "MPa" if part.unit == "Pa" else part.unit
         scale = 1e-6 if part.unit == "Pa" else 1.0
@@ -694,3 +699,11 @@ def part_limits(b, kin) -> list[Requirement]:
             )
         )
     return reqs
+
+
+def _column_driven(spec, kin) -> bool:
+    """Whether the component drivers state the screw column's buckling (emaspec.analyses.components)."""
+    from emaspec.analyses.components import analyse_components
+
+    found = analyse_components(spec, None, kin)
+    return found is not None and any(d.name == "screw_buckling" for d in found.drivers)

@@ -71,7 +71,8 @@ def test_every_requirement_has_rationale_conditions_and_acceptance(docs):
     counts = {name: len(doc.requirements()) for name, doc in docs.items()}
     # the aileron's three hinge limits are covered by its actuator ones: one shall per quantity (item 2);
     # and the component design drivers of issue 22 (section 3.3: TVC's 1, the aileron's 12) are requirements too
-    assert counts == {"tvc": 22 + 1, "aileron": 26 + 12}
+    # and the column's buckling is one shall, the component driver's, in place of the transmission's (- 1)
+    assert counts == {"tvc": 22 + 1, "aileron": 26 + 12 - 1}
     for doc in docs.values():
         for r in doc.requirements():
             for field in ("rationale", "conditions", "acceptance"):
@@ -340,13 +341,17 @@ def test_part_and_rating_criteria_state_their_rating(docs, yaml_spec):
     t = yaml_spec["aileron"]["transmission"]
     for rid, key, unit in (
         ("AIL-01-TRN-STATIC-LOAD", "rolling_static_load", "kN"),
-        ("AIL-01-TRN-BUCKLING", "buckling_load", "kN"),
         ("AIL-01-TRN-ROD-END", "rod_end_max_pressure", "MPa"),
     ):
         m = re.search(rf"is at least {N} {unit}", reqs[rid].acceptance)
         assert m and _number(m.group(1)) == _quantity(t[key])[0], reqs[rid].acceptance
         # the load it is analysed at: the stall load requirement, by its ID and value
         assert "32 kN (AIL-01-LIM-ACT-STALL-LOAD)" in reqs[rid].conditions
+    # the column's buckling is one shall, the component driver's (1.5 times the 32 kN transient load, paper
+    # section 2), whose rationale gives the stated rod rating (50 kN in the spec) and its margin
+    assert "AIL-01-TRN-BUCKLING" not in reqs
+    column = reqs["AIL-01-CMP-SCREW-BUCKLING"]
+    assert "48 kN" in column.text and "the rod at full extension, 50 kN, meets it: margin 4.167 %" in column.rationale
     rating = reqs["AIL-01-TRN-DYNAMIC-LOAD"]
     m = re.search(rf"C_a \(ISO 3408-5\) is at least {N} kN", rating.acceptance)
     assert m and math.isclose(_number(m.group(1)) * 1e3, rating.si, rel_tol=5e-4)

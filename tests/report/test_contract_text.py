@@ -234,11 +234,11 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
     # Table 7 is the transient limits' margins of the dynamic requirements at the normative pair
     for caption in (
         "**Table 7 — Margins of the dynamic requirements at the normative speed and acceleration (informative)**",
-        # the component drivers' table (issue 22) follows it, before the mission's
-        "**Table 8 — Component design drivers against the stated components (informative)**",
-        "**Table 11 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 85) "
+        # the junction-temperature cycles and the component drivers' table (issue 22) follow it, before the mission's
+        "**Table 9 — Component design drivers against the stated components (informative)**",
+        "**Table 12 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 85) "
         "(informative)**",
-        "**Table 12 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
+        "**Table 13 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
         "needs (informative)**",
         "**Table 6 — Derived figures (informative)**",
         "**Table 4 — Harmonic performance, demand amplitude 0.1 mm**",
@@ -248,8 +248,8 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
     # ReqIF: the same caption, in the table's XHTML (where StrictDoc keeps its characters) and as the
     # object's LONG-NAME; its identifier (from the title) does not move
     reqif = outputs_for(docs["aileron"], "aileron", "reqif", None)["aileron.reqif"].decode()
-    assert "<xhtml:caption>Table 9 — Mission extremes at the actuator (informative)</xhtml:caption>" in reqif
-    assert 'LONG-NAME="Table 9 — Mission extremes at the actuator (informative)"' in reqif
+    assert "<xhtml:caption>Table 10 — Mission extremes at the actuator (informative)</xhtml:caption>" in reqif
+    assert 'LONG-NAME="Table 10 — Mission extremes at the actuator (informative)"' in reqif
 
 
 def test_every_figure_is_marked_informative():
