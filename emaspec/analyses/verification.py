@@ -248,3 +248,40 @@ def normative_pair(spec: Spec, result: DynamicsResult, speed: float, acceleratio
             missed = next((c.path for c in at_floors if not c.strict), "")
             return NormativePair(v, a, what, checks, missed)
     return None
+
+
+def in_shown(value: float, unit: str) -> float:
+    """A speed or acceleration [SI: m/s, m/s^2, rad/s, rad/s^2] in the unit documents show it in
+    (mm/s, mm/s^2, deg/s, deg/s^2): ``unit`` is the motion's, "m" or "rad"."""
+    return value * ((180.0 / math.pi) if unit == "rad" else 1e3)
+
+
+def round_up_shown(value: float, unit: str) -> float:
+    """``value`` [SI] rounded up to the four significant digits it is shown with (``in_shown``), in SI."""
+    x = in_shown(value, unit)
+    if not math.isfinite(x) or x <= 0:
+        return value
+    step = 10.0 ** (math.floor(math.log10(x)) - 3)
+    up = math.ceil(round(x / step, 6)) * step
+    return value if up <= x else up / in_shown(1.0, unit)
+
+
+def shown_pair(spec: Spec, result: DynamicsResult, found: NormativePair, unit: str) -> tuple[float, float, tuple]:
+    """(V, A, checks): ``found``'s pair rounded up to the four significant digits shown, where the
+    saturated model still meets every dynamic requirement strictly there (a supplier builds to the
+    printed value). The region is not monotone: else the pair is raised from the rounded floors and
+    rounded again, a few times at most. ``unit`` "m" or "rad", the motion's; V, A [SI]."""
+    sim = Simulator(spec, result)
+    pair = found
+    for _ in range(4):
+        speed, accel = round_up_shown(pair.speed, unit), round_up_shown(pair.acceleration, unit)
+        if (speed, accel) == (pair.speed, pair.acceleration):
+            return speed, accel, pair.checks
+        checks = tuple(sim.checks(speed, accel))
+        if all(c.strict for c in checks):
+            return speed, accel, checks
+        again = normative_pair(spec, result, speed, accel)
+        if again is None:
+            break
+        pair = again
+    return found.speed, found.acceleration, found.checks  # pragma: no cover - no rounded pair passes

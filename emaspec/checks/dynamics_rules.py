@@ -370,7 +370,7 @@ class StatedLimitsMiss(Rule):
 
 def _raised(ctx: CheckContext, v, speed_path: tuple, accel_path: tuple) -> str:
     """What the document states instead: the raised pair (emaspec.report.limits), and what the filter takes."""
-    from emaspec.analyses.verification import normative_pair
+    from emaspec.analyses.verification import normative_pair, shown_pair
 
     if v.limits is None:
         return "no pair of limits meets every requirement (the linear loop only): the mission filter takes no limit"
@@ -385,5 +385,8 @@ def _raised(ctx: CheckContext, v, speed_path: tuple, accel_path: tuple) -> str:
     least = f"{ctx.show(speed_path, v.limits.speed)} and {ctx.show(accel_path, v.limits.acceleration)}"
     if found is None:
         return f"no pair at or above them meets every requirement; the mission filter takes the verified {least}"
-    raised = f"{ctx.show(speed_path, found.speed)} and {ctx.show(accel_path, found.acceleration)}"
+    # the document's values: rounded up to the digits shown, verified there (as report.limits states them)
+    unit = "rad" if ctx.spec.dynamics.at == "hinge" or ctx.spec.actuator.motion == "rotary" else "m"
+    shown_speed, shown_accel, _ = shown_pair(ctx.spec, ctx.dynamics(), found, unit)
+    raised = f"{ctx.show(speed_path, shown_speed)} and {ctx.show(accel_path, shown_accel)}"
     return f"the document raises them to {raised}; the mission filter takes the verified least pair, {least}"

@@ -435,11 +435,14 @@ def components_section(b, dyn, kin, reduced=None) -> Section | None:
             )
         )
         if d.capacity is not None:
+            asked, stated = d.demand, d.capacity
+            if d.name == "screw_speed":  # as its requirement states it: the critical speed, not 80 % of it
+                asked, stated = value, d.detail("critical_speed")
             rows.append(
                 (
                     _id(b, tag),
-                    _figure(d.demand, d.unit),
-                    f"{_figure(d.capacity, d.unit)} ({path_text(d.capacity_path)})",
+                    _figure(asked, d.unit),
+                    f"{_figure(stated, d.unit)} ({path_text(d.capacity_path)})",
                     show(d.margin, "%"),
                     d.formula or "—",
                 )

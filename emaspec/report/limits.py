@@ -12,7 +12,7 @@ saturated model (paper fig 7) is the dynamic requirements' candidate, never the 
 bounds (eq 8-11), which the model can miss (informative in the annex); the pair the
 document makes normative is raised until the model meets every dynamic requirement
 strictly with it (``normative_pair``), then rounded up to the four significant digits the
-document shows and simulated again there (``_shown_pair``: a supplier builds to the printed
+document shows and simulated again there (``emaspec.analyses.verification.shown_pair``: a supplier builds to the printed
 value, and TVC's 9.608487 deg/s and 189.04 deg/s² printed as 9.608 and 189 miss
 TVC-01-STEP-4-TIME). The pass region is not monotone, so these are
 capability minima: compliance with the steps and the harmonic table is verified with the
@@ -35,7 +35,7 @@ import math
 import re
 
 from emaspec.analyses.constraints import parse_path, path_text
-from emaspec.report.display import DEG, _g, show, shown_unit
+from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.model import Candidate, Requirement, Section, Table
 from emaspec.spec import ids
 
@@ -226,7 +226,7 @@ def _normative_pair(b, dyn, v, frame: str, groups) -> list[str]:
     with them, a candidate of the raised value (emaspec.analyses.verification.normative_pair)
     joins the group and governs. Returns the section's paragraph on how they are stated.
     """
-    from emaspec.analyses.verification import normative_pair
+    from emaspec.analyses.verification import in_shown, normative_pair, shown_pair
 
     spec = b.spec
     unit = "rad" if frame == "hinge" or spec.actuator.motion == "rotary" else "m"
@@ -248,7 +248,7 @@ def _normative_pair(b, dyn, v, frame: str, groups) -> list[str]:
     path = parse_path(found.missed) if found.missed else ("dynamics",)
     # the values as the document shows them (four significant digits) are what a supplier builds to: rounded
     # up, and verified there (strictly), never rounded below what the model needs
-    speed, accel, checks = _shown_pair(spec, dyn, found, unit)
+    speed, accel, checks = shown_pair(spec, dyn, found, unit)
     rounded = (
         f"; the pair rounded up to the four significant digits shown ({show(speed, f'{unit}/s')} and "
         f"{show(accel, f'{unit}/s^2')}), with which it meets them strictly too"
@@ -268,7 +268,7 @@ def _normative_pair(b, dyn, v, frame: str, groups) -> list[str]:
         if key not in hows and value > floor.value:  # the floor itself, only rounded up
             u = shown_unit(show(floor.value, f"{unit}/s" if key == "max_speed" else f"{unit}/s^2"))
             hows[key] = (
-                f"{_g(_in_shown(floor.value, unit, key), 7)} {u} ({floor.derivation}) rounded up to the four "
+                f"{_g(in_shown(floor.value, unit), 7)} {u} ({floor.derivation}) rounded up to the four "
                 f"significant digits shown: with the pair {show(speed, f'{unit}/s')} and "
                 f"{show(accel, f'{unit}/s^2')} the saturated model (paper fig 7) meets every dynamic requirement "
                 "strictly"
@@ -302,44 +302,6 @@ def _normative_pair(b, dyn, v, frame: str, groups) -> list[str]:
         "acceleration limits."
     ]
     return paras, _margins_table(b, checks)
-
-
-def _in_shown(value: float, unit: str, key: str) -> float:
-    """A speed or acceleration [SI] in the document's display unit (deg/s, mm/s^2...)."""
-    return value * (DEG if unit == "rad" else 1e3)
-
-
-def _round_up(value: float, unit: str, key: str) -> float:
-    """``value`` [SI] rounded up to the four significant digits show() gives it in its display unit, in SI."""
-    x = _in_shown(value, unit, key)
-    if not math.isfinite(x) or x <= 0:
-        return value
-    step = 10.0 ** (math.floor(math.log10(x)) - 3)
-    up = math.ceil(round(x / step, 6)) * step
-    return value if up <= x else up / _in_shown(1.0, unit, key)
-
-
-def _shown_pair(spec, dyn, found, unit: str):
-    """(V, A, checks): ``found``'s pair rounded up to the digits the document shows, where the saturated
-    model still meets every dynamic requirement strictly there (the region is not monotone: else the
-    pair is raised from the rounded floors and rounded again, a few times at most)."""
-    from emaspec.analyses.simulated import Simulator
-    from emaspec.analyses.verification import normative_pair
-
-    sim = Simulator(spec, dyn)
-    pair = found
-    for _ in range(4):
-        speed, accel = _round_up(pair.speed, unit, "max_speed"), _round_up(pair.acceleration, unit, "max_acceleration")
-        if (speed, accel) == (pair.speed, pair.acceleration):
-            return speed, accel, pair.checks
-        checks = tuple(sim.checks(speed, accel))
-        if all(c.strict for c in checks):
-            return speed, accel, checks
-        again = normative_pair(spec, dyn, speed, accel)
-        if again is None:
-            break
-        pair = again
-    return found.speed, found.acceleration, found.checks  # pragma: no cover - no rounded pair passes
 
 
 def _margins_table(b, checks) -> Table:

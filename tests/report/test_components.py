@@ -79,7 +79,17 @@ def test_stated_components_are_compared_with_their_margins(tmp_path):
     assert rows["A-CMP-PE-VOLTAGE"][3] == "85.19 %"
     # 840 rpm * 12 = 10 080 rpm, 4 pole pairs: 672 Hz, 10 times: 6 720 Hz
     assert rows["A-CMP-PE-FREQUENCY"][1] == "6\u2009720 Hz"
+    # the screw speed's row compares what its shall states: the critical speed asked, 840 rpm (70 mm/s over
+    # 5 mm) / 80 % = 1 050 rpm, with the stated screw's, 3.9266^2 / 0.3^2 m^2 (0.02 m / 4) sqrt(206 GPa /
+    # 7 850 kg/m^3) = 4 388 rad/s = 41 900 rpm (fixed-pinned whirling), not 80 % of either
+    assert rows["A-CMP-SCREW-SPEED"][1] == "1\u2009050 rpm" and rows["A-CMP-SCREW-SPEED"][2].startswith(
+        "41\u2009900 rpm"
+    )
     by_id = {r.id: r for r in section.requirements}
+    assert (
+        by_id["A-CMP-SCREW-SPEED"].value == "1\u2009050 rpm"
+        and "41\u2009900 rpm" in by_id["A-CMP-SCREW-SPEED"].rationale
+    )
     assert "Johnson" in by_id["A-CMP-SCREW-BUCKLING"].rationale
     assert "margin" in by_id["A-CMP-SCREW-SPEED"].rationale
 

@@ -212,3 +212,25 @@ def test_stated_limits_raised_is_a_warning_naming_both_values(tmp_path):
     assert len(found) == 1 and found[0].level == "warning"
     message = found[0].message
     assert "(2 mm/s and 1 m/s^2)" in message and "the document raises them to" in message
+
+
+def test_the_warning_quotes_the_documents_values(shipped):
+    # EMA-DYN-008 says what the document states instead: the same values, rounded up to the digits shown
+    # and verified there (emaspec.analyses.verification.shown_pair), not the unrounded raised pair (the
+    # aileron's warning said 0.6152 m/s^2 where its shall says 615.3 mm/s^2)
+    findings = check_file(SPECS / "aileron.yaml", CheckOptions(use_config=False, deep=True)).findings
+    message = next(f.message for f in findings if f.code == "EMA-DYN-008")
+    raised = message.split("the document raises them to ", 1)[1].split(";", 1)[0]
+    speed, accel = (_as_shown(v) for v in _milli(raised))
+    pair = _normative(shipped["aileron"][1], "actuator")
+    assert (speed, accel) == pytest.approx((pair["speed"], pair["acceleration"]), rel=1e-12), (message, pair)
+
+
+def _milli(pair: str) -> tuple[str, str]:
+    """ "2.6 mm/s and 1.5 m/s^2" as ("2.6 mm/s", "1500 mm/s²"): the display units _as_shown reads."""
+    out = []
+    for value in pair.split(" and "):
+        number, unit = value.split(" ", 1)
+        scale = {"mm/s": 1.0, "m/s": 1e3, "mm/s^2": 1.0, "m/s^2": 1e3}[unit]
+        out.append(f"{float(number) * scale!r} {'mm/s' if unit in ('mm/s', 'm/s') else 'mm/s²'}")
+    return out[0], out[1]
