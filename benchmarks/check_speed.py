@@ -5,12 +5,16 @@ Runs, from the repository root, whole processes of
 
     emaspec check specs/*.yaml
     yamllint -d relaxed specs/*.yaml
+    python -c "import numpy, pydantic, yaml"            (the floor)
 
-interleaved run by run (the order alternates each run), so both see the same
+interleaved run by run (the order alternates each run), so all see the same
 machine noise; prints median, min and interquartile range of the wall time of
 each, the ratio of the medians (issue 12 asks at most 2), and whether the emaspec
-median is under the target (0.8 s). This is a measurement to run by hand, not a
-test.
+median is under the target (0.8 s). The floor is the interpreter importing the
+third-party packages `check` imports (read off sys.modules after a check of the
+shipped specs in a first process, `_floor_imports`) and nothing of emaspec: what
+no change inside emaspec can remove while it keeps them. This is a measurement to
+run by hand, not a test.
 
 Both run as installed: with their bytecode cached. PYTHONDONTWRITEBYTECODE is left
 out of their environment, so the warm-ups write the __pycache__ of an editable
@@ -49,6 +53,33 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET_S = 0.8
+# what a check of the shipped specs imports from outside the standard library, top-level names
+# (emaspec's console script, emaspec.__main__.main, which ends by os._exit: made to raise)
+_PROBE = """
+import os, sys
+before = set(sys.modules)
+sys.argv = ["emaspec", "check", "--no-config", *sys.argv[1:]]
+def _exit(code):
+    raise SystemExit(code)
+os._exit = _exit
+from emaspec.__main__ import main
+try:
+    main()
+except SystemExit:
+    pass
+tops = {m.split(".")[0] for m in set(sys.modules) - before} - {"emaspec"}
+third = sorted(t for t in tops if "site-packages" in (getattr(sys.modules.get(t), "__file__", None) or ""))
+print(" ".join(third), file=sys.__stderr__)
+"""
+
+
+def _floor_imports(specs: list[str]) -> list[str]:
+    """The third-party top-level packages a check of ``specs`` imports (sys.executable's emaspec)."""
+    proc = subprocess.run([sys.executable, "-c", _PROBE, *specs], capture_output=True, text=True, cwd=ROOT, check=False)
+    found = proc.stderr.strip().splitlines()
+    if not found:
+        _die(f"cannot tell what a check imports: {proc.stdout.strip()} {proc.stderr.strip()}")
+    return [m for m in found[-1].split() if not m.startswith("_")]
 
 
 def _next_to_python(name: str) -> str | None:
@@ -115,9 +146,11 @@ def main(argv: list[str] | None = None) -> int:
     if not specs:
         print(f"check_speed: no specs/*.yaml under {ROOT}", file=sys.stderr)
         return 2
+    floor = _floor_imports(specs)
     commands = {
         "emaspec": [*_command(args.emaspec, "emaspec"), "check", *specs],
         "yamllint": [*_command(args.yamllint, "yamllint"), "-d", "relaxed", *specs],
+        "floor": [sys.executable, "-c", f"import {', '.join(floor)}"],
     }
 
     env = dict(os.environ)
@@ -167,6 +200,9 @@ def main(argv: list[str] | None = None) -> int:
         "exit_codes": {name: sorted(c) for name, c in codes.items()},
         "figures": figures,
         "ratio_of_medians": ratio,
+        "floor_imports": floor,
+        "floor_ratio": figures["floor"]["median_s"] / figures["yamllint"]["median_s"],
+        "own_s": figures["emaspec"]["median_s"] - figures["floor"]["median_s"],
         "target_s": args.target,
         "target_met": met,
         "times_s": times,
@@ -187,6 +223,10 @@ def main(argv: list[str] | None = None) -> int:
             exits = ",".join(map(str, sorted(codes[name])))
             print(f"{name:<10} {f['median_s']:7.3f}s {f['min_s']:7.3f}s {f['iqr_s']:7.3f}s   {exits}")
         print(f"ratio of medians emaspec/yamllint: {ratio:.2f} ({'within' if ratio <= 2 else 'NOT within'} 2x)")
+        print(
+            f"floor/yamllint: {result['floor_ratio']:.2f} (the imports {', '.join(floor)} alone); "
+            f"emaspec's own part {result['own_s']:.3f} s"
+        )
         verdict = "under" if met else "NOT under"
         caveat = "" if emaspec_ok else " (but emaspec did not exit 0: no valid measurement)"
         print(f"emaspec median {figures['emaspec']['median_s']:.3f} s is {verdict} the {args.target} s target{caveat}")

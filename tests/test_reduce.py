@@ -230,11 +230,12 @@ def test_the_filter_takes_the_verified_limits_and_says_so(aileron, document):
     assert (f.natural_frequency, f.damping) == (dynamics.natural_frequency.value, dynamics.damping.value)
 
 
-def test_the_document_says_how_the_profiles_were_adapted(document):
+def test_the_document_says_how_the_profiles_were_adapted(aileron, document):
     # the "filtered through that model" sentence only where a profile was filtered, with its limits
-    from emaspec.report.build import _filtered
+    from emaspec.report.build import _Builder, _filtered
 
-    said = _filtered(document)
+    b = _Builder(aileron[0], None, "aileron.yaml", "aileron")
+    said = _filtered(b, document)
     assert said.startswith("Recorded profiles were filtered through that model, with the limits 13.")
     assert "deg/s" in said and "at the hinge (the verified model limits" in said
     profile = document.profiles[0]
@@ -244,4 +245,4 @@ def test_the_document_says_how_the_profiles_were_adapted(document):
         }
     )
     unfiltered = document.model_copy(update={"profiles": [raw]})
-    assert "filtered through that model" not in _filtered(unfiltered) and "not filtered" in _filtered(unfiltered)
+    assert "filtered through that model" not in _filtered(b, unfiltered) and "not filtered" in _filtered(b, unfiltered)

@@ -145,7 +145,7 @@ class ResampleTooFine(Rule):
     code, name, level = "EMA-SPEC-043", "mission.resample-too-fine", "error"
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
-        from emaspec.profile.readers.base import MAX_RESAMPLED, MIN_RESAMPLE
+        from emaspec.profile.grid import MAX_RESAMPLED, MIN_RESAMPLE
 
         duration = ctx.spec.endurance.flight_duration if ctx.spec.endurance else None
         for i, ref in _profiles(ctx):

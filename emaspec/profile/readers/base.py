@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from emaspec.errors import EmaspecError
+from emaspec.profile.grid import MAX_RESAMPLED, MIN_RESAMPLE  # noqa: F401 - the readers import them from here
 
 ROLES = ("time", "position", "load", "q", "alpha", "phase")
 REQUIRED_ROLES = ("time", "position", "load")
@@ -39,14 +40,6 @@ GAP_FACTOR = 1.5  # without resample: a step over 1.5 record steps is a gap (a l
 MAX_GAP = 0.05  # [s]
 # policies for a sample repeating the time of the one before (pandas' drop_duplicates words)
 DUPLICATES = ("drop-exact", "keep-first", "keep-last", "error")
-MAX_RESAMPLED = 500_000_000  # samples; beyond this a resampled grid would not fit in memory
-# The finest resample grid. Absolutely: the step of 100 kHz, the highest rate emaspec synth
-# writes (emaspec.profile.synth.RATE_RANGE; a test holds them equal) and past any flight
-# record's actuator channels; finer, a 300 s record is 3e8 samples and more (1 us took 107 s,
-# 1 ns never ended). Against the record: its finest clock's median step over MAX_UPSAMPLING:
-# interpolation adds no content, and a grid two decades finer than the record's own samples
-# already gives the dynamic filter a hundred steps a sample; finer only multiplies the work.
-MIN_RESAMPLE = 1e-5  # [s]
 MAX_UPSAMPLING = 100  # [-] record step / resample
 
 # A phase label is a name, not text: it is matched against load.phases and printed in the
