@@ -295,14 +295,15 @@ class JunctionCount:
             return
         i = np.minimum((cycles[0] / SWING_BIN).astype(np.int64), SWING_BINS - 1)
         j = np.floor((cycles[1] - ZERO_CELSIUS) / MEAN_BIN).astype(np.int64)
-        keys, where = np.unique(np.stack((i, j)), axis=1, return_inverse=True)
-        where = where.ravel()
-        n = np.zeros(keys.shape[1])
-        longest = np.zeros(keys.shape[1])
-        np.add.at(n, where, cycles[3])  # counts 1 and 0.5: exact sums whatever the grouping
+        low = int(j.min())
+        # one integer a class (a 2-D unique sorts rows: 10x slower, the reduction's slowest step once)
+        keys, where = np.unique((j - low) * SWING_BINS + i, return_inverse=True)
+        n = np.bincount(where, weights=cycles[3], minlength=keys.size)  # counts 1 and 0.5: exact sums
+        longest = np.zeros(keys.size)
         np.maximum.at(longest, where, cycles[2])
-        for (a, b), cn, cl in zip(keys.T.tolist(), n.tolist(), longest.tolist(), strict=True):
-            cell = self.hist.setdefault((a, b), [0.0, 0.0])
+        for key, cn, cl in zip(keys.tolist(), n.tolist(), longest.tolist(), strict=True):
+            b, a = divmod(key, SWING_BINS)
+            cell = self.hist.setdefault((a, b + low), [0.0, 0.0])
             cell[0] += cn
             cell[1] = max(cell[1], cl)
 
