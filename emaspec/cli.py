@@ -664,7 +664,7 @@ def export(
     limits: Annotated[
         str,
         typer.Option(
-            "--limits", metavar="WHICH", help="verified (the least verified pair, default) or stated (the spec's)."
+            "--limits", metavar="WHICH", help="verified (the document's verified pair, default) or stated (the spec's)."
         ),
     ] = "verified",
     no_compile: Annotated[

@@ -160,7 +160,9 @@ class DynamicFilter(_Doc):
     )
     source: str = Field(
         description="Where V and A come from: stated (the spec's max_speed and max_acceleration, with which the "
-        "model meets every dynamic requirement), verified (the least pair of the model's pass region), linear "
+        "model meets every dynamic requirement), normative (the pair the document states: the most severe of the "
+        "stated, the verified least pair and the hinge's, raised until the model meets every dynamic requirement "
+        "strictly), verified (the least pair of the model's pass region), linear "
         "(no limit: only the unsaturated loop meets a step), paper (the paper's bounds, unverified)."
     )
     note: str = Field("", description="The same in one sentence.")

@@ -213,20 +213,22 @@ def test_a_constant_load_is_filtered_as_the_circuit_answers(tmp_path, thermal_se
     assert step.proof.ratio == pytest.approx(1.0, rel=1e-9)
 
 
-def test_the_filter_takes_the_verified_limits_and_says_so(aileron, document):
-    # issue 10: the mission filter (paper 4.2.1) uses the verified model limits, never limits
-    # the verification shows to miss (the aileron's stated 70 mm/s and 0.08 m/s^2 miss the
-    # large step), carried to the hinge by the ratio at zero deflection (the record's frame)
+def test_the_filter_takes_the_documents_limits_and_says_so(aileron, document):
+    # issues 10 and 20: the mission filter (paper 4.2.1) is the specified actuator's, the pair the document
+    # states (and its FMU carries), never limits the verification shows to miss (the aileron's stated
+    # 70 mm/s and 0.08 m/s^2 miss the large step; the document raises the acceleration to 615.3 mm/s^2),
+    # carried to the hinge by the ratio at zero deflection (the record's frame)
     from emaspec.analyses.kinematics import linkage
-    from emaspec.analyses.verification import verify_dynamics
+    from emaspec.analyses.verification import document_limits, verify_dynamics
 
     spec, dynamics = aileron
-    pair = verify_dynamics(spec, dynamics).limits
+    speed, accel, _ = document_limits(spec, dynamics, verify_dynamics(spec, dynamics))
+    assert (speed, accel) == pytest.approx((0.070, 0.6153), rel=1e-12)  # the shalls' 70 mm/s and 615.3 mm/s^2
     f = document.profiles[0].adaptation.dynamic_filter
     lam0 = abs(float(linkage(spec).ratio(0.0)))
-    assert f.source == "verified" and "stated limits.actuator limits miss dynamics.steps[1]" in f.note
-    assert f.speed_limit == pytest.approx(pair.speed / lam0, rel=1e-12)
-    assert f.acceleration_limit == pytest.approx(pair.acceleration / lam0, rel=1e-12)
+    assert f.source == "normative" and "the stated limits.actuator limits miss dynamics.steps[1]" in f.note
+    assert f.speed_limit == pytest.approx(speed / lam0, rel=1e-12)
+    assert f.acceleration_limit == pytest.approx(accel / lam0, rel=1e-12)
     assert (f.natural_frequency, f.damping) == (dynamics.natural_frequency.value, dynamics.damping.value)
 
 
@@ -236,8 +238,9 @@ def test_the_document_says_how_the_profiles_were_adapted(aileron, document):
 
     b = _Builder(aileron[0], None, "aileron.yaml", "aileron")
     said = _filtered(b, document)
-    assert said.startswith("Recorded profiles were filtered through that model, with the limits 13.")
-    assert "deg/s" in said and "at the hinge (the verified model limits" in said
+    # 70 mm/s (AIL-01-SPEED) over the ratio at zero deflection, 0.0795 m/rad: 0.8807 rad/s = 50.46 deg/s
+    assert said.startswith("Recorded profiles were filtered through that model, with the limits 50.46 deg/s and ")
+    assert "deg/s" in said and "at the hinge (the document's normative limits" in said
     profile = document.profiles[0]
     raw = profile.model_copy(
         update={

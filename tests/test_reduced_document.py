@@ -72,9 +72,9 @@ def test_a_document_as_reduce_wrote_it_reads_back(aileron_text, tmp_path):
 @pytest.mark.parametrize(
     "old, new",
     [
-        ("    q_plus: 156028000000000.0", "    q_plus: 156028000000001.0"),  # below any total's tolerance
+        ("    q_plus: 169434000000000.0", "    q_plus: 169434000000001.0"),  # below any total's tolerance
         ("  life_count: 20000", "  life_count: 20000 "),  # the same value: the digest is of the content
-        ("    q_minus: 2.10954e+16", "    q_minus: 2.10955e+16"),
+        ("    q_minus: 2.15964e+16", "    q_minus: 2.15965e+16"),
     ],
 )
 def test_an_edit_is_refused_by_the_digest_naming_the_file(aileron_text, old, new):
@@ -100,12 +100,12 @@ def test_a_document_without_its_digest_is_refused(aileron_text):
     [
         # the issue's three: a negative duration, a NaN, an edited q_plus (beyond the totals' tolerance)
         ("    duration: 4484.9", "    duration: -4484.9", "profiles.0.provenance.duration", "must not be negative"),
-        ("    q_plus: 7801390000.0", "    q_plus: .nan", "profiles.0.fatigue.q_plus", "finite"),
-        ("    q_plus: 156028000000000.0", "    q_plus: 956028000000000.0", "mission.fatigue.q_plus", "distribution"),
-        ("    q_plus: 7801390000.0", "    q_plus: .inf", "profiles.0.fatigue.q_plus", "finite"),
-        ("    q_plus: 7801390000.0", "    q_plus: -7801390000.0", "profiles.0.fatigue.q_plus", "must not be negative"),
-        ("    q_plus: 7801390000.0", "    q_plus: true", "profiles.0.fatigue.q_plus", "must be a valid number"),
-        ("    q_plus: 7801390000.0", "    q_plus: '7801390000.0'", "profiles.0.fatigue.q_plus", "valid number"),
+        ("    q_plus: 8471720000.0", "    q_plus: .nan", "profiles.0.fatigue.q_plus", "finite"),
+        ("    q_plus: 169434000000000.0", "    q_plus: 969434000000000.0", "mission.fatigue.q_plus", "distribution"),
+        ("    q_plus: 8471720000.0", "    q_plus: .inf", "profiles.0.fatigue.q_plus", "finite"),
+        ("    q_plus: 8471720000.0", "    q_plus: -8471720000.0", "profiles.0.fatigue.q_plus", "must not be negative"),
+        ("    q_plus: 8471720000.0", "    q_plus: true", "profiles.0.fatigue.q_plus", "must be a valid number"),
+        ("    q_plus: 8471720000.0", "    q_plus: '8471720000.0'", "profiles.0.fatigue.q_plus", "valid number"),
         ("  life_count: 20000", "  life_count: 30000", "mission.life_count", "sum of the profiles' counts"),
         ("  life_count: 20000", "  life_count: 2.0e+4", "mission.life_count", "valid integer"),
     ],
@@ -190,8 +190,8 @@ def test_a_file_that_is_no_reduced_document(text, says):
     "old, new, says",
     [
         ("    duration: 4484.9", "    duration: -4484.9", "provenance.duration: must not be negative"),
-        ("    q_plus: 7801390000.0", "    q_plus: 7801390001.0", "its content does not match its content_sha256"),
-        ("    q_plus: 7801390000.0", "    q_plus: .nan", "profiles.0.fatigue.q_plus: must be a finite number"),
+        ("    q_plus: 8471720000.0", "    q_plus: 8471720001.0", "its content does not match its content_sha256"),
+        ("    q_plus: 8471720000.0", "    q_plus: .nan", "profiles.0.fatigue.q_plus: must be a finite number"),
     ],
 )
 def test_render_refuses_an_edited_document_in_one_line_and_writes_nothing(cli, aileron_text, tmp_path, old, new, says):

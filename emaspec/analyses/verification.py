@@ -39,6 +39,7 @@ __all__ = [
     "NormativePair",
     "Unresolved",
     "VerificationResult",
+    "document_limits",
     "normative_pair",
     "raise_until_strict",
     "run_checks",
@@ -80,7 +81,9 @@ class FilterLimits:
     """The speed and acceleration limits the mission filter (paper 4.2.1) uses, and why.
 
     ``source``: "stated" (the spec's own limits, which the model meets every requirement
-    with), "verified" (the least pair of the pass region), "linear" (no pair of limits
+    with), "normative" (the pair the document states, ``document_limits``: the specified
+    actuator's), "verified" (the least pair of the pass region, where no raise of it passes
+    strictly), "linear" (no pair of limits
     meets a step: the loop stays linear, no limit) or "paper" (the verification could not
     run: the paper's bounds, unverified). Frame: the dynamics' (``dynamics.at``).
     """
@@ -101,7 +104,9 @@ def stated_limits(spec: Spec) -> tuple[float, float] | None:
 
 def filter_limits(spec: Spec, result: DynamicsResult, v: VerificationResult | None) -> FilterLimits:
     """The limits of the mission filter: the spec's stated ones where the model meets every requirement
-    with them, else the verified least pair, else the linear loop (no limit); never limits the
+    with them, else the document's normative pair (``document_limits``: the actuator the document
+    specifies, the one its FMU carries), else the verified least pair, else the linear loop (no
+    limit); never limits the
     verification shows to miss a requirement. Without a verification (it could not run): the stated
     limits, else the paper's bounds, each said to be unverified.
     """
@@ -118,6 +123,15 @@ def filter_limits(spec: Spec, result: DynamicsResult, v: VerificationResult | No
     why = ""
     if stated is not None:
         why = f"; the stated {frame} limits miss {next(c.path for c in v.stated_checks if not c.strict)}"
+    document = document_limits(spec, result, v)
+    if document is not None:  # the specified actuator: the limits its document states (and its FMU carries)
+        return FilterLimits(
+            document[0],
+            document[1],
+            "normative",
+            "the document's normative limits, the most severe of the stated, the verified least pair and the "
+            f"hinge's through the kinematics raised until every dynamic requirement is met strictly{why}",
+        )
     if v.limits is not None:
         return FilterLimits(v.limits.speed, v.limits.acceleration, "verified", f"the verified model limits{why}")
     what = v.linear_only[0].path if v.linear_only else "every requirement"
@@ -285,3 +299,41 @@ def shown_pair(spec: Spec, result: DynamicsResult, found: NormativePair, unit: s
             break
         pair = again
     return found.speed, found.acceleration, found.checks  # pragma: no cover - no rounded pair passes
+
+
+def document_limits(spec: Spec, result: DynamicsResult, v: VerificationResult | None, kinematics=None):
+    """(V, A, NormativePair): the speed and acceleration limits the document states (emaspec.report.limits),
+    in the dynamics' frame [m/s, m/s^2 or rad/s, rad/s^2]; None without a verified least pair or where
+    no raise of the floors passes.
+
+    The floors are the most severe of the dynamics' frame's stated max_speed and max_acceleration,
+    the verified least pair and, at the actuator, the hinge's limits through the kinematics
+    (``kinematics``: emaspec.analyses.kinematics.analyse_kinematics, found here when None); then
+    raised until every dynamic requirement is met strictly (``normative_pair``) and rounded up to the
+    digits shown, verified there (``shown_pair``). A mission extreme is a floor of the document only
+    where the mission was not filtered: never where these limits filter it.
+    """
+    if v is None or v.unresolved or v.limits is None:
+        return None
+    at = spec.dynamics.at
+    speed, accel = v.limits.speed, v.limits.acceleration
+    section = getattr(spec.limits, at) if spec.limits else None
+    if section is not None:
+        speed = max(speed, section.max_speed or 0.0)
+        accel = max(accel, section.max_acceleration or 0.0)
+    if at == "actuator":
+        if kinematics is None:
+            from emaspec.analyses.kinematics import analyse_kinematics
+
+            kinematics = analyse_kinematics(spec, result)
+        for d in kinematics.drivers if kinematics else ():
+            if d.name == "actuator_max_speed":
+                speed = max(speed, d.value)
+            elif d.name == "actuator_max_acceleration":
+                accel = max(accel, d.value)
+    found = normative_pair(spec, result, speed, accel)
+    if found is None:
+        return None
+    unit = "rad" if at == "hinge" or spec.actuator.motion == "rotary" else "m"
+    shown_speed, shown_accel, _ = shown_pair(spec, result, found, unit)
+    return shown_speed, shown_accel, found

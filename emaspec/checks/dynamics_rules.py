@@ -330,8 +330,8 @@ class StatedLimitsMiss(Rule):
     tolerance of the simulation), so the document raises them to the least pair at or
     above them (and above the verified least pair and the hinge's limits through the
     kinematics) with which the model meets every dynamic requirement strictly, and says so
-    in its transient limits; the mission filter (paper 4.2.1) takes the verified least pair
-    instead. A warning: the requirement the aircraft maker wrote is not the one the supplier
+    in its transient limits; the mission filter (paper 4.2.1) takes the same pair, the specified
+    actuator's. A warning: the requirement the aircraft maker wrote is not the one the supplier
     receives. The message names the stated values, the raised ones and the requirement missed.
 
     Failing example:
@@ -369,24 +369,15 @@ class StatedLimitsMiss(Rule):
 
 
 def _raised(ctx: CheckContext, v, speed_path: tuple, accel_path: tuple) -> str:
-    """What the document states instead: the raised pair (emaspec.report.limits), and what the filter takes."""
-    from emaspec.analyses.verification import normative_pair, shown_pair
+    """What the document states instead (emaspec.analyses.verification.document_limits), which the mission
+    filter takes too."""
+    from emaspec.analyses.verification import document_limits
 
     if v.limits is None:
         return "no pair of limits meets every requirement (the linear loop only): the mission filter takes no limit"
-    speed, accel = max(v.stated[0], v.limits.speed), max(v.stated[1], v.limits.acceleration)
-    if ctx.spec.dynamics.at == "actuator":  # the hinge's limits through the kinematics, as the document's floors
-        for d in ctx.kinematics().drivers if ctx.kinematics() else ():
-            if d.name == "actuator_max_speed":
-                speed = max(speed, d.value)
-            elif d.name == "actuator_max_acceleration":
-                accel = max(accel, d.value)
-    found = normative_pair(ctx.spec, ctx.dynamics(), speed, accel)
+    found = document_limits(ctx.spec, ctx.dynamics(), v, ctx.kinematics())
     least = f"{ctx.show(speed_path, v.limits.speed)} and {ctx.show(accel_path, v.limits.acceleration)}"
     if found is None:
         return f"no pair at or above them meets every requirement; the mission filter takes the verified {least}"
-    # the document's values: rounded up to the digits shown, verified there (as report.limits states them)
-    unit = "rad" if ctx.spec.dynamics.at == "hinge" or ctx.spec.actuator.motion == "rotary" else "m"
-    shown_speed, shown_accel, _ = shown_pair(ctx.spec, ctx.dynamics(), found, unit)
-    raised = f"{ctx.show(speed_path, shown_speed)} and {ctx.show(accel_path, shown_accel)}"
-    return f"the document raises them to {raised}; the mission filter takes the verified least pair, {least}"
+    raised = f"{ctx.show(speed_path, found[0])} and {ctx.show(accel_path, found[1])}"
+    return f"the document and the mission filter raise them to {raised} (the verified least pair is {least})"

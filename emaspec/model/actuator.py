@@ -184,7 +184,8 @@ def build_model(
     """The ActuatorModel of a checked spec from its analyses; ModelError where a needed part is missing.
 
     ``where(path)`` gives ``file:line:col`` of a spec path (CheckContext.where), for messages.
-    ``limits``: "verified" (the least pair of the time-domain verification, or what
+    ``limits``: "verified" (the pair the document states, verified strictly in the time domain:
+    emaspec.analyses.verification.document_limits; else the least verified pair, or what
     filter_limits falls back to) or "stated" (the spec's limits in the dynamics' frame).
     """
     at = (lambda path: where(path)) if where else (lambda path: file)
@@ -216,16 +217,20 @@ def build_model(
         accel = Sourced(stated[1], ids.limit_id(spec, frame, "max_acceleration"), "stated")
         source = "stated"
     else:
-        if verification is not None and verification.limits is not None:
+        document = ver.document_limits(spec, dynamics, verification) if verification is not None else None
+        if document is not None:
+            # the pair the document states (issue 20 item 1): the least verified pair meets some
+            # requirement only within the simulation's tolerance (TVC's STEP-4-TIME, 0.5710866 s against
+            # 0.571 s) and the aileron's stated 70 mm/s needs 615.3 mm/s^2, so the model carries the floors
+            # raised until every requirement is met strictly and rounded up to the digits shown
+            how = "the document's normative limit, verified strictly"
+            speed = Sourced(document[0], ids.limit_id(spec, frame, "max_speed"), how)
+            accel = Sourced(document[1], ids.limit_id(spec, frame, "max_acceleration"), how)
+            source = "verified"
+        elif verification is not None and verification.limits is not None:
             pair = verification.limits
-            # the least pair meets some requirement only within the simulation's tolerance (TVC's
-            # STEP-4-TIME, 0.5710866 s against 0.571 s): the model carries it raised until every
-            # requirement is met strictly, as the document's normative pair is (issue 20 item 1)
-            strict = ver.normative_pair(spec, dynamics, pair.speed, pair.acceleration)
-            v, a = (strict.speed, strict.acceleration) if strict is not None else (pair.speed, pair.acceleration)
-            how = "verified least pair, met strictly" if strict is not None else "verified least pair"
-            speed = Sourced(v, _source(table, pair.speed_bounded_by), how)
-            accel = Sourced(a, _source(table, pair.acceleration_bounded_by), how)
+            speed = Sourced(pair.speed, _source(table, pair.speed_bounded_by), "verified least pair")
+            accel = Sourced(pair.acceleration, _source(table, pair.acceleration_bounded_by), "verified least pair")
             source = "verified"
         else:
             fl = ver.filter_limits(spec, dynamics, verification)

@@ -122,8 +122,10 @@ def limits_section(b, dyn, kin, reduced, verification=None) -> Section | None:
             how = f"largest over the reduced mission{f' ({loc.phase})' if loc.phase else ''}"
             circular = key != "max_load" and filtered is not None
             if circular:
-                # the filter bounds the profile's speed and acceleration: its extreme is the filter's limit
-                how += f"; the filter's limit, not an independent source: the mission was filtered {filtered}"
+                # the filter bounds the profile's speed and acceleration: its extreme is no independent source
+                how += (
+                    f"; bounded by the filter's limits, not an independent source: the mission was filtered {filtered}"
+                )
             add("actuator", key, _Cand(loc.value, "mission.profiles", how, False, eligible=not circular))
     paras: list[str] = []
     tables: list[Table] = []

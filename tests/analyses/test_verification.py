@@ -181,12 +181,15 @@ def test_no_pair_where_only_the_linear_loop_meets_a_step(tmp_path):
 
 
 def test_filter_limits_never_use_limits_that_miss(aileron, tmp_path):
-    # the aileron's stated 70 mm/s and 0.08 m/s^2 make the large step ring: the filter takes
-    # the verified pair; a spec whose stated limits meet everything keeps its own
+    # the aileron's stated 70 mm/s and 0.08 m/s^2 make the large step ring: the filter takes the pair
+    # the document states, the stated speed with the acceleration raised until every requirement is met
+    # strictly (615.3 mm/s^2); a spec whose stated limits meet everything keeps its own
     spec, result, v = aileron
     assert not all(c.passed for c in v.stated_checks)
     limits = filter_limits(spec, result, v)
-    assert limits.source == "verified" and limits.speed == v.limits.speed
+    assert limits.source == "normative" and (limits.speed, limits.acceleration) == pytest.approx((0.07, 0.6153))
+    assert limits.speed > v.limits.speed and limits.acceleration > v.limits.acceleration
+    assert all(c.strict for c in simulated.Simulator(spec, result).checks(limits.speed, limits.acceleration))
     assert "miss dynamics.steps[1]" in limits.note
     path = tmp_path / "s.yaml"
     path.write_text(

@@ -167,27 +167,31 @@ def test_a_worker_killed_mid_run_its_flights_go_to_the_other_and_the_bytes_are_t
     from emaspec.reduction import reduce_spec
 
     drivers = emaspec.compute_drivers(fleet / "spec.yaml", verify=False)
-    done, lost = [], []
+    done, lost, killed = [], [], []
 
     def progress(samples: int, files: int) -> None:
         done.append(files)
-        if len(done) == 1:  # the first flight back: the window's other flights are on both workers
+        if len(done) == 1:  # the first flight back: the window's other flights are on the workers
             with Client(cluster.address, timeout="20s") as watcher:
                 deadline = time.monotonic() + START_TIMEOUT
-                while not lost and time.monotonic() < deadline:  # w2 is reducing a flight when it dies
+                while not lost and time.monotonic() < deadline:  # a worker is reducing a flight when it dies
                     names = {a: w.get("name") for a, w in watcher.scheduler_info()["workers"].items()}
-                    lost.extend(k for a, keys in watcher.processing().items() if names.get(a) == "w2" for k in keys)
-                    time.sleep(0.05)
-            cluster.kill("w2")
+                    for address, keys in watcher.processing().items():
+                        if keys and not lost:  # whichever holds one: a flight lasts ~50 ms, the poll 20 ms
+                            lost.extend(keys)
+                            killed.append(names.get(address))
+                    time.sleep(0.02)
+            if killed:
+                cluster.kill(killed[0])
 
     document = reduce_spec(
         drivers.check.loaded.spec, fleet / "spec.yaml", drivers.dynamics, progress=progress,
         scheduler=cluster.address,
     )  # fmt: skip
-    assert lost and "w2" not in cluster.processes and len(done) == FLIGHTS
+    assert lost and killed[0] in ("w1", "w2") and killed[0] not in cluster.processes and len(done) == FLIGHTS
     assert out.to_yaml(document).encode() == serial
     cluster.worker("w3")  # two workers again for what follows
-    cluster.wait_for_workers({"w1", "w3"})
+    cluster.wait_for_workers({"w1", "w2", "w3"} - {killed[0]})
 
 
 def test_a_worker_with_another_emaspec_stops_the_run_before_any_work(cli, cluster, fleet, tmp_path):

@@ -153,7 +153,9 @@ def test_aileron_thermal_cycling_from_the_junction_history():
     section = _section(doc)
     req = next(r for r in section.requirements if r.id.endswith("PE-CYCLING"))
     assert "shall withstand 20\u2009000 junction cycles of dT_j = 15 K at T_j,mean = 77.5 °C" in req.text
-    assert "the Miner damage is 0.0001466" in req.rationale  # 4 digits as the document shows them
+    # 4 digits as the document shows them; the mission filtered at the document's 70 mm/s and 615.3 mm/s^2
+    # (0.0001466 when it was filtered with the least pair, 18.68 mm/s and 129 mm/s^2)
+    assert "the Miner damage is 0.0001468" in req.rationale
     table = next(t for t in section.tables if t.title.startswith("Junction-temperature cycles"))
     assert table.rows[0][:3] == ("15 K", "77.5 °C", "20\u2009000")
     assert 3 <= len(table.rows) <= 12

@@ -236,7 +236,7 @@ def test_everything_in_section_3_that_is_no_requirement_is_marked_informative(do
         "**Table 7 — Margins of the dynamic requirements at the normative speed and acceleration (informative)**",
         # the junction-temperature cycles and the component drivers' table (issue 22) follow it, before the mission's
         "**Table 9 — Component design drivers against the stated components (informative)**",
-        "**Table 12 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 85) "
+        "**Table 12 — Severe points for motor checks (Pareto fronts, paper eq 19; the 40 of largest load of 70) "
         "(informative)**",
         "**Table 13 — Equivalent dynamic load (root mean cube over the distance) and the dynamic load rating it "
         "needs (informative)**",

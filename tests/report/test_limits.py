@@ -117,13 +117,13 @@ def test_tvc_states_the_verified_pair_not_the_papers_bounds(shipped):
 
 
 def test_aileron_acceleration_names_its_true_source(shipped):
-    # the mission was filtered with the verified limits, so its acceleration extreme is the filter's
-    # limit: informative, not the source; the stated 80 mm/s^2 is raised, and the section says so
+    # the mission was filtered with the document's normative limits, so its acceleration extreme is
+    # bounded by them: informative, not the source; the stated 80 mm/s^2 is raised, and the section says so
     _, doc = shipped["aileron"]
     accel = [c for c in doc.candidates() if c.requirement == "AIL-01-LIM-ACT-MAX-ACCELERATION"]
     mission = next(c for c in accel if c.source == "mission.profiles")
     assert not mission.governs and mission.informative
-    assert "the filter's limit, not an independent source" in mission.derivation
+    assert "bounded by the filter's limits, not an independent source" in mission.derivation
     governs = next(c for c in accel if c.governs)
     assert governs.source in (limits.VERIFIED, limits.RAISED)
     section = next(s for s in doc.all_sections() if s.title == "Transient limits")
@@ -211,7 +211,7 @@ def test_stated_limits_raised_is_a_warning_naming_both_values(tmp_path):
     found = [f for f in check_file(path, CheckOptions(use_config=False, deep=True)).findings if f.code == "EMA-DYN-008"]
     assert len(found) == 1 and found[0].level == "warning"
     message = found[0].message
-    assert "(2 mm/s and 1 m/s^2)" in message and "the document raises them to" in message
+    assert "(2 mm/s and 1 m/s^2)" in message and "the document and the mission filter raise them to" in message
 
 
 def test_the_warning_quotes_the_documents_values(shipped):
@@ -220,7 +220,7 @@ def test_the_warning_quotes_the_documents_values(shipped):
     # aileron's warning said 0.6152 m/s^2 where its shall says 615.3 mm/s^2)
     findings = check_file(SPECS / "aileron.yaml", CheckOptions(use_config=False, deep=True)).findings
     message = next(f.message for f in findings if f.code == "EMA-DYN-008")
-    raised = message.split("the document raises them to ", 1)[1].split(";", 1)[0]
+    raised = message.split("raise them to ", 1)[1].split(" (", 1)[0]
     speed, accel = (_as_shown(v) for v in _milli(raised))
     pair = _normative(shipped["aileron"][1], "actuator")
     assert (speed, accel) == pytest.approx((pair["speed"], pair["acceleration"]), rel=1e-12), (message, pair)

@@ -112,6 +112,11 @@ def test_revision_2_changes_only_the_changed_requirement(tmp_path):
         "AIL-01-CMP-SCREW-SPEED",
         "AIL-01-CMP-SCREW-DN",
         "AIL-01-CMP-PE-FREQUENCY",
+        # and the mission's: it is filtered with the document's speed and acceleration (the specified
+        # actuator, emaspec.analyses.verification.document_limits), which now follows it more closely:
+        # its fatigue damage and the power module's junction cycling
+        "AIL-01-MIS-FATIGUE",
+        "AIL-01-CMP-PE-CYCLING",
     }
     assert "75 mm/s" in _text(b["AIL-01-SPEED"])
 
