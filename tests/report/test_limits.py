@@ -234,3 +234,16 @@ def _milli(pair: str) -> tuple[str, str]:
         scale = {"mm/s": 1.0, "m/s": 1e3, "mm/s^2": 1.0, "m/s^2": 1e3}[unit]
         out.append(f"{float(number) * scale!r} {'mm/s' if unit in ('mm/s', 'm/s') else 'mm/s²'}")
     return out[0], out[1]
+
+
+def test_the_filter_the_model_and_the_document_carry_one_pair(shipped):
+    # one normative value per quantity: the pair the mission is filtered with where the stated limits
+    # miss (emaspec.analyses.verification.document_limits, which export's FMU carries too) is the pair the
+    # document's shalls state, to the bit (both are the rounded-up values the verification re-ran)
+    from emaspec.analyses.verification import document_limits, verify_dynamics
+
+    for name, (spec, doc) in shipped.items():
+        dynamics = analyse_dynamics(spec)
+        speed, accel, _ = document_limits(spec, dynamics, verify_dynamics(spec, dynamics))
+        pair = _normative(doc, spec.dynamics.at)
+        assert (speed, accel) == (pair["speed"], pair["acceleration"]), name
