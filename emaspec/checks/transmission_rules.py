@@ -67,11 +67,15 @@ class StaticLoadRating(Rule):
 
 
 class Buckling(Rule):
-    """The transient maximum load is above the rod's buckling load (paper section 2).
+    """The rod's stated buckling load is under what the column's requirement asks (paper section 2).
 
     Why: the transient maximum load (as for EMA-TRN-001) must not buckle the rod; the
     buckling load is the rod's at its longest (full extension), so the comparison is
-    made with the largest load wherever over the stroke it occurs.
+    made with the largest load wherever over the stroke it occurs. On a linear actuator the
+    document states the column's buckling once, as the component driver's requirement
+    (EMA-CMP-003, emaspec.report.components): ``screw.buckling_safety_factor`` (default 2)
+    times that load, and the stated ``transmission.buckling_load`` is judged against the same
+    value, so that the check passes exactly what the document's one shall accepts.
 
     Failing example:
         emaspec: 1
@@ -84,7 +88,28 @@ class Buckling(Rule):
     code, name, level, stage = "EMA-TRN-002", "transmission.buckling", "error", "analysis"
 
     def check(self, ctx: CheckContext) -> Iterator[Finding]:
-        yield from _part_findings(type(self), ctx, "buckling")
+        from emaspec.checks.component_rules import components, shown
+
+        found = components(ctx)
+        column = found.get("screw_buckling") if found else None
+        stated = ctx.spec.transmission.buckling_load if ctx.spec.transmission else None
+        if column is None or stated is None:
+            yield from _part_findings(type(self), ctx, "buckling")
+            return
+        if stated >= column.demand:
+            return
+        path = ("transmission", "buckling_load")
+        yield self.at(
+            ctx,
+            path,
+            f"{number(column.detail('safety_factor'))} times the transient load {shown(column.detail('load'), 'N')} "
+            f"of {path_text(column.source)} ({ctx.where(column.source)}) is {shown(column.demand, 'N')}, above "
+            f"{ctx.name(path)} {ctx.show(path, stated)} (buckling load: the rod buckles); margin "
+            f"{100 * (stated / column.demand - 1):.1f} %",
+            value=column.demand,
+            limit=stated,
+            unit="N",
+        )
 
 
 class RodEndPressure(Rule):
