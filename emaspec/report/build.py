@@ -21,6 +21,7 @@ import math
 import re
 
 from emaspec import __version__
+from emaspec.analyses.components import analyse_components
 from emaspec.analyses.constraints import parse_path, path_text
 from emaspec.reduction import bench
 from emaspec.report import acceptance, citations, spectra
@@ -193,13 +194,14 @@ def build_document(
     dyn = drivers.dynamics if drivers else None
     kin = drivers.kinematics if drivers else None
     arch = drivers.architecture if drivers else None
+    components = analyse_components(spec, dyn, kin, reduced)
     requirements_sections = [
         s
         for s in (
             _interfaces(b, kin, figures),
             _dynamics(b, dyn, drivers.verification if drivers else None, figures),
-            limits_section(b, dyn, kin, reduced, drivers.verification if drivers else None),
-            components_section(b, dyn, kin, reduced),
+            limits_section(b, dyn, kin, reduced, drivers.verification if drivers else None, components),
+            components_section(b, components),
             _mission(b, reduced, figures),
             _endurance(b),
         )

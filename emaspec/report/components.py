@@ -403,11 +403,9 @@ _BUILD = {
 }
 
 
-def components_section(b, dyn, kin, reduced=None) -> Section | None:
-    """The section "Component design drivers" (paper section 2), or None where none can be derived."""
-    from emaspec.analyses.components import analyse_components
-
-    result = analyse_components(b.spec, dyn, kin, reduced)
+def components_section(b, result) -> Section | None:
+    """The section "Component design drivers" (paper section 2) of ``result`` (emaspec.analyses.components
+    .analyse_components), or None where none can be derived."""
     if result is None:
         return None
     reqs, rows = [], []

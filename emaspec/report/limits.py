@@ -78,10 +78,11 @@ class _Built:
     covers: str = ""  # the covered frame's value, for this requirement's text
 
 
-def limits_section(b, dyn, kin, reduced, verification=None) -> Section | None:
+def limits_section(b, dyn, kin, reduced, verification=None, components=None) -> Section | None:
     """One requirement per quantity across frames: the most severe eligible candidate of each.
 
-    ``verification``: the dynamics' VerificationResult (emaspec.analyses.verification), or None.
+    ``verification``: the dynamics' VerificationResult (emaspec.analyses.verification), or None;
+    ``components``: the component drivers (emaspec.analyses.components), or None.
     """
     spec = b.spec
     groups: dict[tuple[str, str], list[_Cand]] = {}
@@ -157,7 +158,7 @@ def limits_section(b, dyn, kin, reduced, verification=None) -> Section | None:
         if region is not None:
             reqs.append(region[0])
             tables.insert(0, region[1])
-    reqs += part_limits(b, kin)
+    reqs += part_limits(b, kin, components)
     if not reqs:
         return None
     return Section(
@@ -602,7 +603,7 @@ def _region_requirement(b, dyn, v, frame: str) -> tuple[Requirement, Table] | No
     return req, Table(REGION_TITLE, columns, tuple(rows))
 
 
-def part_limits(b, kin) -> list[Requirement]:
+def part_limits(b, kin, components=None) -> list[Requirement]:
     """The transmission's part limits against the transient load (paper section 2; emaspec.analyses.strength)."""
     from emaspec.analyses.strength import analyse_strength
 
@@ -635,7 +636,7 @@ def part_limits(b, kin) -> list[Requirement]:
     reqs = []
     # the column's buckling has one shall: the component driver's (emaspec.report.components, S times the
     # transient load), which names the stated buckling load and its margin; not a second one here
-    column = _column_driven(b.spec, kin)
+    column = components is not None and components.get("screw_buckling") is not None
     for part in result.parts:
         if part.name == "buckling" and column:
             continue
@@ -663,11 +664,3 @@ def part_limits(b, kin) -> list[Requirement]:
             )
         )
     return reqs
-
-
-def _column_driven(spec, kin) -> bool:
-    """Whether the component drivers state the screw column's buckling (emaspec.analyses.components)."""
-    from emaspec.analyses.components import analyse_components
-
-    found = analyse_components(spec, None, kin)
-    return found is not None and any(d.name == "screw_buckling" for d in found.drivers)
