@@ -12,9 +12,9 @@ from collections.abc import Iterator
 from emaspec.analyses.constraints import path_text
 from emaspec.checks.findings import Finding
 from emaspec.checks.registry import CheckContext, Rule
+from emaspec.physics.screw import RPM
 from emaspec.spec.shown import number
 
-RPM = 2.0 * math.pi / 60.0  # [rad/s] per rpm
 MM_RPM = 1e-3 * RPM  # [m*rad/s] per mm*rpm
 
 

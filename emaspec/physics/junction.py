@@ -43,10 +43,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from emaspec.physics.power_electronics import BOLTZMANN, CIPS08, LESIT
+from emaspec.physics.power_electronics import BOLTZMANN, CIPS08, CIPS_HEATING, LESIT
 
 MODELS = {"CIPS2008": 0, "LESIT": 1, "CoffinManson": 2}
-CIPS_HEATING = (0.0, 15.0)  # [s] the heating times CIPS 2008 takes: its fit's upper edge (module docstring)
 _CIPS_MAX = CIPS_HEATING[1]
 SWING_BIN = 1.0  # [K] width of the swing classes of the cycle table
 MEAN_BIN = 5.0  # [K] width of the mean-temperature classes, from 0 degC (the datasheets' degC)

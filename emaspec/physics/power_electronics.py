@@ -35,6 +35,9 @@ import numpy as np
 BOLTZMANN = 1.380649e-23  # [J/K]
 LESIT = {"A": 302500.0, "alpha": -5.039, "Ea": 9.89e-20}
 CIPS08 = {"K": 9.30e14, "b1": -4.416, "b2": 1285.0, "b3": -0.463, "b4": -0.716, "b5": -0.761, "b6": -0.5}
+# [s] the heating times a streamed mission's cycles take CIPS 2008 at: its fit's upper edge holds longer ones
+# (emaspec.physics.junction's docstring says why)
+CIPS_HEATING = (0.0, 15.0)
 
 
 def bus_peak_voltage(bus_voltage: float, overshoot: float) -> float:

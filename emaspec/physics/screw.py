@@ -49,6 +49,8 @@ from __future__ import annotations
 
 import math
 
+RPM = 2.0 * math.pi / 60.0  # [rad/s] per rpm: the catalogues' and datasheets' speed unit
+
 # the end conditions of the screw (whirling: its bearings; buckling: the column's two ends)
 FIXITIES = ("fixed-free", "pinned-pinned", "fixed-pinned", "fixed-fixed")
 # effective-length factor K of a column for each end condition (Euler); fixed-pinned 0.699 from tan(kL) = kL
@@ -107,7 +109,7 @@ def catalogue_permissible_speed(root_diameter: float, length: float, fixity: str
     """
     _check(root_diameter=root_diameter, length=length)
     rpm = CATALOGUE_SPEED[fixity] * (root_diameter * 1e3) / (length * 1e3) ** 2 * 1e7
-    return rpm * 2.0 * math.pi / 60.0
+    return rpm * RPM
 
 
 def dn_product(nominal_diameter: float, speed: float) -> float:

@@ -13,13 +13,12 @@ from __future__ import annotations
 import math
 
 from emaspec.analyses.constraints import path_text
-from emaspec.physics.junction import CIPS_HEATING
+from emaspec.physics.power_electronics import CIPS_HEATING
+from emaspec.physics.screw import RPM
 from emaspec.report.citations import ASTM_E1049, CIPS_2008, ISO_3408_5, ISO_12240_1, LESIT
 from emaspec.report.display import _g, show, shown_unit
 from emaspec.report.model import Section, Table
 from emaspec.spec import ids
-
-RPM = 2.0 * math.pi / 60.0  # [rad/s] per rpm
 
 
 def _shown(si: float, unit: str) -> str:
