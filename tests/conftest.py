@@ -40,3 +40,17 @@ def cli():
         return Run(result)
 
     return run
+
+
+@pytest.fixture(scope="session")
+def docs():
+    """The shipped specs' documents (tvc, aileron) as render builds them, figures off: built once a session
+    for the modules that read them (a module with a ``docs`` fixture of its own keeps it)."""
+    from emaspec.render import build
+
+    out = {}
+    for name in ("tvc", "aileron"):
+        report, doc = build(SPECS / f"{name}.yaml", figures=False)
+        assert doc is not None, report.findings
+        out[name] = doc
+    return out

@@ -19,7 +19,7 @@ import pytest
 import yaml
 from lxml import etree
 
-from emaspec.render import build, outputs_for, render_run
+from emaspec.render import outputs_for, render_run
 from emaspec.report import acceptance
 from emaspec.report.build import attach
 from emaspec.report.markup import escape_html, escape_markdown, escape_typst
@@ -31,16 +31,6 @@ NAMES = ("tvc", "aileron")
 # a displayed number: digits grouped by thin spaces, a sign, a fraction
 N = r"(-?\d[\d\u2009]*(?:\.\d+)?)"
 REQIF = {"r": "http://www.omg.org/spec/ReqIF/20110401/reqif.xsd"}
-
-
-@pytest.fixture(scope="module")
-def docs():
-    out = {}
-    for name in NAMES:
-        report, doc = build(SPECS / f"{name}.yaml", figures=False)
-        assert doc is not None, report.findings
-        out[name] = doc
-    return out
 
 
 @pytest.fixture(scope="module")

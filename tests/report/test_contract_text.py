@@ -15,16 +15,6 @@ from tests.conftest import SPECS
 STANDARD = re.compile(r"\b(?:ISO|IEC|ASTM|MIL-STD|SAE|EN|DO|RTCA|ARP|AS)[ -]?[A-Z]?\d[\w.-]*\d")
 
 
-@pytest.fixture(scope="module")
-def docs():
-    out = {}
-    for name in ("tvc", "aileron"):
-        report, doc = build(SPECS / f"{name}.yaml", figures=False)
-        assert doc is not None, report.findings
-        out[name] = doc
-    return out
-
-
 def markdown(doc, name: str) -> str:
     return outputs_for(doc, name, "markdown", None)[f"{name}.md"].decode()
 

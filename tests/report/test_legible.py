@@ -16,7 +16,6 @@ from emaspec.report.markup import escape_typst
 from emaspec.report.model import plain
 from tests.conftest import SPECS
 
-NAMES = ("tvc", "aileron")
 # a number in e-notation as Python's "g" format writes one (1.56e+14, 2e-05; Markdown escapes the "+"):
 # the sign is what tells it from a hexadecimal digest's digits (the attachments' SHA-256)
 E_NOTATION = re.compile(r"\d(?:\.\d+)?e\\?[+-]\d")
@@ -25,16 +24,6 @@ NUMBER = r"[-−+]?\d[\d\u2009]*(?:\.\d+)?(?: × 10[⁰¹²³⁴⁵⁶⁷⁸⁹�
 BARE = re.compile(rf"{NUMBER}(?:–{NUMBER})?")
 # what says a column's or a row's unit: "[kN]", "[-]", "(dimensionless)"
 UNIT = re.compile(r"\[[^\]]+\]|\(dimensionless\)")
-
-
-@pytest.fixture(scope="module")
-def docs():
-    out = {}
-    for name in NAMES:
-        report, doc = build(SPECS / f"{name}.yaml", figures=False)
-        assert doc is not None, report.findings
-        out[name] = doc
-    return out
 
 
 @pytest.fixture(scope="module")
