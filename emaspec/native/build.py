@@ -25,7 +25,8 @@ import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-FLAGS = ("-O2", "-std=c11", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math", "-Wall", "-Werror")
+FLAGS = ("-O2", "-std=c11", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math", "-Wall")
+WARNINGS_AS_ERRORS = ("-fsyntax-only", "-std=c11", "-Wall", "-Wextra", "-Werror")  # the suite's check of the sources
 SUFFIX = ".dll" if sys.platform == "win32" else ".so"
 
 
