@@ -196,7 +196,7 @@ def main() -> int:
     import emaspec.cli  # noqa: F401  warm the parent: every child starts with the imports done
     from emaspec.cli import run
 
-    with tempfile.TemporaryDirectory() as warm:  # and numba's kernels compiled (cached on disk)
+    with tempfile.TemporaryDirectory() as warm:  # and the bytecode written
         spec = Path(warm) / "profile-spec.yaml"
         spec.write_text(
             mutations.PROFILE_SPEC.replace("FILE", str(mutations.SPECS / "profiles" / "aileron-flight.csv.gz"))

@@ -11,14 +11,16 @@ Not a test: run by hand from the repository root, inside the venv:
    it, the wall time from the interpreter's start to the first read (the spec checked, the
    analyses, the verification where the dynamic filter asks for it). Two specs: ``actuator``
    (a Parquet record at the actuator, no dynamic filter: what a reduction needs to start) and
-   ``aileron`` (specs/aileron.yaml: the verification's simulations run before the read, so numba
-   and its kernels are loaded by then). Medians of ``--runs``, interleaved with the same commands
+   ``aileron`` (specs/aileron.yaml: the verification's simulations run before the read, so the
+   saturated model's compiled kernel is loaded by then). Medians of ``--runs``, interleaved with the same commands
    of another source tree (``--baseline SRC``: ``git archive REV emaspec templates | tar -x -C SRC``).
    Issue 23's target: 0.4 s.
-2. ``--cold``: the first run after an install, numba compiling every kernel (an empty
-   NUMBA_CACHE_DIR), against the warm run (the same folder afterwards) and against a run after
-   ``python -m emaspec.reduction.warmup``: wall and CPU time (os.wait4) of `reduce specs/aileron.yaml`.
-   Issue 23's target: the first run within 2x a warm one.
+2. ``--cold``: the first run after an install against the warm run: wall and CPU time (os.wait4)
+   of `reduce specs/aileron.yaml`. The kernels are compiled at install (emaspec.native), so what
+   a first run can still pay is Python's bytecode: the first run here has an empty bytecode cache
+   (PYTHONPYCACHEPREFIX a new folder; an editable install compiles none, a wheel's install
+   compiles it), the warm runs the same folder afterwards. Issue 23's target: the first run
+   within 2x a warm one.
 """
 
 from __future__ import annotations
@@ -117,11 +119,9 @@ PARTS = {
     "pyarrow.parquet": "import pyarrow.parquet",
     "pydantic and the spec model": "import emaspec.spec.model",
     "typer (the command line)": "import typer",
-    "numba": "import numba",
-    "numba and its implementations (the first kernel's load)": "import numba; "
-    "numba.core.registry.cpu_target.target_context.refresh()",
-    "the same, its scipy checks skipped (emaspec.jit)": "from emaspec import jit; jit.skip_blas_check(); "
-    "import numba; numba.core.registry.cpu_target.target_context.refresh()",
+    "numpy and the compiled kernels (ctypes, every library loaded)": "import emaspec.physics.saturated_kernel, "
+    "emaspec.reduction.kernel, emaspec.physics.rainflow, emaspec.physics.junction, emaspec.physics.front_kernel, "
+    "emaspec.physics.thermal_kernel",
 }
 
 
@@ -154,7 +154,7 @@ def main() -> int:
         )  # fmt: skip
         (scratch / "spec.yaml").write_text(ACTUATOR_SPEC)
         specs = {"actuator": scratch / "spec.yaml", "aileron": ROOT / "specs" / "aileron.yaml"}
-        for src in trees.values():  # warm: bytecode and numba's cache of each tree
+        for src in trees.values():  # warm: the bytecode of each tree
             for spec in specs.values():
                 subprocess.run(
                     [sys.executable, "-P", "-m", "emaspec", "reduce", "--no-config", str(spec), "-o",
@@ -183,24 +183,20 @@ def main() -> int:
             for label, cpu in figures["parts"].items():
                 print(f"| {label} | {cpu:.3f} s |")
         if args.cold:
-            cache = scratch / "numba-cache"
             command = [sys.executable, "-P", "-m", "emaspec", "reduce", "--no-config", str(specs["aileron"]), "-o",
                        str(scratch / "cold.yaml")]  # fmt: skip
-            env = ENV | {"NUMBA_CACHE_DIR": str(cache)}
-            cold = _timed(command, env)
-            warm = statistics.median_low([_timed(command, env) for _ in range(3)])
-            shutil.rmtree(cache)
-            warmup = _timed([sys.executable, "-P", "-m", "emaspec.reduction.warmup"], env)
-            after = _timed(command, env)
-            print("\n| `reduce specs/aileron.yaml` | wall | CPU | wall / warm |\n|---|---|---|---|")
-            for label, (w, c) in (
-                ("first run after install (numba compiles)", cold),
-                ("warm run (median of 3)", warm),
-                ("`python -m emaspec.reduction.warmup` (once)", warmup),
-                ("first run after the warm-up", after),
-            ):
-                print(f"| {label} | {w:.2f} s | {c:.2f} s | {w / warm[0]:.2f} |")
-            figures["cold"] = {"first": cold, "warm": warm, "warmup": warmup, "after_warmup": after}
+            colds, warms = [], []
+            for k in range(args.runs):  # interleaved: each cold run with a new, empty bytecode cache
+                env = ENV | {"PYTHONPYCACHEPREFIX": str(scratch / f"pycache-{k}")}
+                colds.append(_timed(command, env))
+                warms.append(_timed(command, env))
+                shutil.rmtree(scratch / f"pycache-{k}")
+            cold, warm = (statistics.median_low(runs) for runs in (colds, warms))
+            print("\n| `reduce specs/aileron.yaml` | wall | CPU | wall / warm | CPU / warm |\n|---|---|---|---|---|")
+            for label, (w, c) in (("first run after install (no bytecode yet)", cold), ("warm run", warm)):
+                ratios = f"{w / warm[0]:.2f} | {c / warm[1]:.2f}"
+                print(f"| {label} (median of {args.runs}) | {w:.2f} s | {c:.2f} s | {ratios} |")
+            figures["cold"] = {"first": cold, "warm": warm, "runs": {"first": colds, "warm": warms}}
     if args.json:
         print(json.dumps(figures, default=str))
     return 0

@@ -1,9 +1,9 @@
 """Anchor: the floor of a reduction, imports plus one streaming read of the record and a pass over it.
 
 What no reduction of a Parquet record can beat on this machine: the imports emaspec's
-reduce needs (numpy, pyarrow, numba, pydantic), the file read batch by batch as emaspec
-reads it (pyarrow, no pre-buffering), and one compiled pass over every numeric column
-(a sum and a maximum). Usage:
+reduce needs (numpy, pyarrow, pydantic), the file read batch by batch as emaspec
+reads it (pyarrow, no pre-buffering), and numpy's vectorised sum and maximum of every
+numeric column (two passes at the host's SIMD width: below any per-sample loop). Usage:
 
     python benchmarks/floor_read.py FILE.parquet [--columns t,x,f] [--batch 1000000]
 """
@@ -13,20 +13,13 @@ from __future__ import annotations
 import argparse
 import sys
 
-import numba
 import numpy as np
 import pyarrow.parquet as pq
 import pydantic  # noqa: F401  (emaspec reduce imports it: part of the floor)
 
 
-@numba.njit(cache=True)
-def _pass(values):  # pragma: no cover - compiled
-    s, m = 0.0, -np.inf
-    for v in values:
-        s += v
-        if v > m:
-            m = v
-    return s, m
+def _pass(values: np.ndarray) -> tuple[float, float]:
+    return float(values.sum()), float(values.max())
 
 
 def main() -> int:

@@ -108,7 +108,7 @@ def main() -> int:
     m = model_of_file(args.spec)
     cold = time.perf_counter() - t0
     t0 = time.perf_counter()
-    m = model_of_file(args.spec)  # warm: numba's kernels loaded, as in a process that exports several specs
+    m = model_of_file(args.spec)  # warm: the kernels loaded, as in a process that exports several specs
     t1 = time.perf_counter()
     files = render_sources(m)
     t2 = time.perf_counter()

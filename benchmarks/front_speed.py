@@ -3,7 +3,7 @@
 Target (issue 6): under 1 s. Not a test: run by hand from the repository root, inside the
 venv: `python benchmarks/front_speed.py`. Times emaspec.physics.architecture.front_indices on
 10 million random (a, F) points (Gaussian, the four sign quadrants), after one warm-up on
-the same data (numba's cache), beside a plain numpy sort of one column as the anchor.
+the same data (the imports, the OS file cache), beside a plain numpy sort of one column as the anchor.
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ Not a test: run by hand from the repository root, inside the venv, on a quiet ma
 Every case runs as a fresh process (the command line a user types), timed by wall clock
 with its peak resident memory (GNU time's maximum RSS); each is run ``--runs`` times,
 interleaved with its anchors so that both see the same machine noise, and the medians are
-printed. numba's on-disk cache is warmed once first (a user's second run). Cases:
+printed. One untimed run first (the bytecode, the OS file cache: a user's second run). Cases:
 
 - ``actuator``: 10 M samples at the actuator (t, x, f) from Parquet, with the dynamic filter;
   anchors: the expert script (benchmarks/expert_reduce.py: pyarrow + lfilter) and the floor
@@ -23,7 +23,7 @@ printed. numba's on-disk cache is warmed once first (a user's second run). Cases
   after), and the throughput per worker against the serial run's.
 
 Each row also gives the CPU time (user + system) and the cores it kept busy (CPU / wall). The
-host (CPU model, SIMD level, numba's target CPU and its cache's: benchmarks/host.py) heads the
+host (CPU model, SIMD level, the kernels' compiler: benchmarks/host.py) heads the
 output and the table.
 
 The files are written once into ``--dir`` (default: a temporary folder, removed after).
@@ -217,7 +217,7 @@ def main() -> int:
         if not warm.exists():
             _write_actuator(warm, 20_000)
         warm_spec = _spec(folder, "warm.yaml", [("warm", "file: warm.parquet", 1)])
-        for bin_ in (BIN, BASELINE) if BASELINE is not None else (BIN,):  # numba's cache, the bytecode
+        for bin_ in (BIN, BASELINE) if BASELINE is not None else (BIN,):  # the bytecode, the file cache
             warm_cmd = [str(bin_ / "emaspec"), "reduce", str(warm_spec), "-o", str(folder / "warm.out.yaml")]
             subprocess.run(warm_cmd, check=True, env=ENV)
         out = str(folder / "out.yaml")

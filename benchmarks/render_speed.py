@@ -9,16 +9,17 @@ Times as fresh processes (`python -P -m emaspec`, PYTHONPATH this tree or the ba
   first Quick start command after the install (target 3 s);
 - `aileron.pdf`, `tvc.pdf`: `emaspec render specs/X.yaml -o DIR/X.pdf` (target 2 s a spec).
 
-Each case runs once untimed (numba's on-disk cache, the OS file cache), then ``--runs``
+Each case runs once untimed (the bytecode, the OS file cache), then ``--runs``
 times, interleaved with the same case of ``--baseline SRC`` (another source tree, e.g.
 ``git archive main emaspec templates | tar -x -C SRC``), the order alternating run by run
 so both see the same load. Prints the median, min and every run, and the ratio of the
 medians. The machine is 2 cores shared with other sessions: quote medians and ratios.
 
-``--cold``: every run with an empty numba cache (NUMBA_CACHE_DIR), i.e. the first run
-after an install, which compiles the kernels. ``--phases``: the CPU time of each stage of a
-render in process (imports, check and drivers, verification, reduction, figures, Markdown,
-Typst), each spec after a warm-up, figures drawn here, one after the other.
+``--cold``: every run with an empty bytecode cache (PYTHONPYCACHEPREFIX), i.e. the first
+run after an editable install (the kernels are compiled at install: emaspec.native).
+``--phases``: the CPU time of each stage of a render in process (imports, check and drivers,
+verification, reduction, figures, Markdown, Typst), each spec after a warm-up, figures drawn
+here, one after the other.
 """
 
 from __future__ import annotations
@@ -52,7 +53,7 @@ def _commands(case: str, out: Path, python: str) -> list[list[str]]:
 
 def _time(case: str, env: dict, cold: bool, python: str) -> float:
     with tempfile.TemporaryDirectory(prefix="emaspec-bench-") as tmp:
-        env = {**env, "NUMBA_CACHE_DIR": str(Path(tmp) / "numba")} if cold else env
+        env = {**env, "PYTHONPYCACHEPREFIX": str(Path(tmp) / "pycache")} if cold else env
         start = time.perf_counter()
         for command in _commands(case, Path(tmp) / "out", python):
             proc = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, env=env)
@@ -75,7 +76,7 @@ from emaspec.runner import CheckOptions, compute_drivers
 print(f"imports (no matplotlib) {clock() - t0:.3f}")
 for name in sys.argv[1:]:
     path = Path(name)
-    for run in range(2):  # the first warms numba's kernels and the imports up
+    for run in range(2):  # the first warms the bytecode and the file cache up
         times = {}
         t = clock(); d = compute_drivers(path, CheckOptions(), verify=False); times["check + drivers"] = clock() - t
         ctx = d.check.context
@@ -101,7 +102,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=7)
     parser.add_argument("--baseline", type=Path, help="source tree of the emaspec to compare with")
-    parser.add_argument("--cold", action="store_true", help="an empty numba cache for every run")
+    parser.add_argument("--cold", action="store_true", help="an empty bytecode cache for every run")
     parser.add_argument("--phases", action="store_true", help="CPU time of each stage, in process")
     parser.add_argument(
         "--python",

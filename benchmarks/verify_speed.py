@@ -5,7 +5,7 @@ Not a test: run by hand from the repository root, inside the venv:
 as fresh processes, `emaspec drivers specs/tvc.yaml` (check, drivers, the pass region of
 the saturated model and its least pair) and `emaspec check --deep specs/` (every shipped
 spec with the time-domain verification and the profile checks), after one untimed warm-up
-run each (numba's on-disk cache), and prints the median, min and every run; then the CPU
+run each (the bytecode, the file cache), and prints the median, min and every run; then the CPU
 time of the verification alone (verify_dynamics, in process) on each shipped spec; then
 (issue 12) the wall time in process of verify_dynamics and of mission_filter_limits (what
 `emaspec reduce` runs for the dynamic filter) on each shipped spec: ``--runs`` rounds, each
@@ -56,7 +56,7 @@ def _line(name: str, times: list[float]) -> str:
 
 
 # In process, the CPU time of emaspec.analyses.verification.verify_dynamics alone (after one
-# warm-up call: numba's cache, the imports): steadier than wall time on a shared machine.
+# warm-up call: the bytecode, the imports): steadier than wall time on a shared machine.
 CPU = """
 import sys, time
 import emaspec
@@ -148,7 +148,7 @@ def main() -> int:
     for name, cmd in COMMANDS:
         times: dict[str, list[float]] = {v: [] for v, _ in variants}
         for _label, env in variants:
-            _time([*PYTHON, "-m", "emaspec", *cmd], env)  # warm-up: numba's cache, the OS file cache
+            _time([*PYTHON, "-m", "emaspec", *cmd], env)  # warm-up: the bytecode, the OS file cache
         for run in range(args.runs):
             order = variants if run % 2 == 0 else variants[::-1]
             for label, env in order:

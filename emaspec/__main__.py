@@ -38,13 +38,10 @@ def main() -> None:
             if not args.get("deep"):
                 # the fast check leaves about 1 kB of cyclic garbage a spec (exceptions of specs
                 # with errors) while the collector's passes over what pydantic and numpy build at
-                # import cost 0.02 s: no collector; --deep (numba's compiler) keeps it
+                # import cost 0.02 s: no collector; --deep keeps it
                 gc.disable()
             interrupt.exit_quickly()  # where the check left the teardown nothing to do (the shipped specs)
             return commands.run_check(args)
-        from emaspec import jit
-
-        jit.skip_blas_check()  # about 0.2 s of scipy.linalg numba would import for no kernel of ours
         from emaspec.cli import run
 
         return run()

@@ -207,7 +207,7 @@ def internal_error(exc: Exception) -> int:
     if missing is not None:  # an import of an extra the command's own need() did not foresee
         sys.stderr.write(f"emaspec: {missing}\n")
         return 2
-    if not interrupt.interrupted():  # else it is the interrupt's aftermath (numba: "no compiled object yet")
+    if not interrupt.interrupted():  # else it is the interrupt's aftermath
         said = " ".join(str(exc).split())  # one line, whatever the exception's text holds
         sys.stderr.write(f"emaspec: internal error: {type(exc).__name__}: {said} (please report it)\n")
     return 2

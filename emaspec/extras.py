@@ -3,7 +3,8 @@
 ``pip install emaspec`` is the gate: ``check`` (without --deep), ``rules``, ``schema``,
 ``init``. The commands that simulate, reduce or draw need an extra (pyproject.toml):
 
-- ``analysis``: numba, scipy, pyarrow, h5py (check --deep, drivers, compare, synth, reduce);
+- ``analysis``: scipy, pyarrow, h5py (check --deep, drivers, compare, synth, reduce; the compiled
+  kernels these need are C built with the package, emaspec.native);
 - ``render``: the analysis extra, matplotlib, typst, jinja2 (render);
 - ``parallel``: dask.distributed (reduce --workers, --scheduler);
 - ``model``: the render extra, python-control and fmpy (export; emaspec.model.actuator); ``all``: every one.
@@ -19,8 +20,8 @@ from emaspec.errors import UsageError
 
 #: extra -> the top-level modules it installs (as imported)
 EXTRAS: dict[str, tuple[str, ...]] = {
-    "analysis": ("numba", "scipy", "pyarrow", "h5py"),
-    "render": ("numba", "scipy", "pyarrow", "h5py", "matplotlib", "typst", "jinja2"),
+    "analysis": ("scipy", "pyarrow", "h5py"),
+    "render": ("scipy", "pyarrow", "h5py", "matplotlib", "typst", "jinja2"),
     "parallel": ("distributed",),
     "model": ("control", "fmpy"),
 }

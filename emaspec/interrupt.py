@@ -36,7 +36,7 @@ def exit_quickly() -> None:
     """Let :func:`run` end the process as soon as the output is flushed, without the
     interpreter's teardown of every module (0.06 s once numpy and pydantic are in, a sixth of
     a `check`), where the run leaves that teardown nothing that shows: no atexit callback
-    (logging's, a finalizer's, numba's) and no thread to wait for. Else it exits as usual."""
+    (logging's, a finalizer's) and no thread to wait for. Else it exits as usual."""
     global _quick_exit
     _quick_exit = True
 
@@ -87,7 +87,7 @@ def _on_sigint(signum, frame) -> None:
         os._exit(EXIT)
     _interrupted = True
     if hasattr(signal, "setitimer"):
-        # a KeyboardInterrupt raised inside a callback (numba's compiler, an import lock) is
+        # a KeyboardInterrupt raised inside a callback (a finalizer, an import lock) is
         # printed as "Exception ignored" and swallowed: raise it again until it lands
         signal.signal(signal.SIGALRM, _on_alarm)
         signal.setitimer(signal.ITIMER_REAL, _REPEAT, _REPEAT)

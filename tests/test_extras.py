@@ -74,10 +74,10 @@ def test_the_gate_runs_without_any_extra(tmp_path):
     ],
 )
 def test_a_missing_extra_is_one_line_naming_it(argv, extra):
-    run = _run(("numba", "matplotlib"), *argv)
+    run = _run(("scipy", "matplotlib"), *argv)
     assert run.returncode == 2
     assert run.stderr == (
-        f"emaspec: emaspec {' '.join(argv[:2]) if argv[1] == '--deep' else argv[0]} needs numba, which is not "
+        f"emaspec: emaspec {' '.join(argv[:2]) if argv[1] == '--deep' else argv[0]} needs scipy, which is not "
         f"installed: pip install 'emaspec[{extra}]'\n"
     )
     assert run.stdout == ""
@@ -96,6 +96,6 @@ def test_an_unforeseen_import_of_an_extra_is_named_too():
     assert extras.missing_extra(exc) == (
         "this command needs matplotlib, which is not installed: pip install 'emaspec[render]'"
     )
-    assert extras.missing_extra(ModuleNotFoundError("x", name="numba")).endswith("'emaspec[analysis]'")
+    assert extras.missing_extra(ModuleNotFoundError("x", name="pyarrow")).endswith("'emaspec[analysis]'")
     assert extras.missing_extra(ModuleNotFoundError("x", name="yaml")) is None
     assert extras.missing_extra(ValueError("numba")) is None

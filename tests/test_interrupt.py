@@ -16,9 +16,7 @@ from tests.conftest import SPECS
 def _interrupt(tmp_path, delay: float) -> tuple[subprocess.CompletedProcess, str]:
     out = tmp_path / "report.txt"
     out.write_text("the old report\n")
-    # a cache of its own: numba compiles the saturated kernel in this run, where a SIGINT
-    # was once swallowed ("Exception ignored ... KeyboardInterrupt") and the run exited 0
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"), "GITHUB_ACTIONS": ""}
+    env = {**os.environ, "GITHUB_ACTIONS": ""}
     args = ["check", "--deep", "--no-config", "-o", str(out), str(SPECS / "tvc.yaml"), str(SPECS / "aileron.yaml")]
     proc = subprocess.Popen(
         [sys.executable, "-m", "emaspec", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
@@ -30,7 +28,7 @@ def _interrupt(tmp_path, delay: float) -> tuple[subprocess.CompletedProcess, str
 
 
 @pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="POSIX signals")
-@pytest.mark.parametrize("delay", [0.15, 0.5, 1.5, 2.5])  # importing, checking, numba compiling, simulating
+@pytest.mark.parametrize("delay", [0.15, 0.4, 0.7, 1.0])  # importing, checking, simulating (1.3 s in all)
 def test_ctrl_c_stops_the_run_and_says_so(tmp_path, delay):
     run, report = _interrupt(tmp_path, delay)
     if run.returncode == 0:  # the machine was fast enough to finish first: nothing to judge
@@ -39,4 +37,4 @@ def test_ctrl_c_stops_the_run_and_says_so(tmp_path, delay):
     assert run.stderr.splitlines() == ["emaspec: interrupted"]
     assert run.stdout == ""
     assert report == "the old report\n"
-    assert sorted(p.name for p in tmp_path.iterdir() if p.name != "numba") == ["report.txt"]  # no temporary left
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report.txt"]  # no temporary left

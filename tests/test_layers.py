@@ -16,7 +16,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "emaspec"
 
 #: lowest first; the packages of one layer do not import each other upward either
 LAYERS = (
-    ("errors", "extras", "units", "fileio", "interrupt", "transaction", "sourcedate", "jit"),
+    ("errors", "extras", "units", "fileio", "interrupt", "transaction", "sourcedate", "native"),  # native: C kernels
     ("physics", "spec", "reduced"),  # reduced: the `emaspec_reduced: 1` document's model, a file format as the spec is
     ("profile",),  # readers, validation, synthetic flights: handed what they need, never an analysis
     ("analyses",),
@@ -31,7 +31,7 @@ LAYERS = (
     ("cli", "__main__"),
 )
 RANK = {name: rank for rank, names in enumerate(LAYERS) for name in names}
-#: physics is pure (numpy, scipy, numba): it reads no spec or document, and the formats import no physics
+#: physics is pure (numpy, scipy, its C kernels): it reads no spec or document, and the formats import no physics
 APART = {("physics", "spec"), ("spec", "physics"), ("physics", "reduced"), ("reduced", "physics")}
 
 

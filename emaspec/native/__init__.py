@@ -65,4 +65,4 @@ def ptr(array, dtype: str = "float64") -> int:
     """The address of a C-contiguous array of ``dtype`` (a kernel writes through it: never a copy)."""
     if array.dtype != dtype or not array.flags.c_contiguous:
         raise TypeError(f"a kernel needs a C-contiguous {dtype} array, got {array.dtype} {array.shape}")
-    return array.ctypes.data
+    return array.__array_interface__["data"][0]  # as array.ctypes.data, in 1.0 us where that takes 1.6

@@ -273,7 +273,7 @@ def _front_max_max(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return order[keep]
 
 
-_PREFILTER_FROM = 10_000  # points: below, the exact sweep alone (and no numba import: the check path's few)
+_PREFILTER_FROM = 10_000  # points: below, the exact sweep alone (no compiled kernel: the check path's few)
 
 
 def _prefilter(x: np.ndarray, y: np.ndarray) -> np.ndarray:

@@ -1,4 +1,5 @@
-"""O(n) prefilter of the Pareto front of a large mission (numba; imported only for large inputs).
+"""O(n) prefilter of the Pareto front of a large mission (C, emaspec/native/front.c, compiled when
+the package is installed: emaspec.native; used only for large inputs).
 
 For points (x, y) where larger is more severe in both: bin x into B bins, take the largest
 y of each bin, and the largest y over all bins strictly above each bin; a point whose y
@@ -15,36 +16,43 @@ O(m log m) front.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from emaspec import native
+
+_P, _I = native.PTR, native.I64
+_LIB = native.load(
+    "front",
+    {
+        "em_candidates": (_I, (_P, _P, _I, _I, _P)),  # x, y, n, bins, keep
+        "em_quadrant_candidates": (_I, (_P, _P, _I, _I, _P, _P, _I, _P, _P)),  # a, f, n, bins, first, signs, m, out
+    },
+)
+_ZERO_DIVISION, _NO_MEMORY = -1, -2  # what a kernel returns for numba's ZeroDivisionError, and for no memory
 
 
-@njit(cache=True, nogil=True)
-def candidates(x, y, bins):  # pragma: no cover - compiled
+def _failed(status: int) -> None:
+    if status == _ZERO_DIVISION:
+        raise ZeroDivisionError("division by zero")
+    if status == _NO_MEMORY:
+        raise MemoryError("front prefilter: no memory for its bins")
+
+
+def candidates(x, y, bins):
+    """Whether each point (x_i, y_i) is kept (bool, n) by the binned test of the module docstring,
+    over ``bins`` bins of x between its smallest and largest value (dropped: only dominated points).
+    x, y of n >= 1 points (finite x; a NaN y is never kept)."""
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    y = np.ascontiguousarray(y, dtype=np.float64)
     n = x.shape[0]
-    lo = x.min()
-    hi = x.max()
-    width = (hi - lo) / bins if hi > lo else 1.0
-    best = np.full(bins + 1, -np.inf)
-    best_x = np.full(bins + 1, -np.inf)  # the largest x among the points of the bin's largest y
-    idx = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        b = int((x[i] - lo) / width)
-        if b > bins:
-            b = bins
-        idx[i] = b
-        if y[i] > best[b] or (y[i] == best[b] and x[i] > best_x[b]):
-            best[b] = y[i]
-            best_x[b] = x[i]
-    above = np.full(bins + 1, -np.inf)  # largest y in the bins strictly above
-    run = -np.inf
-    for b in range(bins, -1, -1):
-        above[b] = run
-        if best[b] > run:
-            run = best[b]
+    if x.ndim != 1 or y.shape != (n,):
+        raise ValueError("candidates needs two 1-D arrays of one length")
+    if n == 0:
+        raise ValueError("zero-size array to reduction operation minimum which has no identity")
+    bins = int(bins)
+    if bins < 0:
+        raise ValueError("negative dimensions not allowed")
     keep = np.empty(n, dtype=np.bool_)
-    for i in range(n):
-        b = idx[i]
-        keep[i] = y[i] >= above[b] and (x[i] > best_x[b] or (x[i] == best_x[b] and y[i] == best[b]))
+    _failed(_LIB.em_candidates(native.ptr(x), native.ptr(y), n, bins, native.ptr(keep, "bool")))
     return keep
 
 
@@ -64,8 +72,7 @@ SIGNS = np.array(
 FIRST = np.array([0, 1, 3, 5, 6, 6])  # q = 4: a NaN, in no quadrant (as the masks of front_indices)
 
 
-@njit(cache=True, nogil=True)
-def quadrant_candidates(a, f, bins, first, signs):  # pragma: no cover - compiled
+def quadrant_candidates(a, f, bins, first, signs):
     """The points that may lie on any of the six fronts, and for each a bit set of those fronts.
 
     The binned test of ``candidates`` for each front over its own quadrant, in three passes
@@ -73,64 +80,32 @@ def quadrant_candidates(a, f, bins, first, signs):  # pragma: no cover - compile
     quadrant's, or its negation), each bin's best point, the test. Like ``candidates`` it
     drops only points some other point dominates, so the exact sweep on what it keeps gives
     each front whole; returns (indices, bits): bit k set where the point is kept for front k.
+    a [m/s^2 or rad/s^2] and f [N or N*m] of n points (finite a; a NaN in either: in no
+    quadrant); first and signs as FIRST and SIGNS (x signs +-1).
     """
-    n = a.shape[0]
-    m = signs.shape[0]
-    quadrant = np.empty(n, dtype=np.int8)
-    qlo = np.full(5, np.inf)
-    qhi = np.full(5, -np.inf)
-    for i in range(n):
-        ai = a[i]
-        fi = f[i]
-        q = (2 if ai < 0.0 else 0) + (1 if fi < 0.0 else 0)
-        if ai != ai or fi != fi:
-            q = 4  # a NaN: in no quadrant (as the masks of front_indices)
-        quadrant[i] = q
-        x = abs(ai)
-        qlo[q] = min(qlo[q], x)
-        qhi[q] = max(qhi[q], x)
-    lo = np.zeros(m)
-    scale = np.zeros(m)  # bins per unit of x
-    for q in range(4):
-        for k in range(first[q], first[q + 1]):
-            lo[k] = qlo[q] if signs[k, 0] > 0.0 else -qhi[q]
-            if qhi[q] > qlo[q]:
-                scale[k] = bins / (qhi[q] - qlo[q])
-    best = np.full((m, bins + 1), -np.inf)
-    best_x = np.full((m, bins + 1), -np.inf)
-    for i in range(n):
-        q = quadrant[i]
-        ax = abs(a[i])
-        fy = abs(f[i])
-        for k in range(first[q], first[q + 1]):
-            x = signs[k, 0] * ax
-            y = signs[k, 1] * fy
-            b = min(int((x - lo[k]) * scale[k]), bins)
-            if y > best[k, b] or (y == best[k, b] and x > best_x[k, b]):
-                best[k, b] = y
-                best_x[k, b] = x
-    above = np.full((m, bins + 1), -np.inf)
-    for k in range(m):
-        run = -np.inf
-        for b in range(bins, -1, -1):
-            above[k, b] = run
-            run = max(run, best[k, b])
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    f = np.ascontiguousarray(f, dtype=np.float64)
+    first = np.ascontiguousarray(first, dtype=np.int64)
+    signs = np.ascontiguousarray(signs, dtype=np.float64)
+    n, m, bins = a.shape[0], signs.shape[0], int(bins)
+    if a.ndim != 1 or f.shape != (n,):
+        raise ValueError("quadrant_candidates needs two 1-D arrays of one length")
+    if first.shape != (6,) or signs.shape != (m, 2) or not (0 <= first.min() and first.max() <= m < 63):
+        raise ValueError("quadrant_candidates needs first of 6 front indices and signs of (sx, sy) per front")
+    if not np.all(np.abs(signs[:, 0]) == 1.0) or bins < 0:
+        raise ValueError("quadrant_candidates needs x signs of +-1 and bins >= 0")
     index = np.empty(n, dtype=np.int64)
     bits = np.empty(n, dtype=np.int64)
-    count = 0
-    for i in range(n):
-        q = quadrant[i]
-        ax = abs(a[i])
-        fy = abs(f[i])
-        mask = 0
-        for k in range(first[q], first[q + 1]):
-            x = signs[k, 0] * ax
-            y = signs[k, 1] * fy
-            b = min(int((x - lo[k]) * scale[k]), bins)
-            if y >= above[k, b] and (x > best_x[k, b] or (x == best_x[k, b] and y == best[k, b])):
-                mask |= 1 << k
-        if mask:
-            index[count] = i
-            bits[count] = mask
-            count += 1
+    count = _LIB.em_quadrant_candidates(
+        native.ptr(a),
+        native.ptr(f),
+        n,
+        bins,
+        native.ptr(first, "int64"),
+        native.ptr(signs),
+        m,
+        native.ptr(index, "int64"),
+        native.ptr(bits, "int64"),
+    )
+    _failed(count)
     return index[:count].copy(), bits[:count].copy()

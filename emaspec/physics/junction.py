@@ -41,8 +41,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
 
+from emaspec import native
 from emaspec.physics.power_electronics import BOLTZMANN, CIPS08, CIPS_HEATING, LESIT
 
 MODELS = {"CIPS2008": 0, "LESIT": 1, "CoffinManson": 2}
@@ -91,118 +91,161 @@ class JunctionModel:
         return np.array([2.0, a, -n, 0.0, 0.0])
 
 
-@njit(cache=True, inline="always")
-def _life(c, swing, mean, low, t_on):  # pragma: no cover - compiled
-    """N_f [-] of one cycle by the model of ``c`` (JunctionModel.constants)."""
-    if swing <= 0.0:
-        return math.inf
-    if c[0] == 0.0:  # CIPS 2008: K dT^b1 exp(b2 / T_min) t_on^b3 (I^b4 V^b5 D^b6 in c[1])
-        return c[1] * swing ** c[2] * math.exp(c[3] / low) * min(t_on, _CIPS_MAX) ** c[4]
-    if c[0] == 1.0:  # LESIT: A dT^alpha exp(E_a / (k_B T_m))
-        return c[1] * swing ** c[2] * math.exp(c[3] / mean)
-    return c[1] * swing ** c[2]  # Coffin-Manson A dT^-n
+_LIB = native.load(
+    "junction",
+    {
+        "em_junction_life": (
+            native.F64,
+            (native.PTR, native.F64, native.F64, native.F64, native.F64, native.F64, native.PTR),
+        ),
+        "em_junction_push_last": (
+            native.I64,
+            (
+                native.F64,
+                native.F64,
+                native.PTR,
+                native.PTR,
+                native.I64,
+                native.PTR,
+                native.PTR,
+                native.F64,
+                native.PTR,
+                native.I64,
+                native.PTR,
+            ),
+        ),
+        "em_junction_feed": (
+            native.I64,
+            (
+                native.PTR,
+                native.PTR,
+                native.I64,
+                native.F64,
+                native.F64,
+                native.PTR,
+                native.PTR,
+                native.PTR,
+                native.PTR,
+                native.I64,
+                native.PTR,
+                native.F64,
+                native.PTR,
+                native.PTR,
+                native.I64,
+                native.PTR,
+                native.PTR,
+                native.I64,
+            ),
+        ),
+        "em_junction_closed": (
+            native.I64,
+            (
+                native.PTR,
+                native.PTR,
+                native.I64,
+                native.PTR,
+                native.F64,
+                native.PTR,
+                native.PTR,
+                native.I64,
+                native.PTR,
+                native.PTR,
+                native.I64,
+                native.PTR,
+            ),
+        ),
+    },
+)
 
 
-@njit(cache=True, inline="always")
-def _push(p, tp, sv, st, size, floor, c, out, k, state):  # pragma: no cover - compiled
-    """Push reversal (p, tp); count what the three-point rule closes (full cycles only: the starting
-    point is frozen, emaspec.physics.rainflow's ``hold``). Cycles go to out[:, k]; damage to the state."""
-    sv[size] = p
-    st[size] = tp
-    size += 1
-    while size - floor >= 3:
-        x1, x2, x3 = sv[size - 3], sv[size - 2], sv[size - 1]
-        y = abs(x2 - x1)
-        if abs(x3 - x2) < y:
-            break
-        if size - floor == 3:
-            floor += 1
-            continue
-        t_on = abs(st[size - 2] - st[size - 3])
-        mean = 0.5 * (x1 + x2)
-        low = min(x1, x2)
-        state[J_DAMAGE] += 1.0 / _life(c, y, mean, low, t_on)
-        out[0, k] = y
-        out[1, k] = mean
-        out[2, k] = t_on
-        out[3, k] = 1.0
-        k += 1
-        sv[size - 3] = x3
-        st[size - 3] = st[size - 1]
-        size -= 2
-    return size, floor, k
+def _counted(k: int) -> int:
+    """The kernel's count, or the error it stopped on (it never writes past the arrays it is given)."""
+    if k == -3:
+        raise ZeroDivisionError("division by zero")  # a cycle of no life: 1 / N_f, as Python's 1.0 / 0.0
+    if k < 0:
+        room = "stack" if k == -2 else "out array"
+        raise RuntimeError(f"junction: the {room} given to the kernel is too small for the cycles counted")
+    return k
 
 
-@njit(cache=True, nogil=True)
-def _feed(load, accel, k0, dt, m, res, decay, cells, c, sv, st, state, out):  # pragma: no cover - compiled
+def _constants(c) -> np.ndarray:
+    c = np.ascontiguousarray(c, dtype=np.float64)
+    if c.shape != (5,):
+        raise ValueError(f"the lifetime constants are 5 numbers (JunctionModel.constants), got {c.shape}")
+    return c
+
+
+def _rows(out: np.ndarray) -> int:
+    """The row stride of a cycles array out[4, k] (C-contiguous, row-major)."""
+    if out.ndim != 2 or out.shape[0] != 4:
+        raise ValueError(f"the cycles array is out[4, k], got {out.shape}")
+    return out.shape[1]
+
+
+def _feed(load, accel, k0, dt, m, res, decay, cells, c, sv, st, state, out) -> int:
     """Samples of the output load [N] and acceleration into the junction temperature and its count.
 
     m: per_load, per_accel, v0, r_on, switching, coolant. The losses of the record's sample k (k0 before
     this chunk) are held over [k dt, (k + 1) dt]; T_j at the step's end is the series' point then.
+    Cycles go to out[:, k] (their number is returned; room for state[J_SIZE] + load.size cycles), the
+    stack sv, st needs room for state[J_SIZE] + load.size + 1 points (C: emaspec/native/junction.c).
     """
-    k = 0
-    n = state[J_N]
-    x = state[J_X]
-    tx = state[J_T]
-    d = state[J_D]
-    size = int(state[J_SIZE])
-    floor = int(state[J_FLOOR])
-    tmax = state[J_TMAX]
-    tmin = state[J_TMIN]
-    for j in range(load.shape[0]):
-        i = m[0] * abs(load[j]) + m[1] * abs(accel[j])
-        p = m[2] * i + m[3] * i * i + m[4] * i
-        y = m[5]
-        for q in range(cells.shape[0]):
-            cells[q] = cells[q] * decay[q] + res[q] * p * (1.0 - decay[q])
-            y += cells[q]
-        ty = (k0 + j + 1.0) * dt
-        tmax = max(tmax, y)
-        tmin = min(tmin, y)
-        if n == 1.0:  # the first point (the rest point) is a reversal
-            size, floor, k = _push(x, tx, sv, st, size, floor, c, out, k, state)
-            d = y - x
-            x, tx = y, ty
-            n = 2.0
-            continue
-        if y != x:  # a plateau is no reversal: the candidate keeps its first sample's time
-            step = y - x
-            if d * step < 0.0:
-                size, floor, k = _push(x, tx, sv, st, size, floor, c, out, k, state)
-            x, tx, d = y, ty, step
-    state[J_N] = n
-    state[J_X] = x
-    state[J_T] = tx
-    state[J_D] = d
-    state[J_SIZE] = size
-    state[J_FLOOR] = floor
-    state[J_TMAX] = tmax
-    state[J_TMIN] = tmin
-    return k
+    cells_n = cells.shape[0]
+    if accel.shape[0] < load.shape[0] or res.shape[0] < cells_n or decay.shape[0] < cells_n or m.shape[0] != 6:
+        raise ValueError("junction: the kernel's arrays do not match (accel as load, res and decay as cells, m 6)")
+    return _counted(
+        _LIB.em_junction_feed(
+            native.ptr(load),
+            native.ptr(accel),
+            load.shape[0],
+            float(k0),
+            float(dt),
+            native.ptr(m),
+            native.ptr(res),
+            native.ptr(decay),
+            native.ptr(cells),
+            cells_n,
+            native.ptr(_constants(c)),
+            _CIPS_MAX,
+            native.ptr(sv),
+            native.ptr(st),
+            min(sv.shape[0], st.shape[0]),
+            native.ptr(state),
+            native.ptr(out),
+            _rows(out),
+        )
+    )
 
 
-@njit(cache=True, nogil=True)
-def _closed(values, times, c, state, out):  # pragma: no cover - compiled
+def _closed(values, times, c, state, out) -> tuple[int, np.ndarray, np.ndarray]:
     """Residue points (joined in order) as samples into an empty count: the cycles they close, the
-    rest frozen; the reversals taken again (a joint that is no reversal goes)."""
+    rest frozen; the reversals taken again (a joint that is no reversal goes).
+
+    Returns (cycles written to out[:, k], the stack's values, its times); C: emaspec/native/junction.c.
+    """
+    if times.shape[0] < values.shape[0]:
+        raise ValueError("junction: a residue has a time for each value")
     sv = np.empty(values.shape[0] + 2)
     st = np.empty(values.shape[0] + 2)
-    k, size, floor = 0, 0, 0
-    x, tx, d = values[0], times[0], 0.0
-    first = True
-    for j in range(1, values.shape[0]):
-        y = values[j]
-        if y == x:
-            continue
-        step = y - x
-        if first:
-            size, floor, k = _push(x, tx, sv, st, size, floor, c, out, k, state)
-            first = False
-        elif d * step < 0.0:
-            size, floor, k = _push(x, tx, sv, st, size, floor, c, out, k, state)
-        x, tx, d = y, times[j], step
-    size, floor, k = _push(x, tx, sv, st, size, floor, c, out, k, state)
-    return k, sv[:size].copy(), st[:size].copy()
+    size = np.zeros(1, dtype=np.int64)
+    k = _counted(
+        _LIB.em_junction_closed(
+            native.ptr(values),
+            native.ptr(times),
+            values.shape[0],
+            native.ptr(_constants(c)),
+            _CIPS_MAX,
+            native.ptr(state),
+            native.ptr(out),
+            _rows(out),
+            native.ptr(sv),
+            native.ptr(st),
+            sv.shape[0],
+            native.ptr(size, "int64"),
+        )
+    )
+    n = int(size[0])
+    return k, sv[:n].copy(), st[:n].copy()
 
 
 @dataclass(eq=False)
@@ -250,7 +293,7 @@ class JunctionCount:
             self._sv, self._st = sv, st
         tau = np.array(m.time_constants)
         coeffs = np.array([m.per_load, m.per_accel, m.v0, m.r_on, m.switching, m.coolant])
-        out = np.empty((4, load.size + 2))
+        out = np.empty((4, need))  # a push can close cycles of the points already on the stack too
         k = _feed(
             load,
             accel,
@@ -276,8 +319,8 @@ class JunctionCount:
             return
         s = self._state
         if s is not None:
-            out = np.empty((4, 4))
             size, floor = int(s[J_SIZE]), int(s[J_FLOOR])
+            out = np.empty((4, size + 2))  # the last point can close cycles of every point on the stack
             c = self.model.constants()
             size, floor, k = _push_last(s[J_X], s[J_T], self._sv, self._st, size, floor, c, out, s)
             self._bin(out[:, :k])
@@ -405,8 +448,17 @@ class JunctionCount:
 
 
 def life(c, swing: float, mean: float, low: float, t_on: float) -> float:
-    """N_f [-] of one cycle (the kernel's formula, in Python): dT_j, T_j,mean, T_j,min [K], t_on [s]."""
-    return float(_life(np.asarray(c, dtype=float), swing, mean, low, t_on))
+    """N_f [-] of one cycle by the model of ``c`` (JunctionModel.constants): dT_j, T_j,mean, T_j,min [K], t_on [s].
+
+    The kernels' formula (C: emaspec/native/junction.c): CIPS 2008 K dT^b1 exp(b2 / T_min) t_on^b3
+    (I^b4 V^b5 D^b6 in c[1], t_on held at CIPS_HEATING's upper edge), LESIT A dT^alpha exp(E_a / (k_B T_m)),
+    Coffin-Manson A dT^-n; infinite for no swing.
+    """
+    zero = np.zeros(1, dtype=np.int64)
+    n_f = _LIB.em_junction_life(native.ptr(_constants(c)), swing, mean, low, t_on, _CIPS_MAX, native.ptr(zero, "int64"))
+    if zero[0]:
+        raise ZeroDivisionError("division by zero")  # a zero temperature in the model's exp(E / T)
+    return float(n_f)
 
 
 def _compressed(values: np.ndarray, times: np.ndarray, c) -> tuple[tuple[np.ndarray, np.ndarray], np.ndarray]:
@@ -436,7 +488,25 @@ def _damage(cycles: np.ndarray, c) -> float:
     return total
 
 
-@njit(cache=True)
-def _push_last(p, tp, sv, st, size, floor, c, out, state):  # pragma: no cover - compiled
-    """The record's last point pushed as a reversal (JunctionCount.finish)."""
-    return _push(p, tp, sv, st, size, floor, c, out, 0, state)
+def _push_last(p, tp, sv, st, size, floor, c, out, state) -> tuple[int, int, int]:
+    """The record's last point pushed as a reversal (JunctionCount.finish): (size, floor, cycles written).
+
+    Cycles go to out[:, k] (room for size + 2); C: emaspec/native/junction.c.
+    """
+    size_floor = np.array([size, floor], dtype=np.int64)
+    k = _counted(
+        _LIB.em_junction_push_last(
+            float(p),
+            float(tp),
+            native.ptr(sv),
+            native.ptr(st),
+            min(sv.shape[0], st.shape[0]),
+            native.ptr(size_floor, "int64"),
+            native.ptr(_constants(c)),
+            _CIPS_MAX,
+            native.ptr(out),
+            _rows(out),
+            native.ptr(state),
+        )
+    )
+    return int(size_floor[0]), int(size_floor[1]), k

@@ -69,7 +69,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
+
+from emaspec import native
 
 BINS = 32  # range bins, and mean bins (centred on zero), by default
 MAX_BINS = 1024  # a stated number of bins: at most this (a matrix of 1024 x 1024 cells, 8 MB)
@@ -81,104 +82,82 @@ S_N, S_FIRST, S_X, S_D, S_SIZE, S_FLOOR = 0, 1, 2, 3, 4, 5
 STATE_SIZE = 6
 
 
-@njit(cache=True, inline="always")
-def _push(p, stack, size, floor, hold, out_r, out_m, out_c, k):  # pragma: no cover - compiled
-    """Push reversal p on the stack of ``size`` points (``floor`` of them frozen) and count what the
-    standard's three-point rule counts; with ``hold``, its step 5 freezes the starting point instead
-    of counting the half cycle (module docstring). Returns the new size, floor and cycles written."""
-    stack[size] = p
-    size += 1
-    while size - floor >= 3:
-        x1 = stack[size - 3]
-        x2 = stack[size - 2]
-        x3 = stack[size - 1]
-        big_y = abs(x2 - x1)
-        if abs(x3 - x2) < big_y:
-            break
-        if size - floor == 3:
-            if hold:
-                floor += 1  # Y holds the starting point: kept for the next flight's points
-                continue
-            out_r[k] = big_y
-            out_m[k] = 0.5 * (x1 + x2)
-            out_c[k] = 0.5
-            stack[0] = x2
-            stack[1] = x3
-            size = 2
-        else:
-            out_r[k] = big_y
-            out_m[k] = 0.5 * (x1 + x2)
-            out_c[k] = 1.0
-            stack[size - 3] = x3
-            size -= 2
-        k += 1
-    return size, floor, k
+_LIB = native.load(
+    "rainflow",
+    {
+        "em_rainflow_feed": (
+            native.I64,
+            (
+                native.PTR,
+                native.I64,
+                native.PTR,
+                native.I64,
+                native.PTR,
+                native.I64,
+                native.PTR,
+                native.PTR,
+                native.PTR,
+                native.I64,
+            ),
+        ),
+        "em_rainflow_finish": (
+            native.I64,
+            (native.PTR, native.I64, native.PTR, native.I64, native.PTR, native.PTR, native.PTR, native.I64),
+        ),
+    },
+)
 
 
-@njit(cache=True, nogil=True)
-def _feed(values, stack, state, hold, out_r, out_m, out_c):  # pragma: no cover - compiled
+def _counted(k: int) -> int:
+    """The kernel's count, or the error it stopped on (it never writes past the arrays it is given)."""
+    if k < 0:
+        room = "stack" if k == -2 else "out arrays"
+        raise RuntimeError(f"rainflow: the {room} given to the kernel are too small for the cycles counted")
+    return k
+
+
+def _feed(values, stack, state, hold, out_r, out_m, out_c) -> int:
     """Samples into the count; the cycles counted go to out_* (their number is returned).
 
     The state is read into locals once and written back at the end (kept in registers, the
-    loop costs a few ns a sample; through the array it cost 30).
+    loop costs a few ns a sample; through the array it cost 30). Each reversal is pushed by the
+    standard's three-point rule; with ``hold``, its step 5 freezes the starting point instead of
+    counting the half cycle (module docstring). The stack needs room for state[S_SIZE] +
+    values.size + 1 points, out_* for state[S_SIZE] + values.size cycles (C: emaspec/native/rainflow.c).
     """
-    k = 0
-    n = state[S_N]
-    x = state[S_X]
-    d = state[S_D]
-    size = int(state[S_SIZE])
-    floor = int(state[S_FLOOR])
-    i = 0
-    if n == 0.0 and values.shape[0] > 0:
-        state[S_FIRST] = values[0]
-        n = 1.0
-        i = 1
-    if n == 1.0 and i < values.shape[0]:
-        # the first sample is a reversal; the direction is that of the first step
-        y = values[i]
-        x = y
-        d = y - state[S_FIRST]
-        size, floor, k = _push(state[S_FIRST], stack, size, floor, hold, out_r, out_m, out_c, k)
-        n = 2.0
-        i += 1
-    for j in range(i, values.shape[0]):
-        y = values[j]
-        if y != x:
-            step = y - x
-            if d * step < 0.0:
-                size, floor, k = _push(x, stack, size, floor, hold, out_r, out_m, out_c, k)
-            x = y
-            d = step
-    n += values.shape[0] - i
-    state[S_N] = n
-    state[S_X] = x
-    state[S_D] = d
-    state[S_SIZE] = size
-    state[S_FLOOR] = floor
-    return k
+    return _counted(
+        _LIB.em_rainflow_feed(
+            native.ptr(values),
+            values.shape[0],
+            native.ptr(stack),
+            stack.shape[0],
+            native.ptr(state),
+            int(bool(hold)),
+            native.ptr(out_r),
+            native.ptr(out_m),
+            native.ptr(out_c),
+            min(out_r.shape[0], out_m.shape[0], out_c.shape[0]),
+        )
+    )
 
 
-@njit(cache=True, nogil=True)
-def _finish(stack, state, hold, out_r, out_m, out_c):  # pragma: no cover - compiled
-    """The last sample as a reversal; then, unless ``hold``, every range left as a half cycle."""
-    k = 0
-    size = int(state[S_SIZE])
-    floor = int(state[S_FLOOR])
-    if state[S_N] >= 2.0:
-        size, floor, k = _push(state[S_X], stack, size, floor, hold, out_r, out_m, out_c, k)
-    elif state[S_N] == 1.0:  # one sample: its residue is that point (the next record's joint)
-        size, floor, k = _push(state[S_FIRST], stack, size, floor, hold, out_r, out_m, out_c, k)
-    state[S_FLOOR] = floor
-    if hold:
-        state[S_SIZE] = size
-        return k
-    for i in range(size - 1):
-        out_r[k] = abs(stack[i] - stack[i + 1])
-        out_m[k] = 0.5 * (stack[i] + stack[i + 1])
-        out_c[k] = 0.5
-        k += 1
-    state[S_SIZE] = min(size, 1)
-    return k
+def _finish(stack, state, hold, out_r, out_m, out_c) -> int:
+    """The last sample as a reversal; then, unless ``hold``, every range left as a half cycle.
+
+    out_* need room for state[S_SIZE] + 2 cycles (C: emaspec/native/rainflow.c).
+    """
+    return _counted(
+        _LIB.em_rainflow_finish(
+            native.ptr(stack),
+            stack.shape[0],
+            native.ptr(state),
+            int(bool(hold)),
+            native.ptr(out_r),
+            native.ptr(out_m),
+            native.ptr(out_c),
+            min(out_r.shape[0], out_m.shape[0], out_c.shape[0]),
+        )
+    )
 
 
 def _exponent(largest_range: float, largest_mean: float, bins: int = BINS) -> int:
@@ -298,7 +277,8 @@ class Rainflow:
             grown = np.empty(max(need, 2 * self._stack.size))
             grown[:size] = self._stack[:size]
             self._stack = grown
-        out = (np.empty(values.size), np.empty(values.size), np.empty(values.size))
+        # a push can close cycles of the points already on the stack too: room for all of them
+        out = (np.empty(need), np.empty(need), np.empty(need))
         k = _feed(values, self._stack, self._state, True, *out)
         self._bin(*(o[:k] for o in out))
 

@@ -1,4 +1,4 @@
-"""The saturated second-order model (paper fig 7) as compiled kernels (numba).
+"""The saturated second-order model (paper fig 7) as compiled kernels (C, emaspec.native).
 
 - ``ProfileFilter``: a sampled demand filtered chunk by chunk, to adapt recorded profiles
   to the spec's dynamics (paper 4.1.2, 4.2.1: "the position profile has to be filtered by
@@ -16,9 +16,10 @@ where the kernel would give the same; a sine's demand is computed once per frequ
 
 The loop structure is that of emaspec.physics.saturated (position loop limited to +-V,
 speed loop to +-A); the step and sine kernels are its RK4 step for step (the tests compare
-them). The kernels are compiled by numba (cached on disk, so only the first run ever pays
-the compile); this module is imported by the reduction and by ``check --deep``, never by
-the fast ``emaspec check``.
+them). The kernels are C (emaspec/native/saturated.c, compiled when the package is installed
+and called through ctypes, which releases the GIL for each call: see emaspec.native), the
+arithmetic of the former numba kernels to the last bit; this module is imported by the
+reduction and by ``check --deep``, never by the fast ``emaspec check``.
 
 The state (x, v) carries across chunks: filtering a record in one piece or in chunks
 gives the same samples to the last bit.
@@ -26,76 +27,73 @@ gives the same samples to the last bit.
 
 from __future__ import annotations
 
+import ctypes
 import math
+import struct
 
 import numpy as np
-from numba import njit
+
+from emaspec import native
+
+_F64, _I64, _PTR = native.F64, native.I64, native.PTR
+_LIB = native.load(
+    "saturated",
+    {
+        "em_run": (None, (_PTR, _I64, *(_F64,) * 4, _I64, *(_F64,) * 4, *(_PTR,) * 4)),
+        "em_step": (_I64, (_F64, _F64, _F64, _I64, *(_F64,) * 7, _I64, _PTR)),
+        "em_sine": (None, (_F64, _F64, _I64, _I64, *(_F64,) * 7, _PTR, _I64, _PTR)),
+    },
+)
+# bound once: _step and _sine are called thousands of times a verification
+_em_run, _em_step, _em_sine = _LIB.em_run, _LIB.em_step, _LIB.em_sine
+_F2 = ctypes.c_double * 2
+# what em_step and em_sine write, unpacked into _step's and _sine's tuples in one call
+_STEP_OUT, _SINE_OUT = ctypes.c_int64 * 12, ctypes.c_double * 4
+_step_out = struct.Struct("=q3d3q5d").unpack_from  # last_out, e0, e1, peak, n, saturated, proven, then the trace
+_sine_out = struct.Struct("=4d").unpack_from
+
+# The RK4 step of the kernels (rk4 in emaspec/native/saturated.c, inlined into each):
+# one classical RK4 step of length h [s] from (x, v), the demand d0, dm, d4 at its start, middle, end.
+#
+# The loop of emaspec.physics.saturated: v_ref = kp (x* - x) limited to +-vm, a = kv (v_ref - v)
+# limited to +-am. It gives (x, v, the largest |v_ref| and the largest |a| asked at a stage before
+# the limits: a limit was reached where one is above its limit). The saturations are written
+# out inline (no call, no branch on a flag): this is the hot loop of the filter and of the
+# verification, and the filter, which ignores the two peaks, compiles them away.
 
 
-@njit(cache=True, inline="always")
-def _rk4(x, v, d0, dm, d4, h, kp, kv, vm, am):  # pragma: no cover - compiled
-    """One classical RK4 step of length h [s] from (x, v), the demand d0, dm, d4 at its start, middle, end.
+def _run(demand, prev, x, v, dt, sub, kp, kv, vm, am, out_x, out_v, out_a):
+    """The filter over ``demand`` (C em_run): RK4 in ``sub`` substeps of each sample step dt [s].
 
-    The loop of emaspec.physics.saturated: v_ref = kp (x* - x) limited to +-vm, a = kv (v_ref - v)
-    limited to +-am. Returns (x, v, the largest |v_ref| and the largest |a| asked at a stage before
-    the limits: a limit was reached where one is above its limit). The saturations are written
-    out inline (no call, no branch on a flag): this is the hot loop of the filter and of the
-    verification, and the filter, which ignores the two peaks, compiles them away.
+    The demand is linear between samples, from ``prev`` (the sample before the first) on;
+    (x, v) the state at the start. Writes the position, speed and the acceleration the loop
+    asks at each sample into out_x, out_v, out_a (C-contiguous float64, at least as long as
+    the demand); returns the final (x, v).
     """
-    h2 = h / 2.0
-    h6 = h / 6.0
-    r = kp * (d0 - x)
-    ask_v = abs(r)
-    r = vm if r > vm else (-vm if r < -vm else r)
-    a1 = kv * (r - v)
-    ask_a = abs(a1)
-    a1 = am if a1 > am else (-am if a1 < -am else a1)
-    v2 = v + h2 * a1
-    r = kp * (dm - x - h2 * v)
-    ask_v = max(ask_v, abs(r))
-    r = vm if r > vm else (-vm if r < -vm else r)
-    a2 = kv * (r - v2)
-    ask_a = max(ask_a, abs(a2))
-    a2 = am if a2 > am else (-am if a2 < -am else a2)
-    v3 = v + h2 * a2
-    r = kp * (dm - x - h2 * v2)
-    ask_v = max(ask_v, abs(r))
-    r = vm if r > vm else (-vm if r < -vm else r)
-    a3 = kv * (r - v3)
-    ask_a = max(ask_a, abs(a3))
-    a3 = am if a3 > am else (-am if a3 < -am else a3)
-    v4 = v + h * a3
-    r = kp * (d4 - x - h * v3)
-    ask_v = max(ask_v, abs(r))
-    r = vm if r > vm else (-vm if r < -vm else r)
-    a4 = kv * (r - v4)
-    ask_a = max(ask_a, abs(a4))
-    a4 = am if a4 > am else (-am if a4 < -am else a4)
-    return x + h6 * (v + 2.0 * v2 + 2.0 * v3 + v4), v + h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4), ask_v, ask_a
-
-
-@njit(cache=True, fastmath=False, nogil=True)
-def _run(demand, prev, x, v, dt, sub, kp, kv, vm, am, out_x, out_v, out_a):  # pragma: no cover - compiled
-    h = dt / sub
-    d_prev = prev
-    for i in range(demand.shape[0]):
-        d_next = demand[i]
-        for s in range(sub):
-            # the demand is linear over the sample interval: its value at the substep's start, middle, end
-            d0 = d_prev + (d_next - d_prev) * (s / sub)
-            dm = d_prev + (d_next - d_prev) * ((s + 0.5) / sub)
-            d4 = d_prev + (d_next - d_prev) * ((s + 1.0) / sub)
-            x, v, _, _ = _rk4(x, v, d0, dm, d4, h, kp, kv, vm, am)
-        # the acceleration the loop asks at the new state, for the analyses
-        r = kp * (d_next - x)
-        r = vm if r > vm else (-vm if r < -vm else r)
-        a = kv * (r - v)
-        a = am if a > am else (-am if a < -am else a)
-        out_x[i] = x
-        out_v[i] = v
-        out_a[i] = a
-        d_prev = d_next
-    return x, v
+    n = demand.shape[0]
+    if out_x.shape[0] < n or out_v.shape[0] < n or out_a.shape[0] < n:
+        raise ValueError(f"the filter's outputs are shorter than its {n} demand samples")
+    if sub == 0:
+        raise ZeroDivisionError("division by zero")  # as the numba kernel did (dt / sub)
+    state = _F2()
+    _em_run(
+        native.ptr(demand),
+        n,
+        prev,
+        x,
+        v,
+        dt,
+        sub,
+        kp,
+        kv,
+        vm,
+        am,
+        native.ptr(out_x),
+        native.ptr(out_v),
+        native.ptr(out_a),
+        state,
+    )
+    return state[0], state[1]
 
 
 MAX_WN_H = 0.2  # RK4 substep: wn*h at most 0.2 (as the time-domain verification)
@@ -162,8 +160,7 @@ def simulate_step(loop, x_from: float, x_to: float, duration: float, dt: float) 
     return out[0]
 
 
-@njit(cache=True, fastmath=False, nogil=True)
-def _step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit, stop_on_fail):  # pragma: no cover
+def _step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit, stop_on_fail):
     """RK4 of a held step from rest; returns (last_out, e0, e1, peak, n, saturated, proven) and a trace.
 
     last_out: the last sample index outside the 5 % band (-1: none), e0 and e1 the band
@@ -188,52 +185,10 @@ def _step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit,
     (the stop's limit-free part; inf: none); r_all the same over every sample simulated;
     r_end the r at the last one.
     """
-    size = x_to - x_from
-    band = 0.05 * abs(size)
-    x = x_from
-    v = 0.0
-    last_out = 0 if abs(x - x_to) > band else -1
-    e0 = abs(x - x_to) - band
-    e1 = 0.0
-    peak = 0.0
-    saturated = 0
-    peak_v = 0.0
-    peak_a = 0.0
-    r_least = math.inf
-    r_before = math.inf
-    reach = math.inf
-    for i in range(1, n_max + 1):
-        x, v, ask_v, ask_a = _rk4(x, v, x_to, x_to, x_to, dt, kp, kv, vm, am)
-        peak_v = max(peak_v, ask_v)
-        peak_a = max(peak_a, ask_a)
-        change = False
-        if ask_v > vm or ask_a > am:
-            saturated = 1
-            change = True
-        err = x - x_to
-        dist = abs(err) - band
-        if last_out == i - 1:
-            e1 = dist
-            change = True
-        if dist > 0.0:
-            last_out = i
-            e0 = dist
-            change = True
-        q = err / size
-        if q > peak:
-            peak = q
-            change = True
-        if change:
-            r_before = r_least
-        reach = math.sqrt(err * err + (v / wn) ** 2) * (1.0 + 1e-9)
-        if reach < band and reach <= max(peak, 1e-9) * abs(size):
-            r_least = min(r_least, reach)
-            if kp * reach <= vm and kv * (kp + wn) * reach <= am:
-                return last_out, e0, e1, peak, i, saturated, 1, peak_v, peak_a, r_before, r_least, reach
-        if stop_on_fail and last_out == i and i * dt > t_limit + dt:
-            if overshoot_limit < 0.0 or peak > overshoot_limit + 1e-6:
-                return last_out, e0, e1, peak, i, saturated, 0, peak_v, peak_a, r_before, r_least, reach
-    return last_out, e0, e1, peak, n_max, saturated, 0, peak_v, peak_a, r_before, r_least, reach
+    out = _STEP_OUT()
+    if _em_step(x_from, x_to, dt, n_max, wn, kp, kv, vm, am, t_limit, overshoot_limit, stop_on_fail, out):
+        raise ZeroDivisionError("division by zero")  # as the numba kernel did: a step of size 0, or wn 0
+    return _step_out(out)
 
 
 def _reuse(run, n_max: int, kp: float, kva: float, vm: float, am: float):
@@ -358,8 +313,7 @@ def step_response(
     return answer
 
 
-@njit(cache=True, fastmath=False, nogil=True)
-def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am, table, mode):  # pragma: no cover - compiled
+def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am, table, mode):
     """RK4 under amplitude*sin(omega t) from (x, v) over n steps; first-harmonic sums over the last n_avg.
 
     The demand's sines, which depend neither on the state nor on the limits, at t_i = i dt [s]:
@@ -369,45 +323,11 @@ def _sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am, table, mode):  #
     expressions computed them). Returns the sums and the largest |v_ref| and |a| asked at a
     stage before the limits (a limit was reached where one is above its limit).
     """
-    start = n - n_avg
-    s = 0.0
-    c = 0.0
-    peak_v = 0.0
-    peak_a = 0.0
-    for i in range(n + 1):
-        if i >= start:
-            w = 0.5 if (i == start or i == n) else 1.0
-            if mode == 2:
-                sin_t = table[i, 0]
-                cos_t = table[i, 3]
-            else:
-                t = i * dt
-                sin_t = math.sin(omega * t)
-                cos_t = math.cos(omega * t)
-                if mode == 1:
-                    table[i, 0] = sin_t
-                    table[i, 3] = cos_t
-            s += w * x * sin_t
-            c += w * x * cos_t
-        if i == n:
-            break
-        if mode == 2:
-            s1 = table[i, 0]
-            sm = table[i, 1]
-            s4 = table[i, 2]
-        else:
-            t = i * dt
-            s1 = math.sin(omega * t)
-            sm = math.sin(omega * (t + dt / 2.0))
-            s4 = math.sin(omega * (t + dt))
-            if mode == 1:
-                table[i, 0] = s1
-                table[i, 1] = sm
-                table[i, 2] = s4
-        x, v, ask_v, ask_a = _rk4(x, v, amplitude * s1, amplitude * sm, amplitude * s4, dt, kp, kv, vm, am)
-        peak_v = max(peak_v, ask_v)
-        peak_a = max(peak_a, ask_a)
-    return s, c, peak_v, peak_a
+    if mode and (table.ndim != 2 or table.shape[0] <= n or table.shape[1] != 4):
+        raise ValueError(f"the sine table must be ({n + 1}, 4), got {table.shape}")
+    out = _SINE_OUT()
+    _em_sine(amplitude, omega, n, n_avg, dt, x, v, kp, kv, vm, am, native.ptr(table), mode, out)
+    return _sine_out(out)
 
 
 SINE_TABLE_BYTES = 64 * 2**20  # the demand sines one memo keeps, all frequencies together [byte]

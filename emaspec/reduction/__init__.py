@@ -34,7 +34,7 @@ if TYPE_CHECKING:
     from emaspec.spec.model import ProfileRef, Spec
 
 # The stages are imported where they are used, not with this package: the accumulation
-# imports numba and the compiled kernels, the document the reduced document's models, the
+# loads the compiled kernels (emaspec.native), the document the reduced document's models, the
 # readers pyarrow (benchmarks/cold_start.py: what `emaspec reduce` imports before it reads;
 # tests/reduction/test_cold_imports.py holds the list).
 CHUNK_ROWS = 120_000  # emaspec.profile.readers.base.CHUNK_ROWS (tests/reduction/test_cold_imports.py: equal)

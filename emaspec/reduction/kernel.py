@@ -1,8 +1,10 @@
-"""The fused per-sample pass of the reduction (numba): one loop a chunk over what the stages need.
+"""The fused per-sample pass of the reduction: one loop a chunk over what the stages need, in C.
+
+The C is emaspec/native/reduction.c, compiled when the package is installed (emaspec.native).
 
 The numpy stages each made their own passes over a chunk (contact loads and damage rates
-twice, time and stroke binning twice, phase masks, extremes, square-load blocks): the
-loop below makes one. For each sample i of a chunk, after the carried last sample of the
+twice, time and stroke binning twice, phase masks, extremes, square-load blocks): the C
+loop makes one. For each sample i of a chunk, after the carried last sample of the
 previous chunk:
 
 - the damage rates r[L, s] = F_s^j_L |V|^k_L of both laws L (rolling fatigue, wear) on both
@@ -26,14 +28,18 @@ lam = dL/dbeta = (b_x d_y - b_y d_x) / L, dlam/dbeta = (R^2 - d.B - lam^2) / L
 (emaspec.physics.kinematics gives the same by angles). The state is carried across chunks,
 so results do not depend on the chunk size (up to the rounding order of the sums); the
 tests compare every figure with the numpy implementations of emaspec.physics.
+
+The functions below are thin wrappers: they check the arrays' layouts and call the C through
+ctypes (the GIL released for the call: the reduction calls them from threads). The small
+integer exponents of the damage laws (1 to 4) are multiplications, any other a libm ``pow``;
+a division by zero raises ZeroDivisionError, as the numba kernels these replace did.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
-from numba import njit
+
+from emaspec import native
 
 UNLOADED_SHARE = 2.0**-1.5  # emaspec.physics.fatigue.UNLOADED_SHARE: the relieved side loses 0.354 |F|
 
@@ -47,6 +53,22 @@ CARRY_SIZE = C_R + ROWS
 # extremes: value, time, position, phase code of |F|, |V|, |a|; then stroke min, max
 E_F, E_V, E_A, E_XMIN, E_XMAX = 0, 4, 8, 12, 13
 EXTREMES_SIZE = 14
+
+_P, _I, _F = native.PTR, native.I64, native.F64
+_LIB = native.load(
+    "reduction",
+    {
+        # t, x, v, a, f, code, n, t_first, laws, time_edges, n, stroke_edges, n, carry, total,
+        # by_time, columns, by_stroke, columns, phase_time, phase_damage, phase_max, phases, extremes, heat, blocks
+        "em_accumulate": (
+            _I,
+            (_P, _P, _P, _P, _P, _P, _I, _F, _P, _P, _I, _P, _I, _P, _P, _P, _I, _P, _I, _P, _P, _P, _I, _P, _P, _P),
+        ),
+        "em_three_bar": (_I, (_P, _P, _P, _P, _I, _F, _F, _F, _F, _F, _P, _P, _P, _P)),
+        "em_change_sums": (None, (_P, _P, _P, _P, _I, _P)),
+    },
+)
+_ZERO_DIVISION = -1  # what a kernel returns where numba raised ZeroDivisionError
 
 
 def new_carry() -> np.ndarray:
@@ -62,58 +84,20 @@ def new_extremes() -> np.ndarray:
     return e
 
 
-@njit(cache=True, inline="always")
-def _power(x, p):  # pragma: no cover - compiled
-    # the paper's small integer exponents by multiplication, as emaspec.physics.fatigue._power
-    if p == 1.0:
-        return x
-    if p == 2.0:
-        return x * x
-    if p == 3.0:
-        return x * x * x
-    if p == 4.0:
-        return x * x * x * x
-    return x**p
+def _inputs(n: int, *arrays, dtype=np.float64) -> list[np.ndarray]:
+    """Arrays a kernel reads: C-contiguous ``dtype`` (copied only if not), each of ``n`` samples."""
+    out = [np.ascontiguousarray(v, dtype=dtype) for v in arrays]
+    if any(v.shape != (n,) for v in out):
+        raise ValueError(f"a kernel needs arrays of {n} samples, got {[v.shape for v in out]}")
+    return out
 
 
-@njit(cache=True, inline="always")
-def _bin(c, edges):  # pragma: no cover - compiled
-    """Shifted bin of c: 0 below edges[0], m for edges[m-1] <= c < edges[m], n+1 above; the last edge in bin n."""
-    n = edges.shape[0] - 1
-    if c < edges[0]:
-        return 0
-    if c >= edges[n]:
-        return n if c == edges[n] else n + 1
-    width = (edges[n] - edges[0]) / n
-    k = int((c - edges[0]) / width)  # uniform edges: the right bin, give or take rounding
-    if k > n - 1:
-        k = n - 1
-    while k > 0 and c < edges[k]:
-        k -= 1
-    while k < n - 1 and c >= edges[k + 1]:
-        k += 1
-    return k + 1
+def _shape(array: np.ndarray, shape: tuple[int, ...], name: str) -> None:
+    if array.shape != shape:
+        raise ValueError(f"{name} of shape {shape} expected, got {array.shape}")
 
 
-@njit(cache=True, inline="always")
-def _split(out, row, ca, cb, ba, bb, edges, hdt, ra, rb, whole):  # pragma: no cover - compiled
-    """An interval from coordinate ca (bin ba) to cb (bin bb != ba), split exactly at the edges it crosses."""
-    step = 1 if bb > ba else -1
-    left = ba
-    for _ in range(abs(bb - ba)):
-        entered = left + step
-        edge = edges[left] if step > 0 else edges[entered]  # shifted bin m spans [edges[m-1], edges[m]]
-        lam = (edge - ca) / (cb - ca)
-        lam = 0.0 if lam < 0.0 else (1.0 if lam > 1.0 else lam)  # rounding only
-        g = hdt * lam * (2.0 * ra + lam * (rb - ra))
-        out[row, left] += g
-        out[row, entered] -= g
-        left = entered
-    out[row, bb] += whole
-
-
-@njit(cache=True, nogil=True)
-def accumulate(  # pragma: no cover - compiled
+def accumulate(
     t,
     x,
     v,
@@ -147,156 +131,91 @@ def accumulate(  # pragma: no cover - compiled
     above; heat [per_block, partial_sum, partial_n, sum_sq, samples]: the trapezoids of F^2
     over the current block's intervals (in units of the sampling step), their count, and the
     plain sums; blocks receives the means of the completed thermal blocks [N^2].
+    Every array after stroke_edges is updated in place (C-contiguous float64).
     """
-    preload = laws[0]
-    n = t.shape[0]
+    n = np.shape(t)[0]
+    t, x, v, a, f = _inputs(n, t, x, v, a, f)
+    (code,) = _inputs(n, code, dtype=np.int64)
+    laws = np.ascontiguousarray(laws, dtype=np.float64)
+    time_edges = np.ascontiguousarray(time_edges, dtype=np.float64)
+    stroke_edges = np.ascontiguousarray(stroke_edges, dtype=np.float64)
+    phases = phase_time.shape[0]
+    if (
+        laws.shape != (5,)
+        or time_edges.ndim != 1
+        or stroke_edges.ndim != 1
+        or not (time_edges.size and stroke_edges.size)
+    ):
+        raise ValueError("laws of 5 numbers and non-empty 1-D bin edges expected")
+    _shape(carry, (CARRY_SIZE,), "carry")
+    _shape(total, (ROWS,), "total")
+    _shape(by_time, (BINNED, time_edges.size + 1), "by_time")
+    _shape(by_stroke, (BINNED, stroke_edges.size + 1), "by_stroke")
+    _shape(phase_damage, (ROWS, phases), "phase_damage")
+    _shape(phase_max, (3, phases), "phase_max")
+    _shape(extremes, (EXTREMES_SIZE,), "extremes")
+    _shape(heat, (5,), "heat")
     per_block = int(heat[0])
-    nb = 0
-    r = np.empty(ROWS)
-    for i in range(n):
-        fi = f[i]
-        vi = v[i]
-        ai = a[i]
-        xi = x[i]
-        ti = t[i] - t_first
-        ci = code[i]
-        # contact loads and damage rates
-        af = abs(fi)
-        relieved = af * (-UNLOADED_SHARE) + preload
-        if relieved < 0.0:
-            relieved = 0.0
-        plus = fi if fi > 0.0 else 0.0
-        minus = plus - fi
-        plus += relieved
-        minus += relieved
-        av = abs(vi)
-        for law in range(2):
-            j = laws[1 + 2 * law]
-            k = laws[2 + 2 * law]
-            rp = _power(plus, j)
-            rm = _power(minus, j)
-            if k != 0.0:
-                s = _power(av, k)
-                rp *= s
-                rm *= s
-            r[2 * law] = rp
-            r[2 * law + 1] = rm
-        r[R_CUBE] = af * af * af * av
-        r[R_SPEED] = av
-        # the interval from the previous sample
-        bt = _bin(ti, time_edges)
-        bs = _bin(xi, stroke_edges)
-        if carry[C_HAS] != 0.0:
-            t0 = carry[C_T]
-            x0 = carry[C_X]
-            dt = ti - t0
-            hdt = 0.5 * dt
-            bt0 = _bin(t0, time_edges)
-            bs0 = _bin(x0, stroke_edges)
-            c0 = int(carry[C_CODE])
-            if c0 >= 0:
-                phase_time[c0] += dt
-            for row in range(ROWS):
-                ra = carry[C_R + row]
-                rb = r[row]
-                c = (ra + rb) * hdt
-                total[row] += c
-                if c0 >= 0:
-                    phase_damage[row, c0] += c
-                if row >= BINNED:
-                    continue
-                if bt == bt0:
-                    by_time[row, bt] += c
-                else:
-                    _split(by_time, row, t0, ti, bt0, bt, time_edges, hdt, ra, rb, c)
-                if bs == bs0:
-                    by_stroke[row, bs] += c
-                else:
-                    _split(by_stroke, row, x0, xi, bs0, bs, stroke_edges, hdt, ra, rb, c)
-        sq = fi * fi
-        if carry[C_HAS] != 0.0:
-            # square-load blocks: the trapezoid of the interval ending here, in sampling steps
-            heat[1] += 0.5 * (carry[C_F2] + sq)
-            heat[2] += 1.0
-            if heat[2] == per_block:
-                blocks[nb] = heat[1] / per_block
-                nb += 1
-                heat[1] = 0.0
-                heat[2] = 0.0
-        carry[C_HAS] = 1.0
-        carry[C_T] = ti
-        carry[C_X] = xi
-        for row in range(ROWS):
-            carry[C_R + row] = r[row]
-        carry[C_CODE] = ci
-        carry[C_F2] = sq
-        # extremes (the first of equal maxima) and per-phase maxima
-        aa = abs(ai)
-        if af > extremes[E_F]:
-            extremes[E_F], extremes[E_F + 1], extremes[E_F + 2], extremes[E_F + 3] = af, t[i], xi, ci
-        if av > extremes[E_V]:
-            extremes[E_V], extremes[E_V + 1], extremes[E_V + 2], extremes[E_V + 3] = av, t[i], xi, ci
-        if aa > extremes[E_A]:
-            extremes[E_A], extremes[E_A + 1], extremes[E_A + 2], extremes[E_A + 3] = aa, t[i], xi, ci
-        if xi < extremes[E_XMIN]:
-            extremes[E_XMIN] = xi
-        if xi > extremes[E_XMAX]:
-            extremes[E_XMAX] = xi
-        if ci >= 0:
-            if af > phase_max[0, ci]:
-                phase_max[0, ci] = af
-            if av > phase_max[1, ci]:
-                phase_max[1, ci] = av
-            if aa > phase_max[2, ci]:
-                phase_max[2, ci] = aa
-        heat[3] += sq
-    heat[4] += n
-    return nb
+    if per_block > 0 and blocks.shape[0] < (int(heat[2]) + n) // per_block:
+        raise ValueError(f"blocks of at least {(int(heat[2]) + n) // per_block} entries expected, got {blocks.shape}")
+    done = _LIB.em_accumulate(
+        *(native.ptr(w) for w in (t, x, v, a, f)),
+        native.ptr(code, "int64"),
+        n,
+        float(t_first),
+        native.ptr(laws),
+        native.ptr(time_edges),
+        time_edges.size,
+        native.ptr(stroke_edges),
+        stroke_edges.size,
+        native.ptr(carry),
+        native.ptr(total),
+        native.ptr(by_time),
+        by_time.shape[1],
+        native.ptr(by_stroke),
+        by_stroke.shape[1],
+        native.ptr(phase_time),
+        native.ptr(phase_damage),
+        native.ptr(phase_max),
+        phases,
+        native.ptr(extremes),
+        native.ptr(heat),
+        native.ptr(blocks),
+    )
+    if done == _ZERO_DIVISION:
+        raise ZeroDivisionError("division by zero")
+    return done
 
 
-@njit(cache=True, nogil=True)
-def three_bar(beta, rate, acc, moment, arm, arm_angle, ax, ay, zero, out_x, out_v, out_a, out_f):  # pragma: no cover
+def three_bar(beta, rate, acc, moment, arm, arm_angle, ax, ay, zero, out_x, out_v, out_a, out_f):
     """Hinge -> actuator through the exact 3-bar (module docstring), in place into out_*.
 
     beta [rad], rate [rad/s], acc [rad/s^2], moment [N*m]; arm R [m], arm_angle [rad], the
     pivot A = (ax, ay) [m], zero = L(0) [m]. out_x = L - L(0) [m], out_v = lam beta_dot,
-    out_a = lam beta_ddot + lam' beta_dot^2, out_f = T / lam [N].
+    out_a = lam beta_ddot + lam' beta_dot^2, out_f = T / lam [N] (C-contiguous float64).
     """
-    r2 = arm * arm
-    for i in range(beta.shape[0]):
-        phi = arm_angle + beta[i]
-        bx = arm * math.cos(phi)
-        by = arm * math.sin(phi)
-        dx = bx - ax
-        dy = by - ay
-        length = math.sqrt(dx * dx + dy * dy)
-        lam = (bx * dy - by * dx) / length
-        slope = (r2 - (dx * bx + dy * by) - lam * lam) / length
-        w = rate[i]
-        out_x[i] = length - zero
-        out_v[i] = lam * w
-        out_a[i] = lam * acc[i] + slope * w * w
-        out_f[i] = moment[i] / lam
+    n = np.shape(beta)[0]
+    arrays = _inputs(n, beta, rate, acc, moment)
+    for out in (out_x, out_v, out_a, out_f):
+        _shape(out, (n,), "an output")
+    status = _LIB.em_three_bar(
+        *(native.ptr(w) for w in arrays),
+        n,
+        float(arm),
+        float(arm_angle),
+        float(ax),
+        float(ay),
+        float(zero),
+        *(native.ptr(w) for w in (out_x, out_v, out_a, out_f)),
+    )
+    if status == _ZERO_DIVISION:
+        raise ZeroDivisionError("division by zero")
 
 
-@njit(cache=True, nogil=True)
-def change_sums(before_x, after_x, before_f, after_f, out):  # pragma: no cover - compiled
+def change_sums(before_x, after_x, before_f, after_f, out):
     """Into ``out`` (added in, maxima kept): sum dx^2, sum df^2, sum x^2, sum F^2, max |dx|, max |df|
     with dx = after_x - before_x, df = after_f - before_f (units of the record squared, then of it)."""
-    sdx = sdf = sx = sf = 0.0
-    mdx, mdf = out[4], out[5]
-    for i in range(before_x.shape[0]):
-        dx = after_x[i] - before_x[i]
-        df = after_f[i] - before_f[i]
-        sdx += dx * dx
-        sdf += df * df
-        sx += before_x[i] * before_x[i]
-        sf += before_f[i] * before_f[i]
-        mdx = max(mdx, abs(dx))
-        mdf = max(mdf, abs(df))
-    out[0] += sdx
-    out[1] += sdf
-    out[2] += sx
-    out[3] += sf
-    out[4] = mdx
-    out[5] = mdf
+    n = np.shape(before_x)[0]
+    arrays = _inputs(n, before_x, after_x, before_f, after_f)
+    _shape(out, (6,), "out")
+    _LIB.em_change_sums(*(native.ptr(w) for w in arrays), n, native.ptr(out))

@@ -8,9 +8,9 @@ whatever the size of the fleet. A worker's failure names the file, cancels what 
 and stops the run (emaspec.errors.UsageError, exit 2): nothing is written.
 
 ``workers`` starts a LocalCluster of that many worker threads in this process: the
-compiled passes release the GIL (numba ``nogil``), and a thread costs no start-up, where a
-spawned worker process imports numba and pyarrow and loads every compiled kernel again
-(2-3 s of CPU each: 20 flights of 1 M samples took 8.9 s on two processes against 8.8 s
+compiled passes release the GIL (C called through ctypes, emaspec.native), and a thread costs
+no start-up, where a spawned worker process imports pyarrow and the rest again (with numba's
+kernels, 2-3 s of CPU each: 20 flights of 1 M samples took 8.9 s on two processes against 8.8 s
 serially, 7.3 s on two threads); ``scheduler`` (or DASK_SCHEDULER_ADDRESS) is the address of a
 running cluster, whose workers must have emaspec installed and read the files at the same
 paths.
@@ -26,7 +26,8 @@ that answers with other bytes made it ask for exabytes (MemoryError).
 
 A running cluster's workers must run this emaspec: before the first task, every worker
 answers with its identity (identity: emaspec's version, a digest of the package's files,
-Python's, numpy's, numba's and pyarrow's versions, any of which changes the numbers) and
+Python's, numpy's and pyarrow's versions and the C library's, whose libm the kernels call: any
+of them changes the numbers) and
 whether it sees the spec's folder at the same absolute path; a worker that differs stops
 the run before any work (UsageError naming the worker and what differs).
 
@@ -168,7 +169,7 @@ def probe(address: str, timeout: float | None = None) -> None:
         raise UsageError(f"{where}: not a Dask scheduler: its greeting is not Dask frames") from None
 
 
-PACKAGE_FILES = (".py", ".txt")  # what the package's digest covers: its code and the units' definitions
+PACKAGE_FILES = (".py", ".txt", ".c", ".h")  # what the package's digest covers: its code (the kernels' C), the units
 
 
 @functools.cache
@@ -193,6 +194,7 @@ def package_digest() -> str:
 def identity(folder: str | None = None) -> dict:
     """What a worker must share with the client: the versions that change a reduction's numbers and the
     package's digest (package_digest); with ``folder``, whether that folder is a directory here."""
+    import platform
     import sys
     from importlib.metadata import PackageNotFoundError, version
 
@@ -208,7 +210,8 @@ def identity(folder: str | None = None) -> dict:
         "emaspec": emaspec.__version__,
         "digest": package_digest(),
         "python": ".".join(map(str, sys.version_info[:3])),
-        **{name: installed(name) for name in ("numpy", "numba", "pyarrow")},
+        **{name: installed(name) for name in ("numpy", "pyarrow")},
+        "libc": " ".join(platform.libc_ver()) or "unknown",  # its libm computes the kernels' exp, pow, sin
     }
     if folder is not None:
         found["folder"] = os.path.isdir(folder)
@@ -277,7 +280,7 @@ def check_workers(client, folder: Path, address: str) -> None:
         ]
         if differ:
             problems.append(f"worker {worker} runs {', '.join(differ)}")
-            why.add("every worker needs the same emaspec (and numpy, numba, pyarrow, Python) as the client")
+            why.add("every worker needs the same emaspec (and numpy, pyarrow, Python, C library) as the client")
         elif not theirs.get("folder"):
             problems.append(f"worker {worker} does not see {folder}")
             why.add("the workers read the files at the client's paths (a shared file system)")

@@ -105,7 +105,7 @@ def _result(data: bytes | Future) -> bytes:
 def _context():
     """A fork server where the system has one (it imports matplotlib once for every worker), else spawn.
 
-    Not plain fork: this process may run threads (BLAS, numba) by the time it asks for workers."""
+    Not plain fork: this process may run threads (BLAS, the reduction's) by the time it asks for workers."""
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("spawn")
     context = multiprocessing.get_context("forkserver")

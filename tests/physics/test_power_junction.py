@@ -134,3 +134,17 @@ def test_the_streamed_junction_is_the_reference_recursion():
     tj = pe.junction_temperature(losses, DT, model.resistances, model.time_constants, COOLANT)
     c = _count(load, model)
     assert c.highest == pytest.approx(float(tj.max()), rel=1e-12)
+
+
+@pytest.mark.parametrize("chunk", [1, 401])
+def test_a_last_step_that_closes_every_held_cycle(chunk):
+    """A ring-down of T_j (each swing below the last: every reversal held on the stack) then a step
+    above all of them, as the last sample: the end of the record closes the 400 held reversals in
+    pairs, 200 full cycles (the three-point rule, the starting point frozen), far more than the
+    fixed 4 slots the end's output once had (it wrote past them). tau of 1 us: T_j follows the
+    losses sample for sample (x = e^(-dt/tau) = 0), so T_j - T_coolant = R r I^2 exactly."""
+    m = JunctionModel(1.0, 0.0, 0.0, 1.0, 0.0, (0.5,), (1e-6,), COOLANT, "CoffinManson", (1.0, 1.0))
+    load = np.r_[20 + np.cos(np.arange(400) * np.pi) * np.linspace(19, 1, 400), 60.0]
+    c = _count(load, m, chunk)
+    assert c.cycles == 200.0
+    assert c.residue[0].size == 2

@@ -84,7 +84,7 @@ def test_steady_state_start_has_no_transient():
 
 @pytest.mark.parametrize("v_max, a_max", [(math.inf, math.inf), (0.2, 3.0), (0.23, 100.0)])
 def test_compiled_step_is_the_python_step(v_max, a_max):
-    # the same RK4 in numba: identical to rounding
+    # the same RK4 in C (emaspec.native): identical to rounding
     from emaspec.physics import saturated_kernel as kernel
 
     loop = s.Loop(53.0, 0.7, v_max, a_max)

@@ -220,7 +220,7 @@ def test_the_identity_is_the_versions_and_a_digest_of_the_package(tmp_path):
     mine = parallel.identity(str(tmp_path))
     assert mine["folder"] is True and len(mine["digest"]) == 16
     assert parallel.identity(str(tmp_path / "missing"))["folder"] is False
-    assert set(mine) == {"emaspec", "digest", "python", "numpy", "numba", "pyarrow", "folder"}
+    assert set(mine) == {"emaspec", "digest", "python", "numpy", "pyarrow", "libc", "folder"}
 
 
 def test_a_scheduler_without_workers_is_refused_in_one_line(cli, fleet, tmp_path):

@@ -3,10 +3,10 @@
 A fresh interpreter runs the command line (emaspec.__main__.main) with the reading stage's
 entry (emaspec.profile.record.record_stream) replaced by one that writes ``sys.modules`` to a
 file and ends the process: the modules listed are those imported before the first read. The
-lists below are the packages a reduction needs (the kernels: numba, llvmlite; the readers:
-pyarrow; the spec and the document: pydantic, yaml; the command line: typer), and none of
-those it does not (scipy, which numba's import and its BLAS check pull in, emaspec.jit;
-matplotlib, jinja2 and the renderers; h5py and scipy.io for other formats; Dask).
+lists below are the packages a reduction needs (the kernels are C loaded through ctypes,
+emaspec.native: no package; the readers: pyarrow; the spec and the document: pydantic, yaml;
+the command line: typer), and none of those it does not (scipy, numba; matplotlib, jinja2
+and the renderers; h5py and scipy.io for other formats; Dask).
 """
 
 from __future__ import annotations
@@ -26,10 +26,8 @@ from tests.conftest import SPECS
 MAY_IMPORT = {
     "emaspec",
     "numpy",
-    "numba",  # the compiled kernels
-    "llvmlite",
-    "cloudpickle",  # numba's cache
     "pyarrow",
+    "cloudpickle",  # pyarrow imports it
     "pydantic",
     "pydantic_core",
     "annotated_types",
@@ -43,7 +41,8 @@ MAY_IMPORT = {
     "rich",
     "pint",  # a unit emaspec's own parser leaves to pint
 }
-NEVER = ("scipy", "matplotlib", "jinja2", "h5py", "distributed", "dask", "typst", "pandas", "emaspec.report")
+NEVER = ("scipy", "numba", "llvmlite", "matplotlib", "jinja2", "h5py", "distributed", "dask", "typst", "pandas")
+NEVER += ("emaspec.report",)
 
 HOOK = """
 import json, os, sys
@@ -106,27 +105,11 @@ def test_a_reduction_at_the_actuator_imports_only_what_it_needs_before_reading(t
 
 @pytest.mark.parametrize("name", ["aileron.yaml"])
 def test_a_reduction_with_the_dynamic_filter_verified_first_imports_no_scipy(tmp_path, name):
-    """The verification's simulations (numba kernels) run before the first read: numba starts without scipy."""
+    """The verification's simulations (the saturated model's C kernels) run before the first read."""
     modules = _imported_before_reading(tmp_path, SPECS / name)
     assert not _outside(modules)
     assert not [m for m in modules if m.startswith(NEVER)]
-    assert "numba.np.arraymath" in modules  # the kernels ran: numba loaded its implementations
-
-
-def test_numba_without_its_scipy_checks_still_compiles_and_scipy_still_imports():
-    code = (
-        "from emaspec import jit; jit.skip_blas_check()\n"
-        "import sys, numba, numpy as np\n"
-        "assert 'scipy' not in sys.modules\n"
-        "f = numba.njit(lambda a: a.sum())\n"
-        "assert f(np.ones(3)) == 3.0\n"
-        "import numba.np.arraymath as m; assert not m._HAVE_BLAS\n"
-        "assert jit._FINDER not in sys.meta_path  # both of numba's checks done: the finder is gone\n"
-        "import scipy.linalg, scipy.io; assert scipy.linalg.cython_blas\n"
-        "print('ok')\n"
-    )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
-    assert run.returncode == 0 and run.stdout == "ok\n", run.stderr
+    assert "emaspec.physics.saturated_kernel" in modules  # the kernels ran, without numba or scipy
 
 
 def test_the_chunk_size_is_the_readers():
@@ -134,13 +117,3 @@ def test_the_chunk_size_is_the_readers():
     from emaspec.profile.readers import base
 
     assert reduction.CHUNK_ROWS == base.CHUNK_ROWS
-
-
-def test_the_warm_up_reduces_its_flights_past_the_fronts_prefilter(tmp_path):
-    """`python -m emaspec.reduction.warmup` (the first run's compilation paid once after installing)."""
-    from emaspec.checks.loading import load_spec
-    from emaspec.reduction import warmup
-
-    (tmp_path / "spec.yaml").write_text(warmup.SPEC)
-    assert not [f for f in load_spec(tmp_path / "spec.yaml").findings if f.level == "error"]
-    assert warmup.warm_up(tmp_path) > 2 * 10_000  # two flights, each past the fronts' prefilter (10 000 points)

@@ -255,3 +255,24 @@ def test_any_even_number_of_bins_coarsens_exactly(bins):
     c.finish()
     c = c.final()
     assert np.array_equal(c.hist, _binned(x, c.width, bins))
+
+
+def test_a_ring_down_fed_a_sample_at_a_time_is_counted_as_the_whole_record():
+    """One push can close a cycle of every point on the stack: a decaying oscillation (each range
+    below the last, all held) and then a step past all of them closes about 200 cycles with one
+    sample. The cycles' output was once sized by the chunk (one sample here) and the count wrote
+    past it (heap corruption, "double free"); it is sized by the stack now, and the C kernel stops
+    rather than write past what it was given. Reference: the rainflow package on the same series."""
+    x = np.r_[np.cos(np.arange(400) * np.pi) * np.linspace(100, 1, 400), 500.0, -500.0]
+    whole = rf.Rainflow()
+    whole.add(x)
+    whole.finish()
+    by_sample = rf.Rainflow()
+    for v in x:
+        by_sample.add(np.array([v]))
+    by_sample.finish()
+    assert np.array_equal(by_sample.residue, whole.residue)
+    by_sample, whole = by_sample.final(), whole.final()  # the residue's ranges as half cycles, as the package
+    assert by_sample.width == whole.width
+    assert np.array_equal(by_sample.hist, whole.hist)
+    assert np.array_equal(whole.hist, _binned(x, whole.width))
