@@ -17,10 +17,13 @@ Not a test: run by hand from the repository root, inside the venv:
    Issue 23's target: 0.4 s.
 2. ``--cold``: the first run after an install against the warm run: wall and CPU time (os.wait4)
    of `reduce specs/aileron.yaml`. The kernels are compiled at install (emaspec.native), so what
-   a first run can still pay is Python's bytecode: the first run here has an empty bytecode cache
-   (PYTHONPYCACHEPREFIX a new folder; an editable install compiles none, a wheel's install
-   compiles it), the warm runs the same folder afterwards. Issue 23's target: the first run
-   within 2x a warm one.
+   a first run can still pay is Python's bytecode. Two first runs, each on a new copy of the
+   package (its libraries included, no ``__pycache__``) and then again warm on that copy: the
+   package's bytecode absent (what pip leaves of an install with ``--no-compile``: every
+   dependency's bytecode is there, compiled by pip) and every bytecode absent
+   (PYTHONPYCACHEPREFIX a new folder: the worst case, no dependency compiled either). An
+   install through the build hook (hatch_build.py) compiles emaspec's bytecode as pip does a
+   wheel's. Issue 23's target: the first run within 2x a warm one.
 """
 
 from __future__ import annotations
@@ -119,6 +122,7 @@ PARTS = {
     "pyarrow.parquet": "import pyarrow.parquet",
     "pydantic and the spec model": "import emaspec.spec.model",
     "typer (the command line)": "import typer",
+    "the floor: numpy, pyarrow.parquet, pydantic, yaml (no emaspec)": "import numpy, pyarrow.parquet, pydantic, yaml",
     "numpy and the compiled kernels (ctypes, every library loaded)": "import emaspec.physics.saturated_kernel, "
     "emaspec.reduction.kernel, emaspec.physics.rainflow, emaspec.physics.junction, emaspec.physics.front_kernel, "
     "emaspec.physics.thermal_kernel",
@@ -185,18 +189,26 @@ def main() -> int:
         if args.cold:
             command = [sys.executable, "-P", "-m", "emaspec", "reduce", "--no-config", str(specs["aileron"]), "-o",
                        str(scratch / "cold.yaml")]  # fmt: skip
-            colds, warms = [], []
-            for k in range(args.runs):  # interleaved: each cold run with a new, empty bytecode cache
-                env = ENV | {"PYTHONPYCACHEPREFIX": str(scratch / f"pycache-{k}")}
-                colds.append(_timed(command, env))
-                warms.append(_timed(command, env))
-                shutil.rmtree(scratch / f"pycache-{k}")
-            cold, warm = (statistics.median_low(runs) for runs in (colds, warms))
-            print("\n| `reduce specs/aileron.yaml` | wall | CPU | wall / warm | CPU / warm |\n|---|---|---|---|---|")
-            for label, (w, c) in (("first run after install (no bytecode yet)", cold), ("warm run", warm)):
-                ratios = f"{w / warm[0]:.2f} | {c / warm[1]:.2f}"
-                print(f"| {label} (median of {args.runs}) | {w:.2f} s | {c:.2f} s | {ratios} |")
-            figures["cold"] = {"first": cold, "warm": warm, "runs": {"first": colds, "warm": warms}}
+            runs: dict[str, list] = {"package": [], "package warm": [], "all": [], "all warm": []}
+            for k in range(args.runs):  # interleaved, each first run on a new copy of the package
+                copy = scratch / f"copy-{k}"
+                shutil.copytree(ROOT / "emaspec", copy / "emaspec", ignore=shutil.ignore_patterns("__pycache__"))
+                env = _env(copy)
+                runs["package"].append(_timed(command, env))
+                runs["package warm"].append(_timed(command, env))
+                shutil.rmtree(copy / "emaspec")
+                shutil.copytree(ROOT / "emaspec", copy / "emaspec", ignore=shutil.ignore_patterns("__pycache__"))
+                env = env | {"PYTHONPYCACHEPREFIX": str(copy / "pycache")}
+                runs["all"].append(_timed(command, env))
+                runs["all warm"].append(_timed(command, env))
+                shutil.rmtree(copy)
+            med = {key: statistics.median_low(v) for key, v in runs.items()}
+            print("\n| `reduce specs/aileron.yaml`, medians | first run: wall | CPU | warm: wall | CPU | ratio |")
+            print("|---|---|---|---|---|---|")
+            for label, key in (("emaspec's bytecode absent", "package"), ("every bytecode absent", "all")):
+                (w, c), (ww, wc) = med[key], med[f"{key} warm"]
+                print(f"| {label} | {w:.2f} s | {c:.2f} s | {ww:.2f} s | {wc:.2f} s | {c / wc:.2f} |")
+            figures["cold"] = {"medians": med, "runs": runs}
     if args.json:
         print(json.dumps(figures, default=str))
     return 0
