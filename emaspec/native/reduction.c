@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 /* The fused per-sample pass of a reduction, the 3-bar kinematics and the adaptation's change
  * sums (emaspec.reduction.kernel: the wrappers there say the physics and the layouts). Each
@@ -22,6 +23,8 @@
 #define E_A 8
 #define E_XMIN 12
 #define E_XMAX 13
+#define EXTREMES_SIZE 14
+#define HEAT_SIZE 5
 
 /* 2**-1.5, emaspec.physics.fatigue.UNLOADED_SHARE: the relieved side loses 0.354 |F| */
 static const double UNLOADED_SHARE = 0x1.6a09e667f3bcdp-2;
@@ -90,8 +93,17 @@ int64_t em_accumulate(const double *t, const double *x, const double *v, const d
                       double *total, double *by_time, int64_t n_time_cols, double *by_stroke, int64_t n_stroke_cols,
                       double *phase_time, double *phase_damage, double *phase_max, int64_t phases, double *extremes,
                       double *heat, double *blocks) {
+    /* the state a sample updates, in locals (no store through a pointer that might alias the samples:
+     * kept in registers), written back at the end, or where a division by zero stops the pass */
+    double cr[C_R + ROWS], tot[ROWS], ext[EXTREMES_SIZE], ht[HEAT_SIZE];
+    memcpy(cr, carry, sizeof cr);
+    memcpy(tot, total, sizeof tot);
+    memcpy(ext, extremes, sizeof ext);
+    memcpy(ht, heat, sizeof ht);
+    int64_t status = 0;
+    int64_t pbt = -1, pbs = -1; /* the previous sample's bins, once known (the same as binning it again) */
     double preload = laws[0];
-    int64_t per_block = (int64_t)heat[0];
+    int64_t per_block = (int64_t)ht[0];
     int64_t nb = 0;
     double r[ROWS];
     for (int64_t i = 0; i < n; i++) {
@@ -127,25 +139,25 @@ int64_t em_accumulate(const double *t, const double *x, const double *v, const d
         r[R_SPEED] = av;
         /* the interval from the previous sample */
         int64_t bt = bin_of(ti, time_edges, n_time_edges);
-        if (bt < 0) return EM_ZERO_DIVISION;
+        if (bt < 0) { status = EM_ZERO_DIVISION; goto done; }
         int64_t bs = bin_of(xi, stroke_edges, n_stroke_edges);
-        if (bs < 0) return EM_ZERO_DIVISION;
-        if (carry[C_HAS] != 0.0) {
-            double t0 = carry[C_T];
-            double x0 = carry[C_X];
+        if (bs < 0) { status = EM_ZERO_DIVISION; goto done; }
+        if (cr[C_HAS] != 0.0) {
+            double t0 = cr[C_T];
+            double x0 = cr[C_X];
             double dt = ti - t0;
             double hdt = 0.5 * dt;
-            int64_t bt0 = bin_of(t0, time_edges, n_time_edges);
-            if (bt0 < 0) return EM_ZERO_DIVISION;
-            int64_t bs0 = bin_of(x0, stroke_edges, n_stroke_edges);
-            if (bs0 < 0) return EM_ZERO_DIVISION;
-            int64_t c0 = (int64_t)carry[C_CODE];
+            int64_t bt0 = pbt >= 0 ? pbt : bin_of(t0, time_edges, n_time_edges);
+            if (bt0 < 0) { status = EM_ZERO_DIVISION; goto done; }
+            int64_t bs0 = pbs >= 0 ? pbs : bin_of(x0, stroke_edges, n_stroke_edges);
+            if (bs0 < 0) { status = EM_ZERO_DIVISION; goto done; }
+            int64_t c0 = (int64_t)cr[C_CODE];
             if (c0 >= 0) phase_time[c0] += dt;
             for (int row = 0; row < ROWS; row++) {
-                double ra = carry[C_R + row];
+                double ra = cr[C_R + row];
                 double rb = r[row];
                 double c = (ra + rb) * hdt;
-                total[row] += c;
+                tot[row] += c;
                 if (c0 >= 0) phase_damage[row * phases + c0] += c;
                 if (row >= BINNED) continue;
                 double *time_row = by_time + row * n_time_cols;
@@ -161,55 +173,63 @@ int64_t em_accumulate(const double *t, const double *x, const double *v, const d
             }
         }
         double sq = fi * fi;
-        if (carry[C_HAS] != 0.0) {
+        if (cr[C_HAS] != 0.0) {
             /* square-load blocks: the trapezoid of the interval ending here, in sampling steps */
-            heat[1] += 0.5 * (carry[C_F2] + sq);
-            heat[2] += 1.0;
-            if (heat[2] == (double)per_block) {
-                if (per_block == 0) return EM_ZERO_DIVISION;
-                blocks[nb] = heat[1] / (double)per_block;
+            ht[1] += 0.5 * (cr[C_F2] + sq);
+            ht[2] += 1.0;
+            if (ht[2] == (double)per_block) {
+                if (per_block == 0) { status = EM_ZERO_DIVISION; goto done; }
+                blocks[nb] = ht[1] / (double)per_block;
                 nb += 1;
-                heat[1] = 0.0;
-                heat[2] = 0.0;
+                ht[1] = 0.0;
+                ht[2] = 0.0;
             }
         }
-        carry[C_HAS] = 1.0;
-        carry[C_T] = ti;
-        carry[C_X] = xi;
-        for (int row = 0; row < ROWS; row++) carry[C_R + row] = r[row];
-        carry[C_CODE] = (double)ci;
-        carry[C_F2] = sq;
+        pbt = bt;
+        pbs = bs;
+        cr[C_HAS] = 1.0;
+        cr[C_T] = ti;
+        cr[C_X] = xi;
+        for (int row = 0; row < ROWS; row++) cr[C_R + row] = r[row];
+        cr[C_CODE] = (double)ci;
+        cr[C_F2] = sq;
         /* extremes (the first of equal maxima) and per-phase maxima */
         double aa = fabs(ai);
-        if (af > extremes[E_F]) {
-            extremes[E_F] = af;
-            extremes[E_F + 1] = t[i];
-            extremes[E_F + 2] = xi;
-            extremes[E_F + 3] = (double)ci;
+        if (af > ext[E_F]) {
+            ext[E_F] = af;
+            ext[E_F + 1] = t[i];
+            ext[E_F + 2] = xi;
+            ext[E_F + 3] = (double)ci;
         }
-        if (av > extremes[E_V]) {
-            extremes[E_V] = av;
-            extremes[E_V + 1] = t[i];
-            extremes[E_V + 2] = xi;
-            extremes[E_V + 3] = (double)ci;
+        if (av > ext[E_V]) {
+            ext[E_V] = av;
+            ext[E_V + 1] = t[i];
+            ext[E_V + 2] = xi;
+            ext[E_V + 3] = (double)ci;
         }
-        if (aa > extremes[E_A]) {
-            extremes[E_A] = aa;
-            extremes[E_A + 1] = t[i];
-            extremes[E_A + 2] = xi;
-            extremes[E_A + 3] = (double)ci;
+        if (aa > ext[E_A]) {
+            ext[E_A] = aa;
+            ext[E_A + 1] = t[i];
+            ext[E_A + 2] = xi;
+            ext[E_A + 3] = (double)ci;
         }
-        if (xi < extremes[E_XMIN]) extremes[E_XMIN] = xi;
-        if (xi > extremes[E_XMAX]) extremes[E_XMAX] = xi;
+        if (xi < ext[E_XMIN]) ext[E_XMIN] = xi;
+        if (xi > ext[E_XMAX]) ext[E_XMAX] = xi;
         if (ci >= 0) {
             if (af > phase_max[ci]) phase_max[ci] = af;
             if (av > phase_max[phases + ci]) phase_max[phases + ci] = av;
             if (aa > phase_max[2 * phases + ci]) phase_max[2 * phases + ci] = aa;
         }
-        heat[3] += sq;
+        ht[3] += sq;
     }
-    heat[4] += (double)n;
-    return nb;
+    ht[4] += (double)n;
+    status = nb;
+done:
+    memcpy(carry, cr, sizeof cr);
+    memcpy(total, tot, sizeof tot);
+    memcpy(extremes, ext, sizeof ext);
+    memcpy(heat, ht, sizeof ht);
+    return status;
 }
 
 /* kernel.three_bar: hinge -> actuator through the exact 3-bar (paper 4.3, C at the origin):
