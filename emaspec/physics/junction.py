@@ -91,69 +91,14 @@ class JunctionModel:
         return np.array([2.0, a, -n, 0.0, 0.0])
 
 
+_P, _I, _F = native.PTR, native.I64, native.F64
 _LIB = native.load(
     "junction",
     {
-        "em_junction_life": (
-            native.F64,
-            (native.PTR, native.F64, native.F64, native.F64, native.F64, native.F64, native.PTR),
-        ),
-        "em_junction_push_last": (
-            native.I64,
-            (
-                native.F64,
-                native.F64,
-                native.PTR,
-                native.PTR,
-                native.I64,
-                native.PTR,
-                native.PTR,
-                native.F64,
-                native.PTR,
-                native.I64,
-                native.PTR,
-            ),
-        ),
-        "em_junction_feed": (
-            native.I64,
-            (
-                native.PTR,
-                native.PTR,
-                native.I64,
-                native.F64,
-                native.F64,
-                native.PTR,
-                native.PTR,
-                native.PTR,
-                native.PTR,
-                native.I64,
-                native.PTR,
-                native.F64,
-                native.PTR,
-                native.PTR,
-                native.I64,
-                native.PTR,
-                native.PTR,
-                native.I64,
-            ),
-        ),
-        "em_junction_closed": (
-            native.I64,
-            (
-                native.PTR,
-                native.PTR,
-                native.I64,
-                native.PTR,
-                native.F64,
-                native.PTR,
-                native.PTR,
-                native.I64,
-                native.PTR,
-                native.PTR,
-                native.I64,
-                native.PTR,
-            ),
-        ),
+        "em_junction_life": (_F, (_P, _F, _F, _F, _F, _F, _P)),
+        "em_junction_push_last": (_I, (_F, _F, _P, _P, _I, _P, _P, _F, _P, _I, _P)),
+        "em_junction_feed": (_I, (_P, _P, _I, _F, _F, _P, _P, _P, _P, _I, _P, _F, _P, _P, _I, _P, _P, _I)),
+        "em_junction_closed": (_I, (_P, _P, _I, _P, _F, _P, _P, _I, _P, _P, _I, _P)),
     },
 )
 

@@ -82,28 +82,12 @@ S_N, S_FIRST, S_X, S_D, S_SIZE, S_FLOOR = 0, 1, 2, 3, 4, 5
 STATE_SIZE = 6
 
 
+_P, _I = native.PTR, native.I64
 _LIB = native.load(
     "rainflow",
     {
-        "em_rainflow_feed": (
-            native.I64,
-            (
-                native.PTR,
-                native.I64,
-                native.PTR,
-                native.I64,
-                native.PTR,
-                native.I64,
-                native.PTR,
-                native.PTR,
-                native.PTR,
-                native.I64,
-            ),
-        ),
-        "em_rainflow_finish": (
-            native.I64,
-            (native.PTR, native.I64, native.PTR, native.I64, native.PTR, native.PTR, native.PTR, native.I64),
-        ),
+        "em_rainflow_feed": (_I, (_P, _I, _P, _I, _P, _I, _P, _P, _P, _I)),
+        "em_rainflow_finish": (_I, (_P, _I, _P, _I, _P, _P, _P, _I)),
     },
 )
 
