@@ -11,19 +11,15 @@ from __future__ import annotations
 
 import math
 
+from emaspec.reduction.bench import grouped  # the one count format, the reduced document's text's too
+
 DEG = 180.0 / math.pi
-THIN = "\u2009"  # the group separator (a thin space)
 _SUPERSCRIPT = str.maketrans("0123456789-+", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺")
 
 
 def superscript(n: int | str) -> str:
     """An integer exponent in superscript digits: -9 -> "⁻⁹"."""
     return str(n).translate(_SUPERSCRIPT)
-
-
-def grouped(n: int) -> str:
-    """A whole number (a count) with its digits grouped by threes: 44850 -> "44 850"."""
-    return f"{int(n):,}".replace(",", THIN)
 
 
 def _g(x: float, digits: int = 4) -> str:
